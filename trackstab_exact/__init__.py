@@ -1,0 +1,22 @@
+"""trackstab_exact — stability of a mass moving on a beam on a three-layer viscoelastic foundation.
+
+Reference: Z. Dimitrovová, T. Mazilu, *Materials* 2024, 17, 279.  Data flow is one-way:
+parameters (:mod:`~trackstab_exact.params`) → generated polynomials
+(:mod:`~trackstab_exact._generated`) → numerics → results → plots / CLI.
+"""
+
+from trackstab_exact import _generated as polynomials
+from trackstab_exact._numbers import GaussianRational
+from trackstab_exact.params import PRESETS, TABLE2_RANGES, PhysicalScaling, TrackParams
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "__version__",
+    "GaussianRational",
+    "PRESETS",
+    "PhysicalScaling",
+    "TABLE2_RANGES",
+    "TrackParams",
+    "polynomials",
+]

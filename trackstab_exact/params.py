@@ -1,0 +1,277 @@
+"""Dimensionless model parameters (Eqs. 10–15 of the paper) kept as exact rationals.
+
+Sign conventions
+----------------
+* ``eta_N`` is the axial-force ratio ηN = N / (2√(k_f EI)) (Eq. 14) with N positive in
+  **compression** (Fig. 2: a compressive force lowers the beam's bending resistance; the
+  term ``−4 ηN p²`` in D1 of Eq. 27).  It may be of either sign.
+* ``eta_p, eta_b, eta_f`` are the damping ratios of pads, ballast and foundation (Eq. 13),
+  ``≥ 0``.  Functions that need a strictly damped model (residues of K) say so.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+from typing import NamedTuple
+
+import mpmath
+
+from trackstab_exact._numbers import to_fraction
+
+__all__ = ["TrackParams", "PhysicalScaling", "PRESETS", "TABLE2_RANGES"]
+
+FIELDS = ("mu_s", "mu_b", "kappa_p", "kappa_b", "eta_s", "eta_N", "eta_p", "eta_b", "eta_f")
+
+#: Admissible dimensionless ranges of the paper's Table 2 (with margins).
+TABLE2_RANGES = {
+    "mu_s": (Fraction(1), Fraction(6)),
+    "mu_b": (Fraction(2), Fraction(45)),
+    "kappa_p": (Fraction(3, 100), Fraction(42000)),
+    "kappa_b": (Fraction(4, 100), Fraction(6000)),
+    "eta_s": (Fraction(0), Fraction(70)),
+}
+
+_SYMBOLS = {
+    "mu_s": "μs", "mu_b": "μb", "kappa_p": "κp", "kappa_b": "κb", "eta_s": "ηs",
+    "eta_N": "ηN", "eta_p": "ηp", "eta_b": "ηb", "eta_f": "ηf",
+}
+
+
+def _fmt(f: Fraction) -> str:
+    if f.denominator == 1:
+        return str(f.numerator)
+    # a short decimal if exact, else the fraction
+    d = f.denominator
+    while d % 2 == 0:
+        d //= 2
+    while d % 5 == 0:
+        d //= 5
+    if d == 1:
+        s = f"{float(f):.15g}"
+        if Fraction(s) == f:
+            return s
+    return f"{f.numerator}/{f.denominator}"
+
+
+@dataclass(frozen=True)
+class TrackParams:
+    """The dimensionless parameters of the beam on a three-layer foundation.
+
+    Parameters
+    ----------
+    mu_s, mu_b : number
+        Sleeper and ballast mass ratios μs = m_s/m, μb = m_b/m (Eq. 12), > 0.
+    kappa_p, kappa_b : number
+        Pad and ballast stiffness ratios κp = k_p/k_f, κb = k_b/k_f (Eq. 12), > 0.
+    eta_s : number
+        Ballast shear ratio ηs = k_s/(2√(k_f EI)) (Eq. 14), ≥ 0.
+    eta_N : number
+        Axial-force ratio ηN = N/(2√(k_f EI)) (Eq. 14), compression positive; any real.
+    eta_p, eta_b, eta_f : number
+        Damping ratios ηp, ηb, ηf = c/(2√(m k_f)) (Eq. 13), ≥ 0.
+
+    Every value is stored as a :class:`fractions.Fraction`: ``"0.8"``, ``0.8``, ``4/5`` and
+    ``Fraction(4, 5)`` all mean 4/5 (a float is read through its shortest repr).
+    """
+
+    mu_s: Fraction
+    mu_b: Fraction
+    kappa_p: Fraction
+    kappa_b: Fraction
+    eta_s: Fraction = Fraction(0)
+    eta_N: Fraction = Fraction(0)
+    eta_p: Fraction = Fraction(0)
+    eta_b: Fraction = Fraction(0)
+    eta_f: Fraction = Fraction(0)
+
+    def __post_init__(self):
+        for name in FIELDS:
+            value = to_fraction(getattr(self, name), name)
+            object.__setattr__(self, name, value)
+        for name in ("mu_s", "mu_b"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"{name} (mass ratio) must be > 0, got {_fmt(getattr(self, name))}")
+        for name in ("kappa_p", "kappa_b"):
+            if getattr(self, name) <= 0:
+                raise ValueError(f"{name} (stiffness ratio) must be > 0, got {_fmt(getattr(self, name))}")
+        if self.eta_s < 0:
+            raise ValueError(f"eta_s (ballast shear ratio) must be >= 0, got {_fmt(self.eta_s)}")
+        for name in ("eta_p", "eta_b", "eta_f"):
+            if getattr(self, name) < 0:
+                raise ValueError(
+                    f"{name} (damping ratio) must be >= 0, got {_fmt(getattr(self, name))}; "
+                    "negative damping is not physical")
+
+    # ------------------------------------------------------------------ access
+    def as_tuple(self, convert=None) -> tuple:
+        """The nine values in the generated functions' order, optionally converted.
+
+        ``convert`` maps a Fraction to the working number type (e.g. ``float``,
+        :func:`trackstab_exact._numbers.to_arb`); ``None`` keeps Fractions.
+        """
+        vals = tuple(getattr(self, n) for n in FIELDS)
+        return vals if convert is None else tuple(convert(v) for v in vals)
+
+    def as_dict(self) -> dict:
+        return {n: getattr(self, n) for n in FIELDS}
+
+    @property
+    def damping(self) -> tuple:
+        return (self.eta_p, self.eta_b, self.eta_f)
+
+    @property
+    def undamped(self) -> bool:
+        return self.eta_p == 0 and self.eta_b == 0 and self.eta_f == 0
+
+    @property
+    def kappa_eff(self) -> Fraction:
+        """Series stiffness 1/κ_eff = 1/κp + 1/κb + 1 of the three springs."""
+        return 1 / (1 / self.kappa_p + 1 / self.kappa_b + 1)
+
+    def in_table2(self) -> bool:
+        """True when μs, μb, κp, κb, ηs lie in the paper's admissible ranges (Table 2)."""
+        return all(lo <= getattr(self, n) <= hi for n, (lo, hi) in TABLE2_RANGES.items())
+
+    # ---------------------------------------------------------------- variants
+    def with_(self, **changes) -> "TrackParams":
+        """A copy with some fields changed (validated again)."""
+        bad = set(changes) - set(FIELDS)
+        if bad:
+            raise ValueError(f"unknown parameter(s) {sorted(bad)}; known: {list(FIELDS)}")
+        return dataclasses.replace(self, **changes)
+
+    def with_damping(self, eta) -> "TrackParams":
+        """A copy with ηp = ηb = ηf = ``eta`` (the paper's 'equal damping')."""
+        e = to_fraction(eta, "eta")
+        if e < 0:
+            raise ValueError(f"eta (damping ratio) must be >= 0, got {_fmt(e)}")
+        return self.with_(eta_p=e, eta_b=e, eta_f=e)
+
+    def undamped_copy(self) -> "TrackParams":
+        return self.with_damping(0)
+
+    # ------------------------------------------------------------------ output
+    def __str__(self) -> str:
+        return "TrackParams(" + ", ".join(f"{_SYMBOLS[n]}={_fmt(getattr(self, n))}" for n in FIELDS) + ")"
+
+    def __repr__(self) -> str:
+        return "TrackParams(" + ", ".join(f"{n}={_fmt(getattr(self, n))!r}" for n in FIELDS) + ")"
+
+    def to_records(self) -> list[dict]:
+        return [{"parameter": n, "symbol": _SYMBOLS[n], "value": _fmt(getattr(self, n)),
+                 "exact": str(getattr(self, n))} for n in FIELDS]
+
+    # ------------------------------------------------------------ constructors
+    @classmethod
+    def preset(cls, name: str) -> "TrackParams":
+        """A named parameter set from the paper.
+
+        ``"track"``: the real track of Sec. 5.2 (from the paper's ref. [73]) with its own
+        damping ηp = 2.2e-3, ηb = 1.8e-3, ηf = 0.9e-3.
+        ``"case1"`` … ``"case4"``: Table 3 (μs, μb, κp, κb, ηs), undamped; set the damping
+        with :meth:`with_damping`.
+        """
+        key = name.strip().lower().replace(" ", "").replace("_", "")
+        if key not in PRESETS:
+            raise ValueError(f"unknown preset {name!r}; choose from {sorted(PRESETS)}")
+        return cls(**PRESETS[key])
+
+    @classmethod
+    def preset_names(cls) -> list[str]:
+        return list(PRESETS)
+
+    @classmethod
+    def from_physical(cls, EI, m, m_s, m_b, k_p, k_b, k_f, k_s=0, c_p=0, c_b=0, c_f=0, N=0,
+                      digits: int = 30) -> "PhysicalScaling":
+        """Dimensionless parameters from physical inputs (Eqs. 10–15).
+
+        Parameters
+        ----------
+        EI : bending stiffness [N m²];  m : rail mass per length [kg/m]
+        m_s, m_b : distributed sleeper and ballast masses [kg/m]
+        k_p, k_b, k_f : pad, ballast, foundation stiffness per length [N/m²]
+        k_s : distributed ballast shear stiffness [N]
+        c_p, c_b, c_f : damping per length [N s/m²]
+        N : axial force [N], compression positive
+        digits : significant digits kept for the irrational ratios (ηs, ηN, η's).
+
+        Returns
+        -------
+        PhysicalScaling
+            ``(params, chi, v_ref)`` with χ = (k_f/4EI)^(1/4) [1/m] and
+            v_ref = (4 k_f EI/m²)^(1/4) [m/s] (Eq. 10), so that v = α v_ref.
+        """
+        vals = {}
+        names = dict(EI=EI, m=m, m_s=m_s, m_b=m_b, k_p=k_p, k_b=k_b, k_f=k_f, k_s=k_s,
+                     c_p=c_p, c_b=c_b, c_f=c_f, N=N)
+        for k, v in names.items():
+            vals[k] = to_fraction(v, k)
+        for k in ("EI", "m", "k_f"):
+            if vals[k] <= 0:
+                raise ValueError(f"{k} must be > 0, got {vals[k]}")
+        for k in ("m_s", "m_b", "k_p", "k_b"):
+            if vals[k] <= 0:
+                raise ValueError(f"{k} must be > 0, got {vals[k]}")
+        for k in ("k_s", "c_p", "c_b", "c_f"):
+            if vals[k] < 0:
+                raise ValueError(f"{k} must be >= 0, got {vals[k]}")
+
+        def rnd(x) -> Fraction:
+            if x == 0:
+                return Fraction(0)
+            return Fraction(mpmath.nstr(x, digits, min_fixed=-math.inf, max_fixed=math.inf))
+
+        with mpmath.workdps(digits + 10):
+            f = {k: mpmath.mpf(v.numerator) / v.denominator for k, v in vals.items()}
+            sq_mkf = mpmath.sqrt(f["m"] * f["k_f"])
+            sq_kfEI = mpmath.sqrt(f["k_f"] * f["EI"])
+            chi = mpmath.root(f["k_f"] / (4 * f["EI"]), 4)
+            v_ref = mpmath.root(4 * f["k_f"] * f["EI"] / f["m"] ** 2, 4)
+            params = cls(
+                mu_s=vals["m_s"] / vals["m"],
+                mu_b=vals["m_b"] / vals["m"],
+                kappa_p=vals["k_p"] / vals["k_f"],
+                kappa_b=vals["k_b"] / vals["k_f"],
+                eta_s=rnd(f["k_s"] / (2 * sq_kfEI)),
+                eta_N=rnd(f["N"] / (2 * sq_kfEI)),
+                eta_p=rnd(f["c_p"] / (2 * sq_mkf)),
+                eta_b=rnd(f["c_b"] / (2 * sq_mkf)),
+                eta_f=rnd(f["c_f"] / (2 * sq_mkf)),
+            )
+            return PhysicalScaling(params, +chi, +v_ref)
+
+
+class PhysicalScaling(NamedTuple):
+    """Result of :meth:`TrackParams.from_physical`: unpack as ``params, chi, v_ref``."""
+
+    params: TrackParams
+    chi: mpmath.mpf
+    v_ref: mpmath.mpf
+
+    def velocity_mps(self, alpha) -> mpmath.mpf:
+        """v = α v_ref in m/s."""
+        a = to_fraction(alpha, "alpha")
+        return mpmath.mpf(a.numerator) / a.denominator * self.v_ref
+
+    def velocity_kmh(self, alpha) -> mpmath.mpf:
+        return self.velocity_mps(alpha) * mpmath.mpf("3.6")
+
+    def alpha_of(self, v_mps) -> mpmath.mpf:
+        """α = v / v_ref for a speed in m/s."""
+        v = to_fraction(v_mps, "v")
+        return mpmath.mpf(v.numerator) / v.denominator / self.v_ref
+
+
+PRESETS: dict[str, dict] = {
+    # Sec. 5.2: the real track of ref. [73], with its own damping.
+    "track": dict(mu_s="3.8", mu_b=16, kappa_p="0.8", kappa_b="1.8", eta_s="0.7",
+                  eta_p="2.2e-3", eta_b="1.8e-3", eta_f="0.9e-3"),
+    # Table 3: columns (μs, μb, κp, κb, ηs); undamped by default.
+    "case1": dict(mu_s=6, mu_b=35, kappa_p=300, kappa_b=7, eta_s=0),
+    "case2": dict(mu_s=6, mu_b=35, kappa_p=30, kappa_b=7, eta_s=0),
+    "case3": dict(mu_s=6, mu_b=5, kappa_p="0.03", kappa_b=3, eta_s=0),
+    "case4": dict(mu_s=3, mu_b=10, kappa_p="0.03", kappa_b="0.1", eta_s=0),
+}
