@@ -24,6 +24,8 @@ __all__ = [
     "to_arb",
     "to_acb",
     "is_exact",
+    "real_arg",
+    "real_range",
 ]
 
 
@@ -234,3 +236,29 @@ def to_acb(x, name: str = "value"):
         return flint.acb(x)
     g = to_complex_fraction(x, name)
     return flint.acb(_fraction_to_arb(g.re), _fraction_to_arb(g.im))
+
+
+def real_arg(x, name: str, *, positive: bool = False, nonnegative: bool = False) -> Fraction:
+    """Validate a real scalar argument and return it as an exact Fraction.
+
+    Raises ``ValueError`` naming ``name`` for NaN/inf, non-real input, or the wrong sign.
+    """
+    f = to_fraction(x, name)
+    if positive and f <= 0:
+        raise ValueError(f"{name} must be > 0, got {x!r}")
+    if nonnegative and f < 0:
+        raise ValueError(f"{name} must be >= 0, got {x!r}")
+    return f
+
+
+def real_range(r, name: str, *, positive: bool = False) -> tuple[Fraction, Fraction]:
+    """Validate a (lo, hi) range with lo < hi; returns exact Fractions."""
+    try:
+        lo, hi = r
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a pair (lo, hi), got {r!r}") from None
+    lo = real_arg(lo, f"{name}[0]", positive=positive)
+    hi = real_arg(hi, f"{name}[1]", positive=positive)
+    if not lo < hi:
+        raise ValueError(f"{name} is empty: need lo < hi, got ({lo}, {hi})")
+    return lo, hi

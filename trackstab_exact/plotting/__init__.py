@@ -1,0 +1,11 @@
+"""Plots (matplotlib).  Numerics never import this package; it imports the numerics' results.
+
+One submodule per topic; their public functions are re-exported here.
+"""
+
+import matplotlib
+
+__all__: list[str] = []
+
+# --- re-exports: one line per topic module (keep this block sorted) ---
+# --- end re-exports ---
