@@ -8,6 +8,7 @@ parameters (:mod:`~trackstab_exact.params`) → generated polynomials
 from trackstab_exact import _generated as polynomials
 from trackstab_exact._numbers import GaussianRational
 from trackstab_exact.params import PRESETS, TABLE2_RANGES, PhysicalScaling, TrackParams
+from trackstab_exact.flexibility import PoleOnRealAxisError, flexibility, residue_integral
 
 __version__ = "0.1.0"
 
@@ -18,5 +19,8 @@ __all__ = [
     "PhysicalScaling",
     "TABLE2_RANGES",
     "TrackParams",
+    "flexibility",
+    "residue_integral",
+    "PoleOnRealAxisError",
     "polynomials",
 ]

@@ -1,0 +1,202 @@
+"""Tests of trackstab_exact.flexibility: K(ξ, q) by residues (Eqs. 37–38, Sec. 3.1–3.2)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import flint
+import mpmath
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from strategies import track_params
+from trackstab_exact import TrackParams
+from trackstab_exact import polynomials as gen
+from trackstab_exact.flexibility import (
+    FLEXIBILITY_STATS,
+    PoleOnRealAxisError,
+    flexibility,
+    residue_integral,
+    working_precision,
+)
+
+
+def _mpf(f: Fraction):
+    return mpmath.mpf(f.numerator) / f.denominator
+
+
+def quad_K(params, alpha, q, xi=0, dps=40):
+    """Direct quadrature of Eq. 37 on the real p-line (mpmath.quad), split at the poles' real parts."""
+    with mpmath.workdps(dps):
+        P = params.as_tuple(_mpf)
+        a = _mpf(Fraction(alpha))
+        qq = mpmath.mpc(_mpf(Fraction(q)))
+        c3 = [mpmath.mpc(c) for c in gen.d3(qq, a, *P)]
+        c2 = [mpmath.mpc(c) for c in gen.d2(qq, a, *P)]
+        while c3 and c3[-1] == 0:
+            c3.pop()
+        # pole real parts, from the package-independent mpmath polyroots
+        rts = mpmath.polyroots(c3[::-1], maxsteps=400, extraprec=4 * dps)
+        xi_m = _mpf(Fraction(xi))
+
+        def f(p):
+            return mpmath.polyval(c2[::-1], p) / mpmath.polyval(c3[::-1], p) * mpmath.expj(p * xi_m)
+
+        pts = sorted({mpmath.re(r) for r in rts})
+        # refine around each pole at the scale of its distance to the axis
+        nodes = []
+        for r in rts:
+            w = abs(mpmath.im(r))
+            nodes += [mpmath.re(r) - 10 * w, mpmath.re(r), mpmath.re(r) + 10 * w]
+        nodes = sorted(set(nodes + pts))
+        return mpmath.quad(f, [-mpmath.inf] + nodes + [mpmath.inf], maxdegree=10)
+
+
+def acb_close(x, ref, rel):
+    xm = complex(x.mid()) if isinstance(x, flint.acb) else complex(x)
+    return abs(xm - complex(ref)) <= rel * abs(complex(ref))
+
+
+# --------------------------------------------------------------------------- precision vs quadrature
+@pytest.mark.parametrize("case,eta,alpha,q", [
+    ("case1", "1e-2", "0.5", "0.3"),
+    ("case3", "1e-2", "0.46369", "0.17"),
+    ("case4", "1e-3", "0.45", "-0.8"),
+    ("track", None, "0.9", "1.2"),
+])
+def test_precision_vs_quadrature(case, eta, alpha, q):
+    P = TrackParams.preset(case)
+    if eta is not None:
+        P = P.with_damping(eta)
+    K = flexibility(P, alpha, q, digits=25)
+    ref = quad_K(P, alpha, q, dps=40)
+    with mpmath.workdps(40):
+        err = abs(mpmath.mpc(K.real.mid().str(40, radius=False), K.imag.mid().str(40, radius=False)) - ref) / abs(ref)
+    assert err < mpmath.mpf(10) ** -24
+    # the ball is tight enough for 25 digits
+    assert K.rel_accuracy_bits() >= 25 * 3.32
+
+
+@pytest.mark.parametrize("digits", [15, 30, 100])
+def test_precision_convergence_and_ball_width(digits):
+    P = TrackParams.preset("case3").with_damping("1e-2")
+    K = flexibility(P, "0.46369", "0.2", digits=digits)
+    Kref = flexibility(P, "0.46369", "0.2", digits=digits + 30)
+    assert K.rel_accuracy_bits() >= digits * 3.32
+    assert K.overlaps(Kref)
+    with working_precision(digits * 4 + 100):
+        d = abs(K.mid() - Kref.mid()) / abs(Kref.mid())
+        assert d < flint.arb(10) ** (-digits)
+
+
+def test_precision_restores_context():
+    old = flint.ctx.prec
+    P = TrackParams.preset("case2").with_damping("1e-2")
+    flexibility(P, "0.3", "0.5", digits=50)
+    assert flint.ctx.prec == old
+
+
+# --------------------------------------------------------------------------- identities
+def test_symmetry_real_q():
+    P = TrackParams.preset("case4").with_damping("1e-3")
+    q = np.linspace(0.01, 3, 50)
+    Kp = flexibility(P, 0.44, q)
+    Km = flexibility(P, 0.44, -q)
+    np.testing.assert_allclose(Km, np.conj(Kp), rtol=1e-10)
+    a = flexibility(P, "0.44", "0.7", digits=30)
+    b = flexibility(P, "0.44", "-0.7", digits=30)
+    assert b.overlaps(a.conjugate())
+
+
+@given(track_params(damping=None, eta_N=(0, 0), eta_s=(0, 0)))
+@settings(max_examples=15)
+def test_static_limit_kappa_eff(P):
+    # α → 0 (here α = 0), no damping, ηs = 0: 4 K(0,0)/π = κ_eff^(-3/4)
+    K = flexibility(P, 0, 0, digits=20)
+    ke = P.kappa_eff
+    with working_precision(100):
+        expect = flint.arb(flint.fmpq(ke.numerator, ke.denominator)) ** flint.arb("-0.75")
+        val = 4 * K / flint.arb.pi()
+        assert abs(val.imag.mid()) < 1e-18
+        assert abs(val.real.mid() - expect.mid()) < 1e-18 * expect.mid()
+    # and continuously: small α is close to it
+    K2 = flexibility(P, 1e-4, 0.0, radiation=True)
+    assert abs(4 * K2 / np.pi - float(expect.mid())) < 1e-3 * float(expect.mid())
+
+
+def test_decay_large_q():
+    P = TrackParams.preset("case1").with_damping("1e-2")
+    q = np.array([10.0, 100.0, 1000.0, 10000.0])
+    K = np.abs(flexibility(P, 0.6, q))
+    assert np.all(np.diff(K) < 0)
+    assert K[-1] < 1e-3 * K[0]
+
+
+# --------------------------------------------------------------------------- float vs precision
+@given(track_params(damping=(1e-10, 1e-1)),
+       st.floats(0.05, 5),
+       st.floats(-5, 5))
+@settings(max_examples=25)
+def test_float_matches_precision_or_falls_back(P, alpha, q):
+    FLEXIBILITY_STATS.reset()
+    (K,), info = flexibility(P, np.array([alpha]), np.array([q]), return_info=True)
+    ref = flexibility(P, Fraction(alpha), Fraction(q), digits=15)
+    # binary floats are read exactly by the float path: compare at the same exact point
+    assert info.fallback[0] or info.rel_error[0] <= 1e-10
+    assert acb_close(K, ref.mid(), 1e-10) or info.fallback[0]
+    assert acb_close(K, ref.mid(), 1e-9)
+
+
+def test_derivatives_vs_finite_differences():
+    P = TrackParams.preset("case3").with_damping("1e-2")
+    a, q = Fraction("0.45"), Fraction("0.3")
+    K, Kq, Ka = flexibility(P, a, q, digits=30, derivative="both")
+    h = Fraction(1, 10**12)
+    fd_q = (flexibility(P, a, q + h, digits=40) - flexibility(P, a, q - h, digits=40)) / (2 * flint.arb(flint.fmpq(1, 10**12)))
+    fd_a = (flexibility(P, a + h, q, digits=40) - flexibility(P, a - h, q, digits=40)) / (2 * flint.arb(flint.fmpq(1, 10**12)))
+    assert abs(complex(fd_q.mid()) - complex(Kq.mid())) < 1e-15 * abs(complex(Kq.mid()))
+    assert abs(complex(fd_a.mid()) - complex(Ka.mid())) < 1e-15 * abs(complex(Ka.mid()))
+    Kf, Kqf, Kaf = flexibility(P, 0.45, 0.3, derivative="both")
+    assert abs(Kqf - complex(Kq.mid())) < 1e-9 * abs(complex(Kq.mid()))
+    assert abs(Kaf - complex(Ka.mid())) < 1e-9 * abs(complex(Ka.mid()))
+
+
+# --------------------------------------------------------------------------- real-axis poles
+def test_undamped_real_pole_raises_and_radiation():
+    P = TrackParams.preset("case1")  # undamped
+    with pytest.raises(PoleOnRealAxisError):
+        flexibility(P, "0.5", "0.3", digits=20)
+    Kr = flexibility(P, "0.5", "0.3", digits=20, radiation=True)
+    # the radiation limit is the limit of vanishing damping
+    Ks = flexibility(P.with_damping("1e-12"), "0.5", "0.3", digits=20)
+    assert abs(complex(Kr.mid()) - complex(Ks.mid())) < 1e-9 * abs(complex(Kr.mid()))
+
+
+# --------------------------------------------------------------------------- residue_integral
+def test_residue_integral_simple():
+    # ∫ dp/(p^2+1) = π
+    v = residue_integral([1], [1, 0, 1], digits=30)
+    with working_precision(200):
+        assert abs(v - flint.arb.pi()) < flint.arb("1e-29")
+        assert v.rel_accuracy_bits() >= 30 * 3.32
+    assert abs(residue_integral([1], [1, 0, 1]) - np.pi) < 1e-14
+    # ∫ e^{ipξ}/(p^2+1) dp = π e^{-|ξ|}
+    for xi in (2, -2):
+        v = residue_integral([1], [1, 0, 1], xi=xi)
+        assert abs(v - np.pi * np.exp(-2)) < 1e-14
+    with pytest.raises(ValueError):
+        residue_integral([0, 1], [1, 0, 1])
+
+
+def test_bad_input():
+    P = TrackParams.preset("case1").with_damping("1e-2")
+    with pytest.raises(ValueError, match="alpha"):
+        flexibility(P, float("nan"), 0.3)
+    with pytest.raises(ValueError, match="q"):
+        flexibility(P, 0.5, float("inf"))
+    with pytest.raises(ValueError, match="digits"):
+        flexibility(P, 0.5, 0.3, digits=0)
+    with pytest.raises(ValueError, match="alpha"):
+        flexibility(P, -0.5, 0.3, digits=10)

@@ -1,0 +1,1087 @@
+"""Equivalent flexibility K(ξ, q) by residues (Eqs. 34–43 of the paper).
+
+.. math::
+
+    K(ξ, q) = \\int_{-∞}^{∞} \\frac{d_2(p; q, α)}{d_3(p; q, α)} e^{i p ξ}\\, dp        (Eq. 37)
+
+with d3 the determinant of the transformed system (Eq. 33) and d2 its minor without row and
+column 1 (both generated symbolically, :mod:`trackstab_exact._generated`).  The Fourier
+convention is ∂/∂ξ → ip, so for ξ ≥ 0 the contour closes in the **upper** half p-plane and
+
+    K(ξ, q) = 2πi Σ_{Im p_k > 0} d2(p_k)/d3'(p_k) e^{i p_k ξ}       (ξ ≥ 0),
+    K(ξ, q) = −2πi Σ_{Im p_k < 0} d2(p_k)/d3'(p_k) e^{i p_k ξ}      (ξ < 0),
+
+the p_k being the (simple) zeros of d3.  deg d2 = deg d3 − 4 (also where the degree of d3
+drops: α = 0 or μb α² = ηs), so at ξ = 0 both closures are valid and give the same value.
+
+Two paths
+---------
+* **precision mode** (``digits=int``): roots of d3 from python-flint ``acb_poly.roots`` (certified
+  isolating balls), residues summed in ball arithmetic, working precision raised until every root
+  is isolated, its side of the real axis is decided and the result's radius guarantees ``digits``
+  significant digits.  Returns ``flint.acb`` balls.
+* **float mode** (default): vectorized numpy over arrays of q (and α).  Coefficients come from an
+  exact bivariate table (q, α) of each generated polynomial; roots from batched companion
+  eigenvalues (or continued from neighbouring q with vectorized Newton steps), polished, and
+  every point gets an a-posteriori error estimate (root errors from the rounding level of the
+  polynomial, side-of-axis margin, cancellation in the residue sum).  Points whose estimate
+  exceeds ``rtol`` are recomputed in precision mode, so a float result is never silently wrong.
+
+Identities (tested in ``tests/test_flexibility.py``)
+----------------------------------------------------
+* K(0, −q) = conj K(0, q) for real q (d3(−p̄; −q) = conj d3(p; q)).
+* q = 0 is the steady state: 4 ηC K(0, 0)/π is the deflection under the moving force; for α → 0,
+  no damping, ηs = 0 it equals κ_eff^(−3/4), 1/κ_eff = 1/κp + 1/κb + 1.
+* K(0, q) → 0 for |q| → ∞ (like |q|^(−3/2) for the beam term).
+
+Radiation limit
+---------------
+With ``radiation=True`` a pole on the real axis (undamped model, or damping too small to decide
+the side within the enclosure) is assigned to the half plane it moves to under a small positive
+increase of the damping: the sign of Im dp/dη, dp/dη = −(∂d3/∂η)/(∂d3/∂p), with all three damping
+ratios scaled by η (for an undamped model: ηp = ηb = ηf = η).  ∂d3/∂η is an exact polynomial
+(derivative of the generated d3 along the damping direction).
+"""
+
+from __future__ import annotations
+
+import contextlib
+import dataclasses
+import functools
+import math
+import numbers
+from fractions import Fraction
+
+import flint
+import numpy as np
+from flint import acb, acb_poly, arb, fmpq
+
+from trackstab_exact import polynomials as gen
+from trackstab_exact._numbers import GaussianRational, to_complex_fraction, to_fraction
+from trackstab_exact.params import TrackParams
+
+__all__ = [
+    "flexibility",
+    "residue_integral",
+    "FlexibilityInfo",
+    "PoleOnRealAxisError",
+    "FLEXIBILITY_STATS",
+    "working_precision",
+]
+
+_LOG2_10 = math.log2(10)
+_EPS = np.finfo(float).eps
+#: default cap of the working precision in precision mode (bits)
+DEFAULT_MAXPREC = 8192
+
+
+class PoleOnRealAxisError(ValueError):
+    """A pole of d2/d3 lies on the real p-axis within its enclosure (K undefined without a rule).
+
+    Pass ``radiation=True`` for the limit of vanishing positive damping.
+    """
+
+
+class _NeedPrecision(Exception):
+    """Internal: retry at a higher working precision (optionally with a bit-count hint)."""
+
+    def __init__(self, bits=None):
+        super().__init__(bits)
+        self.bits = bits
+
+
+@contextlib.contextmanager
+def working_precision(bits: int):
+    """Context manager setting ``flint.ctx.prec`` to ``bits`` and restoring it afterwards."""
+    old = flint.ctx.prec
+    flint.ctx.prec = int(bits)
+    try:
+        yield
+    finally:
+        flint.ctx.prec = old
+
+
+# ----------------------------------------------------------------------------- statistics
+@dataclasses.dataclass
+class _Stats:
+    """Counters of the float path (module-level; reset with ``FLEXIBILITY_STATS.reset()``)."""
+
+    float_points: int = 0
+    fallback_points: int = 0
+    continued_points: int = 0
+    eig_points: int = 0
+    precision_calls: int = 0
+
+    def reset(self):
+        for f in dataclasses.fields(self):
+            setattr(self, f.name, 0)
+
+    def as_dict(self):
+        return dataclasses.asdict(self)
+
+
+FLEXIBILITY_STATS = _Stats()
+
+
+@dataclasses.dataclass(frozen=True)
+class FlexibilityInfo:
+    """How float-mode values were obtained (``return_info=True``).
+
+    Attributes
+    ----------
+    rel_error : ndarray of float
+        A-posteriori relative error estimate of the float value of K per point (before fallback).
+    fallback : ndarray of bool
+        True where the point was recomputed in precision mode (``fallback_digits`` digits).
+    min_im_margin : ndarray of float
+        min_k |Im p_k| / (root error estimate) — how clearly the poles' sides were decided.
+    cancellation : ndarray of float
+        Σ|residue terms| / |Σ residue terms|.
+    fallback_digits : int
+    """
+
+    rel_error: np.ndarray
+    fallback: np.ndarray
+    min_im_margin: np.ndarray
+    cancellation: np.ndarray
+    fallback_digits: int
+
+    @property
+    def n_fallback(self) -> int:
+        return int(np.count_nonzero(self.fallback))
+
+
+# ----------------------------------------------------------------------------- exact tables
+_POLY_NAMES = ("d3", "d2", "d3_dq", "d2_dq", "d3_dalpha", "d2_dalpha")
+
+
+def _fmpq(f: Fraction):
+    return fmpq(f.numerator, f.denominator)
+
+
+def _mpoly_to_table(entry, ctx):
+    """An mpoly in (q, a, i, t) (or a constant) → dict {(iq, ja): [re, im]} of fmpq, i reduced."""
+    out = {}
+    if not hasattr(entry, "terms"):
+        v = fmpq(entry) if not isinstance(entry, fmpq) else entry
+        if v != 0:
+            out[(0, 0)] = [v, fmpq(0)]
+        return out
+    for exps, c in entry.terms():
+        eq, ea, ei = exps[0], exps[1], exps[2]
+        if exps[3] != 0:
+            raise AssertionError("t left in a table entry")
+        # i^ei = 1, i, -1, -i
+        r = ei % 4
+        sign = -1 if r in (2, 3) else 1
+        slot = 1 if r in (1, 3) else 0
+        cell = out.setdefault((eq, ea), [fmpq(0), fmpq(0)])
+        cell[slot] += sign * c
+    return {k: v for k, v in out.items() if v[0] != 0 or v[1] != 0}
+
+
+class _Model:
+    """Exact coefficient tables of d3, d2 and derivatives as polynomials in (p; q, α)."""
+
+    def __init__(self, params: TrackParams):
+        self.params = params
+        ctx = flint.fmpq_mpoly_ctx.get(("q", "a", "i", "t"), "lex")
+        q, a, i, t = ctx.gens()
+        P = list(params.as_tuple(_fmpq))
+        self.tables = {}
+        for name in _POLY_NAMES:
+            coeffs = getattr(gen, name)(q, a, *P, I=i)
+            self.tables[name] = [_mpoly_to_table(c, ctx) for c in coeffs]
+        # ∂d3/∂η along the damping direction (damping scaled; undamped → equal damping)
+        damp = params.damping
+        direction = [_fmpq(d) for d in damp] if any(d != 0 for d in damp) else [fmpq(1)] * 3
+        Pt = P[:6] + [P[6 + k] + t * direction[k] for k in range(3)]
+        coeffs = gen.d3(q, a, *Pt, I=i)
+        d_eta = []
+        for c in coeffs:
+            if hasattr(c, "derivative"):
+                dc = c.derivative("t").subs({"t": 0})
+            else:
+                dc = 0
+            d_eta.append(_mpoly_to_table(dc, ctx))
+        self.tables["d3_deta"] = d_eta
+        self._dense = {}
+        self._alpha_cache = {}
+
+    # dense complex-float arrays A[k, iq, ja] for the float path
+    def dense(self, name):
+        A = self._dense.get(name)
+        if A is None:
+            tab = self.tables[name]
+            nq = 1 + max((iq for row in tab for (iq, _ja) in row), default=0)
+            na = 1 + max((ja for row in tab for (_iq, ja) in row), default=0)
+            A = np.zeros((len(tab), nq, na), dtype=complex)
+            for k, row in enumerate(tab):
+                for (iq, ja), (re, im) in row.items():
+                    A[k, iq, ja] = complex(float(re), float(im))
+            self._dense[name] = A
+        return A
+
+    def alpha_polys(self, name, alpha: Fraction):
+        """Exact q-polynomial coefficients at fixed α: list over p-power k of list over q-power
+        of (re, im) fmpq pairs (trailing zero k entries kept as empty lists)."""
+        key = (name, alpha)
+        out = self._alpha_cache.get(key)
+        if out is None:
+            al = _fmpq(alpha)
+            out = []
+            for row in self.tables[name]:
+                nq = 1 + max((iq for (iq, _ja) in row), default=-1)
+                cs = [[fmpq(0), fmpq(0)] for _ in range(nq)]
+                for (iq, ja), (re, im) in row.items():
+                    w = al ** ja
+                    cs[iq][0] += re * w
+                    cs[iq][1] += im * w
+                while cs and cs[-1][0] == 0 and cs[-1][1] == 0:
+                    cs.pop()
+                out.append(cs)
+            if len(self._alpha_cache) > 4096:
+                self._alpha_cache.clear()
+            self._alpha_cache[key] = out
+        return out
+
+    def alpha_polys_float(self, name, alpha: Fraction):
+        """Complex-float array B[k, iq] (q-polynomial coefficients at fixed α)."""
+        key = (name, alpha, "f")
+        B = self._alpha_cache.get(key)
+        if B is None:
+            polys = self.alpha_polys(name, alpha)
+            nq = max((len(c) for c in polys), default=1) or 1
+            B = np.zeros((len(polys), nq), dtype=complex)
+            for k, cs in enumerate(polys):
+                for iq, (re, im) in enumerate(cs):
+                    B[k, iq] = complex(float(re), float(im))
+            self._alpha_cache[key] = B
+        return B
+
+
+@functools.lru_cache(maxsize=64)
+def _model(params: TrackParams) -> _Model:
+    return _Model(params)
+
+
+# ----------------------------------------------------------------------------- exact helpers
+def _exact_eval(cs, q: GaussianRational) -> GaussianRational:
+    """Exact value of Σ (re + i im) q^j for a list of (re, im) fmpq pairs."""
+    acc = GaussianRational(0)
+    for re, im in reversed(cs):
+        acc = acc * q + GaussianRational(Fraction(int(re.p), int(re.q)), Fraction(int(im.p), int(im.q)))
+    return acc
+
+
+def _acb_from_gauss(g: GaussianRational):
+    return acb(arb(_fmpq(g.re)), arb(_fmpq(g.im)))
+
+
+def _acb_qpoly(cs):
+    return acb_poly([acb(arb(re), arb(im)) for re, im in cs]) if cs else acb_poly([])
+
+
+# ----------------------------------------------------------------------------- precision core
+def _target_bits(digits: int) -> int:
+    return int(math.ceil(digits * _LOG2_10)) + 2
+
+
+def _acb_ok(x, bits) -> bool:
+    return x.is_finite() and x.rel_accuracy_bits() >= bits
+
+
+def _tol_for(poly: acb_poly, prec: int):
+    """An absolute root tolerance ~ 2^-(prec-24) times a root bound."""
+    coeffs = poly.coeffs()
+    n = len(coeffs) - 1
+    lead = abs(complex(coeffs[n].mid()))
+    bound = 1.0
+    for j in range(n):
+        c = abs(complex(coeffs[j].mid()))
+        if c:
+            bound = max(bound, 2 * (c / lead) ** (1.0 / (n - j)))
+    e = math.frexp(bound)[1]
+    return arb(2) ** (e - (prec - 24))
+
+
+def _rad(x) -> float:
+    """An upper bound (float) of the radius of an acb box (max of the two half-widths)."""
+    return max(float(x.real.rad()), float(x.imag.rad()))
+
+
+def _refine_root(den: acb_poly, dden: acb_poly, box, prec: int, max_iter: int = 80):
+    """A small certified ball for the single root of ``den`` inside the isolating box ``box``.
+
+    Point Newton iterations on the midpoint, then a Krawczyk test on B = m ± ρ:
+    K(B) = m − Y den(m) + (1 − Y den'(B))(B − m) ⊂ B (Y ≈ 1/den'(m)) proves that z ↦ z − Y den(z)
+    maps B into itself, hence a root in B (Brouwer); B ⊂ box makes it the root of the box.
+    Returns ``box`` unchanged if certification fails (callers then see a wide ball).
+    """
+    m = acb(box.mid())
+    r0 = _rad(box)
+    step = r0
+    mag = abs(complex(m))
+    floor = math.ldexp(max(mag, 1e-300), -prec + 6)
+    for _ in range(max_iter):
+        d = dden(m)
+        if d.contains(0):
+            break
+        dm = den(m) / d
+        m2 = acb((m - dm).mid())
+        s2 = _rad(acb(dm.mid())) if False else abs(complex(dm.mid()))
+        m = m2
+        if s2 <= floor or not s2 < 0.5 * step:
+            step = s2
+            break
+        step = s2
+    Y = acb((1 / dden(m)).mid()) if not dden(m).contains(0) else None
+    if Y is None:
+        return box
+    rho = max(8 * step, floor, 1e-300)
+    for _ in range(12):
+        if rho >= r0:
+            break
+        B = m + acb(arb(0, rho), arb(0, rho))
+        Kb = m - Y * den(m) + (1 - Y * dden(B)) * (B - m)
+        if B.contains(Kb) and box.contains(B):
+            return Kb if _rad(Kb) < rho else B
+        rho *= 16
+    return box
+
+
+def _isolate_roots(den: acb_poly, prec: int):
+    """Certified balls of the roots of ``den``: isolated by acb_poly.roots, refined by Newton/Krawczyk."""
+    try:
+        roots = den.roots(maxprec=16 * prec)
+    except ValueError:
+        raise _NeedPrecision() from None
+    dden = den.derivative()
+    return [_refine_root(den, dden, p, prec) for p in roots]
+
+
+def _side_of(p, prec, maxprec, *, real_poly, radiation, direction):
+    """+1 (upper half plane) / −1 (lower) for a root ball ``p``.
+
+    ``direction()`` returns the ball of dp/dη at p (radiation rule).  Raises _NeedPrecision or
+    PoleOnRealAxisError when the side cannot be decided.
+    """
+    im = p.imag
+    if im > 0:
+        return 1
+    if im < 0:
+        return -1
+    # the ball straddles the real axis
+    if not real_poly and prec < maxprec:
+        raise _NeedPrecision()
+    if not radiation:
+        if real_poly:
+            raise PoleOnRealAxisError(
+                f"a pole of d2/d3 lies on the real p-axis (p ≈ {complex(p.mid()):.15g}); the model is "
+                "undamped at real q. Pass radiation=True for the limit of vanishing positive damping, "
+                "or give damping.")
+        raise PoleOnRealAxisError(
+            f"cannot decide the side of the pole p ≈ {complex(p.mid()):.15g} of d2/d3 relative to the real "
+            f"axis at {prec} bits (|Im p| below the enclosure); pass radiation=True for the limit of "
+            "vanishing positive damping, or raise maxprec.")
+    v = direction(p)
+    if v.imag > 0:
+        return 1
+    if v.imag < 0:
+        return -1
+    if prec < maxprec:
+        raise _NeedPrecision()
+    raise PoleOnRealAxisError(
+        f"the pole p ≈ {complex(p.mid()):.15g} lies on the real axis and its first-order damping shift "
+        "Im dp/dη vanishes: the radiation limit is not decided at first order")
+
+
+def _residue_terms(num: acb_poly, den: acb_poly, roots, sides, xi_ball, close_up: bool):
+    """Residues d2/d3' e^{ipξ} at the roots on the closing side, and their sum."""
+    dden = den.derivative()
+    S = acb(0)
+    want = 1 if close_up else -1
+    for p, s in zip(roots, sides):
+        if s != want:
+            continue
+        t = num(p) / dden(p)
+        if xi_ball is not None:
+            t = t * (acb(0, 1) * p * xi_ball).exp()
+        S += t
+    return S
+
+
+def _precision_loop(attempt, digits, maxprec, prec0=None):
+    """Run ``attempt(prec)`` with increasing precision until it returns a result."""
+    bits = _target_bits(digits)
+    prec = prec0 or (bits + 32)
+    last = None
+    while True:
+        with working_precision(prec):
+            try:
+                return attempt(prec, bits)
+            except _NeedPrecision as e:
+                last = e
+        if prec >= maxprec:
+            raise ValueError(
+                f"could not reach {digits} digits within maxprec={maxprec} bits "
+                "(result zero to within its enclosure, or the input is ill-posed at this precision)")
+        nxt = 2 * prec
+        if last is not None and last.bits:
+            nxt = max(nxt, last.bits)
+        prec = min(nxt, maxprec)
+
+
+# ----------------------------------------------------------------------------- argument parsing
+def _check_params(params):
+    if not isinstance(params, TrackParams):
+        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
+    return params
+
+
+def _check_digits(digits):
+    if isinstance(digits, bool) or not isinstance(digits, numbers.Integral) or digits < 1:
+        raise ValueError(f"digits must be a positive integer or None, got {digits!r}")
+    return int(digits)
+
+
+def _exact_real(x, name, *, nonnegative=False, binary_float=False):
+    if binary_float and isinstance(x, (float, np.floating)):
+        if not math.isfinite(x):
+            raise ValueError(f"{name} must be finite, got {x!r}")
+        f = Fraction(float(x))
+    else:
+        f = to_fraction(x, name)
+    if nonnegative and f < 0:
+        raise ValueError(f"{name} must be >= 0, got {x!r}")
+    return f
+
+
+def _exact_complex(x, name, *, binary_float=False):
+    if binary_float and isinstance(x, (float, complex, np.floating, np.complexfloating)):
+        c = complex(x)
+        if not (math.isfinite(c.real) and math.isfinite(c.imag)):
+            raise ValueError(f"{name} must be finite, got {x!r}")
+        return GaussianRational(Fraction(c.real), Fraction(c.imag))
+    if isinstance(x, (flint.acb,)) and not x.is_finite():
+        raise ValueError(f"{name} must be finite, got {x}")
+    g = to_complex_fraction(x, name)
+    return g
+
+
+# ----------------------------------------------------------------------------- precision mode
+def _flexibility_precision(model: _Model, alpha: Fraction, q: GaussianRational, xi: Fraction,
+                           digits: int, derivative, radiation: bool, maxprec: int):
+    """K (and derivatives) at one exact (α, q) as acb balls with ``digits`` correct digits."""
+    FLEXIBILITY_STATS.precision_calls += 1
+    want_q = derivative in (True, "both")
+    want_a = derivative == "both"
+    names = ["d3", "d2"]
+    if want_q:
+        names += ["d3_dq", "d2_dq"]
+    if want_a:
+        names += ["d3_dalpha", "d2_dalpha"]
+    if radiation:
+        names.append("d3_deta")
+    polys = {n: model.alpha_polys(n, alpha) for n in names}
+    params = model.params
+    real_poly = params.undamped and q.im == 0
+    close_up = xi >= 0
+
+    # exact degree of d3 in p: strip leading entries that vanish identically in q or at this q
+    d3p = polys["d3"]
+    top = len(d3p) - 1
+    while top >= 0 and not d3p[top]:
+        top -= 1
+    exact_zero_top = []  # entries that are nonzero polynomials but vanish at this exact q
+    k = top
+    while k >= 0 and _exact_eval(d3p[k], q) == GaussianRational(0):
+        exact_zero_top.append(k)
+        k -= 1
+    deg = k
+    if deg < 1:
+        raise ValueError(f"d3 has degree {deg} in p at alpha={alpha}, q={q}: K is not defined")
+    d2p = polys["d2"]
+    ndeg = len(d2p) - 1
+    while ndeg >= 0 and (not d2p[ndeg] or _exact_eval(d2p[ndeg], q) == GaussianRational(0)):
+        ndeg -= 1
+    if ndeg > deg - 2 and not (xi != 0 and ndeg <= deg - 1):
+        raise ValueError(f"deg d2 = {ndeg} > deg d3 - 2 = {deg - 2}: the integral does not converge")
+
+    def attempt(prec, bits):
+        qa = _acb_from_gauss(q)
+        xa = arb(_fmpq(xi)) if xi != 0 else None
+
+        def pcoeffs(name, n=None):
+            cs = [(_acb_qpoly(c)(qa) if c else acb(0)) for c in polys[name]]
+            if n is not None:
+                cs = cs[: n + 1]
+            return acb_poly(cs)
+
+        den = pcoeffs("d3", deg)
+        lead = den.coeffs()[-1]
+        if lead.contains(0):
+            raise _NeedPrecision()
+        num = pcoeffs("d2")
+        roots = _isolate_roots(den, prec)
+        dden = den.derivative()
+        direction = None
+        if radiation:
+            deta = pcoeffs("d3_deta")
+
+            def direction(p):
+                return -deta(p) / dden(p)
+
+        sides = [_side_of(p, prec, maxprec, real_poly=real_poly, radiation=radiation, direction=direction)
+                 for p in roots]
+        two_pi_i = acb(0, 2) * arb.pi()
+        sgn = two_pi_i if close_up else -two_pi_i
+        want = 1 if close_up else -1
+        sel = [p for p, s in zip(roots, sides) if s == want]
+        K = acb(0)
+        ddden = dden.derivative()
+        dnum = num.derivative()
+        terms = []
+        for p in sel:
+            e = (acb(0, 1) * p * xa).exp() if xa is not None else acb(1)
+            D1 = dden(p)
+            N0 = num(p)
+            r = N0 / D1
+            terms.append((p, e, D1, N0, r))
+            K += r * e
+        K = sgn * K
+        if not _acb_ok(K, bits):
+            raise _NeedPrecision(prec + max(32, bits - max(K.rel_accuracy_bits(), 0)))
+        out = [K]
+        for wname, nname, flag in (("d3_dq", "d2_dq", want_q), ("d3_dalpha", "d2_dalpha", want_a)):
+            if not flag:
+                continue
+            Dv = pcoeffs(wname, deg)
+            Nv = pcoeffs(nname)
+            dDv = Dv.derivative()
+            G = acb(0)
+            for p, e, D1, N0, r in terms:
+                dp = -Dv(p) / D1
+                dr = (Nv(p) + dnum(p) * dp) / D1 - N0 * (dDv(p) + ddden(p) * dp) / (D1 * D1)
+                g = dr
+                if xa is not None:
+                    g = g + r * acb(0, 1) * xa * dp
+                    g = g * e
+                G += g
+            G = sgn * G
+            if not _acb_ok(G, bits):
+                raise _NeedPrecision(prec + max(32, bits - max(G.rel_accuracy_bits(), 0)))
+            out.append(G)
+        return out[0] if len(out) == 1 else tuple(out)
+
+    return _precision_loop(attempt, digits, maxprec)
+
+
+# ----------------------------------------------------------------------------- float core
+def _horner_cols(C, x):
+    """Σ_k C[..., k] x^k along the last axis (C shape (N, n+1), x shape (N,) or (N, m))."""
+    n = C.shape[-1] - 1
+    if x.ndim == 2:
+        acc = np.broadcast_to(C[:, n:n + 1], x.shape).astype(complex)
+        for k in range(n - 1, -1, -1):
+            acc = acc * x + C[:, k:k + 1]
+        return acc
+    acc = C[:, n].astype(complex)
+    for k in range(n - 1, -1, -1):
+        acc = acc * x + C[:, k]
+    return acc
+
+
+def _deriv_coeffs(C):
+    n = C.shape[-1] - 1
+    if n == 0:
+        return np.zeros_like(C)
+    return C[:, 1:] * np.arange(1, n + 1)
+
+
+def _companion_roots(C):
+    """All roots of the rows of C (ascending coefficients, C[:, -1] != 0) via batched eigvals."""
+    N, m = C.shape
+    n = m - 1
+    if n == 1:
+        return (-C[:, 0] / C[:, 1])[:, None]
+    a = C[:, :n] / C[:, n:]
+    M = np.zeros((N, n, n), dtype=complex)
+    M[:, 0, :] = -a[:, ::-1]
+    idx = np.arange(n - 1)
+    M[:, idx + 1, idx] = 1.0
+    return np.linalg.eigvals(M)
+
+
+def _newton_polish(C, R, steps=2):
+    """A few simultaneous Newton steps on the roots R (N, n); returns (R, last |step|)."""
+    dC = _deriv_coeffs(C)
+    step = np.zeros(R.shape)
+    for _ in range(steps):
+        f = _horner_cols(C, R)
+        df = _horner_cols(dC, R)
+        with np.errstate(all="ignore"):
+            d = f / df
+        d = np.where(np.isfinite(d), d, 0)
+        R = R - d
+        step = np.abs(d)
+    return R, step
+
+
+def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, rtol=1e-10, extra=None):
+    """Residue sums for a batch of equal-degree rows.
+
+    C (N, n+1): den coefficients, C[:, n] != 0; Cabs (N, n+1): upper bounds of the coefficient
+    rounding scale (|c| plus evaluation error); Nm (N, m+1) numerator coefficients.
+    ``extra`` = list of (Dv, Nv) coefficient arrays for parameter derivatives.
+    Returns (S, relerr, margin, cancel, extra_sums) where K = ±2πi S.
+    """
+    N, m1 = C.shape
+    n = m1 - 1
+    R = _companion_roots(C)
+    R, step = _newton_polish(C, R, steps=2)
+    dC = _deriv_coeffs(C)
+    ddC = _deriv_coeffs(dC)
+    absR = np.abs(R)
+    scale = _horner_cols(Cabs.astype(complex), absR.astype(complex)).real
+    D1 = _horner_cols(dC, R)
+    absD1 = np.abs(D1)
+    with np.errstate(all="ignore"):
+        err = 8 * n * _EPS * scale / absD1 + 2 * step
+    err = np.where(np.isfinite(err), err, np.inf)
+    # pole separation: a root must be far from the others compared to its error
+    diff = np.abs(R[:, :, None] - R[:, None, :])
+    diff[:, np.arange(n), np.arange(n)] = np.inf
+    sep = diff.min(axis=2)
+    bad = (sep < 50 * err).any(axis=1)
+    im = R.imag
+    with np.errstate(all="ignore"):
+        margin_k = np.abs(im) / err
+    up = im > 0
+    ambiguous = margin_k < 8
+    if radiation_dir is not None:
+        Deta = _horner_cols(radiation_dir, R)
+        with np.errstate(all="ignore"):
+            v = -Deta / D1
+        vdecided = np.abs(v.imag) > 1e-6 * np.abs(v)
+        up = np.where(ambiguous & vdecided, v.imag > 0, up)
+        ambiguous = ambiguous & ~vdecided
+    bad |= ambiguous.any(axis=1)
+    margin = margin_k.min(axis=1)
+    sel = up if close_up else ~up
+    N0 = _horner_cols(Nm, R)
+    dNm = _deriv_coeffs(Nm)
+    N1 = _horner_cols(dNm, R)
+    D2 = _horner_cols(ddC, R)
+    with np.errstate(all="ignore"):
+        r = N0 / D1
+        if xi != 0:
+            E = np.exp(1j * xi * R)
+        else:
+            E = 1.0
+        t = r * E
+        dt = ((N1 * D1 - N0 * D2) / (D1 * D1)) * E + (1j * xi) * t
+        Nabs = np.abs(Nm)
+        nscale = _horner_cols(Nabs.astype(complex), absR.astype(complex)).real
+        terr = np.abs(dt) * err + 8 * n * _EPS * (nscale / absD1 + np.abs(N0) * scale / absD1 ** 2) * np.abs(E)
+    t = np.where(sel, t, 0)
+    terr = np.where(sel, terr, 0)
+    S = t.sum(axis=1)
+    absS = np.abs(S)
+    with np.errstate(all="ignore"):
+        tsum = np.abs(t).sum(axis=1)
+        cancel = tsum / absS
+        rel = (terr.sum(axis=1) + 4 * n * _EPS * tsum) / absS
+    rel = np.where(np.isfinite(rel), rel, np.inf)
+    rel = np.where(bad, np.inf, rel)
+    extra_sums = []
+    if extra:
+        D1sq = D1 * D1
+        for Dv, Nv in extra:
+            with np.errstate(all="ignore"):
+                Dp = _horner_cols(Dv, R)
+                dp = -Dp / D1
+                Np = _horner_cols(Nv, R)
+                dDv = _horner_cols(_deriv_coeffs(Dv), R)
+                dr = (Np + N1 * dp) / D1 - N0 * (dDv + D2 * dp) / D1sq
+                g = dr * E + t * (1j * xi) * dp if xi != 0 else dr
+                # error: linearized sensitivity of the term to the root error (relative, heuristic)
+                gerr = np.abs(g) * err * (3.0 / sep + np.abs(D2 / D1) + abs(xi) + 1.0)
+            g = np.where(sel, g, 0)
+            gerr = np.where(sel, gerr, 0)
+            G = g.sum(axis=1)
+            with np.errstate(all="ignore"):
+                grel = (gerr.sum(axis=1) + 4 * n * _EPS * np.abs(g).sum(axis=1)) / np.abs(G)
+            grel = np.where(np.isfinite(grel), grel, np.inf)
+            rel = np.maximum(rel, grel)
+            extra_sums.append(G)
+    return S, rel, margin, cancel, extra_sums
+
+
+# ----------------------------------------------------------------------------- float mode
+def _monomials(q, a, nq, na):
+    """Per-point monomial table q^i α^j, shape (N, nq*na)."""
+    Vq = q[:, None] ** np.arange(nq)
+    Va = a[:, None] ** np.arange(na)
+    return (Vq[:, :, None] * Va[:, None, :]).reshape(len(q), nq * na)
+
+
+def _float_coeffs(model, name, q, a, alpha_scalar):
+    """(C, Cabs): coefficients in p of ``name`` at each (q, α) point, and their rounding scale."""
+    if alpha_scalar is not None:
+        B = model.alpha_polys_float(name, alpha_scalar)  # (K, nq)
+        nq = B.shape[1]
+        Vq = q[:, None] ** np.arange(nq)
+        C = Vq @ B.T
+        Cabs = np.abs(C) + 4 * nq * _EPS * (np.abs(Vq) @ np.abs(B).T)
+        return C, Cabs
+    A = model.dense(name)  # (K, nq, na)
+    K_, nq, na = A.shape
+    V = _monomials(q, a.astype(complex), nq, na)
+    Af = A.reshape(K_, nq * na)
+    C = V @ Af.T
+    Cabs = np.abs(C) + 4 * (nq + na) * _EPS * (np.abs(V) @ np.abs(Af).T)
+    return C, Cabs
+
+
+def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol, fallback_digits,
+                       maxprec, progress):
+    """Vectorized float evaluation with automatic precision fallback; flat arrays in, flat out."""
+    Npts = q_arr.size
+    FLEXIBILITY_STATS.float_points += Npts
+    want_q = derivative in (True, "both")
+    want_a = derivative == "both"
+    K = np.zeros(Npts, dtype=complex)
+    dKq = np.zeros(Npts, dtype=complex) if want_q else None
+    dKa = np.zeros(Npts, dtype=complex) if want_a else None
+    rel = np.full(Npts, np.inf)
+    margin = np.zeros(Npts)
+    cancel = np.ones(Npts)
+    close_up = xi >= 0
+    xif = float(xi)
+    sgn = (2j * np.pi) if close_up else (-2j * np.pi)
+    alpha_exact = {}
+    ua = np.unique(alpha_arr)
+    scalar = len(ua) == 1
+    # degree of d3 in p depends only on α: c8 = μs α² (μb α² − ηs) (exactly zero at α = 0 or μb α² = ηs)
+    groups = []
+    if scalar:
+        af = Fraction(float(ua[0]))
+        alpha_exact[float(ua[0])] = af
+        groups.append((np.arange(Npts), af))
+    else:
+        p = model.params
+        crit = []
+        for v in ua:
+            f = Fraction(float(v))
+            if f == 0 or p.mu_b * f * f == p.eta_s:
+                crit.append(v)
+        mask_crit = np.isin(alpha_arr, crit) if crit else np.zeros(Npts, bool)
+        idx = np.nonzero(~mask_crit)[0]
+        if idx.size:
+            groups.append((idx, None))
+        for v in crit:
+            groups.append((np.nonzero(alpha_arr == v)[0], Fraction(float(v))))
+    for idx, af in groups:
+        if idx.size == 0:
+            continue
+        qg = q_arr[idx].astype(complex)
+        ag = alpha_arr[idx].astype(float)
+        C, Cabs = _float_coeffs(model, "d3", qg, ag, af)
+        Nm, _ = _float_coeffs(model, "d2", qg, ag, af)
+        # exact degree: trailing entries that vanish identically at this α
+        if af is not None:
+            polys = model.alpha_polys("d3", af)
+            deg = len(polys) - 1
+            while deg >= 0 and not polys[deg]:
+                deg -= 1
+        else:
+            deg = C.shape[1] - 1
+        C = C[:, :deg + 1]
+        Cabs = Cabs[:, :deg + 1]
+        lead0 = C[:, deg] == 0
+        ok = ~lead0
+        extra = []
+        if want_q:
+            Dq, _ = _float_coeffs(model, "d3_dq", qg, ag, af)
+            Nq, _ = _float_coeffs(model, "d2_dq", qg, ag, af)
+            extra.append((Dq[:, :deg + 1], Nq))
+        if want_a:
+            Da, _ = _float_coeffs(model, "d3_dalpha", qg, ag, af)
+            Na, _ = _float_coeffs(model, "d2_dalpha", qg, ag, af)
+            extra.append((Da[:, :deg + 1], Na))
+        rdir = None
+        if radiation:
+            Deta, _ = _float_coeffs(model, "d3_deta", qg, ag, af)
+            rdir = Deta[:, :deg + 1]
+        sub = np.nonzero(ok)[0]
+        if sub.size:
+            S, r_, m_, c_, ex = _float_core(
+                C[sub], Cabs[sub], Nm[sub], xif, close_up,
+                radiation_dir=None if rdir is None else rdir[sub], rtol=rtol,
+                extra=[(D[sub], Nn[sub]) for D, Nn in extra])
+            gi = idx[sub]
+            K[gi] = sgn * S
+            rel[gi] = r_
+            margin[gi] = m_
+            cancel[gi] = c_
+            j = 0
+            if want_q:
+                dKq[gi] = sgn * ex[j]
+                j += 1
+            if want_a:
+                dKa[gi] = sgn * ex[j]
+    fb = ~(rel <= rtol)
+    nfb = int(np.count_nonzero(fb))
+    if nfb:
+        FLEXIBILITY_STATS.fallback_points += nfb
+        it = np.nonzero(fb)[0]
+        if progress:
+            from tqdm import tqdm
+            it = tqdm(it, desc="flexibility fallback", leave=False)
+        for i in it:
+            af = Fraction(float(alpha_arr[i]))
+            qc = complex(q_arr[i])
+            qg = GaussianRational(Fraction(qc.real), Fraction(qc.imag))
+            res = _flexibility_precision(model, af, qg, Fraction(xif), fallback_digits,
+                                         derivative, radiation, maxprec)
+            if isinstance(res, tuple):
+                K[i] = complex(res[0].mid())
+                if want_q:
+                    dKq[i] = complex(res[1].mid())
+                if want_a:
+                    dKa[i] = complex(res[2].mid())
+            else:
+                K[i] = complex(res.mid())
+    info = FlexibilityInfo(rel_error=rel, fallback=fb, min_im_margin=margin, cancellation=cancel,
+                           fallback_digits=fallback_digits)
+    return K, dKq, dKa, info
+
+
+# ----------------------------------------------------------------------------- public API
+def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiation=False,
+                progress=False, rtol=1e-10, return_info=False, maxprec=DEFAULT_MAXPREC):
+    """Equivalent flexibility K(ξ, q) of Eq. 37 by residues (Eqs. 36–38, 43).
+
+    Parameters
+    ----------
+    params : TrackParams
+    alpha : number or array
+        Velocity ratio α ≥ 0 (Eq. 11).  Float mode: scalar or numpy array broadcastable with q.
+    q : number or array
+        Laplace frequency (time factor e^{iqτ}); complex allowed (the inverse-Laplace contour runs
+        at Im q = −a < 0).
+    xi : real
+        Position ξ relative to the mass.  ξ ≥ 0 closes the contour in the upper half p-plane,
+        ξ < 0 in the lower one.
+    digits : int or None
+        None → float mode (numpy, complex results); an int → precision mode, python-flint
+        ``acb`` balls whose radius guarantees ``digits`` significant digits.
+    derivative : False, True or "both"
+        True → (K, ∂K/∂q); "both" → (K, ∂K/∂q, ∂K/∂α), analytic from the residues
+        (dp_k/dq = −∂_q d3/∂_p d3 at p_k).
+    radiation : bool
+        Assign poles on the real axis to the half plane they move to under vanishing positive
+        damping (see the module docstring).  Without it such a pole raises
+        :class:`PoleOnRealAxisError`.
+    progress : bool
+        tqdm bar over the points recomputed in precision mode (float mode) or over q (precision).
+    rtol : float
+        Float mode: points whose a-posteriori relative error estimate exceeds ``rtol`` are
+        recomputed in precision mode (``fallback_digits`` = digits of rtol + 3).
+    return_info : bool
+        Float mode: also return a :class:`FlexibilityInfo`.
+    maxprec : int
+        Cap of the working precision (bits) in precision mode.
+
+    Notes
+    -----
+    Float mode reads float α, q exactly as binary numbers (the fallback evaluates at the same
+    binary value); precision mode reads floats through their shortest repr (0.1 → 1/10), like
+    every other exact input.
+    """
+    _check_params(params)
+    if derivative not in (False, True, "both"):
+        raise ValueError(f"derivative must be False, True or 'both', got {derivative!r}")
+    xi_f = _exact_real(xi, "xi", binary_float=digits is None)
+    model = _model(params)
+    if digits is not None:
+        digits = _check_digits(digits)
+        maxprec = int(maxprec)
+        a_scalar = np.ndim(alpha) == 0
+        q_scalar = np.ndim(q) == 0
+        if a_scalar and q_scalar:
+            a = _exact_real(alpha, "alpha", nonnegative=True)
+            qq = _exact_complex(q, "q")
+            return _flexibility_precision(model, a, qq, xi_f, digits, derivative, radiation, maxprec)
+        A = np.asarray(alpha, dtype=object)
+        Q = np.asarray(q, dtype=object)
+        A, Q = np.broadcast_arrays(A, Q)
+        out = []
+        it = list(zip(A.ravel(), Q.ravel()))
+        if progress:
+            from tqdm import tqdm
+            it = tqdm(it, desc="flexibility", leave=False)
+        for a_, q_ in it:
+            a = _exact_real(a_, "alpha", nonnegative=True)
+            qq = _exact_complex(q_, "q")
+            out.append(_flexibility_precision(model, a, qq, xi_f, digits, derivative, radiation, maxprec))
+        return out
+    # float mode
+    rtol = float(rtol)
+    if not (0 < rtol < 1):
+        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
+    fallback_digits = max(4, int(math.ceil(-math.log10(rtol))) + 3)
+    scalar_out = np.ndim(alpha) == 0 and np.ndim(q) == 0
+    try:
+        A = np.asarray(alpha, dtype=float)
+    except (TypeError, ValueError):
+        A = np.asarray([float(_exact_real(x, "alpha")) for x in np.ravel(alpha)]).reshape(np.shape(alpha))
+    if not np.all(np.isfinite(A)):
+        raise ValueError("alpha must be finite")
+    if np.any(A < 0):
+        raise ValueError("alpha must be >= 0")
+    try:
+        Q = np.asarray(q, dtype=complex)
+    except (TypeError, ValueError):
+        Q = np.asarray([complex(_exact_complex(x, "q")) for x in np.ravel(q)]).reshape(np.shape(q))
+    if not np.all(np.isfinite(Q)):
+        raise ValueError("q must be finite")
+    A, Q = np.broadcast_arrays(A, Q)
+    shape = Q.shape
+    K, dKq, dKa, info = _flexibility_float(model, A.ravel(), Q.ravel(), float(xi_f), derivative,
+                                           radiation, rtol, fallback_digits, int(maxprec), progress)
+
+    def shaped(x):
+        if scalar_out:
+            return complex(x[0])
+        return x.reshape(shape)
+
+    if derivative is True:
+        res = (shaped(K), shaped(dKq))
+    elif derivative == "both":
+        res = (shaped(K), shaped(dKq), shaped(dKa))
+    else:
+        res = shaped(K)
+    if return_info:
+        info = dataclasses.replace(info, rel_error=info.rel_error.reshape(shape),
+                                   fallback=info.fallback.reshape(shape),
+                                   min_im_margin=info.min_im_margin.reshape(shape),
+                                   cancellation=info.cancellation.reshape(shape))
+        return res, info
+    return res
+
+
+def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, maxprec=DEFAULT_MAXPREC):
+    """∫_{−∞}^{∞} num(p)/den(p) e^{ipξ} dp by residues at the zeros of ``den``.
+
+    Parameters
+    ----------
+    num, den : sequences of coefficients (ascending powers of p)
+        Float mode: each entry a scalar or numpy array (a batch; all broadcast together).
+        Precision mode: numbers convertible to ``acb`` (exact inputs are exact; ``acb`` balls keep
+        their radius).  Requires deg num ≤ deg den − 2 (or ξ ≠ 0 and deg num ≤ deg den − 1).
+    xi : real
+        ξ ≥ 0 closes in the upper half plane, ξ < 0 in the lower one.
+    digits : int or None
+        None → float mode (complex / complex array); int → an ``acb`` ball with ``digits`` digits.
+    radiation_dir : sequence of coefficients or None
+        ∂den/∂η along a damping direction: a pole on the real axis goes to the side of
+        Im(−∂_η den/∂_p den) > 0.  Without it such a pole raises :class:`PoleOnRealAxisError`.
+
+    Returns
+    -------
+    complex, ndarray or acb.  Float mode does not fall back to precision (the coefficients
+    themselves are floats); its error estimate is available from :func:`flexibility` only.
+    """
+    xi_f = _exact_real(xi, "xi", binary_float=digits is None)
+    if len(den) < 2:
+        raise ValueError("den must have degree >= 1")
+    if digits is not None:
+        digits = _check_digits(digits)
+        maxprec = int(maxprec)
+        close_up = xi_f >= 0
+
+        def attempt(prec, bits):
+            def conv(cs, name):
+                out = []
+                for j, c in enumerate(cs):
+                    if isinstance(c, (acb, arb)):
+                        out.append(acb(c))
+                    else:
+                        out.append(_acb_from_gauss(_exact_complex(c, f"{name}[{j}]")))
+                return out
+
+            dc = conv(den, "den")
+            nc = conv(num, "num")
+            while dc and dc[-1].is_zero():
+                dc.pop()
+            while nc and nc[-1].is_zero():
+                nc.pop()
+            if len(dc) < 2:
+                raise ValueError("den has degree < 1")
+            if dc[-1].contains(0):
+                raise _NeedPrecision()
+            dd = len(dc) - 1
+            nd = len(nc) - 1
+            if nd > dd - 2 and not (xi_f != 0 and nd <= dd - 1):
+                raise ValueError(f"deg num = {nd} too large for deg den = {dd}: the integral does not converge")
+            D = acb_poly(dc)
+            Nn = acb_poly(nc) if nc else acb_poly([0])
+            roots = _isolate_roots(D, prec)
+            dD = D.derivative()
+            real_poly = all(c.imag.is_zero() for c in dc)
+            direction = None
+            if radiation_dir is not None:
+                Rd = acb_poly(conv(radiation_dir, "radiation_dir"))
+
+                def direction(p):
+                    return -Rd(p) / dD(p)
+
+            sides = [_side_of(p, prec, maxprec, real_poly=real_poly, radiation=radiation_dir is not None,
+                              direction=direction) for p in roots]
+            xa = arb(_fmpq(xi_f)) if xi_f != 0 else None
+            S = _residue_terms(Nn, D, roots, sides, xa, close_up)
+            two_pi_i = acb(0, 2) * arb.pi()
+            K = two_pi_i * S if close_up else -two_pi_i * S
+            if not _acb_ok(K, bits):
+                raise _NeedPrecision(prec + max(32, bits - max(K.rel_accuracy_bits(), 0)))
+            return K
+
+        return _precision_loop(attempt, digits, maxprec)
+    # float mode
+    arrs = [np.asarray(c, dtype=complex) for c in list(num) + list(den)]
+    if radiation_dir is not None:
+        arrs += [np.asarray(c, dtype=complex) for c in radiation_dir]
+    b = np.broadcast_arrays(*arrs)
+    shape = b[0].shape
+    flat = [x.ravel() for x in b]
+    nn = len(num)
+    nd = len(den)
+    Nm = np.stack(flat[:nn], axis=1) if nn else np.zeros((flat[0].size, 1), complex)
+    C = np.stack(flat[nn:nn + nd], axis=1)
+    Rd = np.stack(flat[nn + nd:], axis=1) if radiation_dir is not None else None
+    for x in flat:
+        if not np.all(np.isfinite(x)):
+            raise ValueError("coefficients must be finite")
+    Npts = C.shape[0]
+    out = np.zeros(Npts, dtype=complex)
+    close_up = xi_f >= 0
+    sgn = (2j * np.pi) if close_up else (-2j * np.pi)
+    # group rows by their exact degree
+    nz = C != 0
+    degs = np.where(nz.any(axis=1), nd - 1 - np.argmax(nz[:, ::-1], axis=1), -1)
+    ndeg_rows = np.where((Nm != 0).any(axis=1), Nm.shape[1] - 1 - np.argmax((Nm != 0)[:, ::-1], axis=1), -1)
+    for d in np.unique(degs):
+        idx = np.nonzero(degs == d)[0]
+        if d < 1:
+            raise ValueError("den has degree < 1")
+        if np.any(ndeg_rows[idx] > d - 2) and not (xi_f != 0 and np.all(ndeg_rows[idx] <= d - 1)):
+            raise ValueError("deg num too large for deg den: the integral does not converge")
+        Cd = C[idx, :d + 1]
+        S, _r, _m, _c, _ = _float_core(Cd, np.abs(Cd), Nm[idx], float(xi_f), close_up,
+                                       radiation_dir=None if Rd is None else Rd[idx, :d + 1])
+        out[idx] = sgn * S
+    if shape == ():
+        return complex(out[0])
+    return out.reshape(shape)
