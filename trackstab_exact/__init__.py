@@ -9,6 +9,9 @@ from trackstab_exact import _generated as polynomials
 from trackstab_exact._numbers import GaussianRational
 from trackstab_exact.params import PRESETS, TABLE2_RANGES, PhysicalScaling, TrackParams
 from trackstab_exact.flexibility import PoleOnRealAxisError, flexibility, residue_integral
+from trackstab_exact.resonance import (DegenerateResonanceError, Resonance, ResonanceCountError, ResonanceTable,
+                                       alpha_branches, critical_velocities, dispersion_branches,
+                                       modal_critical_velocities, resonance_agreement, static_stability_limit_ok)
 
 __version__ = "0.1.0"
 
@@ -23,4 +26,14 @@ __all__ = [
     "residue_integral",
     "PoleOnRealAxisError",
     "polynomials",
+    "critical_velocities",
+    "modal_critical_velocities",
+    "Resonance",
+    "ResonanceTable",
+    "ResonanceCountError",
+    "DegenerateResonanceError",
+    "dispersion_branches",
+    "alpha_branches",
+    "resonance_agreement",
+    "static_stability_limit_ok",
 ]

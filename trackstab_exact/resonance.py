@@ -93,6 +93,7 @@ __all__ = [
     "dispersion_branches",
     "alpha_branches",
     "static_stability_limit_ok",
+    "resonance_agreement",
 ]
 
 _LOG2_10 = math.log2(10)
@@ -215,8 +216,8 @@ class ResonanceTable(TableMixin):
         rows = []
         for i, r in enumerate(self.resonances, 1):
             row = {"#": i, "label": r.label, "kind": r.kind, "branch": r.branch,
-                   "alpha": mpmath.nstr(r.alpha, self.digits, min_fixed=-1, max_fixed=4),
-                   "p": mpmath.nstr(r.p, self.digits, min_fixed=-1, max_fixed=4)}
+                   "alpha": mpmath.nstr(r.alpha, self.digits, min_fixed=-6, max_fixed=12, strip_zeros=False),
+                   "p": mpmath.nstr(r.p, self.digits, min_fixed=-6, max_fixed=12, strip_zeros=False)}
             if self.scaling is not None:
                 with mpmath.workdps(self.digits + 10):
                     v = r.alpha * self.scaling.v_ref
@@ -910,3 +911,24 @@ def modal_critical_velocities(params: TrackParams, digits: int = 30, *, n_grid: 
         uniq.append(r)
     _check_structure(uniq, params, "modal")
     return ResonanceTable(params, tuple(uniq), digits, "modal", int(math.ceil((digits + 15) * _LOG2_10)))
+
+
+def resonance_agreement(a: ResonanceTable, b: ResonanceTable) -> dict:
+    """Compare two resonance tables (e.g. the exact and the modal route).
+
+    Returns a dict: ``count_agree``, ``labels_agree`` (same count, kinds and branches in the
+    same order) and ``digits``: the smallest number of agreeing significant digits over all α
+    and p, −log10 of the largest relative difference (``math.inf`` if identical; ``0`` if the
+    counts differ).
+    """
+    count = len(a) == len(b)
+    labels = count and all(x.kind == y.kind and x.branch == y.branch for x, y in zip(a, b))
+    if not count:
+        return {"count_agree": False, "labels_agree": False, "digits": 0}
+    worst = mpmath.mpf(0)
+    with mpmath.workdps(max(a.digits, b.digits) + 10):
+        for x, y in zip(a, b):
+            for u, v in ((x.alpha, y.alpha), (x.p, y.p)):
+                worst = max(worst, abs(u - v) / abs(u))
+        d = math.inf if worst == 0 else float(-mpmath.log10(worst))
+    return {"count_agree": True, "labels_agree": bool(labels), "digits": d}

@@ -13,6 +13,7 @@ import sys
 
 # subcommand modules, in the order shown by --help
 SUBCOMMAND_MODULES = [
+    "resonances",
 ]
 
 

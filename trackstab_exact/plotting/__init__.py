@@ -8,4 +8,6 @@ import matplotlib
 __all__: list[str] = []
 
 # --- re-exports: one line per topic module (keep this block sorted) ---
+from trackstab_exact.plotting.resonance import plot_dispersion  # noqa: E402,I001
+__all__ += ["plot_dispersion"]
 # --- end re-exports ---
