@@ -245,6 +245,22 @@ class _Model:
             self._alpha_cache[key] = out
         return out
 
+    def alpha_polys_acb(self, name, alpha: Fraction, prec: int):
+        """The q-polynomials at fixed α as acb_poly (or acb constants) at working precision ``prec``."""
+        key = (name, alpha, prec)
+        out = self._alpha_cache.get(key)
+        if out is None:
+            out = []
+            for cs in self.alpha_polys(name, alpha):
+                if not cs:
+                    out.append(None)
+                elif len(cs) == 1:
+                    out.append(acb(arb(cs[0][0]), arb(cs[0][1])))
+                else:
+                    out.append(acb_poly([acb(arb(re), arb(im)) for re, im in cs]))
+            self._alpha_cache[key] = out
+        return out
+
     def alpha_polys_float(self, name, alpha: Fraction):
         """Complex-float array B[k, iq] (q-polynomial coefficients at fixed α)."""
         key = (name, alpha, "f")
@@ -305,95 +321,283 @@ def _tol_for(poly: acb_poly, prec: int):
     return arb(2) ** (e - (prec - 24))
 
 
-def _rad(x) -> float:
-    """An upper bound (float) of the radius of an acb box (max of the two half-widths)."""
-    return max(float(x.real.rad()), float(x.imag.rad()))
+def _rad(x):
+    """An upper bound (arb) of the half-width of an acb box (max of real and imaginary radius)."""
+    r1, r2 = x.real.rad(), x.imag.rad()
+    return r1 if r1 >= r2 else r2
 
 
-def _refine_root(den: acb_poly, dden: acb_poly, box, prec: int, max_iter: int = 80):
-    """A small certified ball for the single root of ``den`` inside the isolating box ``box``.
+def _krawczyk(den: acb_poly, dden: acb_poly, m, rho_start, rho_max=None, tries: int = 10):
+    """Certify a root near the exact point ``m``: the smallest box B = m ± ρ (ρ from ``rho_start``
+    growing ×16) with K(B) = m − Y den(m) + (1 − Y den'(B))(B − m) ⊂ B, Y ≈ 1/den'(m).
 
-    Point Newton iterations on the midpoint, then a Krawczyk test on B = m ± ρ:
-    K(B) = m − Y den(m) + (1 − Y den'(B))(B − m) ⊂ B (Y ≈ 1/den'(m)) proves that z ↦ z − Y den(z)
-    maps B into itself, hence a root in B (Brouwer); B ⊂ box makes it the root of the box.
-    Returns ``box`` unchanged if certification fails (callers then see a wide ball).
+    K(B) ⊂ B proves that z ↦ z − Y den(z) maps B into itself (for z ∈ B, den(z) − den(m) ∈
+    (z − m)·hull den'(B) and the box enclosure of den'(B) is convex), hence a root in B (Brouwer);
+    (Uniqueness is not needed: deg pairwise disjoint such balls hold all the roots, one each.)
+    Returns the ball K(B) or None.
     """
-    m = acb(box.mid())
-    r0 = _rad(box)
-    step = r0
-    mag = abs(complex(m))
-    floor = math.ldexp(max(mag, 1e-300), -prec + 6)
+    d = dden(m)
+    if d.contains(0):
+        return None
+    Y = acb((1 / d).mid())
+    f = den(m)
+    rho = rho_start
+    for _ in range(tries):
+        if rho_max is not None and rho > rho_max:
+            return None
+        B = m + acb(arb(0, rho), arb(0, rho))
+        Kb = m - Y * f + (1 - Y * dden(B)) * (B - m)
+        if B.contains(Kb):
+            return Kb
+        rho = rho * 16
+    return None
+
+
+def _newton_point(den: acb_poly, dden: acb_poly, z, floor_rel, max_iter: int = 12):
+    """Point Newton iterations from ``z`` (acb, exact); returns (m, error guess as arb) or None.
+
+    Stops when the step is below ``floor_rel``·|m|, when the quadratic-convergence prediction of
+    the next step (s_k³/s_{k−1}²) is, or when the steps stop halving (rounding level).  The
+    returned error guess only seeds the Krawczyk radius; nothing relies on it being rigorous.
+    """
+    m = z
+    prev = None
+    step = None
     for _ in range(max_iter):
         d = dden(m)
         if d.contains(0):
-            break
+            return None
         dm = den(m) / d
-        m2 = acb((m - dm).mid())
-        s2 = _rad(acb(dm.mid())) if False else abs(complex(dm.mid()))
-        m = m2
-        if s2 <= floor or not s2 < 0.5 * step:
-            step = s2
-            break
-        step = s2
-    Y = acb((1 / dden(m)).mid()) if not dden(m).contains(0) else None
-    if Y is None:
+        step = abs(dm).upper()
+        m = acb((m - dm).mid())
+        lim = floor_rel * abs(m).upper()
+        if step <= lim:
+            return m, step
+        if prev is not None:
+            if not step < 0.5 * prev:
+                return m, step
+            if prev > 0:
+                pred = step * step * step / (prev * prev)
+                if pred <= lim:
+                    return m, max(pred, lim)
+        prev = step
+    return m, step
+
+
+def _disjoint(balls) -> bool:
+    n = len(balls)
+    for i in range(n):
+        for j in range(i + 1, n):
+            if balls[i].overlaps(balls[j]):
+                return False
+    return True
+
+
+def _float_seeds(den: acb_poly):
+    """Double-precision approximations of the roots of ``den`` (from the midpoints) or None."""
+    c = [complex(x.mid()) for x in den.coeffs()]
+    n = len(c) - 1
+    if n < 1 or c[-1] == 0 or not all(math.isfinite(v.real) and math.isfinite(v.imag) for v in c):
+        return None
+    C = np.array(c, dtype=complex)[None, :]
+    with np.errstate(all="ignore"):
+        R = _companion_roots(C)[0]
+    if not np.all(np.isfinite(R)):
+        return None
+    return R
+
+
+def _coarse_from_seeds(den: acb_poly, dden: acb_poly, seeds, prec: int):
+    """Certified, pairwise disjoint root balls around float seeds (one Krawczyk test each at
+    ρ = 4 |den/den'|(seed)), or None if any test fails or two balls overlap."""
+    n = den.degree()
+    if seeds is None or len(seeds) != n:
+        return None
+    tiny = arb(2) ** (-prec)
+    out = []
+    for z in seeds:
+        z = complex(z)
+        if not (math.isfinite(z.real) and math.isfinite(z.imag)):
+            return None
+        m = acb(z)
+        d = dden(m)
+        if d.contains(0):
+            return None
+        f = den(m)
+        step = abs(f / d).upper()
+        rho = 4 * step
+        if not rho > tiny * abs(m).upper():
+            rho = tiny * max(abs(m).upper(), arb(1)) * 16
+        Y = acb((1 / d).mid())
+        ball = None
+        for _ in range(3):
+            B = m + acb(arb(0, rho), arb(0, rho))
+            Kb = m - Y * f + (1 - Y * dden(B)) * (B - m)
+            if B.contains(Kb):
+                ball = Kb
+                break
+            rho = rho * 16
+        if ball is None:
+            return None
+        out.append(ball)
+    if not _disjoint(out):
+        return None
+    return out
+
+
+def _refine_within(den: acb_poly, dden: acb_poly, box, prec: int):
+    """A small certified ball of the single root in ``box`` (Newton from its midpoint, Krawczyk
+    with growing radius, accepted only inside ``box``); ``box`` itself if that fails."""
+    floor_rel = arb(2) ** (-prec + 8)
+    res = _newton_point(den, dden, acb(box.mid()), floor_rel, max_iter=60)
+    if res is None:
         return box
-    rho = max(8 * step, floor, 1e-300)
+    m, step = res
+    if not box.contains(m):
+        return box
+    rho = max(8 * step, floor_rel * abs(m).upper())
+    if rho == 0:
+        rho = arb(2) ** (-prec)
+    r0 = _rad(box)
     for _ in range(12):
-        if rho >= r0:
+        if not rho < r0:
             break
-        B = m + acb(arb(0, rho), arb(0, rho))
-        Kb = m - Y * den(m) + (1 - Y * dden(B)) * (B - m)
-        if B.contains(Kb) and box.contains(B):
-            return Kb if _rad(Kb) < rho else B
-        rho *= 16
+        ball = _krawczyk(den, dden, m, rho, tries=1)
+        if ball is not None and box.contains(ball):
+            return ball
+        rho = rho * 16
     return box
 
 
-def _isolate_roots(den: acb_poly, prec: int):
-    """Certified balls of the roots of ``den``: isolated by acb_poly.roots, refined by Newton/Krawczyk."""
+def _flint_isolate(den: acb_poly, prec: int):
+    """python-flint isolation (acb_poly.roots; internal precision up to 16·prec)."""
     try:
-        roots = den.roots(maxprec=16 * prec)
+        return den.roots(maxprec=16 * prec)
     except ValueError:
         raise _NeedPrecision() from None
+
+
+def _isolate_roots(den: acb_poly, prec: int, seeds=None):
+    """Certified balls of all roots of ``den``, each refined to about the working precision."""
     dden = den.derivative()
-    return [_refine_root(den, dden, p, prec) for p in roots]
+    if seeds is None:
+        seeds = _float_seeds(den)
+    balls = _coarse_from_seeds(den, dden, seeds, prec)
+    if balls is None:
+        balls = _flint_isolate(den, prec)
+    return [_refine_within(den, dden, b, prec) for b in balls]
 
 
-def _side_of(p, prec, maxprec, *, real_poly, radiation, direction):
-    """+1 (upper half plane) / −1 (lower) for a root ball ``p``.
+def _real_root_proved(balls, i) -> bool:
+    """For a real polynomial: the hull H of ball i and its mirror image meets no other ball ⇒ H
+    holds exactly one root r, and conj(r) ∈ H ⇒ r is real."""
+    b = balls[i]
+    H = acb(b.real, arb(0, abs(b.imag).upper()))
+    return all(not H.overlaps(o) for j, o in enumerate(balls) if j != i)
 
-    ``direction()`` returns the ball of dp/dη at p (radiation rule).  Raises _NeedPrecision or
-    PoleOnRealAxisError when the side cannot be decided.
+
+def _weierstrass_balls(den: acb_poly, mids):
+    """Inclusion discs for all roots from approximations ``mids`` (exact acb points).
+
+    With W_i = den(z_i) / (lc · Π_{j≠i} (z_i − z_j)) every root lies in ∪ D(z_i, n|W_i|), and a
+    connected union of m of these discs holds exactly m roots (the inclusion theorem used by Arb's
+    acb_poly_validate_roots).  Returns the boxes around the discs if they are pairwise disjoint
+    (then each holds exactly one root), else None.
     """
-    im = p.imag
-    if im > 0:
-        return 1
-    if im < 0:
-        return -1
-    # the ball straddles the real axis
-    if not real_poly and prec < maxprec:
-        raise _NeedPrecision()
-    if not radiation:
-        if real_poly:
+    n = len(mids)
+    coeffs = den.coeffs()
+    if n != len(coeffs) - 1:
+        return None
+    lc = coeffs[-1]
+    out = []
+    for i in range(n):
+        zi = mids[i]
+        prod = lc
+        for j in range(n):
+            if j != i:
+                prod = prod * (zi - mids[j])
+        if prod.contains(0):
+            return None
+        w = den(zi) / prod
+        r = n * abs(w).upper()
+        out.append(zi + acb(arb(0, r), arb(0, r)))
+    if not _disjoint(out):
+        return None
+    return out
+
+
+def _newton_mid(den: acb_poly, dden: acb_poly, z, prec: int):
+    """Point Newton refinement of an exact approximation ``z`` to about the working precision
+    (returns the new exact midpoint; never used as a proof)."""
+    res = _newton_point(den, dden, z, arb(2) ** (-prec + 8))
+    return z if res is None else res[0]
+
+
+def _roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int, real_poly: bool,
+                     radiation: bool, direction_poly=None):
+    """Certified root balls of ``den`` and their sides (+1 upper, −1 lower half plane).
+
+    Float seeds (given, or numpy companion eigenvalues) are refined by point Newton steps where it
+    matters — roots on the side ``want`` (whose residues are summed) and roots near the real
+    axis — and all roots are then enclosed together by the Weierstrass inclusion discs
+    (:func:`_weierstrass_balls`); if those overlap, python-flint isolation plus Krawczyk
+    refinement is used instead.  A ball straddling the real axis: for a real polynomial it is
+    proved real (:func:`_real_root_proved`); then, or at ``maxprec``, the radiation rule decides
+    (sign of Im dp/dη = −∂_η den/∂_p den) or :class:`PoleOnRealAxisError` is raised; otherwise
+    the precision is raised.
+    """
+    dden = den.derivative()
+    if seeds is None:
+        seeds = _float_seeds(den)
+    balls = None
+    if seeds is not None and len(seeds) == den.degree() and all(
+            math.isfinite(complex(z).real) and math.isfinite(complex(z).imag) for z in seeds):
+        mids = []
+        for z in seeds:
+            z = complex(z)
+            m = acb(z)
+            if (z.imag > 0) == (want > 0) or abs(z.imag) <= 1e-6 * abs(z):
+                m = _newton_mid(den, dden, m, prec)
+            mids.append(m)
+        balls = _weierstrass_balls(den, mids)
+    if balls is None:
+        balls = [_refine_within(den, dden, b, prec) for b in _flint_isolate(den, prec)]
+    sides = []
+    for i in range(len(balls)):
+        b = balls[i]
+        im = b.imag
+        if im > 0:
+            sides.append(1)
+            continue
+        if im < 0:
+            sides.append(-1)
+            continue
+        is_real = real_poly and _real_root_proved(balls, i)
+        if not is_real and prec < maxprec:
+            raise _NeedPrecision()
+        where = complex(b.mid())
+        if not radiation:
+            if is_real:
+                raise PoleOnRealAxisError(
+                    f"a pole of the integrand lies on the real p-axis (p = {where.real:.15g}); the model "
+                    "is undamped at real q. Pass radiation=True for the limit of vanishing positive "
+                    "damping, or give damping.")
             raise PoleOnRealAxisError(
-                f"a pole of d2/d3 lies on the real p-axis (p ≈ {complex(p.mid()):.15g}); the model is "
-                "undamped at real q. Pass radiation=True for the limit of vanishing positive damping, "
-                "or give damping.")
-        raise PoleOnRealAxisError(
-            f"cannot decide the side of the pole p ≈ {complex(p.mid()):.15g} of d2/d3 relative to the real "
-            f"axis at {prec} bits (|Im p| below the enclosure); pass radiation=True for the limit of "
-            "vanishing positive damping, or raise maxprec.")
-    v = direction(p)
-    if v.imag > 0:
-        return 1
-    if v.imag < 0:
-        return -1
-    if prec < maxprec:
-        raise _NeedPrecision()
-    raise PoleOnRealAxisError(
-        f"the pole p ≈ {complex(p.mid()):.15g} lies on the real axis and its first-order damping shift "
-        "Im dp/dη vanishes: the radiation limit is not decided at first order")
+                f"cannot decide the side of the pole p ≈ {where:.15g} relative to the real axis at "
+                f"{prec} bits (|Im p| below the enclosure); pass radiation=True for the limit of "
+                "vanishing positive damping, or raise maxprec.")
+        v = -direction_poly(b) / dden(b)
+        if v.imag > 0:
+            sides.append(1)
+        elif v.imag < 0:
+            sides.append(-1)
+        elif prec < maxprec:
+            raise _NeedPrecision()
+        else:
+            raise PoleOnRealAxisError(
+                f"the pole p ≈ {where:.15g} lies on the real axis and its first-order damping shift "
+                "Im dp/dη is not decided: the radiation limit is undetermined at first order")
+    return balls, sides, dden
 
 
 def _residue_terms(num: acb_poly, den: acb_poly, roots, sides, xi_ball, close_up: bool):
@@ -470,89 +674,82 @@ def _exact_complex(x, name, *, binary_float=False):
 
 
 # ----------------------------------------------------------------------------- precision mode
+def _exact_degree(polys, q: GaussianRational) -> int:
+    """Exact p-degree of a coefficient list of q-polynomials at the exact point q."""
+    k = len(polys) - 1
+    while k >= 0:
+        cs = polys[k]
+        if cs and (len(cs) == 1 or _exact_eval(cs, q) != GaussianRational(0)):
+            return k
+        k -= 1
+    return -1
+
+
+def _eval_qpolys(qpolys, qa, n=None):
+    """acb_poly in p whose coefficients are the q-polynomials evaluated at the ball ``qa``."""
+    if n is not None:
+        qpolys = qpolys[: n + 1]
+    zero = acb(0)
+    return acb_poly([zero if c is None else (c if isinstance(c, acb) else c(qa)) for c in qpolys])
+
+
 def _flexibility_precision(model: _Model, alpha: Fraction, q: GaussianRational, xi: Fraction,
-                           digits: int, derivative, radiation: bool, maxprec: int):
+                           digits: int, derivative, radiation: bool, maxprec: int, seeds=None):
     """K (and derivatives) at one exact (α, q) as acb balls with ``digits`` correct digits."""
     FLEXIBILITY_STATS.precision_calls += 1
     want_q = derivative in (True, "both")
     want_a = derivative == "both"
-    names = ["d3", "d2"]
-    if want_q:
-        names += ["d3_dq", "d2_dq"]
-    if want_a:
-        names += ["d3_dalpha", "d2_dalpha"]
-    if radiation:
-        names.append("d3_deta")
-    polys = {n: model.alpha_polys(n, alpha) for n in names}
     params = model.params
     real_poly = params.undamped and q.im == 0
     close_up = xi >= 0
-
-    # exact degree of d3 in p: strip leading entries that vanish identically in q or at this q
-    d3p = polys["d3"]
-    top = len(d3p) - 1
-    while top >= 0 and not d3p[top]:
-        top -= 1
-    exact_zero_top = []  # entries that are nonzero polynomials but vanish at this exact q
-    k = top
-    while k >= 0 and _exact_eval(d3p[k], q) == GaussianRational(0):
-        exact_zero_top.append(k)
-        k -= 1
-    deg = k
+    deg = _exact_degree(model.alpha_polys("d3", alpha), q)
     if deg < 1:
         raise ValueError(f"d3 has degree {deg} in p at alpha={alpha}, q={q}: K is not defined")
-    d2p = polys["d2"]
-    ndeg = len(d2p) - 1
-    while ndeg >= 0 and (not d2p[ndeg] or _exact_eval(d2p[ndeg], q) == GaussianRational(0)):
-        ndeg -= 1
-    if ndeg > deg - 2 and not (xi != 0 and ndeg <= deg - 1):
-        raise ValueError(f"deg d2 = {ndeg} > deg d3 - 2 = {deg - 2}: the integral does not converge")
+    d2p = model.alpha_polys("d2", alpha)
+    if len(d2p) - 1 > deg - 2:
+        ndeg = _exact_degree(d2p, q)
+        if ndeg > deg - 2 and not (xi != 0 and ndeg <= deg - 1):
+            raise ValueError(f"deg d2 = {ndeg} > deg d3 - 2 = {deg - 2}: the integral does not converge")
+    seed_box = [seeds]
 
     def attempt(prec, bits):
         qa = _acb_from_gauss(q)
         xa = arb(_fmpq(xi)) if xi != 0 else None
 
         def pcoeffs(name, n=None):
-            cs = [(_acb_qpoly(c)(qa) if c else acb(0)) for c in polys[name]]
-            if n is not None:
-                cs = cs[: n + 1]
-            return acb_poly(cs)
+            return _eval_qpolys(model.alpha_polys_acb(name, alpha, prec), qa, n)
 
         den = pcoeffs("d3", deg)
         lead = den.coeffs()[-1]
         if lead.contains(0):
             raise _NeedPrecision()
         num = pcoeffs("d2")
-        roots = _isolate_roots(den, prec)
-        dden = den.derivative()
-        direction = None
-        if radiation:
-            deta = pcoeffs("d3_deta")
-
-            def direction(p):
-                return -deta(p) / dden(p)
-
-        sides = [_side_of(p, prec, maxprec, real_poly=real_poly, radiation=radiation, direction=direction)
-                 for p in roots]
+        want = 1 if close_up else -1
+        deta = pcoeffs("d3_deta", deg) if radiation else None
+        roots, sides, dden = _roots_and_sides(den, prec, maxprec, seed_box[0], want=want,
+                                              real_poly=real_poly, radiation=radiation,
+                                              direction_poly=deta)
+        seed_box[0] = [complex(r.mid()) for r in roots]
         two_pi_i = acb(0, 2) * arb.pi()
         sgn = two_pi_i if close_up else -two_pi_i
-        want = 1 if close_up else -1
-        sel = [p for p, s in zip(roots, sides) if s == want]
         K = acb(0)
-        ddden = dden.derivative()
-        dnum = num.derivative()
         terms = []
-        for p in sel:
-            e = (acb(0, 1) * p * xa).exp() if xa is not None else acb(1)
+        for p, s_ in zip(roots, sides):
+            if s_ != want:
+                continue
+            e = (acb(0, 1) * p * xa).exp() if xa is not None else None
             D1 = dden(p)
             N0 = num(p)
             r = N0 / D1
             terms.append((p, e, D1, N0, r))
-            K += r * e
+            K += r if e is None else r * e
         K = sgn * K
         if not _acb_ok(K, bits):
             raise _NeedPrecision(prec + max(32, bits - max(K.rel_accuracy_bits(), 0)))
         out = [K]
+        if want_q or want_a:
+            ddden = dden.derivative()
+            dnum = num.derivative()
         for wname, nname, flag in (("d3_dq", "d2_dq", want_q), ("d3_dalpha", "d2_dalpha", want_a)):
             if not flag:
                 continue
@@ -562,11 +759,9 @@ def _flexibility_precision(model: _Model, alpha: Fraction, q: GaussianRational, 
             G = acb(0)
             for p, e, D1, N0, r in terms:
                 dp = -Dv(p) / D1
-                dr = (Nv(p) + dnum(p) * dp) / D1 - N0 * (dDv(p) + ddden(p) * dp) / (D1 * D1)
-                g = dr
-                if xa is not None:
-                    g = g + r * acb(0, 1) * xa * dp
-                    g = g * e
+                g = (Nv(p) + dnum(p) * dp) / D1 - N0 * (dDv(p) + ddden(p) * dp) / (D1 * D1)
+                if e is not None:
+                    g = (g + r * acb(0, 1) * xa * dp) * e
                 G += g
             G = sgn * G
             if not _acb_ok(G, bits):
@@ -1028,18 +1223,11 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, maxprec
                 raise ValueError(f"deg num = {nd} too large for deg den = {dd}: the integral does not converge")
             D = acb_poly(dc)
             Nn = acb_poly(nc) if nc else acb_poly([0])
-            roots = _isolate_roots(D, prec)
-            dD = D.derivative()
             real_poly = all(c.imag.is_zero() for c in dc)
-            direction = None
-            if radiation_dir is not None:
-                Rd = acb_poly(conv(radiation_dir, "radiation_dir"))
-
-                def direction(p):
-                    return -Rd(p) / dD(p)
-
-            sides = [_side_of(p, prec, maxprec, real_poly=real_poly, radiation=radiation_dir is not None,
-                              direction=direction) for p in roots]
+            Rd = acb_poly(conv(radiation_dir, "radiation_dir")) if radiation_dir is not None else None
+            roots, sides, _dD = _roots_and_sides(D, prec, maxprec, None, want=1 if close_up else -1,
+                                                 real_poly=real_poly, radiation=Rd is not None,
+                                                 direction_poly=Rd)
             xa = arb(_fmpq(xi_f)) if xi_f != 0 else None
             S = _residue_terms(Nn, D, roots, sides, xa, close_up)
             two_pi_i = acb(0, 2) * arb.pi()
