@@ -14,6 +14,7 @@ import sys
 # subcommand modules, in the order shown by --help
 SUBCOMMAND_MODULES = [
     "resonances",
+    "flexibility",
 ]
 
 

@@ -10,4 +10,6 @@ __all__: list[str] = []
 # --- re-exports: one line per topic module (keep this block sorted) ---
 from trackstab_exact.plotting.resonance import plot_dispersion  # noqa: E402,I001
 __all__ += ["plot_dispersion"]
+from trackstab_exact.plotting.flexibility import plot_flexibility  # noqa: E402,I001
+__all__ += ["plot_flexibility"]
 # --- end re-exports ---

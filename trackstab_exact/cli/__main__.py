@@ -1,0 +1,5 @@
+import sys
+
+from trackstab_exact.cli import main
+
+sys.exit(main())
