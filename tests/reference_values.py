@@ -17,6 +17,14 @@ TABLE3_RESONANCES = {
     "case4": [(0.437, "CV"), (0.442, "FCV"), (0.456, "CV")],
 }
 
+# Table 3: the labels as printed (CV subscript = dispersion branch ϖ_k, Sec. 3.4), in α order.
+TABLE3_LABELS = {
+    "case1": ["CV1", "FCV", "CV2", "FCV", "CV3"],
+    "case2": ["CV3"],
+    "case3": ["CV2", "FCV", "CV3"],
+    "case4": ["CV2", "FCV", "CV3"],
+}
+
 # Table 3 / Sec. 5.3: pseudocritical velocities and the extremes they are based on.
 TABLE3_PCV = {
     "case2": {"PCV1": 0.149, "PCV1_active_point": 0.148, "PCV2": 0.599, "PCV2_active_point": 0.581},

@@ -771,47 +771,116 @@ def _p_window(params: TrackParams) -> tuple[float, float]:
     return min(scales) / 100.0, max(scales) * 100.0
 
 
+class _ModalMP:
+    """mpmath evaluation (at the current mp precision) of λ_k(p) and of
+    H(p) = p ∂E/∂p + 2λ ∂E/∂λ at λ = λ_k(p), which vanishes exactly where dα_k/dp = 0
+    (H = −(∂E/∂λ)(p λ_k' − 2 λ_k), and ∂E/∂λ ≠ 0 on a simple root)."""
+
+    def __init__(self, params: TrackParams, k: int):
+        self.params, self.k = params, k
+        self._P = {}
+
+    def P(self):
+        prec = mpmath.mp.prec
+        if prec not in self._P:
+            self._P[prec] = self.params.as_tuple(lambda f: mpmath.mpf(f.numerator) / f.denominator)
+        return self._P[prec]
+
+    def lam(self, p):
+        k = self.k
+        e = gen.modal_cubic(p, *self.P())
+        lamf, _ = _modal_float(self.params, np.array([float(p)]))
+        seed = mpmath.mpf(float(lamf[0, k - 1]))
+        lam = seed
+        for _ in range(100):
+            E = ((e[3] * lam + e[2]) * lam + e[1]) * lam + e[0]
+            El = (3 * e[3] * lam + 2 * e[2]) * lam + e[1]
+            step = E / El
+            lam -= step
+            if abs(step) <= abs(lam) * mpmath.eps * 8:
+                break
+        if not abs(lam - seed) <= 1e-6 * abs(seed) + 1e-300:
+            # Newton left the k-th root (very close branches): take all roots, sorted
+            roots = sorted(mpmath.re(r) for r in mpmath.polyroots(e[::-1], maxsteps=200, extraprec=200))
+            lam = roots[k - 1]
+        return lam, e
+
+    def H(self, p):
+        lam, e = self.lam(p)
+        ed = gen.modal_cubic_dp(p, *self.P())
+        Ep = (ed[2] * lam + ed[1]) * lam + ed[0]
+        El = (3 * e[3] * lam + 2 * e[2]) * lam + e[1]
+        return p * Ep + 2 * lam * El
+
+
+def _split_dip(ev: _ModalMP, a: float, b: float, iters: int = 90):
+    """Golden-section search for the extremum of H on [a, b] towards zero (mpmath, 40 digits).
+
+    Returns a point c in (a, b) where H has the opposite sign to H(a) (so [a, c] and [c, b]
+    each bracket one stationary point), or None if the dip does not cross zero."""
+    with mpmath.workdps(40):
+        A, B = mpmath.mpf(a), mpmath.mpf(b)
+        s = 1 if ev.H(A) > 0 else -1
+        if (ev.H(B) > 0) != (s > 0):
+            return None
+        phi = (mpmath.sqrt(5) - 1) / 2
+        x1, x2 = B - phi * (B - A), A + phi * (B - A)
+        f1, f2 = s * ev.H(x1), s * ev.H(x2)
+        for _ in range(iters):
+            if f1 < 0:
+                return x1
+            if f2 < 0:
+                return x2
+            if f1 < f2:
+                B, x2, f2 = x2, x1, f1
+                x1 = B - phi * (B - A)
+                f1 = s * ev.H(x1)
+            else:
+                A, x1, f1 = x1, x2, f2
+                x2 = A + phi * (B - A)
+                f2 = s * ev.H(x2)
+            if B - A <= abs(B) * mpmath.mpf(10) ** -30:
+                break
+        return None
+
+
 def _modal_brackets(params: TrackParams, n_grid: int):
-    """Sign changes of dα_k/dp on a log grid (plus refinement of near-miss dips)."""
+    """Brackets (k, a, b, kind) of the stationary points of α_k on a log grid in p.
+
+    Sign changes of g_k = p λ_k' − 2λ_k (∝ dα_k/dp) on the grid, plus near misses: a local
+    extremum of g_k whose parabolic vertex nearly reaches zero is searched in mpmath for a
+    sign change (a close min–max pair inside one grid cell)."""
     p_lo, p_hi = _p_window(params)
     p = np.geomspace(p_lo, p_hi, n_grid)
-
-    def gfun(pp):
-        lam, dlam = _modal_float(params, pp)
-        return pp[:, None] * dlam - 2 * lam, lam
-
-    g, lam = gfun(p)
+    lam, dlam = _modal_float(params, p)
+    g = p[:, None] * dlam - 2 * lam
     out = []
     for k in range(3):
         gk, lk = g[:, k], lam[:, k]
         ok = lk > 0
         sg = np.sign(gk)
-        cand = []
         for i in range(len(p) - 1):
-            if not (ok[i] and ok[i + 1]):
-                continue
-            if sg[i] != sg[i + 1] and sg[i] != 0:
-                cand.append((p[i], p[i + 1], sg[i]))
-        # near misses: local extremum of g_k towards zero without a sign change on the grid
+            if ok[i] and ok[i + 1] and sg[i] != sg[i + 1] and sg[i] != 0:
+                out.append((k + 1, p[i], p[i + 1], "CV" if sg[i] < 0 else "FCV"))
+        ev = None
         for i in range(1, len(p) - 1):
-            if not (ok[i - 1] and ok[i] and ok[i + 1]):
+            if not (ok[i - 1] and ok[i] and ok[i + 1]) or not (sg[i - 1] == sg[i] == sg[i + 1]):
                 continue
-            if sg[i - 1] == sg[i] == sg[i + 1] and abs(gk[i]) < 0.5 * min(abs(gk[i - 1]), abs(gk[i + 1])):
-                a, b = p[i - 1], p[i + 1]
-                for _ in range(6):
-                    pp = np.geomspace(a, b, 41)
-                    gg, _l = gfun(pp)
-                    gg = gg[:, k]
-                    s = np.sign(gg)
-                    ch = np.nonzero(s[:-1] != s[1:])[0]
-                    if len(ch):
-                        for j in ch:
-                            cand.append((pp[j], pp[j + 1], s[j]))
-                        break
-                    j = int(np.argmin(np.abs(gg)))
-                    a, b = pp[max(j - 1, 0)], pp[min(j + 1, len(pp) - 1)]
-        for a, b, s in cand:
-            out.append((k + 1, a, b, "CV" if s < 0 else "FCV"))
+            y0, y1, y2 = abs(gk[i - 1]), abs(gk[i]), abs(gk[i + 1])
+            if not (y1 < y0 and y1 < y2):
+                continue
+            # vertex of the parabola through the three points (uniform in log p)
+            curv = y0 - 2 * y1 + y2
+            vertex = y1 - (y2 - y0) ** 2 / (8 * curv) if curv > 0 else y1
+            if vertex > 0.05 * max(y0, y2):
+                continue
+            ev = ev or _ModalMP(params, k + 1)
+            c = _split_dip(ev, p[i - 1], p[i + 1])
+            if c is not None:
+                first = "CV" if sg[i] < 0 else "FCV"
+                second = "FCV" if first == "CV" else "CV"
+                out.append((k + 1, p[i - 1], c, first))
+                out.append((k + 1, c, p[i + 1], second))
     return out
 
 
@@ -845,39 +914,12 @@ def _illinois(f, a, b, rtol, maxiter: int = 2000):
     raise ArithmeticError("modal refinement did not converge")  # pragma: no cover
 
 
-def _modal_refine(params: TrackParams, k: int, a: float, b: float, digits: int):
+def _modal_refine(params: TrackParams, k: int, a, b, digits: int):
     """Refine a stationary point of α_k in [a, b] with mpmath: returns (alpha, p) as mpf."""
-    P = None
-
-    def lam_k(p):
-        e = gen.modal_cubic(p, *P)
-        lamf, _ = _modal_float(params, np.array([float(p)]))
-        seed = mpmath.mpf(float(lamf[0, k - 1]))
-        lam = seed
-        for _ in range(100):
-            E = ((e[3] * lam + e[2]) * lam + e[1]) * lam + e[0]
-            El = (3 * e[3] * lam + 2 * e[2]) * lam + e[1]
-            step = E / El
-            lam -= step
-            if abs(step) <= abs(lam) * mpmath.eps * 8:
-                break
-        if not abs(lam - seed) <= 1e-6 * abs(seed) + 1e-300:
-            # Newton left the k-th root (very close branches): take all roots, sorted
-            roots = sorted(mpmath.re(r) for r in mpmath.polyroots(e[::-1], maxsteps=200, extraprec=200))
-            lam = roots[k - 1]
-        return lam, e
-
-    def H(p):
-        lam, e = lam_k(p)
-        ed = gen.modal_cubic_dp(p, *P)
-        Ep = (ed[2] * lam + ed[1]) * lam + ed[0]
-        El = (3 * e[3] * lam + 2 * e[2]) * lam + e[1]
-        return p * Ep + 2 * lam * El
-
+    ev = _ModalMP(params, k)
     with mpmath.workdps(digits + 15):
-        P = params.as_tuple(lambda f: mpmath.mpf(f.numerator) / f.denominator)
-        p0 = _illinois(H, mpmath.mpf(a), mpmath.mpf(b), mpmath.mpf(10) ** (-(digits + 10)))
-        lam, _ = lam_k(p0)
+        p0 = _illinois(ev.H, mpmath.mpf(a), mpmath.mpf(b), mpmath.mpf(10) ** (-(digits + 10)))
+        lam, _ = ev.lam(p0)
         alpha = mpmath.sqrt(lam) / p0
     with mpmath.workdps(digits):
         return +alpha, +p0
