@@ -394,7 +394,7 @@ def _eliminant(X: list, dX: list) -> flint.fmpq_poly:
     return flint.fmpq_poly(coeffs)
 
 
-def _build_system(params: TrackParams) -> _System:
+def _build_system(params: TrackParams, *, force_field_gcd: bool = False) -> _System:
     X = _F_rows(params)
     dX = _x_derivative(X)
     ddX = _x_derivative(dX)
@@ -426,7 +426,7 @@ def _build_system(params: TrackParams) -> _System:
             if G.degree() > 0 and r > 0:
                 sources.append(("rational", (r, G)))
             continue
-        leads_ok = generic_ok and e == 1 and all(not (el[-1] % g).is_zero() for el in chain[1:])
+        leads_ok = not force_field_gcd and generic_ok and e == 1 and all(not (el[-1] % g).is_zero() for el in chain[1:])
         if leads_ok:
             info.append((g.degree(), e, "generic"))
             sources.append(("generic", (g, last[1], last[0])))
@@ -551,7 +551,10 @@ def _arb_fraction_bounds(x: flint.arb) -> tuple[Fraction, Fraction]:
 
 def _certified_decimal(x: flint.arb, digits: int):
     """(mpf, err) of x correctly rounded to ``digits`` significant digits, or None if the ball
-    straddles a rounding boundary (then more precision is needed)."""
+    straddles a rounding boundary (then more precision is needed).
+
+    The mpf is the decimal at ``digits·log2(10) + 10`` bits; ``err`` bounds |x − mpf| for every
+    x in the ball (it includes that binary rounding)."""
     lo, hi = _arb_fraction_bounds(x)
     if lo <= 0:
         return None
@@ -559,11 +562,12 @@ def _certified_decimal(x: flint.arb, digits: int):
     nh, eh = _round_sig(hi, digits)
     if (nl, el) != (nh, eh):
         return None
-    dec = Fraction(nl) * Fraction(10) ** el
-    err = max(hi - dec, dec - lo)
     bits = int(math.ceil(digits * _LOG2_10)) + 10
     with mpmath.workprec(bits):
         val = mpmath.mpf(f"{nl}e{el}")
+    man, exp = val.man_exp
+    vf = Fraction(int(man)) * Fraction(2) ** int(exp)   # the binary value actually returned
+    err = max(hi - vf, vf - lo)
     with mpmath.workprec(64):
         err_m = mpmath.mpf(err.numerator) / err.denominator * (1 + mpmath.mpf(2) ** -50)
     return val, err_m
@@ -628,7 +632,8 @@ def _check_structure(res: list, params: TrackParams, method: str) -> None:
                 f"end behaviour (module docstring) for {params}; details: {details['pairs']}", details)
 
 
-def critical_velocities(params: TrackParams, digits: int = 30, *, max_prec: int | None = None) -> ResonanceTable:
+def critical_velocities(params: TrackParams, digits: int = 30, *, max_prec: int | None = None,
+                        _force_field_gcd: bool = False) -> ResonanceTable:
     """Exact critical velocities of a moving force: the double real roots of d3st (Sec. 3.3).
 
     Damping in ``params`` is ignored: the resonances are those of the undamped steady state
@@ -673,7 +678,7 @@ def critical_velocities(params: TrackParams, digits: int = 30, *, max_prec: int 
     params = _check_params(params)
     digits = _check_digits(digits)
     _require_static_stability(params)
-    S = _build_system(params)
+    S = _build_system(params, force_field_gcd=_force_field_gcd)
     need = int(math.ceil(digits * _LOG2_10))
     prec = need + 64
     cap = max_prec if max_prec is not None else 64 * digits + 4096
