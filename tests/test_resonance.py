@@ -148,17 +148,18 @@ def test_close_pair_resolved_and_confirmed_by_modal_route():
 
 
 def test_very_close_pair_needs_more_precision():
-    # CV1/FCV equal to ~40 digits: the ordering is certified by disjoint enclosures even
-    # though the 30-digit values coincide; kinds still alternate.
+    # CV1/FCV equal to ~66 digits: the 30-digit values coincide, but the working precision is
+    # raised until the enclosures are disjoint, so the ordering and the kinds are certified.
     P = _bisect_merge(TrackParams.preset("case1"), Fraction(5), Fraction(7), 140)
     exact = ts.critical_velocities(P, 30)
     assert [r.kind for r in exact] == ["CV", "FCV", "CV", "FCV", "CV"]
-    assert exact[0].alpha <= exact[1].alpha
-    hi = ts.critical_velocities(P, 80)
-    with mpmath.workdps(100):
-        gap = (hi[1].alpha - hi[0].alpha) / hi[0].alpha
-    assert 0 < gap < mpmath.mpf(10) ** -30
+    assert exact[0].alpha == exact[1].alpha           # equal to 30 digits …
+    assert exact.prec > int(30 * 3.33) + 64           # … separated at a higher precision
     assert exact[0].p < exact[1].p
+    hi = ts.critical_velocities(P, 100)
+    with mpmath.workdps(120):
+        gap = (hi[1].alpha - hi[0].alpha) / hi[0].alpha
+    assert mpmath.mpf(10) ** -80 < gap < mpmath.mpf(10) ** -50
 
 
 # -------------------------------------------------------------- modal picture
