@@ -897,7 +897,10 @@ def _illinois(f, a, b, rtol, maxiter: int = 2000):
     if fb == 0:
         return b
     if (fa > 0) == (fb > 0):
-        raise ArithmeticError("modal refinement: the bracket lost its sign change at high precision")
+        raise ArithmeticError(
+            "modal route: a bracket of a stationary point lost its sign change at higher precision "
+            "(a CV/FCV pair closer than the modal scan can resolve); use critical_velocities, "
+            "which certifies such pairs")
     side = 0
     for _ in range(maxiter):
         c = (a * fb - b * fa) / (fb - fa)
