@@ -100,5 +100,44 @@ def plot_dispersion(params: TrackParams, table: ResonanceTable | None = None, *,
     ax2.legend(fontsize=8, loc="best")
     for ax in (ax1, ax2):
         ax.grid(alpha=0.3)
+    _zoom_closest_pair(ax2, params, table, al_res, ps_res, log)
     fig.suptitle(title if title is not None else f"Dispersion diagram, {params}", fontsize=9)
     return fig
+
+
+def _zoom_closest_pair(ax, params, table, al_res, ps_res, log):
+    """Inset of panel (b) around the two resonances closest on the plot (if they overlap)."""
+    if len(table) < 2:
+        return
+    fig = ax.figure
+    fig.canvas.draw_idle()
+    to_axes = ax.transData + ax.transAxes.inverted()
+    xy = to_axes.transform(np.column_stack([ps_res, al_res]))
+    best, pair = np.inf, None
+    for i in range(len(xy)):
+        for j in range(i + 1, len(xy)):
+            d = float(np.hypot(*(xy[i] - xy[j])))
+            if d < best:
+                best, pair = d, (i, j)
+    if best > 0.04:
+        return
+    ax.legend(fontsize=7, loc="lower left")
+    i, j = pair
+    pc, ac = (ps_res[i] + ps_res[j]) / 2, (al_res[i] + al_res[j]) / 2
+    dp = max(abs(ps_res[i] - ps_res[j]), 1e-6 * pc) * 4
+    da = max(abs(al_res[i] - al_res[j]), 1e-6 * ac) * 4
+    ins = ax.inset_axes([0.52, 0.42, 0.45, 0.33])
+    pz = np.linspace(pc - dp, pc + dp, 400)
+    az = alpha_branches(params, pz)
+    for k in range(3):
+        ins.plot(pz, az[:, k], color=_BRANCH_COLORS[k], lw=1.2)
+    for idx in (i, j):
+        r = table[idx]
+        st = _KIND_STYLE[r.kind]
+        ins.plot([ps_res[idx]], [al_res[idx]], ls="none", ms=5, marker=st["marker"], color=st["color"],
+                 mfc=st["mfc"])
+    ins.set_xlim(pc - dp, pc + dp)
+    ins.set_ylim(ac - da, ac + da)
+    ins.tick_params(labelsize=6)
+    ins.set_title(f"zoom: {table[i].label} / {table[j].label}", fontsize=7)
+    ins.grid(alpha=0.3)
