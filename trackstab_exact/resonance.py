@@ -46,19 +46,19 @@ Write ``E(p, λ) = det(S(p) − λM) = e3 Π_k (λ − λ_k(p))`` with ``e3 = �
 3. *Counting roots.*  For fixed ``α`` let ``N(α)`` be the number of positive roots ``p̄`` of
    ``F(·, ᾱ)`` (intersections of the line ``ϖ = αp`` with the branches).  ``F`` has degree 4
    in ``p̄``, so ``N ≤ 4``.  ``N(0+) = 2`` (``ηs = 0``: one crossing each on branches 1, 2) or 1
-   (``ηs > 0``), ``N(∞) = 4``; ``N`` jumps by +2 at each CV (a tangency from below the
-   line's sweep: a minimum of some ``α_k``), by −2 at each FCV (a maximum), and by +1 at
-   ``α∞`` where the leading coefficient ``μs ᾱ (μb ᾱ − ηs)`` of ``F`` in ``p̄`` vanishes (a
-   root passes through ``p̄ = ∞``).  So ``#CV = #FCV + 1`` and, because ``N`` stays within
+   (``ηs > 0``), ``N(∞) = 4``; ``N`` jumps by +2 as ``α`` passes a local minimum of some
+   ``α_k`` (a CV), by −2 at a local maximum (an FCV), and by +1 at ``α∞`` where the leading
+   coefficient ``μs ᾱ (μb ᾱ − ηs)`` of ``F`` in ``p̄`` vanishes (a root passes through
+   ``p̄ = ∞``).  So ``#CV = #FCV + 1`` and, because ``N`` stays within
    {1, 3} below ``α∞`` and {2, 4} above it, the kinds alternate ``CV, FCV, CV, …`` when sorted
    by ``α``: there is an odd number of resonances, 1, 3, 5, …
 4. *At most five.*  The paper states the bound 5 (its Sec. 3.3 argument is for
    ``ηN = ηs = 0``).  The algebra here bounds the count only by the degree of the relevant
    factor of the resultant (10 for ``ηs = 0``, 12 for ``ηs > 0``; the two lines ``ᾱ = 0`` and
    ``μb ᾱ = ηs`` are the leading coefficient, double roots "at infinity"), and some positive
-   roots ``ᾱ`` belong to double roots with ``p̄ < 0`` (no resonance).  Over the benchmark's
-   random admissible parameter sets and the hypothesis samples of the tests no count other
-   than 1, 3, 5 occurred; :func:`critical_velocities` checks the count and the alternation
+   roots ``ᾱ`` belong to double roots with ``p̄ < 0`` (no resonance).  Over ~2 000 random
+   admissible parameter sets (Table 2 ranges, ηN in [−0.3, 0.3]; the benchmark's 100 and the
+   hypothesis samples of the tests among them) no count other than 1, 3, 5 occurred; :func:`critical_velocities` checks the count and the alternation
    and raises :class:`ResonanceCountError` with the details if either ever fails.
 
 Kind and branch at a certified point
