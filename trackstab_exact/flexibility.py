@@ -71,6 +71,9 @@ __all__ = [
 
 _LOG2_10 = math.log2(10)
 _EPS = np.finfo(float).eps
+_EPS_LD = float(np.finfo(np.longdouble).eps)
+#: numpy longdouble is wider than float64 here (x86 80-bit): used as the second float tier
+_HAVE_LD = _EPS_LD < 1e-17
 #: default cap of the working precision in precision mode (bits)
 DEFAULT_MAXPREC = 8192
 
@@ -109,6 +112,7 @@ class _Stats:
     float_points: int = 0
     fallback_points: int = 0
     continued_points: int = 0
+    longdouble_points: int = 0
     eig_points: int = 0
     precision_calls: int = 0
 
@@ -133,6 +137,8 @@ class FlexibilityInfo:
         A-posteriori relative error estimate of the float value of K per point (before fallback).
     fallback : ndarray of bool
         True where the point was recomputed in precision mode (``fallback_digits`` digits).
+    tier : ndarray of int8
+        1 float64, 2 longdouble (float64 estimate above rtol), 3 precision mode.
     min_im_margin : ndarray of float
         min_k |Im p_k| / (root error estimate) — how clearly the poles' sides were decided.
     cancellation : ndarray of float
@@ -145,6 +151,7 @@ class FlexibilityInfo:
     min_im_margin: np.ndarray
     cancellation: np.ndarray
     fallback_digits: int
+    tier: np.ndarray = None
 
     @property
     def n_fallback(self) -> int:
@@ -157,6 +164,25 @@ _POLY_NAMES = ("d3", "d2", "d3_dq", "d2_dq", "d3_dalpha", "d2_dalpha")
 
 def _fmpq(f: Fraction):
     return fmpq(f.numerator, f.denominator)
+
+
+def _to_real_dtype(x, dtype):
+    """An fmpq correctly rounded (to ~1 ulp) to a numpy float type (float64 or longdouble)."""
+    if x == 0:
+        return dtype(0)
+    if dtype is np.float64 or dtype is float:
+        return float(Fraction(int(x.p), int(x.q)))
+    with working_precision(192):
+        return dtype(arb(x).str(26, radius=False))
+
+
+def _to_complex_dtype(re, im, dtype):
+    if np.dtype(dtype) == np.dtype(complex):
+        return complex(_to_real_dtype(re, float), _to_real_dtype(im, float))
+    v = np.zeros((), dtype=np.clongdouble)
+    v.real = _to_real_dtype(re, np.longdouble)
+    v.imag = _to_real_dtype(im, np.longdouble)
+    return v[()]
 
 
 def _mpoly_to_table(entry, ctx):
@@ -209,17 +235,18 @@ class _Model:
         self._alpha_cache = {}
 
     # dense complex-float arrays A[k, iq, ja] for the float path
-    def dense(self, name):
-        A = self._dense.get(name)
+    def dense(self, name, dtype=complex):
+        key = (name, np.dtype(dtype).str)
+        A = self._dense.get(key)
         if A is None:
             tab = self.tables[name]
             nq = 1 + max((iq for row in tab for (iq, _ja) in row), default=0)
             na = 1 + max((ja for row in tab for (_iq, ja) in row), default=0)
-            A = np.zeros((len(tab), nq, na), dtype=complex)
+            A = np.zeros((len(tab), nq, na), dtype=dtype)
             for k, row in enumerate(tab):
                 for (iq, ja), (re, im) in row.items():
-                    A[k, iq, ja] = complex(float(re), float(im))
-            self._dense[name] = A
+                    A[k, iq, ja] = _to_complex_dtype(re, im, dtype)
+            self._dense[key] = A
         return A
 
     def alpha_polys(self, name, alpha: Fraction):
@@ -261,17 +288,17 @@ class _Model:
             self._alpha_cache[key] = out
         return out
 
-    def alpha_polys_float(self, name, alpha: Fraction):
-        """Complex-float array B[k, iq] (q-polynomial coefficients at fixed α)."""
-        key = (name, alpha, "f")
+    def alpha_polys_float(self, name, alpha: Fraction, dtype=complex):
+        """Complex-float array B[k, iq] (q-polynomial coefficients at fixed α), correctly rounded."""
+        key = (name, alpha, np.dtype(dtype).str)
         B = self._alpha_cache.get(key)
         if B is None:
             polys = self.alpha_polys(name, alpha)
             nq = max((len(c) for c in polys), default=1) or 1
-            B = np.zeros((len(polys), nq), dtype=complex)
+            B = np.zeros((len(polys), nq), dtype=dtype)
             for k, cs in enumerate(polys):
                 for iq, (re, im) in enumerate(cs):
-                    B[k, iq] = complex(float(re), float(im))
+                    B[k, iq] = _to_complex_dtype(re, im, dtype)
             self._alpha_cache[key] = B
         return B
 
@@ -774,17 +801,36 @@ def _flexibility_precision(model: _Model, alpha: Fraction, q: GaussianRational, 
 
 # ----------------------------------------------------------------------------- float core
 def _horner_cols(C, x):
-    """Σ_k C[..., k] x^k along the last axis (C shape (N, n+1), x shape (N,) or (N, m))."""
+    """Σ_k C[:, k] x^k (C shape (N, n+1); x shape (N,) or (N, m), evaluated row-wise)."""
     n = C.shape[-1] - 1
     if x.ndim == 2:
-        acc = np.broadcast_to(C[:, n:n + 1], x.shape).astype(complex)
+        acc = np.empty(x.shape, dtype=np.result_type(C, x))
+        acc[...] = C[:, n:n + 1]
         for k in range(n - 1, -1, -1):
-            acc = acc * x + C[:, k:k + 1]
+            acc *= x
+            acc += C[:, k:k + 1]
         return acc
-    acc = C[:, n].astype(complex)
+    acc = C[:, n].astype(np.result_type(C, x))
     for k in range(n - 1, -1, -1):
         acc = acc * x + C[:, k]
     return acc
+
+
+def _horner_d(C, x, nder=1):
+    """Row-wise value and the first ``nder`` (1 or 2) derivatives at x (N, m) in one pass."""
+    n = C.shape[-1] - 1
+    f = np.empty(x.shape, dtype=complex)
+    f[...] = C[:, n:n + 1]
+    d1 = np.zeros(x.shape, dtype=complex)
+    d2 = np.zeros(x.shape, dtype=complex) if nder > 1 else None
+    for k in range(n - 1, -1, -1):
+        if d2 is not None:
+            d2 = d2 * x + d1
+        d1 = d1 * x + f
+        f = f * x + C[:, k:k + 1]
+    if d2 is not None:
+        return f, d1, 2 * d2
+    return f, d1
 
 
 def _deriv_coeffs(C):
@@ -800,61 +846,116 @@ def _companion_roots(C):
     n = m - 1
     if n == 1:
         return (-C[:, 0] / C[:, 1])[:, None]
-    a = C[:, :n] / C[:, n:]
+    with np.errstate(all="ignore"):
+        a = C[:, :n] / C[:, n:]
     M = np.zeros((N, n, n), dtype=complex)
     M[:, 0, :] = -a[:, ::-1]
     idx = np.arange(n - 1)
     M[:, idx + 1, idx] = 1.0
-    return np.linalg.eigvals(M)
+    ok = np.isfinite(M).all(axis=(1, 2))
+    R = np.full((N, n), np.nan + 0j)
+    if ok.any():
+        R[ok] = np.linalg.eigvals(M[ok])
+    FLEXIBILITY_STATS.eig_points += int(N)
+    return R
 
 
-def _newton_polish(C, R, steps=2):
-    """A few simultaneous Newton steps on the roots R (N, n); returns (R, last |step|)."""
-    dC = _deriv_coeffs(C)
+def _newton_steps(C, R, iters):
+    """Simultaneous (independent) Newton steps on the roots R (N, n); returns (R, |last step|)."""
     step = np.zeros(R.shape)
-    for _ in range(steps):
-        f = _horner_cols(C, R)
-        df = _horner_cols(dC, R)
+    for _ in range(iters):
+        f, d = _horner_d(C, R)
         with np.errstate(all="ignore"):
-            d = f / df
-        d = np.where(np.isfinite(d), d, 0)
-        R = R - d
-        step = np.abs(d)
+            dz = f / d
+        dz = np.where(np.isfinite(dz), dz, 0)
+        R = R - dz
+        step = np.abs(dz)
     return R, step
 
 
-def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, rtol=1e-10, extra=None):
-    """Residue sums for a batch of equal-degree rows.
+def _continued_roots(C, order, block):
+    """Roots of the rows of C continued along ``order``: companion eigenvalues at every
+    ``block``-th point, then waves of Newton steps seeded by the previous point's roots."""
+    N, n1 = C.shape
+    Cs = C[order]
+    R = np.empty((N, n1 - 1), dtype=complex)
+    anchors = np.arange(0, N, block)
+    R[anchors] = _companion_roots(Cs[anchors])
+    for j in range(1, block):
+        pos = anchors + j
+        pos = pos[pos < N]
+        if pos.size == 0:
+            break
+        R[pos], _ = _newton_steps(Cs[pos], R[pos - 1], 2)
+    FLEXIBILITY_STATS.continued_points += int(N - anchors.size)
+    out = np.empty_like(R)
+    out[order] = R
+    return out
+
+
+def _root_quality(C, Cabs, R, eps=_EPS):
+    """One Newton polish step and per-root diagnostics: (R, err, sep, D1).
+
+    err: first-order root error bound (|f(p)| + 2nε Σ c̄_j |p|^j) / |f'(p)|, c̄_j bounding |c_j| plus
+    the coefficient's own evaluation error (Horner's rounding bound γ_2n ≈ 2nε), so the exact
+    root of the exact polynomial lies within about err of p;
+    sep: distance to the nearest other root.
+    """
+    n = C.shape[1] - 1
+    R, step = _newton_steps(C, R, 1)
+    f, D1 = _horner_d(C, R)
+    absR = np.abs(R)
+    scale = _horner_cols(Cabs, absR)
+    absD1 = np.abs(D1)
+    with np.errstate(all="ignore"):
+        err = (2 * n * eps * scale + np.abs(f)) / absD1
+    err = np.where(np.isfinite(err), err, np.inf)
+    if n > 1:
+        diff = np.abs(R[:, :, None] - R[:, None, :])
+        diff[:, np.arange(n), np.arange(n)] = np.inf
+        sep = diff.min(axis=2)
+    else:
+        sep = np.full(R.shape, np.inf)
+    return R, err, sep, D1
+
+
+def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, order=None, R0=None,
+                eps=_EPS):
+    """Residue sums for a batch of rows of equal degree (float mode).
 
     C (N, n+1): den coefficients, C[:, n] != 0; Cabs (N, n+1): upper bounds of the coefficient
-    rounding scale (|c| plus evaluation error); Nm (N, m+1) numerator coefficients.
-    ``extra`` = list of (Dv, Nv) coefficient arrays for parameter derivatives.
-    Returns (S, relerr, margin, cancel, extra_sums) where K = ±2πi S.
+    rounding scale (|c| plus evaluation error); Nm (N, m+1): numerator coefficients.
+    ``extra``: list of (Dv, Nv) coefficient arrays of parameter derivatives of den, num.
+    ``order``: a permutation along which neighbouring rows are close (enables root continuation).
+    ``R0``: starting roots (e.g. the float64 roots when C is clongdouble); ``eps``: unit roundoff.
+    Returns (S, relerr, margin, cancel, extra_sums, R) where K = ±2πi S (relerr = inf: do not
+    trust).
     """
     N, m1 = C.shape
     n = m1 - 1
-    R = _companion_roots(C)
-    R, step = _newton_polish(C, R, steps=2)
-    dC = _deriv_coeffs(C)
-    ddC = _deriv_coeffs(dC)
-    absR = np.abs(R)
-    scale = _horner_cols(Cabs.astype(complex), absR.astype(complex)).real
-    D1 = _horner_cols(dC, R)
-    absD1 = np.abs(D1)
-    with np.errstate(all="ignore"):
-        err = 8 * n * _EPS * scale / absD1 + 2 * step
-    err = np.where(np.isfinite(err), err, np.inf)
-    # pole separation: a root must be far from the others compared to its error
-    diff = np.abs(R[:, :, None] - R[:, None, :])
-    diff[:, np.arange(n), np.arange(n)] = np.inf
-    sep = diff.min(axis=2)
-    bad = (sep < 50 * err).any(axis=1)
+    if R0 is not None:
+        R, _ = _newton_steps(C, R0.astype(C.dtype), 2)
+        R, err, sep, D1 = _root_quality(C, Cabs, R, eps)
+    elif order is not None and N >= 256 and n >= 2:
+        block = int(np.clip(N // 2000, 8, 48))
+        R = _continued_roots(C, order, block)
+        R, err, sep, D1 = _root_quality(C, Cabs, R)
+        redo = ~((sep > 50 * err).all(axis=1) & (err < 1e-8 * (np.abs(R) + 1e-300)).all(axis=1))
+        if redo.any():
+            ri = np.nonzero(redo)[0]
+            R2, _ = _newton_steps(C[ri], _companion_roots(C[ri]), 1)
+            R2, e2, s2, D2_ = _root_quality(C[ri], Cabs[ri], R2)
+            R[ri], err[ri], sep[ri], D1[ri] = R2, e2, s2, D2_
+    else:
+        R, _ = _newton_steps(C, _companion_roots(C), 1)
+        R, err, sep, D1 = _root_quality(C, Cabs, R)
+    bad = ~np.isfinite(R).all(axis=1) | (sep < 50 * err).any(axis=1)
     im = R.imag
     with np.errstate(all="ignore"):
         margin_k = np.abs(im) / err
     up = im > 0
-    ambiguous = margin_k < 8
-    if radiation_dir is not None:
+    ambiguous = ~(margin_k >= 4)
+    if radiation_dir is not None and ambiguous.any():
         Deta = _horner_cols(radiation_dir, R)
         with np.errstate(all="ignore"):
             v = -Deta / D1
@@ -862,23 +963,22 @@ def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, rtol=1e-10, ex
         up = np.where(ambiguous & vdecided, v.imag > 0, up)
         ambiguous = ambiguous & ~vdecided
     bad |= ambiguous.any(axis=1)
-    margin = margin_k.min(axis=1)
+    margin = np.where(np.isfinite(margin_k), margin_k, 0).min(axis=1)
     sel = up if close_up else ~up
-    N0 = _horner_cols(Nm, R)
-    dNm = _deriv_coeffs(Nm)
-    N1 = _horner_cols(dNm, R)
-    D2 = _horner_cols(ddC, R)
+    _f, _d1, D2 = _horner_d(C, R, 2)
+    N0, N1 = _horner_d(Nm, R)
+    absR = np.abs(R)
+    absD1 = np.abs(D1)
     with np.errstate(all="ignore"):
         r = N0 / D1
-        if xi != 0:
-            E = np.exp(1j * xi * R)
-        else:
-            E = 1.0
-        t = r * E
-        dt = ((N1 * D1 - N0 * D2) / (D1 * D1)) * E + (1j * xi) * t
-        Nabs = np.abs(Nm)
-        nscale = _horner_cols(Nabs.astype(complex), absR.astype(complex)).real
-        terr = np.abs(dt) * err + 8 * n * _EPS * (nscale / absD1 + np.abs(N0) * scale / absD1 ** 2) * np.abs(E)
+        E = np.exp(1j * xi * R) if xi != 0 else None
+        t = r if E is None else r * E
+        dr = (N1 * D1 - N0 * D2) / (D1 * D1)
+        dt = dr if E is None else dr * E + (1j * xi) * t
+        nscale = _horner_cols(np.abs(Nm), absR)
+        scale = _horner_cols(Cabs, absR)
+        aE = 1.0 if E is None else np.abs(E)
+        terr = np.abs(dt) * err + 4 * n * eps * (nscale / absD1 + np.abs(N0) * scale / absD1 ** 2) * aE
     t = np.where(sel, t, 0)
     terr = np.where(sel, terr, 0)
     S = t.sum(axis=1)
@@ -886,62 +986,143 @@ def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, rtol=1e-10, ex
     with np.errstate(all="ignore"):
         tsum = np.abs(t).sum(axis=1)
         cancel = tsum / absS
-        rel = (terr.sum(axis=1) + 4 * n * _EPS * tsum) / absS
+        rel = (terr.sum(axis=1) + 4 * n * eps * tsum) / absS
     rel = np.where(np.isfinite(rel), rel, np.inf)
     rel = np.where(bad, np.inf, rel)
     extra_sums = []
     if extra:
-        D1sq = D1 * D1
+        with np.errstate(all="ignore"):
+            D1sq = D1 * D1
+            sens = err * (3.0 / sep + np.abs(D2 / D1) + abs(xi) + 1.0)
         for Dv, Nv in extra:
             with np.errstate(all="ignore"):
-                Dp = _horner_cols(Dv, R)
+                Dp, dDv = _horner_d(Dv, R)
                 dp = -Dp / D1
                 Np = _horner_cols(Nv, R)
-                dDv = _horner_cols(_deriv_coeffs(Dv), R)
-                dr = (Np + N1 * dp) / D1 - N0 * (dDv + D2 * dp) / D1sq
-                g = dr * E + t * (1j * xi) * dp if xi != 0 else dr
-                # error: linearized sensitivity of the term to the root error (relative, heuristic)
-                gerr = np.abs(g) * err * (3.0 / sep + np.abs(D2 / D1) + abs(xi) + 1.0)
+                g = (Np + N1 * dp) / D1 - N0 * (dDv + D2 * dp) / D1sq
+                if E is not None:
+                    g = g * E + t * (1j * xi) * dp
+                gerr = np.abs(g) * sens
             g = np.where(sel, g, 0)
             gerr = np.where(sel, gerr, 0)
             G = g.sum(axis=1)
             with np.errstate(all="ignore"):
-                grel = (gerr.sum(axis=1) + 4 * n * _EPS * np.abs(g).sum(axis=1)) / np.abs(G)
+                grel = (gerr.sum(axis=1) + 4 * n * eps * np.abs(g).sum(axis=1)) / np.abs(G)
             grel = np.where(np.isfinite(grel), grel, np.inf)
             rel = np.maximum(rel, grel)
             extra_sums.append(G)
-    return S, rel, margin, cancel, extra_sums
+    return S, rel, margin, cancel, extra_sums, R
 
 
 # ----------------------------------------------------------------------------- float mode
+def _powers(x, n):
+    """Columns x^0 .. x^(n-1) by repeated multiplication (shape (N, n))."""
+    V = np.empty((x.shape[0], n), dtype=x.dtype)
+    V[:, 0] = 1
+    for i in range(1, n):
+        V[:, i] = V[:, i - 1] * x
+    return V
+
+
 def _monomials(q, a, nq, na):
     """Per-point monomial table q^i α^j, shape (N, nq*na)."""
-    Vq = q[:, None] ** np.arange(nq)
-    Va = a[:, None] ** np.arange(na)
+    Vq = _powers(q, nq)
+    Va = _powers(a, na)
     return (Vq[:, :, None] * Va[:, None, :]).reshape(len(q), nq * na)
 
 
-def _float_coeffs(model, name, q, a, alpha_scalar):
-    """(C, Cabs): coefficients in p of ``name`` at each (q, α) point, and their rounding scale."""
+def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex):
+    """(C, Cabs): coefficients in p of ``name`` at each (q, α) point, and a bound of their
+    magnitude plus evaluation error (in the float type ``dtype``: complex or clongdouble)."""
+    eps = _EPS if np.dtype(dtype) == np.dtype(complex) else _EPS_LD
+    q = q.astype(dtype)
     if alpha_scalar is not None:
-        B = model.alpha_polys_float(name, alpha_scalar)  # (K, nq)
+        B = model.alpha_polys_float(name, alpha_scalar, dtype)  # (K, nq)
         nq = B.shape[1]
-        Vq = q[:, None] ** np.arange(nq)
+        Vq = _powers(q, nq)
         C = Vq @ B.T
-        Cabs = np.abs(C) + 4 * nq * _EPS * (np.abs(Vq) @ np.abs(B).T)
+        Cabs = np.abs(C) + 4 * nq * eps * (np.abs(Vq) @ np.abs(B).T)
         return C, Cabs
-    A = model.dense(name)  # (K, nq, na)
+    A = model.dense(name, dtype)  # (K, nq, na)
     K_, nq, na = A.shape
-    V = _monomials(q, a.astype(complex), nq, na)
+    V = _monomials(q, a.astype(dtype), nq, na)
     Af = A.reshape(K_, nq * na)
     C = V @ Af.T
-    Cabs = np.abs(C) + 4 * (nq + na) * _EPS * (np.abs(V) @ np.abs(Af).T)
+    Cabs = np.abs(C) + 4 * (nq + na) * eps * (np.abs(V) @ np.abs(Af).T)
     return C, Cabs
+
+
+def _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a, radiation,
+                dtype=complex, R0=None):
+    """Float evaluation of one group of points (equal exact p-degree of d3).
+
+    Returns (ok_rows, S, rel, margin, cancel, extra_sums, R) for the rows ``idx[ok_rows]``."""
+    eps = _EPS if np.dtype(dtype) == np.dtype(complex) else _EPS_LD
+    qg = q_arr[idx].astype(complex)
+    ag = alpha_arr[idx].astype(float)
+    C, Cabs = _float_coeffs(model, "d3", qg, ag, af, dtype)
+    Nm, _ = _float_coeffs(model, "d2", qg, ag, af, dtype)
+    if af is not None:
+        polys = model.alpha_polys("d3", af)
+        deg = len(polys) - 1
+        while deg >= 0 and not polys[deg]:
+            deg -= 1
+    else:
+        deg = C.shape[1] - 1
+    C = C[:, :deg + 1]
+    Cabs = Cabs[:, :deg + 1]
+    ok = np.nonzero(C[:, deg] != 0)[0]
+    extra = []
+    for flag, dn, nn in ((want_q, "d3_dq", "d2_dq"), (want_a, "d3_dalpha", "d2_dalpha")):
+        if flag:
+            Dv, _ = _float_coeffs(model, dn, qg, ag, af, dtype)
+            Nv, _ = _float_coeffs(model, nn, qg, ag, af, dtype)
+            extra.append((Dv[ok, :deg + 1], Nv[ok]))
+    rdir = None
+    if radiation:
+        Deta, _ = _float_coeffs(model, "d3_deta", qg, ag, af, dtype)
+        rdir = Deta[ok, :deg + 1]
+    order = None
+    if R0 is None:
+        qs = qg[ok]
+        keys = (qs.imag, qs.real) if af is not None else (qs.imag, qs.real, ag[ok])
+        order = np.lexsort(keys)
+    S, rel, margin, cancel, ex, R = _float_core(
+        C[ok], Cabs[ok], Nm[ok], xif, close_up, radiation_dir=rdir, extra=extra, order=order,
+        R0=None if R0 is None else R0[ok], eps=eps)
+    return ok, S, rel, margin, cancel, ex, R
+
+
+def _alpha_groups(model, alpha_arr):
+    """Index groups with a common exact p-degree of d3: (indices, exact α or None)."""
+    Npts = alpha_arr.size
+    ua = np.unique(alpha_arr)
+    if len(ua) <= 16:
+        return [(np.nonzero(alpha_arr == v)[0], Fraction(float(v))) for v in ua]
+    p = model.params
+    crit = []
+    for v in ua:
+        f = Fraction(float(v))
+        if f == 0 or p.mu_b * f * f == p.eta_s:
+            crit.append(v)
+    groups = []
+    mask_crit = np.isin(alpha_arr, crit) if crit else np.zeros(Npts, bool)
+    idx = np.nonzero(~mask_crit)[0]
+    if idx.size:
+        groups.append((idx, None))
+    for v in crit:
+        groups.append((np.nonzero(alpha_arr == v)[0], Fraction(float(v))))
+    return groups
 
 
 def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol, fallback_digits,
                        maxprec, progress):
-    """Vectorized float evaluation with automatic precision fallback; flat arrays in, flat out."""
+    """Vectorized float evaluation with automatic fallbacks; flat arrays in, flat arrays out.
+
+    Tier 1: float64 (roots continued along sorted q or companion eigenvalues).  Tier 2, for points
+    whose error estimate exceeds ``rtol``: the same in numpy longdouble (64-bit mantissa), Newton
+    steps seeded by the float64 roots.  Tier 3: precision mode (acb) at ``fallback_digits``.
+    """
     Npts = q_arr.size
     FLEXIBILITY_STATS.float_points += Npts
     want_q = derivative in (True, "both")
@@ -950,83 +1131,50 @@ def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol,
     dKq = np.zeros(Npts, dtype=complex) if want_q else None
     dKa = np.zeros(Npts, dtype=complex) if want_a else None
     rel = np.full(Npts, np.inf)
+    rel_final = np.full(Npts, np.inf)
     margin = np.zeros(Npts)
     cancel = np.ones(Npts)
+    tier = np.zeros(Npts, dtype=np.int8)
     close_up = xi >= 0
     xif = float(xi)
     sgn = (2j * np.pi) if close_up else (-2j * np.pi)
-    alpha_exact = {}
-    ua = np.unique(alpha_arr)
-    scalar = len(ua) == 1
-    # degree of d3 in p depends only on α: c8 = μs α² (μb α² − ηs) (exactly zero at α = 0 or μb α² = ηs)
-    groups = []
-    if scalar:
-        af = Fraction(float(ua[0]))
-        alpha_exact[float(ua[0])] = af
-        groups.append((np.arange(Npts), af))
-    else:
-        p = model.params
-        crit = []
-        for v in ua:
-            f = Fraction(float(v))
-            if f == 0 or p.mu_b * f * f == p.eta_s:
-                crit.append(v)
-        mask_crit = np.isin(alpha_arr, crit) if crit else np.zeros(Npts, bool)
-        idx = np.nonzero(~mask_crit)[0]
-        if idx.size:
-            groups.append((idx, None))
-        for v in crit:
-            groups.append((np.nonzero(alpha_arr == v)[0], Fraction(float(v))))
-    for idx, af in groups:
+    roots64 = {}
+
+    def store(gi, S, r_, ex, first):
+        K[gi] = sgn * S
+        j = 0
+        if want_q:
+            dKq[gi] = sgn * ex[j]
+            j += 1
+        if want_a:
+            dKa[gi] = sgn * ex[j]
+        rel_final[gi] = r_
+
+    for gnum, (idx, af) in enumerate(_alpha_groups(model, alpha_arr)):
         if idx.size == 0:
             continue
-        qg = q_arr[idx].astype(complex)
-        ag = alpha_arr[idx].astype(float)
-        C, Cabs = _float_coeffs(model, "d3", qg, ag, af)
-        Nm, _ = _float_coeffs(model, "d2", qg, ag, af)
-        # exact degree: trailing entries that vanish identically at this α
-        if af is not None:
-            polys = model.alpha_polys("d3", af)
-            deg = len(polys) - 1
-            while deg >= 0 and not polys[deg]:
-                deg -= 1
-        else:
-            deg = C.shape[1] - 1
-        C = C[:, :deg + 1]
-        Cabs = Cabs[:, :deg + 1]
-        lead0 = C[:, deg] == 0
-        ok = ~lead0
-        extra = []
-        if want_q:
-            Dq, _ = _float_coeffs(model, "d3_dq", qg, ag, af)
-            Nq, _ = _float_coeffs(model, "d2_dq", qg, ag, af)
-            extra.append((Dq[:, :deg + 1], Nq))
-        if want_a:
-            Da, _ = _float_coeffs(model, "d3_dalpha", qg, ag, af)
-            Na, _ = _float_coeffs(model, "d2_dalpha", qg, ag, af)
-            extra.append((Da[:, :deg + 1], Na))
-        rdir = None
-        if radiation:
-            Deta, _ = _float_coeffs(model, "d3_deta", qg, ag, af)
-            rdir = Deta[:, :deg + 1]
-        sub = np.nonzero(ok)[0]
-        if sub.size:
-            S, r_, m_, c_, ex = _float_core(
-                C[sub], Cabs[sub], Nm[sub], xif, close_up,
-                radiation_dir=None if rdir is None else rdir[sub], rtol=rtol,
-                extra=[(D[sub], Nn[sub]) for D, Nn in extra])
-            gi = idx[sub]
-            K[gi] = sgn * S
-            rel[gi] = r_
-            margin[gi] = m_
-            cancel[gi] = c_
-            j = 0
-            if want_q:
-                dKq[gi] = sgn * ex[j]
-                j += 1
-            if want_a:
-                dKa[gi] = sgn * ex[j]
-    fb = ~(rel <= rtol)
+        ok, S, r_, m_, c_, ex, R = _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up,
+                                               want_q, want_a, radiation)
+        gi = idx[ok]
+        store(gi, S, r_, ex, True)
+        rel[gi] = r_
+        margin[gi] = m_
+        cancel[gi] = c_
+        tier[gi] = 1
+        # tier 2: longdouble for the rows that failed
+        bad = np.nonzero(~(r_ <= rtol) & np.isfinite(R).all(axis=1))[0]
+        if bad.size and _HAVE_LD:
+            sub = gi[bad]
+            ok2, S2, r2, m2, c2, ex2, _R2 = _group_eval(model, sub, af, q_arr, alpha_arr, xif,
+                                                        close_up, want_q, want_a, radiation,
+                                                        dtype=np.clongdouble, R0=R[bad])
+            good = r2 <= rtol
+            g2 = sub[ok2][good]
+            store(g2, S2[good].astype(complex), r2[good],
+                  [e[good].astype(complex) for e in ex2], False)
+            tier[g2] = 2
+            FLEXIBILITY_STATS.longdouble_points += int(bad.size)
+    fb = ~(rel_final <= rtol)
     nfb = int(np.count_nonzero(fb))
     if nfb:
         FLEXIBILITY_STATS.fallback_points += nfb
@@ -1048,8 +1196,9 @@ def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol,
                     dKa[i] = complex(res[2].mid())
             else:
                 K[i] = complex(res.mid())
+            tier[i] = 3
     info = FlexibilityInfo(rel_error=rel, fallback=fb, min_im_margin=margin, cancellation=cancel,
-                           fallback_digits=fallback_digits)
+                           fallback_digits=fallback_digits, tier=tier)
     return K, dKq, dKa, info
 
 
@@ -1162,7 +1311,8 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
         info = dataclasses.replace(info, rel_error=info.rel_error.reshape(shape),
                                    fallback=info.fallback.reshape(shape),
                                    min_im_margin=info.min_im_margin.reshape(shape),
-                                   cancellation=info.cancellation.reshape(shape))
+                                   cancellation=info.cancellation.reshape(shape),
+                                   tier=info.tier.reshape(shape))
         return res, info
     return res
 
@@ -1267,7 +1417,7 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, maxprec
         if np.any(ndeg_rows[idx] > d - 2) and not (xi_f != 0 and np.all(ndeg_rows[idx] <= d - 1)):
             raise ValueError("deg num too large for deg den: the integral does not converge")
         Cd = C[idx, :d + 1]
-        S, _r, _m, _c, _ = _float_core(Cd, np.abs(Cd), Nm[idx], float(xi_f), close_up,
+        S, _r, _m, _c, _, _R = _float_core(Cd, np.abs(Cd), Nm[idx], float(xi_f), close_up,
                                        radiation_dir=None if Rd is None else Rd[idx, :d + 1])
         out[idx] = sgn * S
     if shape == ():
