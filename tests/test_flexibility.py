@@ -144,9 +144,13 @@ def test_float_matches_precision_or_falls_back(P, alpha, q):
     (K,), info = flexibility(P, np.array([alpha]), np.array([q]), return_info=True)
     ref = flexibility(P, Fraction(alpha), Fraction(q), digits=15)
     # binary floats are read exactly by the float path: compare at the same exact point
-    assert info.fallback[0] or info.rel_error[0] <= 1e-10
-    assert acb_close(K, ref.mid(), 1e-10) or info.fallback[0]
-    assert acb_close(K, ref.mid(), 1e-9)
+    assert info.tier[0] in (1, 2, 3)
+    assert info.fallback[0] == (info.tier[0] == 3)
+    # the estimate of the accepted tier is within tolerance, and the value agrees
+    assert info.rel_error[0] <= 1e-10
+    assert acb_close(K, ref.mid(), 1e-10)
+    if info.tier[0] == 1:
+        assert info.rel_error_float64[0] <= 1e-10
 
 
 def test_derivatives_vs_finite_differences():

@@ -134,7 +134,10 @@ class FlexibilityInfo:
     Attributes
     ----------
     rel_error : ndarray of float
-        A-posteriori relative error estimate of the float value of K per point (before fallback).
+        A-posteriori relative error estimate of the returned value per point (for tier 3 the
+        guaranteed 10^-fallback_digits).
+    rel_error_float64 : ndarray of float
+        The float64 (tier 1) estimate, before any fallback.
     fallback : ndarray of bool
         True where the point was recomputed in precision mode (``fallback_digits`` digits).
     tier : ndarray of int8
@@ -147,6 +150,7 @@ class FlexibilityInfo:
     """
 
     rel_error: np.ndarray
+    rel_error_float64: np.ndarray
     fallback: np.ndarray
     min_im_margin: np.ndarray
     cancellation: np.ndarray
@@ -819,15 +823,19 @@ def _horner_cols(C, x):
 def _horner_d(C, x, nder=1):
     """Row-wise value and the first ``nder`` (1 or 2) derivatives at x (N, m) in one pass."""
     n = C.shape[-1] - 1
-    f = np.empty(x.shape, dtype=complex)
+    dt = np.result_type(C, x)
+    f = np.empty(x.shape, dtype=dt)
     f[...] = C[:, n:n + 1]
-    d1 = np.zeros(x.shape, dtype=complex)
-    d2 = np.zeros(x.shape, dtype=complex) if nder > 1 else None
+    d1 = np.zeros(x.shape, dtype=dt)
+    d2 = np.zeros(x.shape, dtype=dt) if nder > 1 else None
     for k in range(n - 1, -1, -1):
         if d2 is not None:
-            d2 = d2 * x + d1
-        d1 = d1 * x + f
-        f = f * x + C[:, k:k + 1]
+            d2 *= x
+            d2 += d1
+        d1 *= x
+        d1 += f
+        f *= x
+        f += C[:, k:k + 1]
     if d2 is not None:
         return f, d1, 2 * d2
     return f, d1
@@ -886,37 +894,50 @@ def _continued_roots(C, order, block):
         pos = pos[pos < N]
         if pos.size == 0:
             break
-        R[pos], _ = _newton_steps(Cs[pos], R[pos - 1], 2)
+        R[pos], _ = _newton_steps(Cs[pos], R[pos - 1], 1)
     FLEXIBILITY_STATS.continued_points += int(N - anchors.size)
     out = np.empty_like(R)
     out[order] = R
     return out
 
 
-def _root_quality(C, Cabs, R, eps=_EPS):
-    """One Newton polish step and per-root diagnostics: (R, err, sep, D1).
+def _separation(R):
+    """Distance of each root to the nearest other root of its row (computed in float64)."""
+    N, n = R.shape
+    if n < 2:
+        return np.full(R.shape, np.inf)
+    Re = np.ascontiguousarray(R.real, dtype=float)
+    Im = np.ascontiguousarray(R.imag, dtype=float)
+    sep2 = np.full(R.shape, np.inf)
+    base = np.arange(n)
+    for j in range(1, n):
+        idx = (base + j) % n
+        dr = Re - Re[:, idx]
+        di = Im - Im[:, idx]
+        dr *= dr
+        di *= di
+        dr += di
+        np.minimum(sep2, dr, out=sep2)
+    return np.sqrt(sep2)
 
-    err: first-order root error bound (|f(p)| + 2nε Σ c̄_j |p|^j) / |f'(p)|, c̄_j bounding |c_j| plus
-    the coefficient's own evaluation error (Horner's rounding bound γ_2n ≈ 2nε), so the exact
-    root of the exact polynomial lies within about err of p;
-    sep: distance to the nearest other root.
+
+def _root_quality(C, Cabs, R, eps=_EPS):
+    """One Newton polish step, then per-root diagnostics at the polished roots.
+
+    Returns (R, err, sep, D1, D2): err is the first-order root error bound
+    (|f(p)| + 2nε Σ c̄_j |p|^j) / |f'(p)| with c̄_j bounding |c_j| plus the coefficient's own
+    evaluation error (Horner's rounding bound γ_2n ≈ 2nε): the exact root of the exact
+    polynomial lies within about err of p; sep the distance to the nearest other root; D1, D2
+    the first two derivatives of the polynomial at p.
     """
     n = C.shape[1] - 1
-    R, step = _newton_steps(C, R, 1)
-    f, D1 = _horner_d(C, R)
-    absR = np.abs(R)
-    scale = _horner_cols(Cabs, absR)
-    absD1 = np.abs(D1)
+    R, _step = _newton_steps(C, R, 1)
+    f, D1, D2 = _horner_d(C, R, 2)
+    scale = _horner_cols(Cabs, np.abs(R))
     with np.errstate(all="ignore"):
-        err = (2 * n * eps * scale + np.abs(f)) / absD1
+        err = (2 * n * eps * scale + np.abs(f)) / np.abs(D1)
     err = np.where(np.isfinite(err), err, np.inf)
-    if n > 1:
-        diff = np.abs(R[:, :, None] - R[:, None, :])
-        diff[:, np.arange(n), np.arange(n)] = np.inf
-        sep = diff.min(axis=2)
-    else:
-        sep = np.full(R.shape, np.inf)
-    return R, err, sep, D1
+    return R, err, _separation(R), D1, D2
 
 
 def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, order=None, R0=None,
@@ -934,21 +955,19 @@ def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, or
     N, m1 = C.shape
     n = m1 - 1
     if R0 is not None:
-        R, _ = _newton_steps(C, R0.astype(C.dtype), 2)
-        R, err, sep, D1 = _root_quality(C, Cabs, R, eps)
+        R, err, sep, D1, D2 = _root_quality(C, Cabs, R0.astype(C.dtype), eps)
     elif order is not None and N >= 256 and n >= 2:
-        block = int(np.clip(N // 2000, 8, 48))
+        block = 64 if N >= 4096 else (32 if N >= 1024 else 8)
         R = _continued_roots(C, order, block)
-        R, err, sep, D1 = _root_quality(C, Cabs, R)
+        R, err, sep, D1, D2 = _root_quality(C, Cabs, R, eps)
         redo = ~((sep > 50 * err).all(axis=1) & (err < 1e-8 * (np.abs(R) + 1e-300)).all(axis=1))
         if redo.any():
             ri = np.nonzero(redo)[0]
-            R2, _ = _newton_steps(C[ri], _companion_roots(C[ri]), 1)
-            R2, e2, s2, D2_ = _root_quality(C[ri], Cabs[ri], R2)
-            R[ri], err[ri], sep[ri], D1[ri] = R2, e2, s2, D2_
+            out = _root_quality(C[ri], Cabs[ri], _companion_roots(C[ri]), eps)
+            for arr, new in zip((R, err, sep, D1, D2), out):
+                arr[ri] = new
     else:
-        R, _ = _newton_steps(C, _companion_roots(C), 1)
-        R, err, sep, D1 = _root_quality(C, Cabs, R)
+        R, err, sep, D1, D2 = _root_quality(C, Cabs, _companion_roots(C), eps)
     bad = ~np.isfinite(R).all(axis=1) | (sep < 50 * err).any(axis=1)
     im = R.imag
     with np.errstate(all="ignore"):
@@ -965,7 +984,6 @@ def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, or
     bad |= ambiguous.any(axis=1)
     margin = np.where(np.isfinite(margin_k), margin_k, 0).min(axis=1)
     sel = up if close_up else ~up
-    _f, _d1, D2 = _horner_d(C, R, 2)
     N0, N1 = _horner_d(Nm, R)
     absR = np.abs(R)
     absD1 = np.abs(D1)
@@ -975,8 +993,8 @@ def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, or
         t = r if E is None else r * E
         dr = (N1 * D1 - N0 * D2) / (D1 * D1)
         dt = dr if E is None else dr * E + (1j * xi) * t
-        nscale = _horner_cols(np.abs(Nm), absR)
-        scale = _horner_cols(Cabs, absR)
+        nscale = _horner_cols(np.abs(Nm).astype(float), absR.astype(float))
+        scale = _horner_cols(Cabs.astype(float), absR.astype(float))
         aE = 1.0 if E is None else np.abs(E)
         terr = np.abs(dt) * err + 4 * n * eps * (nscale / absD1 + np.abs(N0) * scale / absD1 ** 2) * aE
     t = np.where(sel, t, 0)
@@ -1031,7 +1049,7 @@ def _monomials(q, a, nq, na):
     return (Vq[:, :, None] * Va[:, None, :]).reshape(len(q), nq * na)
 
 
-def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex):
+def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True):
     """(C, Cabs): coefficients in p of ``name`` at each (q, α) point, and a bound of their
     magnitude plus evaluation error (in the float type ``dtype``: complex or clongdouble)."""
     eps = _EPS if np.dtype(dtype) == np.dtype(complex) else _EPS_LD
@@ -1041,6 +1059,8 @@ def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex):
         nq = B.shape[1]
         Vq = _powers(q, nq)
         C = Vq @ B.T
+        if not want_abs:
+            return C, None
         Cabs = np.abs(C) + 4 * nq * eps * (np.abs(Vq) @ np.abs(B).T)
         return C, Cabs
     A = model.dense(name, dtype)  # (K, nq, na)
@@ -1048,49 +1068,75 @@ def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex):
     V = _monomials(q, a.astype(dtype), nq, na)
     Af = A.reshape(K_, nq * na)
     C = V @ Af.T
+    if not want_abs:
+        return C, None
     Cabs = np.abs(C) + 4 * (nq + na) * eps * (np.abs(V) @ np.abs(Af).T)
     return C, Cabs
 
 
+#: rows per chunk in float mode (keeps temporaries in cache)
+_CHUNK = 8192
+
+
 def _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a, radiation,
                 dtype=complex, R0=None):
-    """Float evaluation of one group of points (equal exact p-degree of d3).
+    """Float evaluation of one group of points (equal exact p-degree of d3), in chunks.
 
-    Returns (ok_rows, S, rel, margin, cancel, extra_sums, R) for the rows ``idx[ok_rows]``."""
+    Returns arrays aligned with ``idx``: (S, rel, margin, cancel, extra_sums, R); rows whose
+    leading coefficient vanishes in floating point get rel = inf.
+    """
     eps = _EPS if np.dtype(dtype) == np.dtype(complex) else _EPS_LD
+    M = idx.size
     qg = q_arr[idx].astype(complex)
     ag = alpha_arr[idx].astype(float)
-    C, Cabs = _float_coeffs(model, "d3", qg, ag, af, dtype)
-    Nm, _ = _float_coeffs(model, "d2", qg, ag, af, dtype)
     if af is not None:
         polys = model.alpha_polys("d3", af)
         deg = len(polys) - 1
         while deg >= 0 and not polys[deg]:
             deg -= 1
     else:
-        deg = C.shape[1] - 1
-    C = C[:, :deg + 1]
-    Cabs = Cabs[:, :deg + 1]
-    ok = np.nonzero(C[:, deg] != 0)[0]
-    extra = []
-    for flag, dn, nn in ((want_q, "d3_dq", "d2_dq"), (want_a, "d3_dalpha", "d2_dalpha")):
-        if flag:
-            Dv, _ = _float_coeffs(model, dn, qg, ag, af, dtype)
-            Nv, _ = _float_coeffs(model, nn, qg, ag, af, dtype)
-            extra.append((Dv[ok, :deg + 1], Nv[ok]))
-    rdir = None
-    if radiation:
-        Deta, _ = _float_coeffs(model, "d3_deta", qg, ag, af, dtype)
-        rdir = Deta[ok, :deg + 1]
-    order = None
+        deg = len(model.tables["d3"]) - 1
+    nex = int(want_q) + int(want_a)
+    S = np.zeros(M, dtype=complex)
+    rel = np.full(M, np.inf)
+    margin = np.zeros(M)
+    cancel = np.ones(M)
+    ex_all = [np.zeros(M, dtype=complex) for _ in range(nex)]
+    R_all = np.full((M, max(deg, 1)), np.nan + 0j)
     if R0 is None:
-        qs = qg[ok]
-        keys = (qs.imag, qs.real) if af is not None else (qs.imag, qs.real, ag[ok])
+        keys = (qg.imag, qg.real) if af is not None else (qg.imag, qg.real, ag)
         order = np.lexsort(keys)
-    S, rel, margin, cancel, ex, R = _float_core(
-        C[ok], Cabs[ok], Nm[ok], xif, close_up, radiation_dir=rdir, extra=extra, order=order,
-        R0=None if R0 is None else R0[ok], eps=eps)
-    return ok, S, rel, margin, cancel, ex, R
+    else:
+        order = np.arange(M)
+    for start in range(0, M, _CHUNK):
+        rows = order[start:start + _CHUNK]
+        qc, ac = qg[rows], ag[rows]
+        C, Cabs = _float_coeffs(model, "d3", qc, ac, af, dtype)
+        C = C[:, :deg + 1]
+        Cabs = Cabs[:, :deg + 1]
+        ok = np.nonzero(C[:, deg] != 0)[0]
+        if ok.size == 0:
+            continue
+        Nm, _ = _float_coeffs(model, "d2", qc[ok], ac[ok], af, dtype, want_abs=False)
+        extra = []
+        for flag, dn, nn in ((want_q, "d3_dq", "d2_dq"), (want_a, "d3_dalpha", "d2_dalpha")):
+            if flag:
+                Dv, _ = _float_coeffs(model, dn, qc[ok], ac[ok], af, dtype, want_abs=False)
+                Nv, _ = _float_coeffs(model, nn, qc[ok], ac[ok], af, dtype, want_abs=False)
+                extra.append((Dv[:, :deg + 1], Nv))
+        rdir = None
+        if radiation:
+            Deta, _ = _float_coeffs(model, "d3_deta", qc[ok], ac[ok], af, dtype, want_abs=False)
+            rdir = Deta[:, :deg + 1]
+        r = rows[ok]
+        S_, rel_, m_, c_, ex_, R_ = _float_core(
+            C[ok], Cabs[ok], Nm, xif, close_up, radiation_dir=rdir, extra=extra,
+            order=None if R0 is not None else np.arange(ok.size),
+            R0=None if R0 is None else R0[r], eps=eps)
+        S[r], rel[r], margin[r], cancel[r], R_all[r] = S_, rel_, m_, c_, R_
+        for a_, e_ in zip(ex_all, ex_):
+            a_[r] = e_
+    return S, rel, margin, cancel, ex_all, R_all
 
 
 def _alpha_groups(model, alpha_arr):
@@ -1153,26 +1199,23 @@ def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol,
     for gnum, (idx, af) in enumerate(_alpha_groups(model, alpha_arr)):
         if idx.size == 0:
             continue
-        ok, S, r_, m_, c_, ex, R = _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up,
-                                               want_q, want_a, radiation)
-        gi = idx[ok]
-        store(gi, S, r_, ex, True)
-        rel[gi] = r_
-        margin[gi] = m_
-        cancel[gi] = c_
-        tier[gi] = 1
-        # tier 2: longdouble for the rows that failed
+        S, r_, m_, c_, ex, R = _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up,
+                                           want_q, want_a, radiation)
+        store(idx, S, r_, ex, True)
+        rel[idx] = r_
+        margin[idx] = m_
+        cancel[idx] = c_
+        tier[idx] = 1
+        # tier 2: longdouble for the rows that failed (seeded by their float64 roots)
         bad = np.nonzero(~(r_ <= rtol) & np.isfinite(R).all(axis=1))[0]
         if bad.size and _HAVE_LD:
-            sub = gi[bad]
-            ok2, S2, r2, m2, c2, ex2, _R2 = _group_eval(model, sub, af, q_arr, alpha_arr, xif,
-                                                        close_up, want_q, want_a, radiation,
-                                                        dtype=np.clongdouble, R0=R[bad])
+            sub = idx[bad]
+            S2, r2, m2, c2, ex2, _R2 = _group_eval(model, sub, af, q_arr, alpha_arr, xif, close_up,
+                                                   want_q, want_a, radiation, dtype=np.clongdouble,
+                                                   R0=R[bad])
             good = r2 <= rtol
-            g2 = sub[ok2][good]
-            store(g2, S2[good].astype(complex), r2[good],
-                  [e[good].astype(complex) for e in ex2], False)
-            tier[g2] = 2
+            store(sub[good], S2[good], r2[good], [e[good] for e in ex2], False)
+            tier[sub[good]] = 2
             FLEXIBILITY_STATS.longdouble_points += int(bad.size)
     fb = ~(rel_final <= rtol)
     nfb = int(np.count_nonzero(fb))
@@ -1197,7 +1240,8 @@ def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol,
             else:
                 K[i] = complex(res.mid())
             tier[i] = 3
-    info = FlexibilityInfo(rel_error=rel, fallback=fb, min_im_margin=margin, cancellation=cancel,
+            rel_final[i] = 10.0 ** -fallback_digits
+    info = FlexibilityInfo(rel_error=rel_final, rel_error_float64=rel, fallback=fb, min_im_margin=margin, cancellation=cancel,
                            fallback_digits=fallback_digits, tier=tier)
     return K, dKq, dKa, info
 
@@ -1309,6 +1353,7 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
         res = shaped(K)
     if return_info:
         info = dataclasses.replace(info, rel_error=info.rel_error.reshape(shape),
+                                   rel_error_float64=info.rel_error_float64.reshape(shape),
                                    fallback=info.fallback.reshape(shape),
                                    min_im_margin=info.min_im_margin.reshape(shape),
                                    cancellation=info.cancellation.reshape(shape),
