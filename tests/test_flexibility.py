@@ -12,7 +12,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from strategies import track_params
-from trackstab_exact import TrackParams
+from trackstab_exact import GaussianRational, TrackParams
 from trackstab_exact import polynomials as gen
 from trackstab_exact.flexibility import (
     FLEXIBILITY_STATS,
@@ -204,3 +204,49 @@ def test_bad_input():
         flexibility(P, 0.5, 0.3, digits=0)
     with pytest.raises(ValueError, match="alpha"):
         flexibility(P, -0.5, 0.3, digits=10)
+
+
+def test_residue_integral_batch_and_fallback():
+    # batch: ∫ dp / ((p - a)(p - conj a)) for a = x + i y, y > 0 is π / y
+    y = np.array([1.0, 1e-3, 1e-9])
+    a = 0.3 + 1j * y
+    num = [1.0]
+    den = [a * np.conj(a), -(a + np.conj(a)), np.ones_like(y)]
+    FLEXIBILITY_STATS.reset()
+    v = residue_integral(num, den)
+    np.testing.assert_allclose(v[:2], np.pi / y[:2], rtol=1e-10)
+    # every value is the integral for the float coefficients read exactly (binary): at y = 1e-9
+    # 0.09 + y² rounds to 0.09, a different polynomial than the one meant
+    def exact(x):
+        x = complex(x)
+        return GaussianRational(Fraction(x.real), Fraction(x.imag))
+
+    for i in range(3):
+        ref = residue_integral([Fraction(1)], [exact(c[i]) for c in den], digits=20)
+        assert abs(v[i] - complex(ref.mid())) <= 1e-10 * abs(complex(ref.mid()))
+    # the last point (poles 1e-9 from the axis) is in reach of float64; the exact binary
+    # coefficients of a near-double real pair are not, and must be recomputed
+    b = 1e-13
+    den2 = [0.09 + b * b, -0.6, 1.0]  # roots 0.3 ± i b
+    FLEXIBILITY_STATS.reset()
+    v2 = residue_integral([1.0], den2)
+    ref = residue_integral([Fraction(x) for x in [1.0]], [Fraction(x) for x in den2], digits=20)
+    assert abs(v2 - complex(ref.mid())) <= 1e-10 * abs(complex(ref.mid()))
+    assert FLEXIBILITY_STATS.fallback_points == 1
+
+
+def test_residue_integral_radiation_rule():
+    # den = (p - 1.3 - iη)(p + 0.7 + iη) at η = 0, ∂den/∂η = -2i: the pole at 1.3 moves up,
+    # the one at -0.7 down, so the limit is 2πi / (1.3 + 0.7) = πi
+    den = ["-0.91", "-0.6", "1"]
+    with pytest.raises(PoleOnRealAxisError):
+        residue_integral([1], den, digits=15)
+    r = residue_integral([1], den, digits=20, radiation_dir=[-2j])
+    with working_precision(100):
+        assert abs(r - flint.acb(0, 1) * flint.arb.pi()) < flint.arb("1e-19")
+    rf = residue_integral([1], [-0.91, -0.6, 1], radiation_dir=[-2j])
+    assert abs(rf - 1j * np.pi) < 1e-13
+    # and it is the limit of small damping
+    eta = 1e-7
+    dd = [(-1.3 - 1j * eta) * (0.7 + 1j * eta), (-1.3 - 1j * eta) + (0.7 + 1j * eta), 1]
+    assert abs(residue_integral([1], dd) - 1j * np.pi) < 1e-6

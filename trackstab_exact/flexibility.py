@@ -692,6 +692,12 @@ def _exact_real(x, name, *, nonnegative=False, binary_float=False):
     return f
 
 
+def _gauss_binary(x) -> GaussianRational:
+    """A float/complex number read exactly as its binary value."""
+    c = complex(x)
+    return GaussianRational(Fraction(c.real), Fraction(c.imag))
+
+
 def _exact_complex(x, name, *, binary_float=False):
     if binary_float and isinstance(x, (float, complex, np.floating, np.complexfloating)):
         c = complex(x)
@@ -1362,7 +1368,8 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
     return res
 
 
-def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, maxprec=DEFAULT_MAXPREC):
+def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e-10,
+                     maxprec=DEFAULT_MAXPREC):
     """∫_{−∞}^{∞} num(p)/den(p) e^{ipξ} dp by residues at the zeros of ``den``.
 
     Parameters
@@ -1379,10 +1386,14 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, maxprec
         ∂den/∂η along a damping direction: a pole on the real axis goes to the side of
         Im(−∂_η den/∂_p den) > 0.  Without it such a pole raises :class:`PoleOnRealAxisError`.
 
+    rtol : float
+        Float mode: points whose a-posteriori error estimate exceeds ``rtol`` are recomputed in
+        precision mode, reading the float coefficients as exact binary numbers (the result is
+        then the integral for exactly those coefficients).
+
     Returns
     -------
-    complex, ndarray or acb.  Float mode does not fall back to precision (the coefficients
-    themselves are floats); its error estimate is available from :func:`flexibility` only.
+    complex, ndarray or acb.
     """
     xi_f = _exact_real(xi, "xi", binary_float=digits is None)
     if len(den) < 2:
@@ -1433,6 +1444,10 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, maxprec
 
         return _precision_loop(attempt, digits, maxprec)
     # float mode
+    rtol = float(rtol)
+    if not (0 < rtol < 1):
+        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
+    fallback_digits = max(4, int(math.ceil(-math.log10(rtol))) + 3)
     arrs = [np.asarray(c, dtype=complex) for c in list(num) + list(den)]
     if radiation_dir is not None:
         arrs += [np.asarray(c, dtype=complex) for c in radiation_dir]
@@ -1462,9 +1477,17 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, maxprec
         if np.any(ndeg_rows[idx] > d - 2) and not (xi_f != 0 and np.all(ndeg_rows[idx] <= d - 1)):
             raise ValueError("deg num too large for deg den: the integral does not converge")
         Cd = C[idx, :d + 1]
-        S, _r, _m, _c, _, _R = _float_core(Cd, np.abs(Cd), Nm[idx], float(xi_f), close_up,
-                                       radiation_dir=None if Rd is None else Rd[idx, :d + 1])
+        S, r_, _m, _c, _, _R = _float_core(Cd, np.abs(Cd), Nm[idx], float(xi_f), close_up,
+                                           radiation_dir=None if Rd is None else Rd[idx, :d + 1])
         out[idx] = sgn * S
+        # points whose estimate exceeds rtol: precision mode with the float coefficients as exact
+        for i in idx[~(r_ <= rtol)]:
+            FLEXIBILITY_STATS.fallback_points += 1
+            v = residue_integral(
+                [_gauss_binary(x) for x in Nm[i]], [_gauss_binary(x) for x in C[i, :d + 1]], xi_f,
+                digits=fallback_digits, maxprec=maxprec,
+                radiation_dir=None if Rd is None else [_gauss_binary(x) for x in Rd[i, :d + 1]])
+            out[i] = complex(v.mid())
     if shape == ():
         return complex(out[0])
     return out.reshape(shape)
