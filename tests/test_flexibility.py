@@ -250,3 +250,152 @@ def test_residue_integral_radiation_rule():
     eta = 1e-7
     dd = [(-1.3 - 1j * eta) * (0.7 + 1j * eta), (-1.3 - 1j * eta) + (0.7 + 1j * eta), 1]
     assert abs(residue_integral([1], dd) - 1j * np.pi) < 1e-6
+
+
+# --------------------------------------------------------------------------- ξ ≠ 0
+def quad_K_xi(params, alpha, q, xi, dps=25, L=40):
+    """Eq. 37 at ξ ≠ 0 by quadrature: [-L, L] in pieces of 1/2 and at the poles' real parts; the
+    tails |p| > L along vertical rays p = ±L ± it into the half plane where e^{ipξ} decays (no
+    poles beyond |Re p| = L), where the integrand decays exponentially."""
+    with mpmath.workdps(dps):
+        P = params.as_tuple(_mpf)
+        a = _mpf(Fraction(alpha))
+        qq = mpmath.mpc(_mpf(Fraction(q)))
+        c3 = [mpmath.mpc(c) for c in gen.d3(qq, a, *P)]
+        c2 = [mpmath.mpc(c) for c in gen.d2(qq, a, *P)]
+        x = _mpf(Fraction(xi))
+
+        def f(p):
+            return mpmath.polyval(c2[::-1], p) / mpmath.polyval(c3[::-1], p) * mpmath.expj(p * x)
+
+        rts = mpmath.polyroots(c3[::-1], maxsteps=400, extraprec=4 * dps)
+        assert all(abs(mpmath.re(r)) < L for r in rts)
+        grid = {mpmath.mpf(k) / 2 for k in range(-2 * L, 2 * L + 1)}
+        nodes = sorted({mpmath.re(r) for r in rts} | grid)
+        mid = mpmath.quad(f, nodes, maxdegree=10)
+        d = mpmath.j if x > 0 else -mpmath.j
+        tail_r = mpmath.quad(lambda t: f(L + d * t) * d, [0, 1, 10, mpmath.inf])
+        tail_l = -mpmath.quad(lambda t: f(-L + d * t) * d, [0, 1, 10, mpmath.inf])
+        return mid + tail_r + tail_l
+
+
+@pytest.mark.parametrize("xi", ["1.5", "-0.7"])
+def test_xi_nonzero_vs_quadrature(xi):
+    P = TrackParams.preset("case3").with_damping("1e-2")
+    K = flexibility(P, "0.46", "0.35", xi=xi, digits=20)
+    ref = quad_K_xi(P, "0.46", "0.35", xi)
+    assert acb_close(K, complex(ref), 1e-11)
+    Kf = flexibility(P, 0.46, 0.35, xi=float(xi))
+    assert abs(Kf - complex(K.mid())) <= 1e-10 * abs(complex(K.mid()))
+
+
+def test_xi_derivatives_vs_finite_differences():
+    P = TrackParams.preset("track")
+    a, q, xi = Fraction("0.9"), Fraction("0.4"), Fraction("0.8")
+    K, Kq, Ka = flexibility(P, a, q, xi=xi, digits=30, derivative="both")
+    h = Fraction(1, 10**15)
+    with working_precision(200):
+        hb = flint.arb(flint.fmpq(1, 10**15))
+        fq = (flexibility(P, a, q + h, xi=xi, digits=45) - flexibility(P, a, q - h, xi=xi, digits=45)) / (2 * hb)
+        fa = (flexibility(P, a + h, q, xi=xi, digits=45) - flexibility(P, a - h, q, xi=xi, digits=45)) / (2 * hb)
+        assert abs(fq - Kq) < 1e-20 * abs(Kq)
+        assert abs(fa - Ka) < 1e-20 * abs(Ka)
+    Kf, Kqf, Kaf = flexibility(P, 0.9, 0.4, xi=0.8, derivative="both")
+    assert abs(Kqf - complex(Kq.mid())) < 1e-9 * abs(complex(Kq.mid()))
+    assert abs(Kaf - complex(Ka.mid())) < 1e-9 * abs(complex(Ka.mid()))
+
+
+def test_xi_symmetry_and_decay():
+    # K(ξ, −q) = conj K(ξ, q) for real ξ, q; K decays with |ξ|
+    P = TrackParams.preset("case2").with_damping("1e-2")
+    for xi in (0.5, -2.0):
+        a = flexibility(P, 0.3, 0.8, xi=xi)
+        b = flexibility(P, 0.3, -0.8, xi=xi)
+        assert abs(b - np.conj(a)) < 1e-12 * abs(a)
+    # the slowest decay is e^(-ξ min Im p_k) with Im p_k ~ damping: here ~ 0.005
+    vals = [abs(flexibility(P, 0.3, 0.8, xi=x)) for x in (0.0, 1e3, 1e4)]
+    assert vals[2] < 1e-6 * vals[0]
+
+
+# --------------------------------------------------------------------------- degree drops
+def test_degree_drop_mu_b_alpha2_eq_eta_s():
+    # μb α² = ηs exactly: d3 has degree 7 (one pole went to infinity); K is continuous there
+    P = TrackParams.preset("track").with_(eta_s=4)  # μb = 16 → α = 1/2
+    a = Fraction(1, 2)
+    K = flexibility(P, a, "0.3", digits=25)
+    ref = quad_K(P, a, Fraction("0.3"), dps=35)
+    assert acb_close(K, complex(ref), 1e-20)
+    for d in (Fraction(1, 10**8), -Fraction(1, 10**8)):
+        Kd = flexibility(P, a + d, "0.3", digits=25)
+        assert acb_close(Kd, complex(K.mid()), 1e-6)
+    Kf = flexibility(P, np.array([0.5, 0.5 + 1e-9, 0.3]), 0.3)
+    assert abs(Kf[0] - complex(K.mid())) < 1e-10 * abs(complex(K.mid()))
+    assert abs(Kf[1] - complex(K.mid())) < 1e-6 * abs(complex(K.mid()))
+
+
+def test_degree_drop_alpha_zero():
+    P = TrackParams.preset("case4").with_damping("1e-2").with_(eta_s="0.5")
+    K = flexibility(P, 0, "0.2", digits=25)
+    ref = quad_K(P, 0, Fraction("0.2"), dps=35)
+    assert acb_close(K, complex(ref), 1e-20)
+    Kf = flexibility(P, 0.0, 0.2)
+    assert abs(Kf - complex(K.mid())) < 1e-10 * abs(complex(K.mid()))
+    Ks = flexibility(P, Fraction(1, 10**9), "0.2", digits=25)
+    assert acb_close(Ks, complex(K.mid()), 1e-6)
+
+
+# --------------------------------------------------------------------------- close poles
+def _track_double_root():
+    """(p0, α0) with d3st = ∂p d3st = 0 for the undamped track (Sec. 5.2: ≈ (1.456, 0.983))."""
+    P0 = TrackParams.preset("track").undamped_copy()
+    with mpmath.workdps(40):
+        Pm = P0.as_tuple(_mpf)
+
+        def F(p, a):
+            c = [mpmath.re(x) for x in gen.d3st(a, *Pm)]
+            dc = [k * c[k] for k in range(1, len(c))]
+            return mpmath.polyval(c[::-1], p), mpmath.polyval(dc[::-1], p)
+
+        p0, a0 = mpmath.findroot(F, (mpmath.mpf("1.456"), mpmath.mpf("0.983")))
+        return Fraction(mpmath.nstr(p0, 35)), Fraction(mpmath.nstr(a0, 35))
+
+
+def test_close_poles_near_double_root():
+    p0, a0 = _track_double_root()
+    assert abs(float(a0) - 0.983) < 5e-4 and abs(float(p0) - 1.456) < 5e-4
+    prev = None
+    for k in (2, 4, 6, 8, 10):
+        eta = Fraction(1, 10**k)
+        P = TrackParams.preset("track").undamped_copy().with_damping(eta)
+        for da in (Fraction(0), Fraction(1, 10**6)):
+            al = a0 + da
+            K30 = flexibility(P, al, 0, digits=30)
+            K60 = flexibility(P, al, 0, digits=60)
+            assert K30.rel_accuracy_bits() >= 30 * 3.32 and K30.overlaps(K60)
+            # float (exact binary α) against precision at the same α
+            (Kf,), info = flexibility(P, np.array([float(al)]), np.array([0.0]), return_info=True)
+            Kx = flexibility(P, Fraction(float(al)), 0, digits=20)
+            assert abs(Kf - complex(Kx.mid())) <= 1e-10 * abs(complex(Kx.mid()))
+            if da == 0:
+                # at the double root the poles split like √η, K grows like η^(-1/2)
+                cur = complex(K30.mid()) * float(eta) ** 0.5
+                if prev is not None and k >= 6:
+                    assert abs(cur - prev) < 1e-2 * abs(cur)
+                prev = cur
+    # a pair of poles near the double root, on opposite sides: small q next to resonance
+    P = TrackParams.preset("track").undamped_copy().with_damping("1e-10")
+    Kq = flexibility(P, a0, Fraction(1, 10**7), digits=40)
+    Kq2 = flexibility(P, a0, Fraction(1, 10**7), digits=80)
+    assert Kq.overlaps(Kq2) and Kq.rel_accuracy_bits() >= 40 * 3.32
+
+
+def test_radiation_float_matches_precision():
+    P = TrackParams.preset("case1")  # undamped
+    q = np.array([0.3, 0.7, 1.9])
+    Kf = flexibility(P, 0.5, q, radiation=True)
+    for i, qq in enumerate(q):
+        Kp = flexibility(P, Fraction(float(qq)), Fraction(1, 2), digits=15, radiation=True) if False else \
+            flexibility(P, Fraction(1, 2), Fraction(float(qq)), digits=15, radiation=True)
+        assert abs(Kf[i] - complex(Kp.mid())) <= 1e-10 * abs(complex(Kp.mid()))
+    with pytest.raises(PoleOnRealAxisError):
+        flexibility(P, 0.5, q)
