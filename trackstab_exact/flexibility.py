@@ -1039,20 +1039,17 @@ def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, or
 
 
 # ----------------------------------------------------------------------------- float mode
-def _powers(x, n):
-    """Columns x^0 .. x^(n-1) by repeated multiplication (shape (N, n))."""
-    V = np.empty((x.shape[0], n), dtype=x.dtype)
-    V[:, 0] = 1
-    for i in range(1, n):
-        V[:, i] = V[:, i - 1] * x
-    return V
-
-
-def _monomials(q, a, nq, na):
-    """Per-point monomial table q^i α^j, shape (N, nq*na)."""
-    Vq = _powers(q, nq)
-    Va = _powers(a, na)
-    return (Vq[:, :, None] * Va[:, None, :]).reshape(len(q), nq * na)
+def _horner_q(B, q):
+    """Rows Σ_i B[:, i] q^i for every q: (N, K) from B (K, nq) (Horner; no BLAS call, which
+    with a threaded BLAS costs more than it saves at these sizes)."""
+    nq = B.shape[1]
+    C = np.empty((q.shape[0], B.shape[0]), dtype=np.result_type(B, q))
+    C[...] = B[:, nq - 1]
+    qc = q[:, None]
+    for i in range(nq - 2, -1, -1):
+        C *= qc
+        C += B[:, i]
+    return C
 
 
 def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True):
@@ -1063,20 +1060,27 @@ def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True)
     if alpha_scalar is not None:
         B = model.alpha_polys_float(name, alpha_scalar, dtype)  # (K, nq)
         nq = B.shape[1]
-        Vq = _powers(q, nq)
-        C = Vq @ B.T
+        C = _horner_q(B, q)
         if not want_abs:
             return C, None
-        Cabs = np.abs(C) + 4 * nq * eps * (np.abs(Vq) @ np.abs(B).T)
+        Cabs = np.abs(C) + 4 * nq * eps * _horner_q(np.abs(B).astype(float), np.abs(q).astype(float))
         return C, Cabs
     A = model.dense(name, dtype)  # (K, nq, na)
     K_, nq, na = A.shape
-    V = _monomials(q, a.astype(dtype), nq, na)
-    Af = A.reshape(K_, nq * na)
-    C = V @ Af.T
+    a = a.astype(dtype)
+    C = _horner_q(A[:, :, na - 1], q)
+    for j in range(na - 2, -1, -1):
+        C *= a[:, None]
+        C += _horner_q(A[:, :, j], q)
     if not want_abs:
         return C, None
-    Cabs = np.abs(C) + 4 * (nq + na) * eps * (np.abs(V) @ np.abs(Af).T)
+    Aa = np.abs(A).astype(float)
+    qa, aa = np.abs(q).astype(float), np.abs(a).astype(float)
+    Ca = _horner_q(Aa[:, :, na - 1], qa)
+    for j in range(na - 2, -1, -1):
+        Ca *= aa[:, None]
+        Ca += _horner_q(Aa[:, :, j], qa)
+    Cabs = np.abs(C) + 4 * (nq + na) * eps * Ca
     return C, Cabs
 
 
