@@ -569,28 +569,40 @@ def _roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int
     """Certified root balls of ``den`` and their sides (+1 upper, −1 lower half plane).
 
     Float seeds (given, or numpy companion eigenvalues) are refined by point Newton steps where it
-    matters — roots on the side ``want`` (whose residues are summed) and roots near the real
-    axis — and all roots are then enclosed together by the Weierstrass inclusion discs
-    (:func:`_weierstrass_balls`); if those overlap, python-flint isolation plus Krawczyk
-    refinement is used instead.  A ball straddling the real axis: for a real polynomial it is
-    proved real (:func:`_real_root_proved`); then, or at ``maxprec``, the radiation rule decides
-    (sign of Im dp/dη = −∂_η den/∂_p den) or :class:`PoleOnRealAxisError` is raised; otherwise
-    the precision is raised.
+    matters — roots on the side ``want`` (whose residues are summed) and roots whose side the
+    first enclosure leaves open — and all roots are enclosed together by the Weierstrass
+    inclusion discs (:func:`_weierstrass_balls`); if those overlap, python-flint isolation plus
+    Krawczyk refinement is used instead.  A ball straddling the real axis: for a real polynomial
+    it is proved real (:func:`_real_root_proved`); then, or at ``maxprec``, the radiation rule
+    decides (sign of Im dp/dη = −∂_η den/∂_p den) or :class:`PoleOnRealAxisError` is raised;
+    otherwise the precision is raised.
     """
     dden = den.derivative()
+    n = den.degree()
     if seeds is None:
         seeds = _float_seeds(den)
     balls = None
-    if seeds is not None and len(seeds) == den.degree() and all(
+    if seeds is not None and len(seeds) == n and all(
             math.isfinite(complex(z).real) and math.isfinite(complex(z).imag) for z in seeds):
-        mids = []
-        for z in seeds:
-            z = complex(z)
-            m = acb(z)
-            if (z.imag > 0) == (want > 0) or abs(z.imag) <= 1e-6 * abs(z):
-                m = _newton_mid(den, dden, m, prec)
-            mids.append(m)
+        zs = [complex(z) for z in seeds]
+        mids = [acb(z) for z in zs]
+        refined = [False] * n
+        for i, z in enumerate(zs):
+            if (z.imag > 0) == (want > 0) and z.imag != 0:
+                mids[i] = _newton_mid(den, dden, mids[i], prec)
+                refined[i] = True
         balls = _weierstrass_balls(den, mids)
+        for _ in range(3):
+            if balls is None:
+                break
+            todo = [i for i, b in enumerate(balls) if not refined[i] and (
+                not (b.imag > 0 or b.imag < 0) or (b.imag > 0) == (want > 0))]
+            if not todo:
+                break
+            for i in todo:
+                mids[i] = _newton_mid(den, dden, mids[i], prec)
+                refined[i] = True
+            balls = _weierstrass_balls(den, mids)
     if balls is None:
         balls = [_refine_within(den, dden, b, prec) for b in _flint_isolate(den, prec)]
     sides = []

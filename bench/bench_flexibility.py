@@ -1,0 +1,116 @@
+"""Benchmark of K(ξ, q) (trackstab_exact.flexibility): evaluations per second.
+
+* float mode: arrays of 10⁴ and 10⁵ sorted q in [−5, 5] (one call each), per Table 3 case and
+  damping 1e-2 / 1e-10, with the tier counts (float64 / longdouble / precision fallback);
+* precision mode at 20, 30 and 50 digits: a loop of scalar calls over exact q in [−2.5, 2.5];
+* the naive route: mpmath.polyroots (dps = 30) + residues d2/d3' in mpmath, for a ratio.
+
+Wall-clock and CPU (process) time are both reported, with the load average: the machine is
+shared, so wall numbers are pessimistic.  Run: ``.venv/bin/python bench/run.py flexibility``
+(or ``FLEX_BENCH_QUICK=1`` for a short run).
+"""
+
+from __future__ import annotations
+
+import os
+import time
+from fractions import Fraction
+
+import mpmath
+import numpy as np
+
+from trackstab_exact import TrackParams
+from trackstab_exact import polynomials as gen
+from trackstab_exact.flexibility import FLEXIBILITY_STATS, flexibility
+
+CASES = {"case1": Fraction("0.5"), "case2": Fraction("0.3"), "case3": Fraction("0.46369"),
+         "case4": Fraction("0.4517")}
+DAMPINGS = ("1e-2", "1e-10")
+QUICK = bool(os.environ.get("FLEX_BENCH_QUICK"))
+
+
+def _timed(fn):
+    w, c = time.perf_counter(), time.process_time()
+    out = fn()
+    return out, time.perf_counter() - w, time.process_time() - c
+
+
+def _load() -> str:
+    try:
+        return "%.2f %.2f %.2f" % os.getloadavg()
+    except OSError:
+        return "?"
+
+
+def naive_K(params, alpha, q, dps=30):
+    """The naive route: mpmath polyroots of d3 and residues d2/d3' summed over Im p > 0."""
+    with mpmath.workdps(dps):
+        P = params.as_tuple(lambda f: mpmath.mpf(f.numerator) / f.denominator)
+        a = mpmath.mpf(alpha.numerator) / alpha.denominator
+        qq = mpmath.mpf(q.numerator) / q.denominator
+        c3 = [mpmath.mpc(c) for c in gen.d3(qq, a, *P)]
+        c2 = [mpmath.mpc(c) for c in gen.d2(qq, a, *P)]
+        while c3[-1] == 0:
+            c3.pop()
+        d3p = [k * c3[k] for k in range(1, len(c3))]
+        roots = mpmath.polyroots(c3[::-1], maxsteps=200, extraprec=2 * dps)
+        s = mpmath.mpc(0)
+        for p in roots:
+            if mpmath.im(p) > 0:
+                s += mpmath.polyval(c2[::-1], p) / mpmath.polyval(d3p[::-1], p)
+        return 2j * mpmath.pi * s
+
+
+def run():
+    rows_f, rows_p, rows_n = [], [], []
+    sizes = (10_000,) if QUICK else (10_000, 100_000)
+    nprec = 30 if QUICK else 200
+    nnaive = 5 if QUICK else 20
+    load0 = _load()
+    for case, alpha in CASES.items():
+        for eta in DAMPINGS:
+            P = TrackParams.preset(case).with_damping(eta)
+            flexibility(P, float(alpha), np.linspace(-5, 5, 50))  # warm the caches
+            for n in sizes:
+                q = np.linspace(-5, 5, n)
+                FLEXIBILITY_STATS.reset()
+                (K, info), w, c = _timed(lambda: flexibility(P, float(alpha), q, return_info=True))
+                t = np.bincount(info.tier.ravel(), minlength=4)
+                rows_f.append({"case": case, "damping": eta, "alpha": str(alpha), "N": n,
+                               "K/s wall": f"{n / w:,.0f}", "K/s cpu": f"{n / c:,.0f}",
+                               "float64": int(t[1]), "longdouble": int(t[2]),
+                               "precision fallback": int(t[3])})
+            qs = [Fraction(k, nprec) * 5 - Fraction(5, 2) for k in range(nprec)]
+            for digits in (20, 30, 50):
+                flexibility(P, alpha, qs[0], digits=digits)
+                _, w, c = _timed(lambda: [flexibility(P, alpha, qq, digits=digits) for qq in qs])
+                rows_p.append({"case": case, "damping": eta, "digits": digits, "N": nprec,
+                               "K/s wall": f"{nprec / w:,.0f}", "K/s cpu": f"{nprec / c:,.0f}"})
+            qn = qs[:: max(1, nprec // nnaive)][:nnaive]
+            _, w, c = _timed(lambda: [naive_K(P, alpha, qq) for qq in qn])
+            naive_rate = len(qn) / w
+            prec30 = float(next(r for r in rows_p[::-1] if r["digits"] == 30)["K/s wall"].replace(",", ""))
+            # agreement of the naive values with precision mode (30 digits)
+            dev = 0.0
+            for qq in qn[:3]:
+                kn = complex(naive_K(P, alpha, qq))
+                kp = complex(flexibility(P, alpha, qq, digits=30).mid())
+                dev = max(dev, abs(kn - kp) / abs(kp))
+            rows_n.append({"case": case, "damping": eta, "N": len(qn),
+                           "naive K/s wall": f"{naive_rate:,.1f}",
+                           "precision(30)/naive": f"{prec30 / naive_rate:,.0f}x",
+                           "max rel dev naive vs acb": f"{dev:.1e}"})
+    note = f"load average before: {load0}, after: {_load()} (2 cores, shared)"
+    return [(f"flexibility float mode, q = linspace(-5, 5, N) [{note}]", rows_f),
+            ("flexibility precision mode (scalar calls, exact q in [-2.5, 2.5])", rows_p),
+            ("naive route: mpmath.polyroots (dps 30) + residues", rows_n)]
+
+
+if __name__ == "__main__":
+    import sys
+
+    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+    from run import print_table
+
+    for title, rows in run():
+        print_table(title, rows)
