@@ -89,6 +89,7 @@ __all__ = [
     "DDecomposition",
     "characteristic_root",
     "contact_growth_rates",
+    "green_stability_limit",
     "GrowthRateTable",
     "green_kernel",
     "GreenKernel",
@@ -670,7 +671,7 @@ def _zc_samples(params, a_ex, model, q, eta_M, kc, rtol=1e-10):
 
 
 def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None,
-                    max_points: int = 400_000, progress: bool = False) -> DDecomposition:
+                    max_points: int = 400_000, rtol: float = 1e-9, progress: bool = False) -> DDecomposition:
     """D-decomposition of the moving mass (Sec. 4.1): the curve Z(α, ±iq) and the verdict.
 
     Parameters
@@ -687,6 +688,8 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
         Shift of the second, 'unstable-side' curve Z(α, ζ + iq) (default: 2 % of the largest
         damping ratio, at least 1e-4).
     max_points : cap on the number of samples (ValueError beyond).
+    rtol : relative accuracy of Z at the samples (float path; doubtful points are recomputed in
+        ball arithmetic).
     progress : tqdm bar over the samples.
 
     Returns
@@ -755,7 +758,7 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
     from tqdm import tqdm
     bar = tqdm(desc="D-decomposition", unit="pt", disable=not progress, leave=False)
     q = np.unique(base)
-    z, wid = _zc_samples(params, a_ex, model, q, eMf, kcf)
+    z, wid = _zc_samples(params, a_ex, model, q, eMf, kcf, rtol)
     bar.update(q.size)
     for _round in range(400):
         if q_max is None:
@@ -764,7 +767,7 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
                 if q[-1] > 1e7:
                     raise ValueError("d_decomposition: no asymptotic regime of Z up to q = 1e7")
                 new = np.geomspace(q[-1], 4 * q[-1], 40)[1:]
-                zn, wn = _zc_samples(params, a_ex, model, new, eMf, kcf)
+                zn, wn = _zc_samples(params, a_ex, model, new, eMf, kcf, rtol)
                 q = np.concatenate([q, new])
                 z = np.concatenate([z, zn])
                 wid = np.concatenate([wid, wn])
@@ -781,7 +784,7 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
         if q.size + mids.size > max_points:
             raise ValueError(f"d_decomposition: more than max_points={max_points} samples needed "
                              "(damping too small for the resolution requested?)")
-        zm, wm = _zc_samples(params, a_ex, model, mids, eMf, kcf)
+        zm, wm = _zc_samples(params, a_ex, model, mids, eMf, kcf, rtol)
         q = np.concatenate([q, mids])
         z = np.concatenate([z, zm])
         wid = np.concatenate([wid, wm])
@@ -831,30 +834,27 @@ def _sum_scalar(params, a_ex, qbar: complex) -> complex:
         z, _, _ = _newton(h, z, 6)
         sel = z.real > 0
     else:
-        h0 = model.h(np.array([1j * qbar.imag]))
+        start = 1j * qbar.imag
+        h0 = model.h(np.array([start]))
         z = _eig_roots(h0)
         z, _, _ = _newton(h0, z, 6)
         sel = z.real > 0
-        nstep = 16
-        while True:
-            ok = True
-            zz = z.copy()
-            for t in np.linspace(0, 1, nstep + 1)[1:]:
-                ht = model.h(np.array([1j * qbar.imag + t * qbar.real]))
-                zn, conv, _ = _newton(ht, zz.copy(), 30)
-                d = np.abs(zn[0][:, None] - zn[0][None, :])
-                np.fill_diagonal(d, np.inf)
-                moved = np.abs(zn - zz).max()
-                if not conv.all() or d.min() < 4 * moved:
-                    ok = False
-                    break
-                zz = zn
-            if ok:
-                z = zz
-                break
-            nstep *= 4
-            if nstep > 4096:
-                raise ValueError("root continuation failed (a branch point of S near the path)")
+        # follow the roots from q̄ = i Im q̄ to q̄ with adaptive steps in t ∈ [0, 1]
+        t, dt_ = 0.0, 1.0 / 16
+        while t < 1.0:
+            tn = min(1.0, t + dt_)
+            ht = model.h(np.array([start + tn * qbar.real]))
+            zn, conv, _ = _newton(ht, z.copy(), 30)
+            dprev = np.abs(z[0][:, None] - z[0][None, :])
+            np.fill_diagonal(dprev, np.inf)
+            moved = np.abs(zn[0] - z[0])
+            if conv.all() and np.all(moved < 0.3 * dprev.min(axis=1)):
+                z, t = zn, tn
+                dt_ = min(2 * dt_, 1.0 / 4)
+            else:
+                dt_ /= 2
+                if dt_ < 1e-9:
+                    raise ValueError("root continuation failed (a branch point of S near the path)")
     _, dH = _horner(h, z)
     Rv, _ = _horner(r, z)
     return complex(np.where(sel, Rv / dH, 0).sum())
@@ -896,6 +896,40 @@ def characteristic_root(params, alpha, eta_M, q0, *, kappa_c=None, tol: float = 
     if abs(f1) < 1e-9:
         return complex(x1)
     raise ValueError(f"characteristic_root: no convergence from q0 = {q0} (last |f| = {abs(f1):.3g})")
+
+
+def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, tol: float = 1e-15) -> tuple[float, complex]:
+    """The velocity ratio α in [alpha_lo, alpha_hi] where the critical root crosses the real axis.
+
+    Secant iteration on Im q_M(α) = 0, q_M from :func:`characteristic_root` started at the
+    D-decomposition's closest approach to (1, 0) at each α (at low damping q_M sits in a
+    feature of Z about as wide as the damping, so it is not continued blindly in α).  Green's
+    route only: a stability limit independent of the instability lines of
+    :mod:`trackstab_exact.instability`.  ``alpha_lo``/``alpha_hi`` must bracket the limit
+    (e.g. a stable and an unstable verdict of :func:`d_decomposition`).
+    Returns (α_limit, q_M) as floats.
+    """
+    params = _check_params(params)
+    a0 = float(_alpha_exact(alpha_lo))
+    a1 = float(_alpha_exact(alpha_hi))
+    if not a0 < a1:
+        raise ValueError(f"need alpha_lo < alpha_hi, got {alpha_lo!r}, {alpha_hi!r}")
+
+    def root(a):
+        return characteristic_root(params, a, eta_M, d_decomposition(params, a, eta_M).closest_q)
+
+    r0, r1 = root(a0), root(a1)
+    f0, f1 = r0.imag, r1.imag
+    if f0 * f1 > 0:
+        raise ValueError(f"Im q_M has the same sign at both ends ({f0:.3g}, {f1:.3g}): not a bracket")
+    for _ in range(60):
+        a2 = a1 - f1 * (a1 - a0) / (f1 - f0)
+        r2 = root(a2)
+        a0, f0 = a1, f1
+        a1, f1, r1 = a2, r2.imag, r2
+        if abs(a1 - a0) <= tol * abs(a1) or f1 == 0:
+            return float(a1), complex(r1)
+    raise ValueError("green_stability_limit: no convergence")
 
 
 @dataclass(frozen=True)
@@ -1012,6 +1046,7 @@ _C_SING = 1.0          # shift c of the subtracted singular part (1/8)(q̄ + c)^
 _GL_X, _GL_W = np.polynomial.legendre.leggauss(24)
 _CQ_RHO_DIGITS = 13.0  # ρ^N = 10^-13 for the convolution-quadrature circle
 _LINE_DAMPING = 28.0   # a·NΔτ for the Bromwich line of the product-integration weights
+_KERNEL_SUM_RTOL = 1e-8  # precision-fallback threshold of the Green's sums in the kernel
 
 
 def _g_sing(t):
@@ -1131,7 +1166,7 @@ def green_kernel(params, alpha, dtau, n_steps, *, weights: str = "cq", n_fft=Non
         qb = ((1 - zeta) + 0.5 * (1 - zeta) ** 2) / dt
 
         def f(j):
-            return -_sum_float(params, a_ex, qb[j], rtol)[0]
+            return -_sum_float(params, a_ex, qb[j], max(rtol, _KERNEL_SUM_RTOL))[0]
 
         G, count = _path_values(f, M, rtol, progress=bar)
         om = np.fft.irfft(np.conj(G), n=N)[: n + 2] * rho ** (-k.astype(float))
@@ -1161,7 +1196,7 @@ def _line_samples(params, a_ex, dt, n, N, rtol, bar, hat=False):
     qb = a + 1j * np.arange(M) * (2 * np.pi / period)
 
     def f(j):
-        return -_sum_float(params, a_ex, qb[j], rtol)[0]
+        return -_sum_float(params, a_ex, qb[j], max(rtol, _KERNEL_SUM_RTOL))[0]
 
     G, count = _path_values(f, M, rtol, progress=bar)
     Gs = 0.125 * (qb + _C_SING) ** -1.5
