@@ -113,6 +113,7 @@ class _Stats:
     fallback_points: int = 0
     continued_points: int = 0
     longdouble_points: int = 0
+    shifted_points: int = 0
     eig_points: int = 0
     precision_calls: int = 0
 
@@ -275,6 +276,51 @@ class _Model:
                 self._alpha_cache.clear()
             self._alpha_cache[key] = out
         return out
+
+    def shifted_polys(self, name, alpha: Fraction):
+        """Exact coefficients of ``name`` in the variable x = p − q/α (α ≠ 0) as polynomials in q:
+        list over x-power j of list over q-power of (re, im).  Near s = q − αp = 0 (the poles
+        that cluster around p = q/α) this basis is far better conditioned than powers of p."""
+        key = (name, alpha, "shift")
+        out = self._alpha_cache.get(key)
+        if out is None:
+            if alpha == 0:
+                raise ValueError("the shifted basis needs alpha != 0")
+            ainv = 1 / _fmpq(alpha)
+            polys = self.alpha_polys(name, alpha)
+            n = len(polys) - 1
+            acc = [dict() for _ in range(n + 1)]
+            for k, cs in enumerate(polys):
+                for i, (re, im) in enumerate(cs):
+                    if re == 0 and im == 0:
+                        continue
+                    for j in range(k + 1):
+                        w = math.comb(k, j) * ainv ** (k - j)
+                        cell = acc[j].setdefault(i + k - j, [fmpq(0), fmpq(0)])
+                        cell[0] += re * w
+                        cell[1] += im * w
+            out = []
+            for d in acc:
+                nq = 1 + max(d, default=-1)
+                cs = [d.get(t, [fmpq(0), fmpq(0)]) for t in range(nq)]
+                while cs and cs[-1][0] == 0 and cs[-1][1] == 0:
+                    cs.pop()
+                out.append(cs)
+            self._alpha_cache[key] = out
+        return out
+
+    def shifted_polys_float(self, name, alpha: Fraction, dtype=complex):
+        key = (name, alpha, "shift", np.dtype(dtype).str)
+        B = self._alpha_cache.get(key)
+        if B is None:
+            polys = self.shifted_polys(name, alpha)
+            nq = max((len(c) for c in polys), default=1) or 1
+            B = np.zeros((len(polys), nq), dtype=dtype)
+            for k, cs in enumerate(polys):
+                for iq, (re, im) in enumerate(cs):
+                    B[k, iq] = _to_complex_dtype(re, im, dtype)
+            self._alpha_cache[key] = B
+        return B
 
     def alpha_polys_acb(self, name, alpha: Fraction, prec: int):
         """The q-polynomials at fixed α as acb_poly (or acb constants) at working precision ``prec``."""
@@ -939,36 +985,50 @@ def _separation(R):
     return np.sqrt(sep2)
 
 
-def _root_quality(C, Cabs, R, eps=_EPS):
-    """One Newton polish step, then per-root diagnostics at the polished roots.
+def _root_quality(C, Cabs, R, eps=_EPS, max_extra=3):
+    """Newton polish, then per-root diagnostics at the polished roots.
 
-    Returns (R, err, sep, D1, D2): err is the first-order root error bound
-    (|f(p)| + 2nε Σ c̄_j |p|^j) / |f'(p)| with c̄_j bounding |c_j| plus the coefficient's own
-    evaluation error (Horner's rounding bound γ_2n ≈ 2nε): the exact root of the exact
-    polynomial lies within about err of p; sep the distance to the nearest other root; D1, D2
-    the first two derivatives of the polynomial at p.
+    One Newton step for every row, and up to ``max_extra`` more for the rows whose residual
+    |f/f'| still exceeds ten times the rounding level.  Returns (R, err, sep, D1, D2): err is the
+    first-order root error bound (|f(p)| + 2nε Σ c̄_j |p|^j) / |f'(p)| with c̄_j bounding |c_j|
+    plus the coefficient's own evaluation error (Horner's rounding bound γ_2n ≈ 2nε): the exact
+    root of the exact polynomial lies within about err of p; sep the distance to the nearest
+    other root; D1, D2 the first two derivatives of the polynomial at p.
     """
     n = C.shape[1] - 1
     R, _step = _newton_steps(C, R, 1)
     f, D1, D2 = _horner_d(C, R, 2)
     scale = _horner_cols(Cabs, np.abs(R))
+    for _ in range(max_extra):
+        with np.errstate(all="ignore"):
+            resid = np.abs(f) > 20 * n * eps * scale
+        rows = np.nonzero(resid.any(axis=1) & np.isfinite(R).all(axis=1))[0]
+        if rows.size == 0:
+            break
+        Rr, _ = _newton_steps(C[rows], R[rows], 1)
+        R[rows] = Rr
+        f[rows], D1[rows], D2[rows] = _horner_d(C[rows], Rr, 2)
+        scale[rows] = _horner_cols(Cabs[rows], np.abs(Rr))
     with np.errstate(all="ignore"):
         err = (2 * n * eps * scale + np.abs(f)) / np.abs(D1)
     err = np.where(np.isfinite(err), err, np.inf)
     return R, err, _separation(R), D1, D2
 
 
-def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, order=None, R0=None,
-                eps=_EPS):
-    """Residue sums for a batch of rows of equal degree (float mode).
+def _float_terms(C, Cabs, Nm, xi, *, radiation_dir=None, extra=None, order=None, R0=None,
+                 eps=_EPS, shift=None):
+    """Per-root residue terms for a batch of rows of equal degree (float mode).
 
-    C (N, n+1): den coefficients, C[:, n] != 0; Cabs (N, n+1): upper bounds of the coefficient
-    rounding scale (|c| plus evaluation error); Nm (N, m+1): numerator coefficients.
-    ``extra``: list of (Dv, Nv) coefficient arrays of parameter derivatives of den, num.
-    ``order``: a permutation along which neighbouring rows are close (enables root continuation).
-    ``R0``: starting roots (e.g. the float64 roots when C is clongdouble); ``eps``: unit roundoff.
-    Returns (S, relerr, margin, cancel, extra_sums, R) where K = ±2πi S (relerr = inf: do not
-    trust).
+    C (N, n+1): den coefficients, C[:, n] != 0; Cabs (N, n+1): upper bounds of |c| plus the
+    coefficient's evaluation error; Nm (N, m+1): numerator coefficients; all in the variable
+    x = p − shift (``shift`` (N,) or None for x = p).  ``extra``: (Dv, Nv) coefficient arrays of
+    parameter derivatives of den and num (same variable).  ``order``: a permutation along which
+    neighbouring rows are close (root continuation); ``R0``: starting roots in x; ``eps``: unit
+    roundoff of the float type.
+
+    Returns a dict of (N, n) arrays: p (poles), err (error bound of p), sep, up / amb (side and
+    whether it is decided), t (residue d2/d3' e^{ipξ}), terr (its error bound), g / gerr (lists,
+    the derivative terms); terms are not yet restricted to the closing side.
     """
     N, m1 = C.shape
     n = m1 - 1
@@ -986,28 +1046,30 @@ def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, or
                 arr[ri] = new
     else:
         R, err, sep, D1, D2 = _root_quality(C, Cabs, _companion_roots(C), eps)
-    bad = ~np.isfinite(R).all(axis=1) | (sep < 50 * err).any(axis=1)
-    im = R.imag
+    if shift is not None:
+        u = shift.astype(C.dtype)[:, None]
+        p = R + u
+        err = err + 2 * eps * (np.abs(u) + np.abs(p))
+    else:
+        p = R
+    im = p.imag
     with np.errstate(all="ignore"):
         margin_k = np.abs(im) / err
     up = im > 0
-    ambiguous = ~(margin_k >= 4)
-    if radiation_dir is not None and ambiguous.any():
+    amb = ~(margin_k >= 4)
+    if radiation_dir is not None and amb.any():
         Deta = _horner_cols(radiation_dir, R)
         with np.errstate(all="ignore"):
             v = -Deta / D1
         vdecided = np.abs(v.imag) > 1e-6 * np.abs(v)
-        up = np.where(ambiguous & vdecided, v.imag > 0, up)
-        ambiguous = ambiguous & ~vdecided
-    bad |= ambiguous.any(axis=1)
-    margin = np.where(np.isfinite(margin_k), margin_k, 0).min(axis=1)
-    sel = up if close_up else ~up
+        up = np.where(amb & vdecided, v.imag > 0, up)
+        amb = amb & ~vdecided
     N0, N1 = _horner_d(Nm, R)
     absR = np.abs(R)
     absD1 = np.abs(D1)
     with np.errstate(all="ignore"):
         r = N0 / D1
-        E = np.exp(1j * xi * R) if xi != 0 else None
+        E = np.exp(1j * xi * p) if xi != 0 else None
         t = r if E is None else r * E
         dr = (N1 * D1 - N0 * D2) / (D1 * D1)
         dt = dr if E is None else dr * E + (1j * xi) * t
@@ -1015,17 +1077,7 @@ def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, or
         scale = _horner_cols(Cabs.astype(float), absR.astype(float))
         aE = 1.0 if E is None else np.abs(E)
         terr = np.abs(dt) * err + 4 * n * eps * (nscale / absD1 + np.abs(N0) * scale / absD1 ** 2) * aE
-    t = np.where(sel, t, 0)
-    terr = np.where(sel, terr, 0)
-    S = t.sum(axis=1)
-    absS = np.abs(S)
-    with np.errstate(all="ignore"):
-        tsum = np.abs(t).sum(axis=1)
-        cancel = tsum / absS
-        rel = (terr.sum(axis=1) + 4 * n * eps * tsum) / absS
-    rel = np.where(np.isfinite(rel), rel, np.inf)
-    rel = np.where(bad, np.inf, rel)
-    extra_sums = []
+    gs, gerrs = [], []
     if extra:
         with np.errstate(all="ignore"):
             D1sq = D1 * D1
@@ -1038,16 +1090,80 @@ def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, or
                 g = (Np + N1 * dp) / D1 - N0 * (dDv + D2 * dp) / D1sq
                 if E is not None:
                     g = g * E + t * (1j * xi) * dp
-                gerr = np.abs(g) * sens
-            g = np.where(sel, g, 0)
-            gerr = np.where(sel, gerr, 0)
-            G = g.sum(axis=1)
-            with np.errstate(all="ignore"):
-                grel = (gerr.sum(axis=1) + 4 * n * eps * np.abs(g).sum(axis=1)) / np.abs(G)
-            grel = np.where(np.isfinite(grel), grel, np.inf)
-            rel = np.maximum(rel, grel)
-            extra_sums.append(G)
-    return S, rel, margin, cancel, extra_sums, R
+                gs.append(g)
+                gerrs.append(np.abs(g) * sens)
+    return {"p": p, "err": err, "sep": sep, "up": up, "amb": amb, "t": t, "terr": terr,
+            "g": gs, "gerr": gerrs, "n": n, "eps": eps}
+
+
+def _combine_terms(T1, T2, rows):
+    """Per root, the better of two evaluations (T2 covers ``rows`` of T1): the one with the
+    smaller root-error bound, if both found the same root."""
+    T = {k: (v.copy() if isinstance(v, np.ndarray) else ([x.copy() for x in v] if isinstance(v, list) else v))
+         for k, v in T1.items()}
+    p1 = T1["p"][rows]
+    e1 = T1["err"][rows]
+    with np.errstate(all="ignore"):
+        same = np.abs(T2["p"].astype(complex) - p1) <= 10 * (e1 + T2["err"]) + 1e-12 * np.abs(p1)
+    use = same & (T2["err"] < e1) & np.isfinite(T2["p"])
+    for k in ("p", "err", "sep", "up", "amb", "t", "terr"):
+        sub = T[k][rows]
+        sub[use] = T2[k][use]
+        T[k][rows] = sub
+    for k in ("g", "gerr"):
+        for a, b in zip(T[k], T2[k]):
+            sub = a[rows]
+            sub[use] = b[use]
+            a[rows] = sub
+    T["eps"] = max(T1["eps"], T2["eps"])
+    return T
+
+
+def _float_sums(T, close_up):
+    """Sums over the poles on the closing side and the a-posteriori relative error.
+
+    Returns (S, rel, margin, cancel, extra_sums); rel = inf where a side is undecided, a root is
+    not finite, or two roots are closer than 50 times their error bound."""
+    n, eps = T["n"], T["eps"]
+    p, err, sep = T["p"], T["err"], T["sep"]
+    bad = ~np.isfinite(p).all(axis=1) | (sep < 50 * err).any(axis=1) | T["amb"].any(axis=1)
+    with np.errstate(all="ignore"):
+        margin_k = np.abs(p.imag) / err
+    margin = np.where(np.isfinite(margin_k), margin_k, 0).min(axis=1)
+    sel = T["up"] if close_up else ~T["up"]
+    t = np.where(sel, T["t"], 0)
+    terr = np.where(sel, T["terr"], 0)
+    S = t.sum(axis=1)
+    absS = np.abs(S)
+    with np.errstate(all="ignore"):
+        tsum = np.abs(t).sum(axis=1)
+        cancel = tsum / absS
+        rel = (terr.sum(axis=1) + 4 * n * eps * tsum) / absS
+    rel = np.where(np.isfinite(rel), rel, np.inf)
+    rel = np.where(bad, np.inf, rel)
+    extra_sums = []
+    for g, gerr in zip(T["g"], T["gerr"]):
+        g = np.where(sel, g, 0)
+        gerr = np.where(sel, gerr, 0)
+        G = g.sum(axis=1)
+        with np.errstate(all="ignore"):
+            grel = (gerr.sum(axis=1) + 4 * n * eps * np.abs(g).sum(axis=1)) / np.abs(G)
+        grel = np.where(np.isfinite(grel), grel, np.inf)
+        rel = np.maximum(rel, grel)
+        extra_sums.append(G)
+    return S, rel, margin, cancel, extra_sums
+
+
+def _float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, order=None, R0=None,
+                eps=_EPS):
+    """Residue sums for a batch of rows (see :func:`_float_terms`, :func:`_float_sums`).
+
+    Returns (S, relerr, margin, cancel, extra_sums, R) where K = ±2πi S (relerr = inf: do not
+    trust)."""
+    T = _float_terms(C, Cabs, Nm, xi, radiation_dir=radiation_dir, extra=extra, order=order,
+                     R0=R0, eps=eps)
+    S, rel, margin, cancel, ex = _float_sums(T, close_up)
+    return S, rel, margin, cancel, ex, T["p"]
 
 
 # ----------------------------------------------------------------------------- float mode
@@ -1064,13 +1180,14 @@ def _horner_q(B, q):
     return C
 
 
-def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True):
-    """(C, Cabs): coefficients in p of ``name`` at each (q, α) point, and a bound of their
-    magnitude plus evaluation error (in the float type ``dtype``: complex or clongdouble)."""
+def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True, shifted=False):
+    """(C, Cabs): coefficients in p (or, ``shifted``, in x = p − q/α) of ``name`` at each (q, α)
+    point, and a bound of their magnitude plus evaluation error (in the float type ``dtype``:
+    complex or clongdouble)."""
     eps = _EPS if np.dtype(dtype) == np.dtype(complex) else _EPS_LD
     q = q.astype(dtype)
     if alpha_scalar is not None:
-        B = model.alpha_polys_float(name, alpha_scalar, dtype)  # (K, nq)
+        B = (model.shifted_polys_float if shifted else model.alpha_polys_float)(name, alpha_scalar, dtype)
         nq = B.shape[1]
         C = _horner_q(B, q)
         if not want_abs:
@@ -1101,7 +1218,7 @@ _CHUNK = 8192
 
 
 def _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a, radiation,
-                dtype=complex, R0=None):
+                dtype=complex, R0=None, rtol=1e-10, dual_basis=True):
     """Float evaluation of one group of points (equal exact p-degree of d3), in chunks.
 
     Returns arrays aligned with ``idx``: (S, rel, margin, cancel, extra_sums, R); rows whose
@@ -1130,6 +1247,7 @@ def _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a,
         order = np.lexsort(keys)
     else:
         order = np.arange(M)
+    dual = dual_basis and af is not None and af != 0 and R0 is None
     for start in range(0, M, _CHUNK):
         rows = order[start:start + _CHUNK]
         qc, ac = qg[rows], ag[rows]
@@ -1139,26 +1257,46 @@ def _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a,
         ok = np.nonzero(C[:, deg] != 0)[0]
         if ok.size == 0:
             continue
-        Nm, _ = _float_coeffs(model, "d2", qc[ok], ac[ok], af, dtype, want_abs=False)
-        extra = []
-        for flag, dn, nn in ((want_q, "d3_dq", "d2_dq"), (want_a, "d3_dalpha", "d2_dalpha")):
-            if flag:
-                Dv, _ = _float_coeffs(model, dn, qc[ok], ac[ok], af, dtype, want_abs=False)
-                Nv, _ = _float_coeffs(model, nn, qc[ok], ac[ok], af, dtype, want_abs=False)
-                extra.append((Dv[:, :deg + 1], Nv))
-        rdir = None
-        if radiation:
-            Deta, _ = _float_coeffs(model, "d3_deta", qc[ok], ac[ok], af, dtype, want_abs=False)
-            rdir = Deta[:, :deg + 1]
+        qo, ao = qc[ok], ac[ok]
+        Nm, extra, rdir = _side_inputs(model, qo, ao, af, dtype, deg, want_q, want_a, radiation)
         r = rows[ok]
-        S_, rel_, m_, c_, ex_, R_ = _float_core(
-            C[ok], Cabs[ok], Nm, xif, close_up, radiation_dir=rdir, extra=extra,
-            order=None if R0 is not None else np.arange(ok.size),
-            R0=None if R0 is None else R0[r], eps=eps)
-        S[r], rel[r], margin[r], cancel[r], R_all[r] = S_, rel_, m_, c_, R_
+        T = _float_terms(C[ok], Cabs[ok], Nm, xif, radiation_dir=rdir, extra=extra,
+                         order=None if R0 is not None else np.arange(ok.size),
+                         R0=None if R0 is None else R0[r], eps=eps)
+        S_, rel_, m_, c_, ex_ = _float_sums(T, close_up)
+        if dual:
+            # second basis x = p − q/α for the rows that failed (poles clustered near s = 0)
+            b = np.nonzero(~(rel_ <= rtol) & np.isfinite(T["p"]).all(axis=1))[0]
+            if b.size:
+                FLEXIBILITY_STATS.shifted_points += int(b.size)
+                u = qo[b] / float(af)
+                Cs, Csa = _float_coeffs(model, "d3", qo[b], ao[b], af, dtype, shifted=True)
+                Ns, exs, rds = _side_inputs(model, qo[b], ao[b], af, dtype, deg, want_q, want_a,
+                                            radiation, shifted=True)
+                T2 = _float_terms(Cs[:, :deg + 1], Csa[:, :deg + 1], Ns, xif, radiation_dir=rds,
+                                  extra=exs, R0=T["p"][b] - u[:, None], eps=eps, shift=u)
+                T = _combine_terms(T, T2, b)
+                S_, rel_, m_, c_, ex_ = _float_sums(T, close_up)
+        S[r], rel[r], margin[r], cancel[r], R_all[r] = S_, rel_, m_, c_, T["p"]
         for a_, e_ in zip(ex_all, ex_):
             a_[r] = e_
     return S, rel, margin, cancel, ex_all, R_all
+
+
+def _side_inputs(model, q, a, af, dtype, deg, want_q, want_a, radiation, shifted=False):
+    """Numerator, derivative and radiation-direction coefficient arrays for a chunk."""
+    Nm, _ = _float_coeffs(model, "d2", q, a, af, dtype, want_abs=False, shifted=shifted)
+    extra = []
+    for flag, dn, nn in ((want_q, "d3_dq", "d2_dq"), (want_a, "d3_dalpha", "d2_dalpha")):
+        if flag:
+            Dv, _ = _float_coeffs(model, dn, q, a, af, dtype, want_abs=False, shifted=shifted)
+            Nv, _ = _float_coeffs(model, nn, q, a, af, dtype, want_abs=False, shifted=shifted)
+            extra.append((Dv[:, :deg + 1], Nv))
+    rdir = None
+    if radiation:
+        Deta, _ = _float_coeffs(model, "d3_deta", q, a, af, dtype, want_abs=False, shifted=shifted)
+        rdir = Deta[:, :deg + 1]
+    return Nm, extra, rdir
 
 
 def _alpha_groups(model, alpha_arr):
@@ -1222,7 +1360,7 @@ def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol,
         if idx.size == 0:
             continue
         S, r_, m_, c_, ex, R = _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up,
-                                           want_q, want_a, radiation)
+                                           want_q, want_a, radiation, rtol=rtol)
         store(idx, S, r_, ex, True)
         rel[idx] = r_
         margin[idx] = m_
@@ -1234,7 +1372,7 @@ def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol,
             sub = idx[bad]
             S2, r2, m2, c2, ex2, _R2 = _group_eval(model, sub, af, q_arr, alpha_arr, xif, close_up,
                                                    want_q, want_a, radiation, dtype=np.clongdouble,
-                                                   R0=R[bad])
+                                                   R0=R[bad], rtol=rtol)
             good = r2 <= rtol
             store(sub[good], S2[good], r2[good], [e[good] for e in ex2], False)
             tier[sub[good]] = 2
