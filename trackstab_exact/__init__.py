@@ -12,6 +12,10 @@ from trackstab_exact.flexibility import PoleOnRealAxisError, flexibility, residu
 from trackstab_exact.resonance import (DegenerateResonanceError, Resonance, ResonanceCountError, ResonanceTable,
                                        alpha_branches, critical_velocities, dispersion_branches,
                                        modal_critical_velocities, resonance_agreement, static_stability_limit_ok)
+from trackstab_exact.green import (DDecomposition, GreenKernel, GreenTimeSeries, GrowthRateTable, characteristic_root,
+                                   contact_growth_rates, d_decomposition, green_flexibility, green_kernel,
+                                   green_stability_limit, green_sum, green_time_series, z_function)
+from trackstab_exact.timeseries import SamConvergence, sam_convergence, sam_time_series, sam_transform
 
 __version__ = "0.1.0"
 
@@ -36,4 +40,21 @@ __all__ = [
     "alpha_branches",
     "resonance_agreement",
     "static_stability_limit_ok",
+    "d_decomposition",
+    "DDecomposition",
+    "z_function",
+    "green_sum",
+    "green_flexibility",
+    "characteristic_root",
+    "contact_growth_rates",
+    "GrowthRateTable",
+    "green_stability_limit",
+    "green_kernel",
+    "GreenKernel",
+    "green_time_series",
+    "GreenTimeSeries",
+    "sam_time_series",
+    "sam_transform",
+    "sam_convergence",
+    "SamConvergence",
 ]

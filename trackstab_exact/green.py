@@ -685,8 +685,8 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
         Upper end of the sampled range; None chooses it from the track's frequencies and
         extends it until the asymptotic regime is reached.
     zeta : float or None
-        Shift of the second, 'unstable-side' curve Z(α, ζ + iq) (default: 2 % of the largest
-        damping ratio, at least 1e-4).
+        Shift of the second, 'unstable-side' curve Z(α, ζ + iq) (default: such that it passes
+        about half the closest distance from the first one near the point (1, 0)).
     max_points : cap on the number of samples (ValueError beyond).
     rtol : relative accuracy of Z at the samples (float path; doubtful points are recomputed in
         ball arithmetic).
@@ -733,11 +733,10 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
     eMf = float(eM)
     kcf = None if kc is None else float(kc)
     eta_max = float(max(params.damping))
-    if zeta is None:
-        zeta = max(1e-4, 0.02 * eta_max)
-    zeta = float(to_fraction(zeta, "zeta"))
-    if zeta <= 0:
-        raise ValueError(f"zeta must be > 0, got {zeta}")
+    if zeta is not None:
+        zeta = float(to_fraction(zeta, "zeta"))
+        if zeta <= 0:
+            raise ValueError(f"zeta must be > 0, got {zeta}")
     # frequency scale of the track: local natural frequencies and the beam's cut-on
     om2 = [float((params.kappa_p + params.kappa_b) / params.mu_s), float((params.kappa_b + 1) / params.mu_b),
            float(params.kappa_p), 1.0]
@@ -804,13 +803,19 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
     N = -2 * mi
     if N < 0:
         raise ValueError("d_decomposition: negative root count — the sampling did not resolve the curve")
+    d1 = np.abs(1 - z)
+    k = int(np.argmin(d1))
+    if zeta is None:
+        # shift the second curve by about half the closest distance near the point (1, 0)
+        kk = min(max(k, 1), q.size - 2)
+        dz = abs((z[kk + 1] - z[kk - 1]) / (q[kk + 1] - q[kk - 1]))
+        zeta = 0.5 * d1[k] / dz if dz > 0 else 1e-4
+        zeta = float(min(max(zeta, 1e-12), max(1e-4, 0.02 * eta_max)))
     qb = zeta + 1j * q
     S_sh, _ = _sum_float(params, a_ex, qb, 1e-8)
     z_sh = 4 * eMf * qb * qb * S_sh
     if kcf is not None:
         z_sh = z_sh - eMf * qb * qb / kcf
-    d1 = np.abs(1 - z)
-    k = int(np.argmin(d1))
     return DDecomposition(params=params, alpha=a_ex, eta_M=eM, kappa_c=kc, q=q, z=z, zeta=zeta,
                           z_shifted=z_sh, unstable_roots=N, phase_inf=phase_inf, q_tail=float(q[-1]),
                           closest_q=float(q[k]), closest_distance=float(d1[k]), asymptotic_ratio=ratio)

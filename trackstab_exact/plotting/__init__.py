@@ -12,4 +12,6 @@ from trackstab_exact.plotting.resonance import plot_dispersion  # noqa: E402,I00
 __all__ += ["plot_dispersion"]
 from trackstab_exact.plotting.flexibility import plot_flexibility  # noqa: E402,I001
 __all__ += ["plot_flexibility"]
+from trackstab_exact.plotting.green import plot_d_decomposition, plot_green_kernel, plot_green_series  # noqa: E402,I001
+__all__ += ["plot_d_decomposition", "plot_green_series", "plot_green_kernel"]
 # --- end re-exports ---
