@@ -27,12 +27,12 @@ def _mpf(f: Fraction):
     return mpmath.mpf(f.numerator) / f.denominator
 
 
-def quad_K(params, alpha, q, xi=0, dps=40):
+def quad_K(params, alpha, q, xi=0, dps=40):  # q: Fraction, or a complex (re, im) pair of them
     """Direct quadrature of Eq. 37 on the real p-line (mpmath.quad), split at the poles' real parts."""
     with mpmath.workdps(dps):
         P = params.as_tuple(_mpf)
         a = _mpf(Fraction(alpha))
-        qq = mpmath.mpc(_mpf(Fraction(q)))
+        qq = mpmath.mpc(*(_mpf(Fraction(x)) for x in q)) if isinstance(q, tuple) else mpmath.mpc(_mpf(Fraction(q)))
         c3 = [mpmath.mpc(c) for c in gen.d3(qq, a, *P)]
         c2 = [mpmath.mpc(c) for c in gen.d2(qq, a, *P)]
         while c3 and c3[-1] == 0:
@@ -77,6 +77,23 @@ def test_precision_vs_quadrature(case, eta, alpha, q):
     assert err < mpmath.mpf(10) ** -24
     # the ball is tight enough for 25 digits
     assert K.rel_accuracy_bits() >= 25 * 3.32
+
+
+@pytest.mark.parametrize("case,eta", [("case3", "1e-3"), ("case1", None)])
+def test_complex_q_vs_quadrature(case, eta):
+    # the inverse-Laplace contour runs at Im q = -a < 0: poles leave the real axis even undamped
+    P = TrackParams.preset(case)
+    if eta is not None:
+        P = P.with_damping(eta)
+    q = (Fraction("0.4"), Fraction("-0.05"))
+    K = flexibility(P, "0.46", GaussianRational(*q), digits=25)
+    ref = quad_K(P, "0.46", q, dps=40)
+    with mpmath.workdps(40):
+        err = abs(mpmath.mpc(K.real.mid().str(40, radius=False), K.imag.mid().str(40, radius=False)) - ref) / abs(ref)
+    assert err < mpmath.mpf(10) ** -24
+    Kf = flexibility(P, 0.46, np.array([0.4 - 0.05j]))
+    Kb = flexibility(P, Fraction(0.46), GaussianRational(Fraction(0.4), Fraction(-0.05)), digits=20)
+    assert abs(Kf[0] - complex(Kb.mid())) <= 1e-10 * abs(complex(Kb.mid()))
 
 
 @pytest.mark.parametrize("digits", [15, 30, 100])
@@ -124,6 +141,25 @@ def test_static_limit_kappa_eff(P):
     # and continuously: small α is close to it
     K2 = flexibility(P, 1e-4, 0.0, radiation=True)
     assert abs(4 * K2 / np.pi - float(expect.mid())) < 1e-3 * float(expect.mid())
+
+
+@given(track_params(damping=(1e-6, 1e-1)), st.floats(0.05, 5))
+@settings(max_examples=20)
+def test_identities_property(P, alpha):
+    """Over Table 2: K(0, −q) = conj K(0, q) for real q, and K decays for large |q| (the beam
+    term alone gives |q|^(-3/2))."""
+    qs = np.linspace(0.01, 5, 23)
+    a = flexibility(P, alpha, qs)
+    b = flexibility(P, alpha, -qs)
+    assert np.max(np.abs(b - np.conj(a)) / np.abs(a)) < 1e-9
+    big = np.abs(flexibility(P, alpha, np.array([1e3, 1e4, 1e5])))
+    assert big[2] < big[1] < big[0]
+    assert big[2] * 1e5 ** 1.5 < 2 * big[0] * 1e3 ** 1.5  # no slower than |q|^(-3/2)
+    # the same symmetry in precision mode (balls overlap)
+    qq = Fraction(qs[7])
+    ka = flexibility(P, Fraction(alpha), qq, digits=20)
+    kb = flexibility(P, Fraction(alpha), -qq, digits=20)
+    assert kb.overlaps(ka.conjugate())
 
 
 def test_decay_large_q():
