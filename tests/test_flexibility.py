@@ -435,3 +435,33 @@ def test_radiation_float_matches_precision():
         assert abs(Kf[i] - complex(Kp.mid())) <= 1e-10 * abs(complex(Kp.mid()))
     with pytest.raises(PoleOnRealAxisError):
         flexibility(P, 0.5, q)
+
+
+def test_double_pole_at_complex_q_branch_point():
+    """Two p-poles merge at a complex q* (a branch point of K in q): K stays certified next to it."""
+    P = TrackParams.preset("track").with_damping("1e-2")
+    with mpmath.workdps(50):
+        Pm = P.as_tuple(_mpf)
+        al = mpmath.mpf("0.983")
+
+        def F(p, q):
+            c = gen.d3(q, al, *Pm)
+            dc = [k * c[k] for k in range(1, len(c))]
+            return mpmath.polyval(c[::-1], p), mpmath.polyval(dc[::-1], p)
+
+        p0, q0 = mpmath.findroot(F, (mpmath.mpc(1.456, 0.01), mpmath.mpc(0.0, 0.01)))
+        qre, qim = Fraction(mpmath.nstr(mpmath.re(q0), 45)), Fraction(mpmath.nstr(mpmath.im(q0), 45))
+    assert abs(complex(p0) - 1.4556) < 1e-3
+    vals = []
+    for d in (Fraction(1, 10**8), Fraction(1, 10**20)):
+        qq = GaussianRational(qre + d, qim)
+        K30 = flexibility(P, Fraction("0.983"), qq, digits=30)
+        K60 = flexibility(P, Fraction("0.983"), qq, digits=60)
+        assert K30.overlaps(K60) and K30.rel_accuracy_bits() >= 30 * 3.32
+        Kf, info = flexibility(P, 0.983, np.array([complex(qq)]), return_info=True)
+        Kx = flexibility(P, Fraction(0.983), GaussianRational(Fraction(complex(qq).real), Fraction(complex(qq).imag)),
+                         digits=20)
+        assert abs(Kf[0] - complex(Kx.mid())) <= 1e-10 * abs(complex(Kx.mid()))
+        vals.append(complex(K30.mid()))
+    # K is continuous at the branch point when the merging pair lies on one side (here both below)
+    assert abs(vals[0] - vals[1]) < 1e-4 * abs(vals[1])

@@ -1303,7 +1303,7 @@ def _alpha_groups(model, alpha_arr):
     """Index groups with a common exact p-degree of d3: (indices, exact α or None)."""
     Npts = alpha_arr.size
     ua = np.unique(alpha_arr)
-    if len(ua) <= 16:
+    if len(ua) <= 64 or len(ua) * 200 <= Npts:
         return [(np.nonzero(alpha_arr == v)[0], Fraction(float(v))) for v in ua]
     p = model.params
     crit = []
