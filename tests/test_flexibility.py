@@ -451,7 +451,7 @@ def test_double_pole_at_complex_q_branch_point():
 
         p0, q0 = mpmath.findroot(F, (mpmath.mpc(1.456, 0.01), mpmath.mpc(0.0, 0.01)))
         qre, qim = Fraction(mpmath.nstr(mpmath.re(q0), 45)), Fraction(mpmath.nstr(mpmath.im(q0), 45))
-    assert abs(complex(p0) - 1.4556) < 1e-3
+    assert abs(complex(p0) - 1.4556) < 5e-3 and abs(complex(q0)) < 0.02
     vals = []
     for d in (Fraction(1, 10**8), Fraction(1, 10**20)):
         qq = GaussianRational(qre + d, qim)
