@@ -14,18 +14,51 @@ convention is ∂/∂ξ → ip, so for ξ ≥ 0 the contour closes in the **uppe
 the p_k being the (simple) zeros of d3.  deg d2 = deg d3 − 4 (also where the degree of d3
 drops: α = 0 or μb α² = ηs), so at ξ = 0 both closures are valid and give the same value.
 
-Two paths
----------
-* **precision mode** (``digits=int``): roots of d3 from python-flint ``acb_poly.roots`` (certified
-  isolating balls), residues summed in ball arithmetic, working precision raised until every root
-  is isolated, its side of the real axis is decided and the result's radius guarantees ``digits``
-  significant digits.  Returns ``flint.acb`` balls.
-* **float mode** (default): vectorized numpy over arrays of q (and α).  Coefficients come from an
-  exact bivariate table (q, α) of each generated polynomial; roots from batched companion
-  eigenvalues (or continued from neighbouring q with vectorized Newton steps), polished, and
-  every point gets an a-posteriori error estimate (root errors from the rounding level of the
-  polynomial, side-of-axis margin, cancellation in the residue sum).  Points whose estimate
-  exceeds ``rtol`` are recomputed in precision mode, so a float result is never silently wrong.
+Exact input
+-----------
+The coefficients of d3, d2 and of their q-, α- and damping-derivatives are built once per
+parameter set as exact rational polynomials in (p; q, α) from the generated code (python-flint
+``fmpq_mpoly``), and at fixed α as exact polynomials in q; both paths start from these.
+
+Precision mode (``digits=int``)
+-------------------------------
+Returns python-flint ``acb`` balls whose radius guarantees ``digits`` significant digits.  At a
+working precision (raised until everything below holds, restored afterwards):
+
+1. the coefficients of d3 at the exact q are acb balls; the exact degree is found exactly;
+2. all roots are enclosed in pairwise disjoint balls: float seeds (numpy companion eigenvalues),
+   point Newton steps for the roots that matter, and Weierstrass inclusion discs (every root in
+   ∪ D(z_i, n|W_i|); disjoint discs hold one root each — the theorem behind Arb's
+   acb_poly_validate_roots).  If those discs overlap (clustered or badly seeded roots):
+   python-flint ``acb_poly.roots`` isolation and a Krawczyk-certified refinement in each box;
+3. each ball's side of the real axis is decided (else more precision; a real polynomial's
+   straddling ball is proved real, then the radiation rule or :class:`PoleOnRealAxisError`);
+4. the residues d2/d3' e^{ipξ} on the closing side are summed in ball arithmetic; if the sum's
+   relative radius is too large (near-double poles cancel, ∝ 1/separation), the precision is
+   raised by the deficit — digits are never lost silently, clustered poles just cost bits.
+
+Float mode (default)
+--------------------
+Vectorized numpy over arrays of q (and α); the float64 value is accepted only where an
+a-posteriori bound says its relative error is below ``rtol`` (default 1e-10).  Tiers:
+
+1. float64: coefficients by Horner in q from the exact tables (correctly rounded); roots by
+   batched companion eigenvalues at every 64th point of the sorted q and Newton continuation
+   from the neighbouring point in between (eigenvalues again where a continued root set fails
+   its checks); Newton polish.  Per root: error bound err = (|d3(p)| + 2nε Σ c̄_j|p|^j)/|d3'(p)|,
+   side decided only if |Im p| ≥ 4 err, separation ≥ 50 err; per point: the residue terms'
+   linearized errors and the cancellation Σ|terms|/|Σ|.  For rows that fail, the same in the
+   variable x = p − q/α (the poles that cluster around s = q − αp = 0 are ill-conditioned in
+   powers of p and well-conditioned in x), the better basis chosen per root;
+2. numpy longdouble (64-bit mantissa on x86) for the rows still failing, seeded by their
+   float64 roots;
+3. precision mode at ``fallback_digits`` = digits(rtol) + 3.
+
+So a float result is never silently wrong; ``return_info=True`` tells which tier produced each
+point and the estimates (:class:`FlexibilityInfo`), ``FLEXIBILITY_STATS`` counts them.  Float
+mode reads float α, q as their exact binary values (the fallback evaluates at those); with
+damping η, K varies on a q-scale ~η, so the float input itself limits the meaningful digits to
+about ε|q|/η (the result is still K at the binary q to ``rtol``).
 
 Identities (tested in ``tests/test_flexibility.py``)
 ----------------------------------------------------
