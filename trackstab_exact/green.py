@@ -1453,12 +1453,17 @@ def green_time_series(params, alpha, eta_M, kappa_c, tau_max, dtau, *, eta_C=1, 
     bar = tqdm(total=n + 1, desc="Green's series", unit="step", disable=not progress, leave=False)
     st = _Stepper(kernel.omega, dt, float(eM), None if kc is None else float(kc), float(eC),
                   bool(unilateral), "cq" if weights == "cq" else "product", n, bar)
-    st.solve(0, st.L)
-    bar.close()
-    with np.errstate(all="ignore"):
-        if not np.all(np.isfinite(st.w[: n + 1])):
-            raise ValueError("the time stepping diverged (weights='exact'/'paper' are unstable for "
-                             "stiff contact springs; use weights='cq' or a smaller dtau)")
+    msg = ("the time stepping diverged (weights='exact'/'paper' are unstable for stiff contact "
+           "springs; use weights='cq' or a smaller dtau)")
+    try:
+        with np.errstate(over="raise", invalid="raise", divide="raise", under="ignore"):
+            st.solve(0, st.L)
+    except FloatingPointError:
+        raise ValueError(msg) from None
+    finally:
+        bar.close()
+    if not np.all(np.isfinite(st.w[: n + 1])):
+        raise ValueError(msg)
     tau = np.arange(n + 1) * dt
     return GreenTimeSeries(params=params, alpha=a_ex, eta_M=eM, kappa_c=kc, eta_C=eC, unilateral=bool(unilateral),
                            tau=tau, w=st.w[: n + 1].copy(), z=st.z[: n + 1].copy(),

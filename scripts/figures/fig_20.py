@@ -36,7 +36,7 @@ def make(outdir: Path, fast: bool) -> list[Path]:
         a = CASE3_STABILITY[key]
         res = ts.d_decomposition(P, a, eM)
         results.append(res)
-        plotting.plot_d_decomposition(res, axs[0, j], title=f"({tag}) α = {float(a)}: "
+        plotting.plot_d_decomposition(res, axs[0, j], title=f"({tag}) α = {float(a):.5f}: "
                                       + ("stable" if res.stable else "unstable"))
         plotting.plot_d_decomposition(res, axs[1, j], zoom="auto", legend=(j == 0),
                                       title=f"({tag}) near (1, 0): closest distance {res.closest_distance:.3g}")
