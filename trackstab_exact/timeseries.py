@@ -145,26 +145,26 @@ class SamConvergence(TableMixin):
 def sam_convergence(params, alpha, eta_M, taus, settings, *, reference=0, eta_C=1,
                     method: str = "residue") -> SamConvergence:
     """Run :func:`sam_time_series` for each (a, q_max, dq) in ``settings``; tabulate w̃(0, 0),
-    the last value, and the RMS difference to the series of ``settings[reference]``.
+    the last value, and the RMS difference (relative to the RMS of the reference series) to
+    the series of ``settings[reference]`` — the paper's checks of Sec. 5.5.
 
     ``final_value`` is 4 ηC K(0, 0)/π, the long-time value of a stable motion.
     """
     from trackstab_exact.flexibility import flexibility
-    t = np.asarray(taus, dtype=float)
-    series = [sam_time_series(params, alpha, eta_M, t, a, qm, d, eta_C=eta_C, method=method)
+    t = np.asarray(taus, dtype=float).ravel()
+    if not settings:
+        raise ValueError("settings must list at least one (a, q_max, dq)")
+    tt = np.concatenate([[0.0], t])
+    series = [sam_time_series(params, alpha, eta_M, tt, a, qm, d, eta_C=eta_C, method=method)
               for a, qm, d in settings]
-    ref = series[reference]
+    ref = series[reference][1:]
     rms_ref = float(np.sqrt(np.mean(ref ** 2)))
     K0 = complex(flexibility(params, float(to_fraction(alpha, "alpha")), 0.0))
     fv = 4 * float(to_fraction(eta_C, "eta_C")) * K0.real / math.pi
-    w0 = sam_time_series(params, alpha, eta_M, [0.0], *settings[reference], eta_C=eta_C, method=method)[0]
     rows = []
     for (a, qm, d), s in zip(settings, series):
-        rows.append({"a": float(to_fraction(a, "a")), "q_max": float(to_fraction(qm, "q_max")),
-                     "dq": float(to_fraction(d, "dq")),
-                     "points": int(round(float(to_fraction(qm, "q_max")) / float(to_fraction(d, "dq")))) + 1,
-                     "w(0)": float(sam_time_series(params, alpha, eta_M, [0.0], a, qm, d, eta_C=eta_C,
-                                                   method=method)[0]) if s is not ref else float(w0),
-                     "w(last)": float(s[-1]),
-                     "rms_diff_rel": float(np.sqrt(np.mean((s - ref) ** 2)) / rms_ref)})
+        qmf, df = float(to_fraction(qm, "q_max")), float(to_fraction(d, "dq"))
+        rows.append({"a": float(to_fraction(a, "a")), "q_max": qmf, "dq": df, "points": int(round(qmf / df)) + 1,
+                     "w(0)": float(s[0]), "w(last)": float(s[-1]),
+                     "rms_diff_rel": float(np.sqrt(np.mean((s[1:] - ref) ** 2)) / rms_ref)})
     return SamConvergence(taus=t, rows=tuple(rows), final_value=fv)
