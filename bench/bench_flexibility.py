@@ -91,15 +91,20 @@ def run():
             naive_rate = len(qn) / w
             prec30 = float(next(r for r in rows_p[::-1] if r["digits"] == 30)["K/s wall"].replace(",", ""))
             # agreement of the naive values with precision mode (30 digits)
-            dev = 0.0
-            for qq in qn[:3]:
-                kn = complex(naive_K(P, alpha, qq))
-                kp = complex(flexibility(P, alpha, qq, digits=30).mid())
-                dev = max(dev, abs(kn - kp) / abs(kp))
+            dev = mpmath.mpf(0)
+            with mpmath.workdps(40):
+                for qq in qn[:3]:
+                    kn = naive_K(P, alpha, qq, dps=30)
+                    kp = flexibility(P, alpha, qq, digits=35)
+                    kpm = mpmath.mpc(kp.real.mid().str(40, radius=False), kp.imag.mid().str(40, radius=False))
+                    dev = max(dev, abs(kn - kpm) / abs(kpm))
+            dev = float(dev)
+            float_rate = float(next(r for r in rows_f[::-1])["K/s wall"].replace(",", ""))
             rows_n.append({"case": case, "damping": eta, "N": len(qn),
                            "naive K/s wall": f"{naive_rate:,.1f}",
                            "precision(30)/naive": f"{prec30 / naive_rate:,.0f}x",
-                           "max rel dev naive vs acb": f"{dev:.1e}"})
+                           "float/naive": f"{float_rate / naive_rate:,.0f}x",
+                           "max rel dev naive(dps 30) vs acb(35 digits)": f"{dev:.1e}"})
     note = f"load average before: {load0}, after: {_load()} (2 cores, shared)"
     return [(f"flexibility float mode, q = linspace(-5, 5, N) [{note}]", rows_f),
             ("flexibility precision mode (scalar calls, exact q in [-2.5, 2.5])", rows_p),
