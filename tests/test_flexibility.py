@@ -64,6 +64,7 @@ def acb_close(x, ref, rel):
     ("case1", "1e-2", "0.5", "0.3"),
     ("case3", "1e-2", "0.46369", "0.17"),
     ("case4", "1e-3", "0.45", "-0.8"),
+    ("case2", "1e-3", "0.3", "0.55"),
     ("track", None, "0.9", "1.2"),
 ])
 def test_precision_vs_quadrature(case, eta, alpha, q):
@@ -99,13 +100,16 @@ def test_complex_q_vs_quadrature(case, eta):
 @pytest.mark.parametrize("digits", [15, 30, 100])
 def test_precision_convergence_and_ball_width(digits):
     P = TrackParams.preset("case3").with_damping("1e-2")
-    K = flexibility(P, "0.46369", "0.2", digits=digits)
-    Kref = flexibility(P, "0.46369", "0.2", digits=digits + 30)
-    assert K.rel_accuracy_bits() >= digits * 3.32
-    assert K.overlaps(Kref)
-    with working_precision(digits * 4 + 100):
-        d = abs(K.mid() - Kref.mid()) / abs(Kref.mid())
-        assert d < flint.arb(10) ** (-digits)
+    for xi in ("0", "0.6"):
+        res = flexibility(P, "0.46369", "0.2", xi=xi, digits=digits, derivative="both")
+        ref = flexibility(P, "0.46369", "0.2", xi=xi, digits=digits + 30, derivative="both")
+        for x, r in zip(res, ref):  # K, ∂K/∂q, ∂K/∂α
+            assert x.rel_accuracy_bits() >= digits * 3.32
+            assert x.overlaps(r)
+            with working_precision(digits * 4 + 100):
+                assert abs(x.mid() - r.mid()) / abs(r.mid()) < flint.arb(10) ** (-digits)
+        # the returned ball is not wastefully narrow either (no runaway precision)
+        assert res[0].rel_accuracy_bits() <= (digits + 40) * 3.33
 
 
 def test_precision_restores_context():

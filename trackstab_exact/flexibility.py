@@ -1213,7 +1213,7 @@ def _horner_q(B, q):
     return C
 
 
-def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True, shifted=False):
+def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True, shifted=False):  # noqa: E501
     """(C, Cabs): coefficients in p (or, ``shifted``, in x = p − q/α) of ``name`` at each (q, α)
     point, and a bound of their magnitude plus evaluation error (in the float type ``dtype``:
     complex or clongdouble)."""
@@ -1326,7 +1326,9 @@ def _side_inputs(model, q, a, af, dtype, deg, want_q, want_a, radiation, shifted
             Nv, _ = _float_coeffs(model, nn, q, a, af, dtype, want_abs=False, shifted=shifted)
             extra.append((Dv[:, :deg + 1], Nv))
     rdir = None
-    if radiation:
+    # the float path applies the radiation rule only to an undamped model; with damping an
+    # undecided side goes to precision mode, which decides it from the damping itself
+    if radiation and model.params.undamped:
         Deta, _ = _float_coeffs(model, "d3_deta", q, a, af, dtype, want_abs=False, shifted=shifted)
         rdir = Deta[:, :deg + 1]
     return Nm, extra, rdir
