@@ -404,31 +404,12 @@ def _acb_from_gauss(g: GaussianRational):
     return acb(arb(_fmpq(g.re)), arb(_fmpq(g.im)))
 
 
-def _acb_qpoly(cs):
-    return acb_poly([acb(arb(re), arb(im)) for re, im in cs]) if cs else acb_poly([])
-
-
-# ----------------------------------------------------------------------------- precision core
 def _target_bits(digits: int) -> int:
     return int(math.ceil(digits * _LOG2_10)) + 2
 
 
 def _acb_ok(x, bits) -> bool:
     return x.is_finite() and x.rel_accuracy_bits() >= bits
-
-
-def _tol_for(poly: acb_poly, prec: int):
-    """An absolute root tolerance ~ 2^-(prec-24) times a root bound."""
-    coeffs = poly.coeffs()
-    n = len(coeffs) - 1
-    lead = abs(complex(coeffs[n].mid()))
-    bound = 1.0
-    for j in range(n):
-        c = abs(complex(coeffs[j].mid()))
-        if c:
-            bound = max(bound, 2 * (c / lead) ** (1.0 / (n - j)))
-    e = math.frexp(bound)[1]
-    return arb(2) ** (e - (prec - 24))
 
 
 def _rad(x):
@@ -517,44 +498,6 @@ def _float_seeds(den: acb_poly):
     return R
 
 
-def _coarse_from_seeds(den: acb_poly, dden: acb_poly, seeds, prec: int):
-    """Certified, pairwise disjoint root balls around float seeds (one Krawczyk test each at
-    ρ = 4 |den/den'|(seed)), or None if any test fails or two balls overlap."""
-    n = den.degree()
-    if seeds is None or len(seeds) != n:
-        return None
-    tiny = arb(2) ** (-prec)
-    out = []
-    for z in seeds:
-        z = complex(z)
-        if not (math.isfinite(z.real) and math.isfinite(z.imag)):
-            return None
-        m = acb(z)
-        d = dden(m)
-        if d.contains(0):
-            return None
-        f = den(m)
-        step = abs(f / d).upper()
-        rho = 4 * step
-        if not rho > tiny * abs(m).upper():
-            rho = tiny * max(abs(m).upper(), arb(1)) * 16
-        Y = acb((1 / d).mid())
-        ball = None
-        for _ in range(3):
-            B = m + acb(arb(0, rho), arb(0, rho))
-            Kb = m - Y * f + (1 - Y * dden(B)) * (B - m)
-            if B.contains(Kb):
-                ball = Kb
-                break
-            rho = rho * 16
-        if ball is None:
-            return None
-        out.append(ball)
-    if not _disjoint(out):
-        return None
-    return out
-
-
 def _refine_within(den: acb_poly, dden: acb_poly, box, prec: int):
     """A small certified ball of the single root in ``box`` (Newton from its midpoint, Krawczyk
     with growing radius, accepted only inside ``box``); ``box`` itself if that fails."""
@@ -585,17 +528,6 @@ def _flint_isolate(den: acb_poly, prec: int):
         return den.roots(maxprec=16 * prec)
     except ValueError:
         raise _NeedPrecision() from None
-
-
-def _isolate_roots(den: acb_poly, prec: int, seeds=None):
-    """Certified balls of all roots of ``den``, each refined to about the working precision."""
-    dden = den.derivative()
-    if seeds is None:
-        seeds = _float_seeds(den)
-    balls = _coarse_from_seeds(den, dden, seeds, prec)
-    if balls is None:
-        balls = _flint_isolate(den, prec)
-    return [_refine_within(den, dden, b, prec) for b in balls]
 
 
 def _real_root_proved(balls, i) -> bool:
@@ -938,13 +870,6 @@ def _horner_d(C, x, nder=1):
     return f, d1
 
 
-def _deriv_coeffs(C):
-    n = C.shape[-1] - 1
-    if n == 0:
-        return np.zeros_like(C)
-    return C[:, 1:] * np.arange(1, n + 1)
-
-
 def _companion_roots(C):
     """All roots of the rows of C (ascending coefficients, C[:, -1] != 0) via batched eigvals."""
     N, m = C.shape
@@ -1213,7 +1138,7 @@ def _horner_q(B, q):
     return C
 
 
-def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True, shifted=False):  # noqa: E501
+def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True, shifted=False):
     """(C, Cabs): coefficients in p (or, ``shifted``, in x = p − q/α) of ``name`` at each (q, α)
     point, and a bound of their magnitude plus evaluation error (in the float type ``dtype``:
     complex or clongdouble)."""
