@@ -992,8 +992,8 @@ def _float_terms(C, Cabs, Nm, xi, *, radiation_dir=None, extra=None, order=None,
     n = m1 - 1
     if R0 is not None:
         R, err, sep, D1, D2 = _root_quality(C, Cabs, R0.astype(C.dtype), eps)
-    elif order is not None and N >= 256 and n >= 2:
-        block = 64 if N >= 4096 else (32 if N >= 1024 else 8)
+    elif order is not None and N >= 48 and n >= 2:
+        block = 64 if N >= 4096 else (32 if N >= 1024 else (16 if N >= 256 else 8))
         R = _continued_roots(C, order, block)
         R, err, sep, D1, D2 = _root_quality(C, Cabs, R, eps)
         redo = ~((sep > 50 * err).all(axis=1) & (err < 1e-8 * (np.abs(R) + 1e-300)).all(axis=1))
