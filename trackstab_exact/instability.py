@@ -147,16 +147,24 @@ def _dcoeff(c):
 
 
 # ============================================================================ singular structure
-@functools.lru_cache(maxsize=2048)
-def _undamped_disc_roots(params: TrackParams, alpha: Fraction) -> tuple:
-    """All complex zeros q of the discriminant in p of the undamped d3(p; q, α) (exact polynomial)."""
+@functools.lru_cache(maxsize=64)
+def _undamped_d3_mpoly(params: TrackParams):
+    """The undamped d3 as an exact polynomial in (p, q, a) (python-flint)."""
     P0 = params.undamped_copy()
-    ctx = flint.fmpq_mpoly_ctx.get(("p", "q"), "lex")
-    p, q = ctx.gens()
-    coeffs = gen.d3(q, _fmpq(alpha), *[_fmpq(v) for v in P0.as_tuple()], I=0)
+    ctx = flint.fmpq_mpoly_ctx.get(("p", "q", "a"), "lex")
+    p, q, a = ctx.gens()
+    coeffs = gen.d3(q, a, *[_fmpq(v) for v in P0.as_tuple()], I=0)
     d = ctx.from_dict({})
     for k, ck in enumerate(coeffs):
         d = d + ck * p ** k
+    return d
+
+
+@functools.lru_cache(maxsize=2048)
+def _undamped_disc_roots(params: TrackParams, alpha: Fraction) -> tuple:
+    """All complex zeros q of the discriminant in p of the undamped d3(p; q, α) (an exact
+    polynomial in q; its zeros isolated by python-flint)."""
+    d = _undamped_d3_mpoly(params).subs({"a": _fmpq(alpha)})
     disc = d.discriminant("p")
     terms = disc.to_dict()
     if not terms:
@@ -169,16 +177,17 @@ def _undamped_disc_roots(params: TrackParams, alpha: Fraction) -> tuple:
     if up.degree() < 1:
         return ()
     num = up.numer()
-    roots = []
-    _, facs = num.factor_squarefree()
     old = flint.ctx.prec
+    roots = []
     try:
         flint.ctx.prec = 64
-        for fac, _mult in facs:
-            if fac.degree() < 1:
-                continue
-            for r, _m in fac.complex_roots():
-                roots.append(complex(r.mid()))
+        try:
+            roots = [complex(r.mid()) for r in flint.acb_poly(num).roots()]
+        except ValueError:  # clustered roots at 64 bits: squarefree factors, certified isolation
+            _, facs = num.factor_squarefree()
+            for fac, _mult in facs:
+                if fac.degree() >= 1:
+                    roots.extend(complex(r.mid()) for r, _m in fac.complex_roots())
     finally:
         flint.ctx.prec = old
     return tuple(roots)
@@ -232,36 +241,227 @@ def _bp_newton(Pf, alpha_f, p, q, iters=40, rtol=1e-12):
     return p, q, ok
 
 
+@functools.lru_cache(maxsize=64)
+def _d3_table(params: TrackParams) -> np.ndarray:
+    """Dense complex table T[k, i, j] with d3 = Σ_k p^k Σ_{i,j} T[k, i, j] q^i α^j (exact → float)."""
+    ctx = flint.fmpq_mpoly_ctx.get(("q", "a", "i"), "lex")
+    q, a, i = ctx.gens()
+    coeffs = gen.d3(q, a, *[_fmpq(v) for v in params.as_tuple()], I=i)
+    entries = []
+    for k, c in enumerate(coeffs):
+        if hasattr(c, "to_dict"):
+            for (eq, ea, ei), v in c.to_dict().items():
+                entries.append((k, int(eq), int(ea), (1, 1j, -1, -1j)[int(ei) % 4] * float(v)))
+        elif c != 0:
+            entries.append((k, 0, 0, complex(float(c))))
+    nq = 1 + max(e[1] for e in entries)
+    na = 1 + max(e[2] for e in entries)
+    T = np.zeros((len(coeffs), nq, na), dtype=complex)
+    for k, eq, ea, v in entries:
+        T[k, eq, ea] += v
+    return T
+
+
+@functools.lru_cache(maxsize=64)
+def _d2_table(params: TrackParams) -> np.ndarray:
+    """Dense complex table of d2 (as :func:`_d3_table`)."""
+    return _dense_table(params, gen.d2)
+
+
+def _dense_table(params, fun):
+    ctx = flint.fmpq_mpoly_ctx.get(("q", "a", "i"), "lex")
+    q, a, i = ctx.gens()
+    coeffs = fun(q, a, *[_fmpq(v) for v in params.as_tuple()], I=i)
+    entries = []
+    for k, c in enumerate(coeffs):
+        if hasattr(c, "to_dict"):
+            for (eq, ea, ei), v in c.to_dict().items():
+                entries.append((k, int(eq), int(ea), (1, 1j, -1, -1j)[int(ei) % 4] * float(v)))
+        elif c != 0:
+            entries.append((k, 0, 0, complex(float(c))))
+    nq = 1 + max(e[1] for e in entries)
+    na = 1 + max(e[2] for e in entries)
+    T = np.zeros((len(coeffs), nq, na), dtype=complex)
+    for k, eq, ea, v in entries:
+        T[k, eq, ea] += v
+    return T
+
+
+class _FastK:
+    """Low-overhead float K(0, q), ∂K/∂q, ∂K/∂α at ONE point (Eq. 37 by residues), for the
+    continuation, which needs thousands of sequential single-point values (the vectorized
+    :func:`flexibility` float path costs ~3 ms per new α there).  Points where the residue sum
+    is not clearly decided (a pole within 1e-7 of the real axis, near-coincident poles, a
+    vanishing leading coefficient) return None and the caller falls back to
+    :func:`flexibility`.  Every traced branch is matched against slice scans done with
+    :func:`flexibility` at each slice it crosses."""
+
+    def __init__(self, params):
+        self.T3 = _d3_table(params)
+        self.T2 = _d2_table(params)
+        self.n3q, self.n3a = self.T3.shape[1:]
+        self.n2q, self.n2a = self.T2.shape[1:]
+        m = max(self.n3q, self.n3a, self.n2q, self.n2a)
+        self._iq = np.arange(m, dtype=float)
+        self._ia = np.arange(m, dtype=float)
+
+    def _coef(self, T, nq, na, q, a):
+        Vq = q ** self._iq[:nq]
+        Va = a ** self._ia[:na]
+        dVq = self._iq[:nq] * np.concatenate([[0.0], Vq[:-1]])
+        dVa = self._ia[:na] * np.concatenate([[0.0], Va[:-1]])
+        TV = T @ Va
+        return TV @ Vq, TV @ dVq, (T @ dVa) @ Vq
+
+    def __call__(self, af, q):
+        c3, c3q, c3a = self._coef(self.T3, self.n3q, self.n3a, q, af)
+        c2, c2q, c2a = self._coef(self.T2, self.n2q, self.n2a, q, af)
+        n = c3.size - 1
+        lead = c3[n]
+        if abs(lead) <= 1e-10 * np.max(np.abs(c3)):
+            return None
+        C = np.zeros((n, n), dtype=complex)
+        C[0, :] = -c3[n - 1::-1] / lead
+        C[np.arange(1, n), np.arange(n - 1)] = 1.0
+        r = np.linalg.eigvals(C)
+        k = np.arange(n + 1)
+        # columns: d3, d3', d3'', |d3|-scale, d2, d2', ∂q d3, ∂q d3', ∂q d2, ∂α d3, ∂α d3', ∂α d2
+        M = np.zeros((n + 1, 12), dtype=complex)
+        M[:, 0] = c3
+        M[:-1, 1] = c3[1:] * k[1:]
+        M[:-2, 2] = c3[2:] * k[2:] * k[1:-1]
+        M[:c2.size, 4] = c2
+        M[:c2.size - 1, 5] = c2[1:] * np.arange(1, c2.size)
+        for col, (cd3, cd2) in ((6, (c3q, c2q)), (9, (c3a, c2a))):
+            M[:, col] = cd3
+            M[:-1, col + 1] = cd3[1:] * k[1:]
+            M[:cd2.size, col + 2] = cd2
+        V = r[:, None] ** k[None, :]
+        Y = V @ M
+        r = r - Y[:, 0] / Y[:, 1]  # one Newton polish
+        V = r[:, None] ** k[None, :]
+        Y = V @ M
+        D1 = Y[:, 1]
+        scale = np.abs(V) @ np.abs(c3)
+        err = 1e-14 * scale / np.abs(D1)
+        if np.any(np.abs(r.imag) <= 8 * err):
+            return None
+        sep = np.abs(r[:, None] - r[None, :]) + np.eye(n) * 1e300
+        if np.any(sep.min(axis=1) <= 1e4 * err):
+            return None
+        up = r.imag > 0
+        Yu, D1u = Y[up], D1[up]
+        N0, N1, D2 = Yu[:, 4], Yu[:, 5], Yu[:, 2]
+        K = 2j * np.pi * np.sum(N0 / D1u)
+        out = [K]
+        for col in (6, 9):
+            dp = -Yu[:, col] / D1u
+            dres = (Yu[:, col + 2] + N1 * dp) / D1u - N0 * (Yu[:, col + 1] + D2 * dp) / D1u ** 2
+            out.append(2j * np.pi * np.sum(dres))
+        return complex(out[0]), complex(out[1]), complex(out[2])
+
+
+def _table_eval(T, q, a):
+    """Coefficients c[k, n] at points (q_n, a_n) and their q- and α-derivatives."""
+    q = np.atleast_1d(np.asarray(q, dtype=complex))
+    a = np.broadcast_to(np.asarray(a, dtype=float), q.shape)
+    nq, na = T.shape[1], T.shape[2]
+    Vq = q[:, None] ** np.arange(nq)
+    Va = a[:, None] ** np.arange(na)
+    dVq = np.zeros_like(Vq)
+    dVq[:, 1:] = Vq[:, :-1] * np.arange(1, nq)
+    dVa = np.zeros_like(Va)
+    dVa[:, 1:] = Va[:, :-1] * np.arange(1, na)
+    C = np.einsum("kij,ni,nj->kn", T, Vq, Va)
+    Cq = np.einsum("kij,ni,nj->kn", T, dVq, Va)
+    Ca = np.einsum("kij,ni,nj->kn", T, Vq, dVa)
+    return C, Cq, Ca
+
+
+def _bp_newton_table(T, alpha_f, p, q, iters=30, rtol=1e-12):
+    """Newton on d3 = ∂d3/∂p = 0 in (p, q) using the dense table; also dq/dα at the solution."""
+    p = np.array(p, dtype=complex).ravel()
+    q = np.array(q, dtype=complex).ravel()
+    ok = np.zeros(p.shape, bool)
+    act = np.arange(p.size)
+    for _ in range(iters):
+        if act.size == 0:
+            break
+        pa, qa = p[act], q[act]
+        c, cq, _ca = _table_eval(T, qa, alpha_f)
+        c1 = _dcoeff(c)
+        F1, F2, F2p = _horner(c, pa), _horner(c1, pa), _horner(_dcoeff(c1), pa)
+        F1q, F2q = _horner(cq, pa), _horner(_dcoeff(cq), pa)
+        det = F2 * F2q - F1q * F2p
+        with np.errstate(all="ignore"):
+            dp = (F1 * F2q - F1q * F2) / det
+            dq = (F2 * F2 - F2p * F1) / det
+        bad = ~np.isfinite(dp) | ~np.isfinite(dq)
+        p[act] = pa - np.where(bad, 0, dp)
+        q[act] = qa - np.where(bad, 0, dq)
+        done = (np.abs(dq) <= rtol * np.maximum(np.abs(qa), 1e-300)) & ~bad
+        ok[act[done]] = True
+        act = act[~done & ~bad]
+    c, cq, ca = _table_eval(T, q, alpha_f)
+    with np.errstate(all="ignore"):
+        dqda = -_horner(ca, p) / _horner(cq, p)
+    return p, q, ok, dqda
+
+
 @functools.lru_cache(maxsize=2048)
-def _branch_points_cached(params: TrackParams, alpha: Fraction) -> tuple:
+def _branch_points_full(params: TrackParams, alpha: Fraction) -> tuple:
+    """((q_b…), (p_b…)): damped discriminant zeros (near the positive axis moved by Newton)."""
     q0s = _undamped_disc_roots(params, alpha)
     if not q0s:
-        return ()
+        return (), ()
     q0 = np.array(q0s, dtype=complex)
     af = float(alpha)
     P0f = _float_params(params.undamped_copy())
-    Pf = _float_params(params)
-    # only zeros that can shape K near the positive real axis need the damped position
-    near = (q0.real > -0.05 * np.abs(q0) - 1e-9) & (np.abs(q0.imag) < 0.5 * np.abs(q0) + 1e-6)
     out = q0.copy()
+    pout = np.full(q0.shape, np.nan + 0j)
+    near = (q0.real > -0.05 * np.abs(q0) - 1e-9) & (np.abs(q0.imag) < 0.5 * np.abs(q0) + 1e-6)
     idx = np.nonzero(near)[0]
     if idx.size:
         p0 = np.array([_double_root_p(P0f, af, q0[i]) for i in idx])
-        # homotopy in the damping (one step for light damping)
         dmax = float(max(params.damping))
         steps = 1 if dmax <= 1e-3 else int(min(12, 2 + math.ceil(math.log10(dmax / 1e-3) * 4)))
         p, q = p0, q0[idx].copy()
         good = np.ones(idx.size, bool)
         for s in range(1, steps + 1):
-            t = s / steps
-            Pt = Pf[:6] + tuple(t * x for x in Pf[6:])
-            pn, qn, ok = _bp_newton(Pt, af, p, q)
+            Pt = params.with_(eta_p=params.eta_p * s / steps, eta_b=params.eta_b * s / steps,
+                              eta_f=params.eta_f * s / steps) if steps > 1 else params
+            pn, qn, ok, _ = _bp_newton_table(_d3_table(Pt), af, p, q)
             jump = np.abs(qn - q) > 0.5 * np.abs(q) + 10 * dmax
             good &= ok & ~jump
             p = np.where(good, pn, p)
             q = np.where(good, qn, q)
         out[idx] = np.where(good, q, q0[idx])
-    return tuple(complex(z) for z in out)
+        pout[idx] = np.where(good, p, np.nan)
+    sing = tuple(bool(_is_singular(params, af, complex(qb), complex(pb))) for qb, pb in zip(out, pout))
+    return tuple(complex(z) for z in out), tuple(complex(z) for z in pout), sing
+
+
+def _is_singular(params, af, qb, pb) -> bool:
+    """Whether the collision at (p_b, q_b) is a branch point of K(0, ·) seen from the real axis:
+    at real q = Re q_b the two poles next to p_b lie on opposite sides of the real p-axis (a
+    collision of two poles on the same side leaves the residue sum analytic)."""
+    if not (np.isfinite(pb) and np.isfinite(qb)):
+        return True
+    c = np.array([complex(x) for x in gen.d3(qb.real, af, *_float_params(params), I=1j)])
+    while len(c) > 1 and c[-1] == 0:
+        c = c[:-1]
+    r = np.roots(c[::-1])
+    if len(r) < 2:
+        return True
+    i = np.argsort(np.abs(r - pb))[:2]
+    s = np.sign(r[i].imag)
+    return bool(s[0] != s[1] or s[0] == 0)
+
+
+def _branch_points_cached(params: TrackParams, alpha: Fraction) -> tuple:
+    """Branch points of K(0, ·) (singular collisions, see :func:`_is_singular`)."""
+    qs, _ps, sing = _branch_points_full(params, alpha)
+    return tuple(q for q, s in zip(qs, sing) if s)
 
 
 def branch_points(params, alpha) -> np.ndarray:
@@ -358,6 +558,31 @@ def _evaluate(params, alpha_f, q, rtol=SCAN_RTOL):
     return _Samples(np.atleast_1d(q), K, Kq, rel)
 
 
+@functools.lru_cache(maxsize=16)
+def _fast_k(params):
+    return _FastK(params)
+
+
+def _evaluate_fast(params, fast, alpha_f, q, rtol=SCAN_RTOL):
+    """As :func:`_evaluate` for a few points: the low-overhead path, flexibility() where it
+    declines (points it cannot decide)."""
+    q = np.atleast_1d(np.asarray(q, dtype=float))
+    K = np.zeros(q.size, complex)
+    Kq = np.zeros(q.size, complex)
+    slow = []
+    for i, qi in enumerate(q):
+        r = fast(alpha_f, float(qi)) if qi > 0 else None
+        if r is None:
+            slow.append(i)
+        else:
+            K[i], Kq[i] = r[0], r[1]
+    rel = np.full(q.size, 1e-11)
+    if slow:
+        s = _evaluate(params, alpha_f, q[slow], rtol)
+        K[slow], Kq[slow], rel[slow] = s.K, s.Kq, s.rel
+    return _Samples(q, K, Kq, rel)
+
+
 def _sign_certain(params, alpha: Fraction, q: float, what="K") -> int:
     """Sign of Im K(0, q) (what="K") or of Im ∂K/∂q (what="Kq", used at q = 0) in ball arithmetic."""
     for digits in (12, 25, 50, 100):
@@ -435,7 +660,7 @@ def _interval_bounds(s: _Samples, bps, grid_factor):
     denom = np.maximum(qa, h)
     Mg = Mi / denom
     Mg = np.where(qa == 0, np.maximum(Mg, np.abs(s.Kq[0])), Mg)
-    ratio = np.minimum(h / (grid_factor * rho_i), 4.0)
+    ratio = np.minimum(h / (grid_factor * np.maximum(rho_i, 1e-300)), 4.0)
     return _HERMITE_EPS * ratio ** 4 * Mg, Mg
 
 
@@ -522,11 +747,12 @@ def _refine_roots(params, af, scan: _Scan, rtol=SCAN_RTOL, iters=80):
         x = np.where(exact, lo, lo - ga * (hi - lo) / (gb - ga))
     x = np.where(np.isfinite(x) & (x > lo) & (x < hi), x, 0.5 * (lo + hi))
     act = ~exact
+    fast = _fast_k(params)
     for _ in range(iters):
         ia = np.nonzero(act)[0]
         if ia.size == 0:
             break
-        t = _evaluate(params, af, x[ia], rtol)
+        t = _evaluate_fast(params, fast, af, x[ia], rtol)
         g, gp = t.g, t.gp
         sgn = np.sign(g)
         # update brackets
@@ -727,3 +953,1012 @@ def instability_points(params, alpha, *, digits=None, grid_factor=GRID_FACTOR) -
     pts = _points_from_scan(params, a, scan, digits)
     return InstabilityPoints(params, a, tuple(pts), float(scan.q_max), int(len(scan.samples.q)),
                              tuple(scan.near_misses), digits)
+
+
+# ============================================================================ public: stability
+class OnStabilityBoundary(ValueError):
+    """The characteristic function vanishes on the real q-axis (ηM exactly on an instability line)."""
+
+
+def _stability_argument(params, alpha: Fraction, eta_M: float, *, grid_factor=GRID_FACTOR,
+                        rtol=SCAN_RTOL, max_rounds=80) -> int:
+    """N from the argument principle on the lower half q-plane (see the module docstring)."""
+    af = float(alpha)
+    scan = _scan(params, alpha, grid_factor=grid_factor, rtol=rtol)
+    s = scan.samples
+    q_end = scan.q_max
+    tail = q_end * np.geomspace(1.25, 30, 10)
+    s = _merge(s, _evaluate(params, af, tail, rtol))
+    bps = scan.bps
+    two = 2.0 * eta_M
+
+    for _ in range(max_rounds):
+        q = s.q
+        f = np.pi - two * q * q * s.K
+        fp = -two * (2 * q * s.K + q * q * s.Kq)
+        af_ = np.abs(f)
+        if np.any(af_ <= 1e-12 * np.pi):
+            i = int(np.argmin(af_))
+            raise OnStabilityBoundary(
+                f"π − 2ηM q² K(0, q) vanishes at q ≈ {q[i]:.15g} (α = {af}, ηM = {eta_M}): "
+                "the point is on an instability line")
+        rho = _rho(q, bps)
+        rho = np.where(np.isfinite(rho), rho, np.maximum(q, 1.0))
+        Mf = np.abs(f - np.pi) + np.pi * 0 + rho * np.abs(fp)
+        h = np.diff(q)
+        rho_i = np.maximum(np.minimum(rho[:-1], rho[1:]), 1e-300)
+        ratio = np.minimum(h / (grid_factor * rho_i), 4.0)
+        bound = _HERMITE_EPS * ratio ** 4 * np.maximum(Mf[:-1], Mf[1:])
+        fmin = np.minimum(af_[:-1], af_[1:])
+        rel = np.abs(f[1:] - f[:-1]) / fmin
+        sus = ((rel > 0.5) | (bound > 0.25 * fmin)) & (h > 1e-14 * q[1:])
+        if not sus.any():
+            break
+        j = np.nonzero(sus)[0]
+        s = _merge(s, _evaluate(params, af, 0.5 * (q[j] + q[j + 1]), rtol))
+    q = s.q
+    f = np.pi - two * q * q * s.K
+    dtheta = np.angle(f[1:] / f[:-1])
+    theta = float(np.sum(dtheta))  # arg f(q_end) − arg f(0), arg f(0) = 0
+    m = round((theta - np.pi / 4) / (2 * np.pi))
+    if abs(theta - np.pi / 4 - 2 * np.pi * m) > np.pi / 3:  # pragma: no cover - tail check failed
+        raise RuntimeError(f"arg f does not approach π/4 at q = {q[-1]:g} (α = {af}, ηM = {eta_M})")
+    return int(-2 * m)
+
+
+def stability(params, alpha, eta_M, *, method="argument", grid_factor=GRID_FACTOR) -> int:
+    """Number of mass-induced frequencies q_M with Im q_M < 0 (0: stable), Secs. 3.1–3.2.
+
+    Parameters
+    ----------
+    params : TrackParams (damped)
+    alpha : number
+        Velocity ratio α > 0.
+    eta_M : number
+        Mass ratio ηM = Mχ/m > 0 (Eq. 14).
+    method : {"argument", "branches"}
+        "argument": the argument principle for f(q) = π − 2ηM q² K(0, q) on the lower half
+        q-plane (K is analytic there for positive damping): along the real axis, sampled on the
+        branch-point-adapted grid of :func:`instability_points` and refined until the relative
+        change of f between neighbours is below 1/2 and its Hermite error bound is below |f|/4;
+        f(0) = π, arg f → π/4 as q → ∞ (free beam), and f(−q) = conj f(q), so
+        N = −(arg f(∞) − arg f(0) − π/4)/π·… = −2 m with arg f(∞) = π/4 + 2πm.
+        "branches": N = 2 Σ_{0<ηM_k<ηM} −sign(d Im K/dq) over the instability points at α.
+
+    Raises
+    ------
+    OnStabilityBoundary
+        When f vanishes on the real axis (ηM exactly on an instability line).
+    """
+    params = _check_params(params)
+    a = _check_alpha(alpha)
+    e = float(real_arg(eta_M, "eta_M", positive=True))
+    if method == "argument":
+        return _stability_argument(params, a, e, grid_factor=float(grid_factor))
+    if method == "branches":
+        return instability_points(params, a, grid_factor=grid_factor).unstable_count(e)
+    raise ValueError(f"method must be 'argument' or 'branches', got {method!r}")
+
+
+# ============================================================================ continuation
+_VIRTUAL_W = 1e-6  # the origin as a virtual reference: v = asinh(q / 1e-6) ≈ log-scale in q
+_S_ALPHA = 0.01    # α-scale of the continuation metric
+
+
+class _BPTrack:
+    """Singular branch points near the positive real q-axis, followed in α with stable ids
+    (Newton on the d3 table from a first-order prediction; re-isolated exactly when a point
+    jumps or the α step is large)."""
+
+    def __init__(self, params):
+        self.params = params
+        self.T = _d3_table(params)
+        self.alpha = None
+        self.q = np.zeros(0, complex)
+        self.p = np.zeros(0, complex)
+        self.dq = np.zeros(0, complex)
+        self.ids = np.zeros(0, int)
+        self._next = 0
+
+    def _exact(self, af):
+        qs, ps, sing = _branch_points_full(self.params, Fraction(af))
+        q, p = np.array(qs, dtype=complex), np.array(ps, dtype=complex)
+        keep = (np.isfinite(p) & (q.real > 0) & (np.abs(q.imag) < 0.5 * np.abs(q))
+                & np.array(sing, bool) & (np.abs(q.imag) > 1e-13 * np.abs(q)))
+        if keep.any():
+            p, q, _ok, dq = _bp_newton_table(self.T, af, p[keep], q[keep])
+            return p, q, dq
+        return p[:0], q[:0], q[:0]
+
+    def _set(self, af, p, q, dq, ids):
+        self.alpha, self.p, self.q, self.dq, self.ids = af, p, q, dq, ids
+
+    def at(self, af):
+        if self.alpha is None:
+            p, q, dq = self._exact(af)
+            ids = np.arange(self._next, self._next + q.size)
+            self._next += q.size
+            self._set(af, p, q, dq, ids)
+            return
+        if af == self.alpha:
+            return
+        good = np.zeros(self.q.size, bool)
+        if self.q.size and abs(af - self.alpha) <= 0.02:
+            qpred = self.q + self.dq * (af - self.alpha)
+            p, q, ok, dq = _bp_newton_table(self.T, af, self.p, qpred)
+            tol = 2 * np.abs(qpred - self.q) + 0.05 * np.abs(self.q.imag) + 1e-15
+            good = (ok & (np.abs(q - qpred) <= tol) & np.isfinite(q)
+                    & (np.abs(q.imag - qpred.imag) <= 0.5 * np.abs(qpred.imag)))
+            if good.all():
+                self._set(af, p, q, dq, self.ids)
+                return
+        # re-isolate and match the old ids by prediction
+        p2, q2, dq2 = self._exact(af)
+        qpred = self.q + self.dq * (af - self.alpha) if self.q.size else self.q
+        ids2 = np.full(q2.size, -1)
+        used = set()
+        for k in np.argsort(np.abs(qpred.imag)) if qpred.size else []:
+            if q2.size == 0:
+                break
+            d = np.abs(q2 - qpred[k])
+            j = int(np.argmin(d))
+            if j not in used and d[j] <= 2 * abs(qpred[k] - self.q[k]) + 0.5 * abs(self.q[k].imag) + 1e-12:
+                ids2[j] = self.ids[k]
+                used.add(j)
+        for j in range(q2.size):
+            if ids2[j] < 0:
+                ids2[j] = self._next
+                self._next += 1
+        self._set(af, p2, q2, dq2, ids2)
+
+    def get(self, af, bid):
+        """(q_b, dq_b/dα) of branch point ``bid`` at α, or None if it is not followed any more."""
+        self.at(af)
+        k = np.nonzero(self.ids == bid)[0]
+        if k.size == 0:
+            return None
+        return complex(self.q[k[0]]), complex(self.dq[k[0]])
+
+    def nearest(self, af, q_real):
+        """(id, q_b, dq_b/dα) of the branch point nearest to the real point q (id −1: the virtual
+        reference at the origin, q_b = i·1e-6, when it is nearer)."""
+        self.at(af)
+        best = (-1, 1j * _VIRTUAL_W, 0j)
+        dbest = abs(q_real - 1j * _VIRTUAL_W)
+        for k in range(self.q.size):
+            d = abs(q_real - self.q[k])
+            if d < dbest:
+                dbest = d
+                best = (int(self.ids[k]), complex(self.q[k]), complex(self.dq[k]))
+        return best
+
+
+@dataclass
+class _Sample:
+    alpha: float
+    q: float
+    eta_M: float
+    sign: int
+    K: complex
+
+
+class _Tracer:
+    """Pseudo-arclength continuation of g(α, q) = Im K(0, q; α)/q = 0 in (A = α/S_α, v)."""
+
+    H_MAX = 2.0
+    H_MIN = 1e-12
+    MAX_STEPS = 20000
+
+    def __init__(self, params, alpha_lo, alpha_hi, eta_cap, rtol=SCAN_RTOL):
+        self.params = params
+        self.lo, self.hi = float(alpha_lo), float(alpha_hi)
+        self.eta_cap = float(eta_cap)
+        self.rtol = rtol
+        self.track = _BPTrack(params)
+        self.fast = _FastK(params)
+        self.n_eval = 0
+        self.n_slow = 0
+        self.rejects = []
+
+    # ---------------------------------------------------------------- evaluation
+    def K3(self, af, q):
+        self.n_eval += 1
+        r = self.fast(af, q)
+        if r is not None:
+            return r
+        self.n_slow += 1
+        K, Kq, Ka = flexibility(self.params, np.array([af]), np.array([q]), derivative="both",
+                                rtol=self.rtol)
+        return complex(K[0]), complex(Kq[0]), complex(Ka[0])
+
+    def ev(self, A, v, ref):
+        """Values at (A, v).  ``ref`` = (id, q_b0, dq_b0/dα, α0): inside a step the reference
+        branch point moves linearly, q_b(α) = q_b0 + (α − α0) dq_b0/dα, so the map (A, v) → q
+        is smooth and exactly known."""
+        af = A * _S_ALPHA
+        _bid, qb0, dqb, a0 = ref
+        qb = qb0 + dqb * (af - a0)
+        w = abs(qb.imag)
+        if not w > 0:
+            return None
+        q = qb.real + w * math.sinh(v)
+        if not (q > 0 and math.isfinite(q)):
+            return None
+        K, Kq, Ka = self.K3(af, q)
+        g = K.imag / q
+        gq = (q * Kq.imag - K.imag) / (q * q)
+        ga = Ka.imag / q
+        scale = abs(K) / q
+        if not (scale > 0 and math.isfinite(scale)):
+            return None
+        dq_dv = w * math.cosh(v)
+        dw = math.copysign(1.0, qb.imag) * dqb.imag
+        dq_dA = _S_ALPHA * (dqb.real + dw * math.sinh(v))
+        G = g / scale
+        GA = (ga * _S_ALPHA + gq * dq_dA) / scale
+        Gv = gq * dq_dv / scale
+        return dict(A=A, v=v, af=af, q=q, K=K, Kq=Kq, Ka=Ka, G=G, GA=GA, Gv=Gv, ref=ref)
+
+    @staticmethod
+    def coords(q, ref, af=None):
+        _bid, qb0, dqb, a0 = ref
+        qb = qb0 if af is None else qb0 + dqb * (af - a0)
+        return math.asinh((q - qb.real) / abs(qb.imag))
+
+    def make_ref(self, af, q):
+        bid, qb, dqb = self.track.nearest(af, q)
+        return (bid, qb, dqb, af)
+
+    @staticmethod
+    def sample(e) -> _Sample:
+        K = e["K"]
+        eta = math.pi / (2 * e["q"] ** 2 * K.real) if K.real != 0 else math.inf
+        return _Sample(e["af"], e["q"], eta, int(np.sign(e["Kq"].imag)), K)
+
+    # ---------------------------------------------------------------- pieces
+    def correct_fixed_alpha(self, A, v0, ref, iters=14):
+        """Newton in v at fixed A (used at seeds, slice crossings and window edges)."""
+        v = v0
+        d_prev = math.inf
+        for _ in range(iters):
+            e = self.ev(A, v, ref)
+            if e is None or e["Gv"] == 0:
+                return None
+            dv = -e["G"] / e["Gv"]
+            if not math.isfinite(dv):
+                return None
+            if abs(e["G"]) < 1e-9 and abs(dv) > 0.5 * d_prev:
+                return e
+            v += dv
+            if abs(dv) < 1e-11 * max(1.0, abs(v)):
+                e = self.ev(A, v, ref)
+                return e if (e is not None and abs(e["G"]) < 1e-8) else None
+            d_prev = abs(dv)
+        return None
+
+    def corrector(self, xp, t, ref, lam=1.0, max_it=8):
+        """Local-parametrization corrector: Newton in v at the predicted A when the tangent is
+        not steep in (A, v) (one α per step: K's per-α tables are reused), else Newton in A at
+        the predicted v (folds in α are passed this way).  Converged when the step is below
+        1e-10 or stagnates at the rounding level of K with a relative residual below 1e-8."""
+        A, v = xp
+        fix_A = abs(lam * t[0]) >= 0.3
+        d_prev = math.inf
+        for it in range(1, max_it + 1):
+            e = self.ev(A, v, ref)
+            if e is None:
+                return None, it
+            der = e["Gv"] if fix_A else e["GA"]
+            if der == 0 or not math.isfinite(der):
+                return None, it
+            d = -e["G"] / der
+            if not math.isfinite(d) or abs(d) * (1.0 if fix_A else lam) > 2.0:
+                return None, it
+            small = abs(d) < 1e-10 * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
+            stagnant = abs(e["G"]) < 1e-9 and abs(d) > 0.5 * d_prev
+            if stagnant:
+                return e, it
+            if fix_A:
+                v += d
+            else:
+                A += d
+            if small:
+                e = self.ev(A, v, ref)
+                if e is None or not abs(e["G"]) < 1e-8:
+                    return None, it
+                return e, it
+            d_prev = abs(d)
+        return None, max_it
+
+    @staticmethod
+    def tangent(e, lam, t_old=None):
+        """Unit tangent in the scaled coordinates (λA, v), as an unscaled direction (dA, dv)
+        normalised so that hypot(λ dA, dv) = 1, oriented along ``t_old``."""
+        tA, tv = -e["Gv"] / lam, e["GA"] / lam ** 2 * lam  # ∝ (−G_v, G_{A'}) with A' = λA
+        # (λ dA, dv) ∝ (−G_v, G_A/λ)  ⇒  dA ∝ −G_v/λ, dv ∝ G_A/λ
+        tA, tv = -e["Gv"] / lam, e["GA"] / lam
+        n = math.hypot(lam * tA, tv)
+        if n == 0 or not math.isfinite(n):
+            return None
+        tA, tv = tA / n, tv / n
+        if t_old is not None and lam * lam * tA * t_old[0] + tv * t_old[1] < 0:
+            tA, tv = -tA, -tv
+        return (tA, tv)
+
+    def transform_tangent(self, e, t, new_ref, lam=1.0):
+        """v and the tangent direction of point ``e`` in the coordinates of ``new_ref``."""
+        _b, qb0, dqb, a0 = e["ref"]
+        qb = qb0 + dqb * (e["af"] - a0)
+        w = abs(qb.imag)
+        v = e["v"]
+        dw = math.copysign(1.0, qb.imag) * dqb.imag
+        dq = t[0] * _S_ALPHA * (dqb.real + dw * math.sinh(v)) + t[1] * w * math.cosh(v)
+        dA = t[0]
+        _b2, qn, dqn, _a2 = new_ref
+        wn = abs(qn.imag)
+        vn = math.asinh((e["q"] - qn.real) / wn)
+        dwn = math.copysign(1.0, qn.imag) * dqn.imag
+        dqdA = _S_ALPHA * (dqn.real + dwn * math.sinh(vn))
+        dv = (dq - dqdA * dA) / (wn * math.cosh(vn))
+        n = math.hypot(lam * dA, dv)
+        return vn, (dA / n, dv / n)
+
+    # ---------------------------------------------------------------- asymptotes
+    def asymptote_q0(self, af):
+        """α* with Im ∂K/∂q(0, 0; α*) = 0 near ``af`` (a branch meets q = 0, ηM → ∞)."""
+        def h(a):
+            return self.K3(a, 0.0)[1].imag
+        a0, a1 = af, af * (1 + 1e-6)
+        h0, h1 = h(a0), h(a1)
+        for _ in range(40):
+            if h1 == h0:
+                break
+            a2 = a1 - h1 * (a1 - a0) / (h1 - h0)
+            a0, h0, a1 = a1, h1, a2
+            h1 = h(a1)
+            if abs(a1 - a0) < 1e-14 * abs(a1):
+                break
+        return a1 if abs(a1 - af) < 0.05 else None
+
+    def asymptote_K0(self, af, q):
+        """(α0, q0) with K(0, q0; α0) = 0 near (af, q) (a branch through a zero of K, ηM → ±∞)."""
+        a = af
+        for _ in range(40):
+            if not q > 0:
+                return None
+            K, Kq, Ka = self.K3(a, q)
+            det = Ka.real * Kq.imag - Kq.real * Ka.imag
+            if det == 0:
+                return None
+            da = (-K.real * Kq.imag + Kq.real * K.imag) / det
+            dq = (-Ka.real * K.imag + Ka.imag * K.real) / det
+            a, q = a + da, q + dq
+            if abs(da) < 1e-14 * abs(a) and abs(dq) < 1e-14 * abs(q):
+                break
+        if abs(a - af) < 0.05 and q > 0:
+            return a, q
+        return None
+
+    def classify_exit(self, e_old, e_new):
+        s_old, s_new = self.sample(e_old), self.sample(e_new)
+        dlq = math.log(s_new.q / s_old.q)
+        dlk = math.log(abs(s_new.K.real) / abs(s_old.K.real)) if s_old.K.real and s_new.K.real else 0.0
+        if abs(2 * dlq) >= abs(dlk):
+            a = self.asymptote_q0(s_new.alpha)
+            return ("q->0", a if a is not None else s_new.alpha)
+        r = self.asymptote_K0(s_new.alpha, s_new.q)
+        return ("K->0", r[0] if r is not None else s_new.alpha)
+
+    def metric_scale(self, e):
+        """λ for the metric (λA, v): the α-scale on which other branch points move past the point,
+        relative to the reference, λ = S_α max_j |q_bj' − q_ref'| / |q − q_bj| (≥ 1).  Where two
+        singular curves cross, K has features ~1e-6 wide in α and λ ~ 1e4 keeps them round."""
+        self.track.at(e["af"])
+        bid, qb0, dqb, _a0 = e["ref"]
+        lam = 1.0
+        for k in range(self.track.q.size):
+            if int(self.track.ids[k]) == bid:
+                continue
+            d = abs(e["q"] - self.track.q[k])
+            if d > 0:
+                lam = max(lam, _S_ALPHA * abs(self.track.dq[k] - dqb) / d)
+        return min(lam, 1e9)
+
+    # ---------------------------------------------------------------- the trace
+    def run(self, seed_alpha, seed_q, direction, slices, on_cross):
+        """Trace from a seed point; ``direction`` ±1 orients the first tangent (+1: towards
+        increasing α, or increasing q at a vertical tangent).  ``on_cross(j, sample)`` is called at
+        every crossing of slice j; it returns True when the crossing is the seed itself (closed).
+        Returns (samples, end, end_alpha)."""
+        self.track = _BPTrack(self.params)
+        A0 = seed_alpha / _S_ALPHA
+        ref = self.make_ref(seed_alpha, seed_q)
+        e = self.correct_fixed_alpha(A0, self.coords(seed_q, ref), ref)
+        if e is None:
+            return [], "stalled", seed_alpha
+        lam = self.metric_scale(e)
+        t = self.tangent(e, lam)
+        if t is None:
+            return [self.sample(e)], "stalled", seed_alpha
+        if (t[0] if abs(lam * t[0]) > 1e-9 else t[1]) * direction < 0:
+            t = (-t[0], -t[1])
+        samples = [self.sample(e)]
+        h = 0.05
+        for _ in range(self.MAX_STEPS):
+            xp = (e["A"] + h * t[0], e["v"] + h * t[1])
+            en, its = self.corrector(xp, t, e["ref"], lam)
+            tn = None
+            if en is not None:
+                tn = self.tangent(en, lam, t)
+                if tn is not None:
+                    cosang = lam * lam * tn[0] * t[0] + tn[1] * t[1]
+                    dist = math.hypot(lam * (en["A"] - xp[0]), en["v"] - xp[1])
+                    if cosang < 0.97 or dist > 0.5 * h + 1e-12:
+                        self.rejects.append(("angle" if cosang < 0.97 else "dist", h, cosang, dist, lam))
+                        tn = None
+                    else:
+                        # no jump to a neighbouring curve: the chord midpoint must lie next to the
+                        # curve (|G| ≈ |∇G| κ h²/8 for a smooth arc with κh ≤ 0.25)
+                        em = self.ev(0.5 * (e["A"] + en["A"]), 0.5 * (e["v"] + en["v"]), e["ref"])
+                        chord = math.hypot(lam * (en["A"] - e["A"]), en["v"] - e["v"])
+                        grad = math.hypot(e["GA"] / lam, e["Gv"])
+                        if em is None or abs(em["G"]) > 0.05 * grad * chord + 1e-9:
+                            self.rejects.append(("jump", h, chord))
+                            tn = None
+                else:
+                    self.rejects.append(("tangent", h))
+            else:
+                self.rejects.append(("newton", h, its, lam))
+            if tn is None:
+                h *= 0.3
+                if h < self.H_MIN:
+                    return samples, "stalled", e["af"]
+                continue
+            # ---------------- events on the accepted segment e -> en
+            a_old, a_new = e["af"], en["af"]
+            lo_, hi_ = (a_old, a_new) if a_new >= a_old else (a_new, a_old)
+            if a_new > a_old:
+                js = np.nonzero((slices > a_old) & (slices <= a_new))[0]
+            else:
+                js = np.nonzero((slices < a_old) & (slices >= a_new))[0][::-1]
+            for j in js:
+                aj = float(slices[j])
+                if aj < self.lo or aj > self.hi:
+                    continue
+                fr = (aj - a_old) / (a_new - a_old)
+                v_lin = e["v"] + fr * (en["v"] - e["v"])
+                ec = self.correct_fixed_alpha(aj / _S_ALPHA, v_lin, e["ref"])
+                if ec is None:
+                    continue
+                sc = self.sample(ec)
+                if on_cross(int(j), sc, len(samples)):
+                    samples.append(sc)
+                    return samples, "closed", aj
+            if a_new < self.lo or a_new > self.hi:
+                ab = self.lo if a_new < self.lo else self.hi
+                fr = (ab - a_old) / (a_new - a_old)
+                eb = self.correct_fixed_alpha(ab / _S_ALPHA, e["v"] + fr * (en["v"] - e["v"]), e["ref"])
+                if eb is not None:
+                    samples.append(self.sample(eb))
+                return samples, ("alpha_min" if ab == self.lo else "alpha_max"), ab
+            sn = self.sample(en)
+            if sn.K.real <= 0 or not math.isfinite(sn.eta_M):
+                r = self.asymptote_K0(e["af"], e["q"])
+                return samples, "K->0", (r[0] if r is not None else e["af"])
+            if sn.eta_M > self.eta_cap:
+                samples.append(sn)
+                kind, a_end = self.classify_exit(e, en)
+                return samples, kind, a_end
+            e, t = en, tn
+            samples.append(sn)
+            grow = 2.0 if its <= 2 else (1.5 if its == 3 else (1.0 if its == 4 else 0.6))
+            h = min(self.H_MAX, h * grow)
+            # ---------------- metric: A is scaled by λ ≈ |G_A/G_v| (slowly decreasing), so that
+            # thin folds (α-widths ≪ 1e-6) are round in (λA, v)
+            lam_new = self.metric_scale(e)
+            lam_new = min(max(lam_new, lam / 4), 4 * lam)
+            if lam_new != lam:
+                n = math.hypot(lam_new * t[0], t[1])
+                h = h * math.hypot(lam_new * t[0], t[1]) / math.hypot(lam * t[0], t[1])
+                t = (t[0] / n, t[1] / n)
+                lam = lam_new
+            # ---------------- refresh the reference at the new α (exact position; switch to
+            # another branch point when it is much closer)
+            cur = self.track.get(e["af"], e["ref"][0]) if e["ref"][0] >= 0 else (1j * _VIRTUAL_W, 0j)
+            cand = self.make_ref(e["af"], e["q"])
+            if cur is None or (cand[0] != e["ref"][0]
+                               and abs(cand[1] - e["q"]) < 0.7 * abs(cur[0] - e["q"])):
+                new_ref = cand
+            else:
+                new_ref = (e["ref"][0], cur[0], cur[1], e["af"])
+            vn, t = self.transform_tangent(e, t, new_ref, lam)
+            e = dict(e, v=vn, ref=new_ref)
+        return samples, "max_steps", e["af"]
+
+
+# ============================================================================ slices (work items)
+@dataclass(frozen=True)
+class _SliceData:
+    """Picklable result of one slice scan (a work item of :func:`instability_lines`)."""
+
+    alpha: Fraction
+    q: tuple
+    eta_M: tuple
+    sign: tuple
+    dq_dalpha: tuple
+    deta_dalpha: tuple
+    rho: tuple
+    near: tuple  # (q, g, scale, dg/dα)
+    n_samples: int
+    bp_q: tuple = ()   # singular branch points near the positive real axis
+    bp_dq: tuple = ()  # their dq_b/dα
+
+
+def _slice_job(args) -> _SliceData:
+    """Complete scan at one α (pure function of picklable inputs: any executor can run it)."""
+    params, alpha, grid_factor = args
+    scan = _scan(params, alpha, grid_factor=grid_factor)
+    pts = _points_from_scan(params, alpha, scan)
+    bps = scan.bps
+    near = []
+    if scan.near_misses:
+        qs = np.array([m[0] for m in scan.near_misses])
+        _K, _Kq, Ka = flexibility(params, float(alpha), qs, derivative="both", rtol=SCAN_RTOL)
+        Ka = np.atleast_1d(np.asarray(Ka, dtype=complex))
+        for (qm, gm, sc), ka in zip(scan.near_misses, Ka):
+            near.append((float(qm), float(gm), float(sc), float(ka.imag / qm)))
+    rho = tuple(float(_rho(np.array([p.q]), bps)[0]) if bps.size else float(p.q) for p in pts)
+    qs, ps, sing = _branch_points_full(params, alpha)
+    qs, ps = np.array(qs, dtype=complex), np.array(ps, dtype=complex)
+    sel = (np.array(sing, bool) & np.isfinite(ps) & (qs.real > 0) & (np.abs(qs.imag) < 0.1 * qs.real)
+           & (np.abs(qs.imag) > 1e-13 * np.abs(qs)))
+    bq, bdq = qs[:0], qs[:0]
+    if sel.any():
+        _p, bq, _ok, bdq = _bp_newton_table(_d3_table(params), float(alpha), ps[sel], qs[sel])
+    return _SliceData(alpha, tuple(p.q for p in pts), tuple(p.eta_M for p in pts),
+                      tuple(p.sign for p in pts), tuple(p.dq_dalpha for p in pts),
+                      tuple(p.deta_M_dalpha for p in pts), rho, tuple(near), len(scan.samples.q),
+                      tuple(complex(z) for z in bq), tuple(complex(z) for z in bdq))
+
+
+def _run_jobs(fn, items, executor, progress, desc):
+    """Map ``fn`` over ``items`` with an Executor (None: a local process pool; "serial": here)."""
+    items = list(items)
+    if not items:
+        return []
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(items), desc=desc, leave=False)
+    out = [None] * len(items)
+    own = None
+    try:
+        if executor == "serial" or (executor is None and len(items) < 4):
+            for i, it in enumerate(items):
+                out[i] = fn(it)
+                if bar:
+                    bar.update(1)
+            return out
+        import concurrent.futures as cf
+        if executor is None:
+            import multiprocessing as mp
+            import os
+            own = cf.ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)),
+                                         mp_context=mp.get_context("spawn"))
+            executor = own
+        futs = {executor.submit(fn, it): i for i, it in enumerate(items)}
+        for f in cf.as_completed(futs):
+            out[futs[f]] = f.result()
+            if bar:
+                bar.update(1)
+        return out
+    finally:
+        if own is not None:
+            own.shutdown()
+        if bar:
+            bar.close()
+
+
+# ============================================================================ branches
+@dataclass(frozen=True)
+class InstabilityBranch:
+    """One branch of the instability lines inside the window (Figs. 6, 7, 13–19).
+
+    Attributes
+    ----------
+    alpha, q, eta_M : numpy arrays
+        Samples along the branch in tracing order (α, real mass-induced frequency, ηM).
+    sign : numpy array of int
+        sign(d Im K/dq) along the branch (constant between folds in α).
+    closed : bool
+        The branch is a closed curve lying entirely inside the window.
+    ends : (str, str)
+        How each end behaves: "q->0" (asymptote ηM → ∞ as q → 0 at a fixed α), "K->0"
+        (asymptote ηM → ∞ where K(0, q) → 0), "alpha_min"/"alpha_max" (leaves the α-window;
+        at "alpha_max" a decreasing ηM is the ηM → 0 as α → ∞ behaviour), "eta_M_max" (leaves the
+        window through the top), "closed", or "stalled" (continuation failed; reported, never
+        hidden).
+    end_alpha : (float, float)
+        α at each end (the asymptote's α for "q->0"/"K->0").
+    """
+
+    alpha: np.ndarray
+    q: np.ndarray
+    eta_M: np.ndarray
+    sign: np.ndarray
+    closed: bool
+    ends: tuple
+    end_alpha: tuple
+
+    @property
+    def alpha_min(self) -> float:
+        return float(np.min(self.alpha))
+
+    @property
+    def alpha_max(self) -> float:
+        return float(np.max(self.alpha))
+
+    @property
+    def eta_M_min(self) -> float:
+        return float(np.min(self.eta_M))
+
+    def __len__(self):
+        return len(self.alpha)
+
+
+@dataclass(frozen=True)
+class InstabilityLines(TableMixin):
+    """Result of :func:`instability_lines`: the branches in the α–ηM window.
+
+    ``slices`` are the α of the complete scans that seeded and checked the continuation;
+    ``unmatched`` counts slice crossings of a traced branch that matched no scanned point and
+    scanned points (inside the window) that no branch passed (both 0 for a consistent result).
+    """
+
+    params: TrackParams
+    alpha_range: tuple
+    eta_M_max: float
+    branches: tuple
+    slices: tuple
+    unmatched: int = 0
+    n_evaluations: int = 0
+    digits: int | None = None
+
+    table_title = "instability branches"
+
+    @property
+    def n_branches(self) -> int:
+        return len(self.branches)
+
+    @property
+    def n_closed(self) -> int:
+        return sum(1 for b in self.branches if b.closed)
+
+    def __len__(self):
+        return len(self.branches)
+
+    def __iter__(self):
+        return iter(self.branches)
+
+    def __getitem__(self, i):
+        return self.branches[i]
+
+    def to_records(self):
+        rows = []
+        for i, b in enumerate(self.branches):
+            rows.append({"branch": i, "alpha_min": b.alpha_min, "alpha_max": b.alpha_max,
+                         "eta_M_min": b.eta_M_min, "closed": b.closed, "start": b.ends[0],
+                         "end": b.ends[1], "start_alpha": b.end_alpha[0], "end_alpha": b.end_alpha[1],
+                         "points": len(b)})
+        return rows
+
+    def sample_records(self):
+        """Every sample of every branch (for CSV files of the figures)."""
+        rows = []
+        for i, b in enumerate(self.branches):
+            for a, q, e, s in zip(b.alpha, b.q, b.eta_M, b.sign):
+                rows.append({"branch": i, "alpha": float(a), "q": float(q), "eta_M": float(e),
+                             "sign_dImK_dq": int(s)})
+        return rows
+
+    def unstable_count(self, alpha, eta_M) -> int:
+        """N = 2 Σ −sign over the branch points at α with 0 < ηM_k < ηM (from the traced lines;
+        α and ηM must lie inside the window)."""
+        a = float(alpha)
+        e = float(eta_M)
+        N = 0
+        for b in self.branches:
+            A, E, S = b.alpha, b.eta_M, b.sign
+            for i in range(len(A) - 1):
+                a0, a1 = A[i], A[i + 1]
+                if (a0 - a) * (a1 - a) < 0 or a1 == a:
+                    fr = (a - a0) / (a1 - a0) if a1 != a0 else 0.0
+                    ek = math.exp(math.log(E[i]) + fr * (math.log(E[i + 1]) - math.log(E[i])))
+                    if ek < e:
+                        N += -2 * int(S[i] if fr < 0.5 else S[i + 1])
+        return N
+
+
+def _clip_curve(S, ends, end_alpha, closed, emax):
+    """Split a traced curve into the runs inside the window 0 < ηM ≤ emax (InstabilityBranch)."""
+    if not S:
+        return []
+    E = np.array([s.eta_M for s in S])
+    inside = (E > 0) & (E <= emax)
+    if closed and inside.all():
+        return [_branch(S, True, ("closed", "closed"), (S[0].alpha, S[0].alpha))]
+    if closed:
+        # rotate so that the curve starts outside the window (runs do not wrap around)
+        i = int(np.nonzero(~inside)[0][0])
+        S = S[i:] + S[1:i + 1]
+        E = np.array([s.eta_M for s in S])
+        inside = (E > 0) & (E <= emax)
+        ends, end_alpha = ("eta_M_max", "eta_M_max"), (S[0].alpha, S[-1].alpha)
+    out = []
+    n = len(S)
+    i = 0
+    while i < n:
+        if not inside[i]:
+            i += 1
+            continue
+        j = i
+        while j + 1 < n and inside[j + 1]:
+            j += 1
+        run = list(S[i:j + 1])
+        e0, a0 = (ends[0], end_alpha[0]) if i == 0 else ("eta_M_max", None)
+        e1, a1 = (ends[1], end_alpha[1]) if j == n - 1 else ("eta_M_max", None)
+        if i > 0:
+            run.insert(0, _level_point(S[i - 1], S[i], emax))
+            a0 = run[0].alpha
+        if j < n - 1:
+            run.append(_level_point(S[j], S[j + 1], emax))
+            a1 = run[-1].alpha
+        out.append(_branch(run, False, (e0, e1), (a0, a1)))
+        i = j + 1
+    return out
+
+
+def _level_point(s0, s1, level):
+    """Point of the segment s0–s1 where ηM = level (log-linear interpolation)."""
+    l0 = math.log(s0.eta_M) if s0.eta_M > 0 else -700.0
+    l1 = math.log(s1.eta_M) if s1.eta_M > 0 else -700.0
+    lv = math.log(level)
+    fr = (lv - l0) / (l1 - l0) if l1 != l0 else 0.0
+    fr = min(max(fr, 0.0), 1.0)
+    return _Sample(s0.alpha + fr * (s1.alpha - s0.alpha), s0.q + fr * (s1.q - s0.q), level,
+                   s0.sign if fr < 0.5 else s1.sign, s0.K)
+
+
+def _branch(run, closed, ends, end_alpha):
+    return InstabilityBranch(np.array([s.alpha for s in run]), np.array([s.q for s in run]),
+                             np.array([s.eta_M for s in run]), np.array([s.sign for s in run], dtype=int),
+                             closed, tuple(ends), tuple(float(a) for a in end_alpha))
+
+
+def _slice_alphas(lo: Fraction, hi: Fraction, step: Fraction):
+    n = max(2, int(math.ceil((hi - lo) / step)))
+    return [lo + (hi - lo) * Fraction(k, n) for k in range(n + 1)]
+
+
+def _near_miss_alphas(data, lo, hi):
+    """Extra slices where an extremum of Im K/q in q is predicted to touch zero between slices
+    (to first order in α): a closed branch may be born there."""
+    out = []
+    al = [d.alpha for d in data]
+    for j, d in enumerate(data):
+        gap_l = float(d.alpha - al[j - 1]) if j > 0 else 0.0
+        gap_r = float(al[j + 1] - d.alpha) if j + 1 < len(al) else 0.0
+        for qm, gm, sc, ga in d.near:
+            if ga == 0 or not math.isfinite(ga):
+                continue
+            da = -gm / ga
+            gap = gap_r if da > 0 else gap_l
+            if 0 < abs(da) < 1.5 * gap:
+                for f in (1.0, 1.15):
+                    a = d.alpha + Fraction(da * f).limit_denominator(10 ** 12)
+                    if lo < a < hi:
+                        out.append(a)
+    # drop near-duplicates of existing slices
+    have = sorted(float(a) for a in al)
+    res = []
+    for a in sorted(set(out)):
+        k = np.searchsorted(have, float(a))
+        close = any(abs(float(a) - have[i]) < 1e-9 for i in (k - 1, k) if 0 <= i < len(have))
+        if not close and not any(abs(float(a) - float(b)) < 1e-9 for b in res):
+            res.append(a)
+    return res
+
+
+def _special_alphas(data, lo, hi):
+    """α where two singular frequencies cross or merge, or one reaches q = 0 (a CV), predicted
+    to first order from the branch points of each slice: K's structure is most intricate there
+    (closed branches attach to such crossings)."""
+    out = []
+    al = [float(d.alpha) for d in data]
+    for j, d in enumerate(data):
+        a = al[j]
+        gap_l = a - al[j - 1] if j > 0 else 0.0
+        gap_r = al[j + 1] - a if j + 1 < len(al) else 0.0
+        qs = [z.real for z in d.bp_q]
+        dqs = [z.real for z in d.bp_dq]
+        cands = []
+        for i in range(len(qs)):
+            if dqs[i] != 0:
+                cands.append(a - qs[i] / dqs[i])
+            for k in range(i + 1, len(qs)):
+                dd = dqs[i] - dqs[k]
+                if dd != 0:
+                    cands.append(a - (qs[i] - qs[k]) / dd)
+        for c in cands:
+            if (a - 0.5 * gap_l) <= c <= (a + 0.5 * gap_r) and float(lo) < c < float(hi):
+                out.append(c)
+    out.sort()
+    res = []
+    for c in out:
+        if not res or abs(c - res[-1]) > 1e-7:
+            res.append(c)
+    return res
+
+
+def _offset_alphas(centres, step, lo, hi, have):
+    """Slices at geometric offsets step·3^(−k), k = 1..8, on both sides of each centre."""
+    res = []
+    hv = sorted(float(a) for a in have)
+    for c in centres:
+        for k in range(1, 9):
+            for s in (-1, 1):
+                a = c + s * float(step) * 3.0 ** (-k)
+                if float(lo) < a < float(hi):
+                    res.append(Fraction(a).limit_denominator(10 ** 12))
+    out = []
+    for a in sorted(set(res)):
+        i = np.searchsorted(hv, float(a))
+        if any(abs(float(a) - hv[m]) < 1e-9 for m in (i - 1, i) if 0 <= m < len(hv)):
+            continue
+        out.append(a)
+    return out
+
+
+def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=None, progress=True,
+                      slice_step="0.005", grid_factor=GRID_FACTOR, eta_cap_factor=100):
+    """The branches of the instability lines in the window α ∈ alpha_range, 0 < ηM ≤ eta_M_max.
+
+    Parameters
+    ----------
+    params : TrackParams (damped)
+    alpha_range : (lo, hi)
+        α-window, 0 < lo < hi.
+    eta_M_max : number
+        Upper ηM of the window (the paper's figures use 10⁴ at low damping).
+    digits : int or None
+        None: float samples.  An int: every sample is re-solved at its α in ball arithmetic
+        (Newton on Im K = 0) to ``digits`` digits (the arrays stay float64).
+    executor : concurrent.futures.Executor, "serial" or None
+        Runs the slice scans (pure picklable work items); None → a local process pool;
+        a dask.distributed ``Client.get_executor()`` works as well.
+    progress : bool
+        tqdm progress bar over the slices.
+    slice_step : number
+        Spacing of the seeding slices (default 0.005); slices are added where a closed branch
+        may be born between them (near-miss test of the scans).
+    eta_cap_factor : number
+        Branches are followed up to ηM = eta_cap_factor·eta_M_max before they count as leaving
+        the window through the top (and their asymptote is classified there).
+
+    Returns
+    -------
+    InstabilityLines
+
+    Notes
+    -----
+    Seeds: every point of a slice scan inside the window (and points above it whose ηM-slope
+    could bring them in before the next slice).  Each seed is continued in both directions
+    (pseudo-arclength / local parametrization in the coordinates of the module docstring);
+    every crossing of another slice is matched against that slice's points, so every scanned
+    point is used once and a branch that returns to its seed is closed.
+    """
+    params = _check_params(params)
+    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    emax = float(real_arg(eta_M_max, "eta_M_max", positive=True))
+    step = real_arg(slice_step, "slice_step", positive=True)
+    gf = float(grid_factor)
+    cap = float(real_arg(eta_cap_factor, "eta_cap_factor", positive=True))
+    if digits is not None and int(digits) < 1:
+        raise ValueError(f"digits must be a positive integer, got {digits}")
+    alphas = _slice_alphas(lo, hi, step)
+    data = _run_jobs(_slice_job, [(params, a, gf) for a in alphas], executor, progress,
+                     "instability slices")
+    data.sort(key=lambda d: d.alpha)
+    special = _special_alphas(data, lo, hi)
+    extra = _offset_alphas(special, step, lo, hi, [d.alpha for d in data])
+    data += _run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
+                      "crossing slices")
+    for _ in range(3):
+        data.sort(key=lambda d: d.alpha)
+        extra = _near_miss_alphas(data, lo, hi)
+        if not extra:
+            break
+        data += _run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
+                          "near-miss slices")
+    data.sort(key=lambda d: d.alpha)
+    return _lines_from_slices(params, lo, hi, emax, data, cap, digits, progress)
+
+
+def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=False):
+    slices = np.array([float(d.alpha) for d in data])
+    tracer = _Tracer(params, lo, hi, cap * emax)
+    covered = set()
+    unmatched = [0]
+    gaps = np.diff(slices) if slices.size > 1 else np.array([0.0])
+
+    def is_seed(j, k):
+        e = data[j].eta_M[k]
+        if 0 < e <= emax:
+            return True
+        if e > emax:
+            gap = max(gaps[j - 1] if j > 0 else 0.0, gaps[j] if j < len(gaps) else 0.0)
+            return e - abs(data[j].deta_dalpha[k]) * gap <= emax
+        return False
+
+    seeds = [(j, k) for j in range(len(data)) for k in range(len(data[j].q)) if is_seed(j, k)]
+    curves = []
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(seeds), desc="tracing branches", leave=False)
+    for (j, k) in seeds:
+        if bar:
+            bar.update(1)
+        if (j, k) in covered:
+            continue
+        covered.add((j, k))
+        d = data[j]
+
+        def on_cross(jj, s, n_done, seed=(j, k)):
+            dd = data[jj]
+            best, bd = None, math.inf
+            for kk, qk in enumerate(dd.q):
+                tol = max(1e-5 * dd.rho[kk], 1e-10 * qk)
+                dist = abs(s.q - qk)
+                if dist <= tol and dist < bd:
+                    best, bd = kk, dist
+            if best is None:
+                if 0 < s.eta_M <= emax:
+                    unmatched[0] += 1
+                return False
+            if (jj, best) == seed:
+                return n_done >= 3  # back at the seed after a genuine tour: a closed branch
+            covered.add((jj, best))
+            return False
+
+        S_f, end_f, a_f = tracer.run(float(d.alpha), d.q[k], +1, slices, on_cross)
+        if end_f == "closed":
+            curves.append((S_f, ("closed", "closed"), (a_f, a_f), True))
+            continue
+        S_b, end_b, a_b = tracer.run(float(d.alpha), d.q[k], -1, slices, on_cross)
+        if end_b == "closed":  # pragma: no cover - the forward trace would have closed first
+            curves.append((S_b, ("closed", "closed"), (a_b, a_b), True))
+            continue
+        S = list(reversed(S_b))[:-1] + list(S_f) if S_b else list(S_f)
+        curves.append((S, (end_b, end_f), (a_b, a_f), False))
+    if bar:
+        bar.close()
+    branches = []
+    for S, ends, ea, closed in curves:
+        if digits is not None:
+            S = _polish_samples(params, S, int(digits))
+        branches.extend(_clip_curve(S, ends, ea, closed, emax))
+    branches.sort(key=lambda b: (b.alpha_min, b.eta_M_min))
+    return InstabilityLines(params, (lo, hi), emax, tuple(branches), tuple(d.alpha for d in data),
+                            unmatched[0], tracer.n_eval, digits)
+
+
+def _polish_samples(params, S, digits):
+    out = []
+    for s in S:
+        try:
+            p = _polish_precision(params, Fraction(s.alpha), s.q, digits)
+            out.append(_Sample(s.alpha, float(p.q), float(p.eta_M), p.sign, complex(p.K)))
+        except Exception:  # pragma: no cover - keep the float sample if the ball Newton fails
+            out.append(s)
+    return out
