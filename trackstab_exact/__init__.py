@@ -15,6 +15,11 @@ from trackstab_exact.resonance import (DegenerateResonanceError, Resonance, Reso
 from trackstab_exact.green import (DDecomposition, GreenKernel, GreenTimeSeries, GrowthRateTable, characteristic_root,
                                    contact_growth_rates, d_decomposition, green_flexibility, green_kernel,
                                    green_stability_limit, green_sum, green_time_series, z_function)
+from trackstab_exact.instability import (Classification, InstabilityBranch, InstabilityLines, InstabilityPoint,
+                                         InstabilityPoints, MassCriticalVelocity, OnStabilityBoundary,
+                                         UnstableInterval, UnstableIntervals, branch_points, classify,
+                                         instability_lines, instability_points, mass_critical_velocity,
+                                         singular_frequencies, stability, unstable_intervals)
 from trackstab_exact.timeseries import SamConvergence, sam_convergence, sam_time_series, sam_transform
 
 __version__ = "0.1.0"
@@ -57,4 +62,21 @@ __all__ = [
     "sam_transform",
     "sam_convergence",
     "SamConvergence",
+    "instability_points",
+    "InstabilityPoints",
+    "InstabilityPoint",
+    "instability_lines",
+    "InstabilityLines",
+    "InstabilityBranch",
+    "stability",
+    "OnStabilityBoundary",
+    "mass_critical_velocity",
+    "MassCriticalVelocity",
+    "unstable_intervals",
+    "UnstableIntervals",
+    "UnstableInterval",
+    "classify",
+    "Classification",
+    "branch_points",
+    "singular_frequencies",
 ]

@@ -86,6 +86,19 @@ __all__ = [
     "InstabilityPoint",
     "InstabilityPoints",
     "instability_points",
+    "InstabilityBranch",
+    "InstabilityLines",
+    "instability_lines",
+    "OnStabilityBoundary",
+    "stability",
+    "MassCriticalVelocity",
+    "mass_critical_velocity",
+    "UnstableInterval",
+    "UnstableIntervals",
+    "unstable_intervals",
+    "Classification",
+    "classify",
+    "branch_points",
     "singular_frequencies",
 ]
 
@@ -508,19 +521,41 @@ def _q_max(bps) -> float:
 
 
 def _scan_grid(bps, q_hi, c=GRID_FACTOR, h_cap=None):
-    """Points 0 = q_0 < q_1 < … ≥ q_hi with q_{j+1} − q_j ≤ c ρ(q_j) (ρ: distance to the nearest
-    branch point), capped at h_cap (default q_hi/40)."""
+    """Points 0 = q_0 < q_1 < … ≥ q_hi with spacing ≈ c ρ(q) (ρ: distance to the nearest
+    branch point), capped at h_cap (default q_hi/40).
+
+    Vectorized: the cell count C(q) = ∫_0^q dq'/(c min(ρ, h_cap/c)) is integrated on the union
+    of local geometric grids around every branch point (q_b ± |Im q_b| sinh(c n/2)), which
+    resolves ρ, and the grid is placed at the integers of C.
+    """
     h_cap = q_hi / 40 if h_cap is None else h_cap
-    b = [complex(z) for z in bps]
-    out = [0.0]
-    q = 0.0
-    while q < q_hi:
-        rho = min((abs(q - z) for z in b), default=math.inf)
-        h = min(c * rho, h_cap, c * q + h_cap) if rho < math.inf else h_cap
-        h = max(h, 4e-16 * max(q, 1e-300), 1e-300)
-        q = q + h
-        out.append(q)
-    return np.array(out)
+    b = np.asarray(bps, dtype=complex)
+    parts = [np.linspace(0.0, q_hi, int(math.ceil(q_hi / h_cap)) * 2 + 1)]
+    for z in b:
+        w = abs(z.imag)
+        x = z.real
+        if not (w > 0) or x + q_hi < 0 or x - q_hi > q_hi:
+            continue
+        nmax = math.asinh(2 * q_hi / w) / (0.5 * c)
+        n = np.arange(0, int(math.ceil(nmax)) + 1) * (0.5 * c)
+        off = w * np.sinh(n)
+        off = off[off <= 2 * q_hi]
+        parts.append(x + off)
+        parts.append(x - off)
+    U = np.concatenate(parts)
+    U = np.unique(U[(U >= 0) & (U <= q_hi)])
+    if U[0] > 0:
+        U = np.concatenate([[0.0], U])
+    if U[-1] < q_hi:
+        U = np.concatenate([U, [q_hi]])
+    rho = _rho(U, b) if b.size else np.full(U.shape, np.inf)
+    dens = 1.0 / (c * np.minimum(rho, h_cap / c))
+    C = np.concatenate([[0.0], np.cumsum(0.5 * (dens[1:] + dens[:-1]) * np.diff(U))])
+    n = int(math.ceil(C[-1]))
+    targets = np.arange(0, n + 1, dtype=float)
+    q = np.interp(targets, C, U)
+    q = np.unique(np.concatenate([q, [q_hi]]))
+    return q
 
 
 def _k_beam(q):
@@ -1070,8 +1105,20 @@ class _BPTrack:
             return p, q, dq
         return p[:0], q[:0], q[:0]
 
-    def _set(self, af, p, q, dq, ids):
-        self.alpha, self.p, self.q, self.dq, self.ids = af, p, q, dq, ids
+    def _set(self, af, p, q, dq, ids, im0=None):
+        if im0 is None:
+            im0 = np.abs(q.imag)
+        # a collision followed by Newton may slide onto a non-singular partner (two poles on the
+        # same side): re-validate when |Im q_b| has changed by more than a factor 1.5
+        chk = (np.abs(q.imag) < im0 / 1.5) | (np.abs(q.imag) > 1.5 * im0)
+        if chk.any():
+            keep = np.ones(q.size, bool)
+            for k in np.nonzero(chk)[0]:
+                keep[k] = (_is_singular(self.params, af, complex(q[k]), complex(p[k]))
+                           and abs(q[k].imag) > 1e-13 * abs(q[k]))
+                im0[k] = abs(q[k].imag)
+            p, q, dq, ids, im0 = p[keep], q[keep], dq[keep], ids[keep], im0[keep]
+        self.alpha, self.p, self.q, self.dq, self.ids, self.im0 = af, p, q, dq, ids, im0
 
     def at(self, af):
         if self.alpha is None:
@@ -1090,7 +1137,7 @@ class _BPTrack:
             good = (ok & (np.abs(q - qpred) <= tol) & np.isfinite(q)
                     & (np.abs(q.imag - qpred.imag) <= 0.5 * np.abs(qpred.imag)))
             if good.all():
-                self._set(af, p, q, dq, self.ids)
+                self._set(af, p, q, dq, self.ids, self.im0.copy())
                 return
         # re-isolate and match the old ids by prediction
         p2, q2, dq2 = self._exact(af)
@@ -1349,6 +1396,18 @@ class _Tracer:
         r = self.asymptote_K0(s_new.alpha, s_new.q)
         return ("K->0", r[0] if r is not None else s_new.alpha)
 
+    def _phys_dir(self, e, t):
+        """Direction (dα/ρ, dq/ρ) in the (α, q) plane of tangent t at point e (ρ: the local
+        q-scale), for comparing directions across coordinate changes."""
+        _b, qb0, dqb, a0 = e["ref"]
+        qb = qb0 + dqb * (e["af"] - a0)
+        w = abs(qb.imag)
+        dw = math.copysign(1.0, qb.imag) * dqb.imag
+        da = t[0] * _S_ALPHA
+        dq = da * (dqb.real + dw * math.sinh(e["v"])) + t[1] * w * math.cosh(e["v"])
+        rho = max(abs(e["q"] - qb), 1e-300)
+        return (da / rho, dq / rho)
+
     def metric_scale(self, e):
         """λ for the metric (λA, v): the α-scale on which other branch points move past the point,
         relative to the reference, λ = S_α max_j |q_bj' − q_ref'| / |q − q_bj| (≥ 1).  Where two
@@ -1384,6 +1443,7 @@ class _Tracer:
             t = (-t[0], -t[1])
         samples = [self.sample(e)]
         h = 0.05
+        restarts = 0
         for _ in range(self.MAX_STEPS):
             xp = (e["A"] + h * t[0], e["v"] + h * t[1])
             en, its = self.corrector(xp, t, e["ref"], lam)
@@ -1412,7 +1472,25 @@ class _Tracer:
             if tn is None:
                 h *= 0.3
                 if h < self.H_MIN:
-                    return samples, "stalled", e["af"]
+                    if restarts >= 2:
+                        return samples, "stalled", e["af"]
+                    # restart from the last point: fresh reference, metric and tangent
+                    restarts += 1
+                    self.track = _BPTrack(self.params)
+                    ref = self.make_ref(e["af"], e["q"])
+                    e2 = self.correct_fixed_alpha(e["A"], self.coords(e["q"], ref), ref)
+                    if e2 is None:
+                        return samples, "stalled", e["af"]
+                    lam2 = self.metric_scale(e2)
+                    t2 = self.tangent(e2, lam2)
+                    if t2 is None:
+                        return samples, "stalled", e["af"]
+                    # keep the direction of travel (compare in the physical (α, q) plane)
+                    d_old = self._phys_dir(e, t)
+                    d_new = self._phys_dir(e2, t2)
+                    if d_old[0] * d_new[0] + d_old[1] * d_new[1] < 0:
+                        t2 = (-t2[0], -t2[1])
+                    e, t, lam, h = e2, t2, lam2, 1e-3
                 continue
             # ---------------- events on the accepted segment e -> en
             a_old, a_new = e["af"], en["af"]
@@ -1431,7 +1509,11 @@ class _Tracer:
                 if ec is None:
                     continue
                 sc = self.sample(ec)
-                if on_cross(int(j), sc, len(samples)):
+                res = on_cross(int(j), sc, len(samples))
+                if res == "join":
+                    samples.append(sc)
+                    return samples, "joined", aj
+                if res:
                     samples.append(sc)
                     return samples, "closed", aj
             if a_new < self.lo or a_new > self.hi:
@@ -1887,7 +1969,6 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
 def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=False):
     slices = np.array([float(d.alpha) for d in data])
     tracer = _Tracer(params, lo, hi, cap * emax)
-    covered = set()
     unmatched = [0]
     gaps = np.diff(slices) if slices.size > 1 else np.array([0.0])
 
@@ -1901,7 +1982,8 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
         return False
 
     seeds = [(j, k) for j in range(len(data)) for k in range(len(data[j].q)) if is_seed(j, k)]
-    curves = []
+    curves = []  # [samples, ends, end_alpha, closed]
+    owner = {}   # (slice, point) -> (curve id, index in that curve's samples)
     bar = None
     if progress:
         from tqdm import tqdm
@@ -1909,38 +1991,88 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
     for (j, k) in seeds:
         if bar:
             bar.update(1)
-        if (j, k) in covered:
+        if (j, k) in owner:
             continue
-        covered.add((j, k))
+        cid = len(curves)
         d = data[j]
+        hits = {"f": [], "b": []}
+        joined = {}
 
-        def on_cross(jj, s, n_done, seed=(j, k)):
-            dd = data[jj]
-            best, bd = None, math.inf
-            for kk, qk in enumerate(dd.q):
-                tol = max(1e-5 * dd.rho[kk], 1e-10 * qk)
-                dist = abs(s.q - qk)
-                if dist <= tol and dist < bd:
-                    best, bd = kk, dist
-            if best is None:
-                if 0 < s.eta_M <= emax:
-                    unmatched[0] += 1
+        def matcher(piece, seed=(j, k)):
+            def on_cross(jj, s, n_done):
+                dd = data[jj]
+                best, bd = None, math.inf
+                for kk, qk in enumerate(dd.q):
+                    tol = max(1e-5 * dd.rho[kk], 1e-10 * qk)
+                    dist = abs(s.q - qk)
+                    if dist <= tol and dist < bd:
+                        best, bd = kk, dist
+                if best is None:
+                    if 0 < s.eta_M <= emax:
+                        unmatched[0] += 1
+                    return False
+                key = (jj, best)
+                if key == seed:
+                    return n_done >= 3  # back at the seed after a genuine tour: closed
+                if key in owner and owner[key][0] != cid:
+                    joined[piece] = owner[key]
+                    return "join"
+                hits[piece].append((key, n_done))
                 return False
-            if (jj, best) == seed:
-                return n_done >= 3  # back at the seed after a genuine tour: a closed branch
-            covered.add((jj, best))
-            return False
+            return on_cross
 
-        S_f, end_f, a_f = tracer.run(float(d.alpha), d.q[k], +1, slices, on_cross)
+        S_f, end_f, a_f = tracer.run(float(d.alpha), d.q[k], +1, slices, matcher("f"))
         if end_f == "closed":
-            curves.append((S_f, ("closed", "closed"), (a_f, a_f), True))
+            curves.append([S_f, ("closed", "closed"), (a_f, a_f), True])
+            owner[(j, k)] = (cid, 0)
+            for key, i in hits["f"]:
+                owner[key] = (cid, i)
             continue
-        S_b, end_b, a_b = tracer.run(float(d.alpha), d.q[k], -1, slices, on_cross)
-        if end_b == "closed":  # pragma: no cover - the forward trace would have closed first
-            curves.append((S_b, ("closed", "closed"), (a_b, a_b), True))
-            continue
+        S_b, end_b, a_b = tracer.run(float(d.alpha), d.q[k], -1, slices, matcher("b"))
+        Lb = len(S_b)
         S = list(reversed(S_b))[:-1] + list(S_f) if S_b else list(S_f)
-        curves.append((S, (end_b, end_f), (a_b, a_f), False))
+        off = Lb - 1 if S_b else 0
+        curve = [S, (end_b, end_f), (a_b, a_f), False]
+        idx = {}
+        idx[(j, k)] = off
+        for key, i in hits["f"]:
+            idx[key] = off + i
+        for key, i in hits["b"]:
+            idx[key] = max(0, Lb - 1 - i)
+        # joins onto curves traced earlier (which stalled): glue instead of duplicating
+        target = None
+        if "f" in joined:
+            target = joined["f"]
+        elif "b" in joined:
+            target = joined["b"]
+            S = list(reversed(S))
+            curve = [S, (end_f, end_b), (a_f, a_b), False]
+            idx = {key: len(S) - 1 - i for key, i in idx.items()}
+        if target is not None:
+            c_old, m = target
+            O = curves[c_old]
+            if O[1][1] in ("stalled", "max_steps"):
+                merged = O[0][:m + 1] + list(reversed(S))[1:]
+                O_new = [merged, (O[1][0], curve[1][0]), (O[2][0], curve[2][0]), False]
+                for key, i in idx.items():
+                    owner[key] = (c_old, m + (len(S) - 1 - i))
+            elif O[1][0] in ("stalled", "max_steps"):
+                merged = S + O[0][m + 1:]
+                shift = len(S) - (m + 1)
+                for key, (cc, i) in list(owner.items()):
+                    if cc == c_old:
+                        owner[key] = (c_old, max(0, i + shift))
+                for key, i in idx.items():
+                    owner[key] = (c_old, i)
+                O_new = [merged, (curve[1][0], O[1][1]), (curve[2][0], O[2][1]), False]
+            else:  # joined a complete curve: keep this one as a separate (short) piece
+                O_new = None
+            if O_new is not None:
+                curves[c_old] = O_new
+                continue
+        curves.append(curve)
+        for key, i in idx.items():
+            owner[key] = (cid, i)
     if bar:
         bar.close()
     branches = []
@@ -1961,4 +2093,424 @@ def _polish_samples(params, S, digits):
             out.append(_Sample(s.alpha, float(p.q), float(p.eta_M), p.sign, complex(p.K)))
         except Exception:  # pragma: no cover - keep the float sample if the ball Newton fails
             out.append(s)
+    return out
+
+
+# ============================================================================ critical velocity
+def _level_newton_float(fast, params, emax, a, q, iters=30):
+    """Float Newton on F(α, q) = π − 2ηM q² K(0, q; α) = 0 in the real unknowns (α, q)."""
+    for _ in range(iters):
+        r = fast(a, q)
+        if r is None:
+            K, Kq, Ka = flexibility(params, a, q, derivative="both")
+        else:
+            K, Kq, Ka = r
+        F = math.pi - 2 * emax * q * q * K
+        Fq = -2 * emax * (2 * q * K + q * q * Kq)
+        Fa = -2 * emax * q * q * Ka
+        det = Fa.real * Fq.imag - Fq.real * Fa.imag
+        if det == 0 or not math.isfinite(det):
+            return None
+        da = (-F.real * Fq.imag + Fq.real * F.imag) / det
+        dq = (-Fa.real * F.imag + Fa.imag * F.real) / det
+        a, q = a + da, q + dq
+        if not (a > 0 and q > 0):
+            return None
+        if abs(da) < 1e-15 * a and abs(dq) < 1e-15 * q:
+            break
+    return a, q
+
+
+def _level_newton_precision(params, eta_M: Fraction, a0, q0, digits):
+    """Newton on π − 2ηM q² K(0, q; α) = 0 in (α, q) in ball arithmetic at digits + 15 digits.
+
+    Returns (α, q) as mpmath numbers and the size of the last correction (an error estimate).
+    """
+    from trackstab_exact.flexibility import working_precision
+
+    wd = digits + 15
+    a, q = Fraction(a0), Fraction(q0)
+    tol = Fraction(1, 10 ** (digits + 8))
+    last = None
+    with working_precision(_bits(wd)):
+        e2 = 2 * flint.arb(_fmpq(eta_M))
+        pi = flint.arb.pi()
+        for _ in range(60):
+            K, Kq, Ka = flexibility(params, a, q, digits=wd, derivative="both")
+            qa = flint.acb(flint.arb(_fmpq(q)))
+            F = pi - e2 * qa * qa * K
+            Fq = -e2 * (2 * qa * K + qa * qa * Kq)
+            Fa = -e2 * qa * qa * Ka
+            det = Fa.real * Fq.imag - Fq.real * Fa.imag
+            da = (-F.real * Fq.imag + Fq.real * F.imag) / det
+            dq = (-Fa.real * F.imag + Fa.imag * F.real) / det
+            an = _arb_to_fraction(flint.arb(_fmpq(a)) + da)
+            qn = _arb_to_fraction(flint.arb(_fmpq(q)) + dq)
+            last = max(abs(an - a) / abs(an), abs(qn - q) / abs(qn))
+            a, q = an, qn
+            if last <= tol:
+                break
+        with mpmath.workdps(wd):
+            am = mpmath.mpf(a.numerator) / a.denominator
+            qm = mpmath.mpf(q.numerator) / q.denominator
+    return am, qm, float(last)
+
+
+@dataclass(frozen=True)
+class UnstableInterval:
+    """An α-interval of instability at fixed ηM with ``N`` unstable mass-induced frequencies."""
+
+    alpha_lo: object
+    alpha_hi: object
+    N: int
+
+
+@dataclass(frozen=True)
+class UnstableIntervals(TableMixin):
+    """Result of :func:`unstable_intervals`: every α-interval of instability in the range.
+
+    ``intervals`` are maximal intervals of constant N > 0; ``checked`` is True when the count
+    inside every interval was confirmed by the argument principle (:func:`stability`).
+    """
+
+    params: TrackParams
+    eta_M: Fraction
+    alpha_range: tuple
+    intervals: tuple
+    digits: int
+    checked: bool
+    lines: object = field(default=None, repr=False, compare=False)
+
+    table_title = "unstable α-intervals"
+
+    def __len__(self):
+        return len(self.intervals)
+
+    def __iter__(self):
+        return iter(self.intervals)
+
+    def __getitem__(self, i):
+        return self.intervals[i]
+
+    def to_records(self):
+        d = self.digits
+        return [{"alpha_lo": mpmath.nstr(iv.alpha_lo, d) if not isinstance(iv.alpha_lo, float) else iv.alpha_lo,
+                 "alpha_hi": mpmath.nstr(iv.alpha_hi, d) if not isinstance(iv.alpha_hi, float) else iv.alpha_hi,
+                 "N": iv.N} for iv in self.intervals]
+
+
+def _events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=True):
+    """Level crossings ηM_k(α) = ηM on the traced branches → intervals of constant N."""
+    e = float(eta_M)
+    fast = _fast_k(params)
+    events = []
+    for b in lines.branches:
+        for end, idx in ((b.ends[0], 0), (b.ends[1], -1)):
+            if end != "eta_M_max":
+                continue
+            r = _level_newton_float(fast, params, e, float(b.alpha[idx]), float(b.q[idx]))
+            if r is None or not (float(lo) < r[0] < float(hi)):
+                continue
+            events.append(r)
+    events.sort()
+    uniq = []
+    for a, q in events:
+        if not uniq or abs(a - uniq[-1][0]) > 1e-13 * a:
+            uniq.append((a, q))
+    cuts = [float(lo)] + [a for a, _ in uniq] + [float(hi)]
+    counts = []
+    ok = True
+    for i in range(len(cuts) - 1):
+        mid = 0.5 * (cuts[i] + cuts[i + 1])
+        N = lines.unstable_count(mid, e)
+        if check and cuts[i + 1] - cuts[i] > 1e-12:
+            try:
+                Na = _stability_argument(params, Fraction(mid), e)
+                if Na != N:
+                    ok = False
+                    N = Na
+            except (OnStabilityBoundary, RuntimeError):  # pragma: no cover
+                ok = False
+        counts.append(N)
+    # exact event positions
+    exact = {}
+
+    def pos(i):
+        if i == 0:
+            return lo if isinstance(lo, Fraction) else Fraction(lo)
+        if i == len(cuts) - 1:
+            return hi if isinstance(hi, Fraction) else Fraction(hi)
+        if i not in exact:
+            a, q = uniq[i - 1]
+            if digits is None:
+                exact[i] = a
+            else:
+                exact[i] = _level_newton_precision(params, eta_M, a, q, digits)[0]
+        return exact[i]
+
+    intervals = []
+    i = 0
+    while i < len(counts):
+        if counts[i] <= 0:
+            i += 1
+            continue
+        j = i
+        while j + 1 < len(counts) and counts[j + 1] == counts[i]:
+            j += 1
+        intervals.append(UnstableInterval(pos(i), pos(j + 1), int(counts[i])))
+        i = j + 1
+    return intervals, ok, uniq
+
+
+def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15, executor=None,
+                       progress=True, slice_step="0.005") -> UnstableIntervals:
+    """Every α-interval of instability of a mass ηM in ``alpha_range`` (Secs. 3.2, 5.3–5.4).
+
+    The instability lines are traced in the window ηM_k ≤ ηM; their crossings of the level ηM
+    are solved exactly (Newton on π − 2ηM q² K = 0 in (α, q), ball arithmetic at digits + 15);
+    N between crossings is the branch count and is confirmed by the argument principle.
+    Intervals are maximal intervals of constant N > 0 (their ends are mpmath numbers, or the
+    range ends).  Intervals can be very narrow at low damping (they are found by the
+    continuation, which follows folds of width ≪ 1e-6 in α).
+    """
+    params = _check_params(params)
+    e = real_arg(eta_M, "eta_M", positive=True)
+    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    digits = _check_digits(digits)
+    lines = instability_lines(params, (lo, hi), e, executor=executor, progress=progress,
+                              slice_step=slice_step)
+    ivs, ok, _ = _events_and_intervals(params, e, lo, hi, lines, digits)
+    return UnstableIntervals(params, e, (lo, hi), tuple(ivs), digits, ok, lines)
+
+
+def _check_digits(digits):
+    try:
+        d = int(digits)
+    except (TypeError, ValueError):
+        raise ValueError(f"digits must be a positive integer, got {digits!r}") from None
+    if d < 1 or d != digits:
+        raise ValueError(f"digits must be a positive integer, got {digits!r}")
+    return d
+
+
+@dataclass(frozen=True)
+class MassCriticalVelocity(TableMixin):
+    """Critical velocity of a moving mass (Sec. 3.2): the lowest unstable α for a given ηM.
+
+    Attributes
+    ----------
+    alpha : mpmath.mpf
+        The critical velocity ratio, correct to ``digits`` digits (below it the motion is
+        stable in the whole searched range).
+    q : mpmath.mpf
+        The real mass-induced frequency at the limit (the root of π − 2ηM q² K that crosses the
+        real axis there).
+    eta_M : Fraction
+    digits : int
+    unstable_components : int
+        Number of mass-induced frequencies with Im q_M < 0 just above ``alpha``.
+    error : float
+        Relative size of the last Newton correction at the working precision (digits + 15).
+    alpha_range : (Fraction, Fraction)
+        The searched range.
+    """
+
+    params: TrackParams
+    eta_M: Fraction
+    alpha: object
+    q: object
+    digits: int
+    unstable_components: int
+    error: float
+    alpha_range: tuple
+
+    table_title = "critical velocity of the moving mass"
+
+    def to_records(self):
+        return [{"eta_M": str(self.eta_M), "alpha": mpmath.nstr(self.alpha, self.digits),
+                 "q": mpmath.nstr(self.q, self.digits), "N_above": self.unstable_components,
+                 "digits": self.digits}]
+
+
+def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15,
+                           executor="serial", progress=False, slice_step="0.005",
+                           chunk="0.05") -> MassCriticalVelocity:
+    """The lowest α at which a mass ηM moving on the track becomes unstable (Sec. 3.2).
+
+    The range is searched upward in chunks of width ``chunk``: in each, the instability lines
+    of the window ηM_k ≤ ηM are traced (complete slice scans + continuation); the first crossing
+    of the level ηM after which N > 0 (confirmed by the argument principle) is solved by Newton
+    on π − 2ηM q² K(0, q; α) = 0 in (α, q) in ball arithmetic at ``digits`` + 15 digits.
+
+    Raises
+    ------
+    ValueError
+        When the motion is stable in the whole range (or unstable at its lower end).
+    """
+    params = _check_params(params)
+    e = real_arg(eta_M, "eta_M", positive=True)
+    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    digits = _check_digits(digits)
+    width = real_arg(chunk, "chunk", positive=True)
+    a = lo
+    while a < hi:
+        b = min(hi, a + width)
+        lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
+                                  slice_step=slice_step)
+        ivs, _ok, ev = _events_and_intervals(params, e, a, b, lines, None)
+        if ivs:
+            first = ivs[0]
+            if first.alpha_lo == a and a == lo:
+                raise ValueError(f"the motion is already unstable at the lower end α = {float(lo)} "
+                                 "of alpha_range; lower it")
+            if first.alpha_lo == a:
+                # the instability continues from the previous chunk: its onset is that chunk's end
+                # (cannot happen: the previous chunk would have reported it), keep looking
+                pass
+            a0 = float(first.alpha_lo)
+            q0 = min(ev, key=lambda t: abs(t[0] - a0))[1]
+            am, qm, err = _level_newton_precision(params, e, a0, q0, digits)
+            return MassCriticalVelocity(params, e, am, qm, digits, first.N, err, (lo, hi))
+        a = b
+    raise ValueError(f"no instability of ηM = {float(e)} in alpha_range = ({float(lo)}, {float(hi)})")
+
+
+# ============================================================================ classification
+@dataclass(frozen=True)
+class Classification(TableMixin):
+    """Result of :func:`classify`: "regular" when properties (i)–(iv) of Sec. 5.3 hold.
+
+    ``failed`` lists the properties that fail ("i" … "iv"), ``details`` says where.
+    """
+
+    kind: str
+    failed: tuple
+    details: tuple
+    boundaries: tuple
+
+    table_title = "classification (Sec. 5.3)"
+
+    @property
+    def regular(self) -> bool:
+        return self.kind == "regular"
+
+    def to_records(self):
+        rows = [{"property": p, "holds": p not in self.failed,
+                 "detail": "; ".join(d for d in self.details if d.startswith(f"({p})"))}
+                for p in ("i", "ii", "iii", "iv")]
+        return rows
+
+
+_ASYMPTOTIC_TOP = ("q->0", "eta_M_max", "K->0")
+
+
+def classify(lines, resonances, *, pcv=()) -> Classification:
+    """Regular or irregular instability lines (Sec. 5.3).
+
+    Parameters
+    ----------
+    lines : InstabilityLines or a sequence of them
+        One damping level, or several (property (iii) compares levels).
+    resonances : ResonanceTable or sequence of (alpha, kind) / objects with ``alpha``, ``kind``
+        The moving-force resonances (:func:`trackstab_exact.critical_velocities`); CVs delimit
+        the regions, FCVs are ignored (they have no effect on the lines, Sec. 5.3).
+    pcv : sequence of numbers
+        Pseudocritical velocities (Table 3) that delimit regions as well.
+
+    Properties (Sec. 5.3): (i) at most one branch in each region between consecutive CV/PCV
+    (the last region extends to α → ∞); (ii) no branch crosses a CV or PCV; (iii) branches of
+    lower damping lie below those of higher damping and do not cross; (iv) in every region
+    but the last both ends of a branch go to infinite ηM (q → 0, or out through the top of the
+    window), in the last region the left end goes to infinite ηM and the right end to ηM → 0
+    (it leaves the window at its α-end with ηM decreasing).
+    """
+    levels = [lines] if isinstance(lines, InstabilityLines) else list(lines)
+    if not levels or not all(isinstance(L, InstabilityLines) for L in levels):
+        raise ValueError("lines must be an InstabilityLines or a non-empty sequence of them")
+    bounds = []
+    for r in resonances:
+        if hasattr(r, "kind"):
+            a, kind = r.alpha, r.kind
+        else:
+            a, kind = r
+        if str(kind).upper().startswith("CV") or str(kind).upper() == "PCV":
+            bounds.append(float(a))
+    bounds += [float(x) for x in pcv]
+    bounds = sorted(set(bounds))
+    if not bounds:
+        raise ValueError("no CV or PCV given: the regions are undefined")
+    failed, details = set(), []
+
+    def region(a):
+        return int(np.searchsorted(bounds, a))  # 0: left of the first, len(bounds): last region
+
+    last = len(bounds)
+    for L in levels:
+        eta = float(max(L.params.damping))
+        per = {}
+        for i, b in enumerate(L.branches):
+            ra, rb = region(b.alpha_min), region(b.alpha_max)
+            if ra != rb:
+                failed.add("ii")
+                crossed = [c for c in bounds if b.alpha_min < c < b.alpha_max]
+                details.append(f"(ii) η={eta:g}: branch {i} crosses α = "
+                               + ", ".join(f"{c:.4g}" for c in crossed))
+            r = region(0.5 * (b.alpha_min + b.alpha_max))
+            per.setdefault(r, []).append(i)
+            # (iv) ends
+            e0, e1 = b.ends
+            if b.closed:
+                failed.add("iv")
+                details.append(f"(iv) η={eta:g}: branch {i} is closed")
+                continue
+            if r == last:
+                dec = len(b.eta_M) > 1 and b.eta_M[-1] < b.eta_M[-2]
+                right = e1 if b.alpha[-1] >= b.alpha[0] else e0
+                left = e0 if b.alpha[-1] >= b.alpha[0] else e1
+                if left not in _ASYMPTOTIC_TOP or right != "alpha_max" or not dec:
+                    failed.add("iv")
+                    details.append(f"(iv) η={eta:g}: branch {i} in the last region ends {b.ends}")
+            elif e0 not in _ASYMPTOTIC_TOP or e1 not in _ASYMPTOTIC_TOP:
+                failed.add("iv")
+                details.append(f"(iv) η={eta:g}: branch {i} ends {b.ends}")
+        for r, idx in per.items():
+            if len(idx) > 1:
+                failed.add("i")
+                details.append(f"(i) η={eta:g}: {len(idx)} branches in region {r}")
+    # (iii) ordering with damping
+    levels_sorted = sorted(levels, key=lambda L: float(max(L.params.damping)), reverse=True)
+    for hiL, loL in zip(levels_sorted, levels_sorted[1:]):
+        for i, b in enumerate(loL.branches):
+            for bh in hiL.branches:
+                lo_a, hi_a = max(b.alpha_min, bh.alpha_min), min(b.alpha_max, bh.alpha_max)
+                if hi_a <= lo_a or region(0.5 * (lo_a + hi_a)) != region(0.5 * (b.alpha_min + b.alpha_max)):
+                    continue
+                grid = np.linspace(lo_a, hi_a, 50)[1:-1]
+                lo_e = _branch_eta_at(b, grid)
+                hi_e = _branch_eta_at(bh, grid)
+                ok = np.isfinite(lo_e) & np.isfinite(hi_e)
+                if ok.any() and np.any(lo_e[ok] > hi_e[ok] * (1 + 1e-9)):
+                    failed.add("iii")
+                    details.append(f"(iii) η={float(max(loL.params.damping)):g} branch {i} rises above "
+                                   f"η={float(max(hiL.params.damping)):g} in α ∈ [{lo_a:.4g}, {hi_a:.4g}]")
+                    break
+    kind = "regular" if not failed else "irregular"
+    return Classification(kind, tuple(sorted(failed, key=["i", "ii", "iii", "iv"].index)), tuple(details),
+                          tuple(bounds))
+
+
+def _branch_eta_at(b, grid):
+    """Lowest ηM of a branch at each α of ``grid`` (NaN where the branch does not reach)."""
+    out = np.full(grid.shape, np.nan)
+    A, E = b.alpha, b.eta_M
+    for i in range(len(A) - 1):
+        a0, a1 = A[i], A[i + 1]
+        if a0 == a1:
+            continue
+        lo, hi = min(a0, a1), max(a0, a1)
+        m = (grid >= lo) & (grid <= hi)
+        if m.any():
+            fr = (grid[m] - a0) / (a1 - a0)
+            e = np.exp(np.log(E[i]) + fr * (np.log(E[i + 1]) - np.log(E[i])))
+            out[m] = np.where(np.isnan(out[m]), e, np.minimum(out[m], e))
     return out

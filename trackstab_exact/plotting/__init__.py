@@ -14,4 +14,6 @@ from trackstab_exact.plotting.flexibility import plot_flexibility  # noqa: E402,
 __all__ += ["plot_flexibility"]
 from trackstab_exact.plotting.green import plot_d_decomposition, plot_green_kernel, plot_green_series  # noqa: E402,I001
 __all__ += ["plot_d_decomposition", "plot_green_series", "plot_green_kernel"]
+from trackstab_exact.plotting.instability import plot_instability_lines, plot_qm  # noqa: E402,I001
+__all__ += ["plot_instability_lines", "plot_qm"]
 # --- end re-exports ---

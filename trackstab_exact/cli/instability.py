@@ -1,0 +1,66 @@
+"""``trackstab instability``: instability lines of a moving mass in the α–ηM plane (Secs. 3.2,
+5.2–5.4; Figs. 6, 7, 13–19): a CSV of the branches and a plot with the CV/FCV lines."""
+
+from __future__ import annotations
+
+import argparse
+
+import trackstab_exact as ts
+from trackstab_exact.cli.common import add_params_options, params_from_args
+
+HELP = "instability lines (branches in the α–ηM plane) of a moving mass, Figs. 6–7, 13–19"
+
+
+def register(subparsers) -> None:
+    ap = subparsers.add_parser(
+        "instability", help=HELP, description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="Examples:\n  trackstab instability --preset case4 --damping 1e-6 --alpha 0.25 0.8 "
+               "--eta-max 1e4 --csv lines.csv --plot lines.png\n"
+               "  trackstab instability --preset track --alpha 0.5 1.5 --eta-max 1000\n")
+    add_params_options(ap)
+    ap.add_argument("--alpha", nargs=2, metavar=("LO", "HI"), default=["0.25", "0.8"],
+                    help="α-window (default 0.25 0.8)")
+    ap.add_argument("--eta-max", default="1e4", help="top of the ηM window (default 1e4)")
+    ap.add_argument("--slice-step", default="0.005", help="spacing of the seeding α-slices (default 0.005)")
+    ap.add_argument("--digits", type=int, default=None,
+                    help="re-solve every sample in ball arithmetic to this many digits")
+    ap.add_argument("--serial", action="store_true", help="no process pool (slices computed here)")
+    ap.add_argument("--csv", metavar="FILE", help="write every branch sample (branch, α, q, ηM, sign)")
+    ap.add_argument("--plot", metavar="FILE", help="write the α–ηM plot (PNG, PDF, SVG …)")
+    ap.add_argument("--no-resonances", action="store_true", help="do not compute/draw the CV/FCV lines")
+    ap.add_argument("--quiet", action="store_true", help="no progress bar")
+    ap.set_defaults(func=run)
+
+
+def run(args) -> int:
+    params, _scaling = params_from_args(args)
+    lines = ts.instability_lines(params, tuple(args.alpha), args.eta_max, digits=args.digits,
+                                 executor="serial" if args.serial else None, progress=not args.quiet,
+                                 slice_step=args.slice_step)
+    print(lines)
+    print(f"{lines.n_branches} branches ({lines.n_closed} closed) in α ∈ [{args.alpha[0]}, {args.alpha[1]}], "
+          f"0 < ηM ≤ {args.eta_max}; {len(lines.slices)} slices, {lines.unmatched} unmatched crossings")
+    if args.csv:
+        import csv
+
+        rows = lines.sample_records()
+        with open(args.csv, "w", newline="") as fh:
+            w = csv.DictWriter(fh, fieldnames=["branch", "alpha", "q", "eta_M", "sign_dImK_dq"])
+            w.writeheader()
+            for r in rows:
+                w.writerow({k: (f"{v:.15g}" if isinstance(v, float) else v) for k, v in r.items()})
+        print(f"wrote {args.csv}")
+    if args.plot:
+        from trackstab_exact import plotting
+
+        res = None
+        if not args.no_resonances:
+            try:
+                res = ts.critical_velocities(params.undamped_copy(), digits=15)
+            except ts.ResonanceCountError:
+                res = None
+        fig = plotting.plot_instability_lines(lines, res)
+        fig.savefig(args.plot, dpi=150)
+        print(f"wrote {args.plot}")
+    return 0
