@@ -27,9 +27,10 @@ working precision (raised until everything below holds, restored afterwards):
 
 1. the coefficients of d3 at the exact q are acb balls; the exact degree is found exactly;
 2. all roots are enclosed in pairwise disjoint balls: float seeds (numpy companion eigenvalues),
-   point Newton steps for the roots that matter, and Weierstrass inclusion discs (every root in
-   ∪ D(z_i, n|W_i|); disjoint discs hold one root each — the theorem behind Arb's
-   acb_poly_validate_roots).  If those discs overlap (clustered or badly seeded roots):
+   point Newton steps for the roots that matter, and Newton inclusion discs (a root lies within
+   n|d3/d3'| of any point, as den'/den = Σ 1/(z − p_k); n pairwise disjoint such discs hold one
+   root each — the test of Arb's acb_poly_validate_roots).  If discs overlap (clustered or badly
+   seeded roots):
    python-flint ``acb_poly.roots`` isolation and a Krawczyk-certified refinement in each box;
 3. each ball's side of the real axis is decided (else more precision; a real polynomial's
    straddling ball is proved real, then the radiation rule or :class:`PoleOnRealAxisError`);
@@ -538,31 +539,24 @@ def _real_root_proved(balls, i) -> bool:
     return all(not H.overlaps(o) for j, o in enumerate(balls) if j != i)
 
 
-def _weierstrass_balls(den: acb_poly, mids):
+def _newton_disc_balls(den: acb_poly, dden: acb_poly, mids):
     """Inclusion discs for all roots from approximations ``mids`` (exact acb points).
 
-    With W_i = den(z_i) / (lc · Π_{j≠i} (z_i − z_j)) every root lies in ∪ D(z_i, n|W_i|), and a
-    connected union of m of these discs holds exactly m roots (the inclusion theorem used by Arb's
-    acb_poly_validate_roots).  Returns the boxes around the discs if they are pairwise disjoint
-    (then each holds exactly one root), else None.
+    Since den'/den(z) = Σ_k 1/(z − p_k), some root lies within n |den(z)/den'(z)| of any z (n the
+    degree) — the bound Arb's acb_poly_validate_roots uses.  If the n discs around the n points
+    are pairwise disjoint, each holds exactly one root (n disjoint discs, each with a root, and n
+    roots).  Returns boxes around the discs, or None if two overlap or den' may vanish.
     """
     n = len(mids)
-    coeffs = den.coeffs()
-    if n != len(coeffs) - 1:
+    if n != den.degree():
         return None
-    lc = coeffs[-1]
     out = []
-    for i in range(n):
-        zi = mids[i]
-        prod = lc
-        for j in range(n):
-            if j != i:
-                prod = prod * (zi - mids[j])
-        if prod.contains(0):
+    for z in mids:
+        d = dden(z)
+        if d.contains(0):
             return None
-        w = den(zi) / prod
-        r = n * abs(w).upper()
-        out.append(zi + acb(arb(0, r), arb(0, r)))
+        r = n * abs(den(z) / d).upper()
+        out.append(z + acb(arb(0, r), arb(0, r)))
     if not _disjoint(out):
         return None
     return out
@@ -581,9 +575,9 @@ def _roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int
 
     Float seeds (given, or numpy companion eigenvalues) are refined by point Newton steps where it
     matters — roots on the side ``want`` (whose residues are summed) and roots whose side the
-    first enclosure leaves open — and all roots are enclosed together by the Weierstrass
-    inclusion discs (:func:`_weierstrass_balls`); if those overlap, python-flint isolation plus
-    Krawczyk refinement is used instead.  A ball straddling the real axis: for a real polynomial
+    first enclosure leaves open — and all roots are enclosed together by Newton inclusion discs
+    (:func:`_newton_disc_balls`); if those overlap, python-flint isolation plus Krawczyk
+    refinement is used instead.  A ball straddling the real axis: for a real polynomial
     it is proved real (:func:`_real_root_proved`); then, or at ``maxprec``, the radiation rule
     decides (sign of Im dp/dη = −∂_η den/∂_p den) or :class:`PoleOnRealAxisError` is raised;
     otherwise the precision is raised.
@@ -602,7 +596,7 @@ def _roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int
             if (z.imag > 0) == (want > 0) and z.imag != 0:
                 mids[i] = _newton_mid(den, dden, mids[i], prec)
                 refined[i] = True
-        balls = _weierstrass_balls(den, mids)
+        balls = _newton_disc_balls(den, dden, mids)
         for _ in range(3):
             if balls is None:
                 break
@@ -613,7 +607,7 @@ def _roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int
             for i in todo:
                 mids[i] = _newton_mid(den, dden, mids[i], prec)
                 refined[i] = True
-            balls = _weierstrass_balls(den, mids)
+            balls = _newton_disc_balls(den, dden, mids)
     if balls is None:
         balls = [_refine_within(den, dden, b, prec) for b in _flint_isolate(den, prec)]
     sides = []
