@@ -469,3 +469,20 @@ def test_double_pole_at_complex_q_branch_point():
         vals.append(complex(K30.mid()))
     # K is continuous at the branch point when the merging pair lies on one side (here both below)
     assert abs(vals[0] - vals[1]) < 1e-4 * abs(vals[1])
+
+
+def test_float_info_diagnostics():
+    P = TrackParams.preset("case1").with_damping("1e-2")
+    K, info = flexibility(P, 0.5, np.linspace(-2, 2, 300), return_info=True)
+    assert np.all(info.tier == 1) and info.n_fallback == 0
+    assert np.all(info.rel_error <= 1e-10)
+    assert np.all(info.min_im_margin >= 4) and np.all(info.min_separation >= 50)
+    assert np.all(info.cancellation >= 1 - 1e-12)
+    # at the double root of the undamped track with η = 1e-10 the float64 estimate fails and
+    # the point is recomputed (tier 3); the value is still right (see test_close_poles...)
+    p0, a0 = _track_double_root()
+    Pt = TrackParams.preset("track").undamped_copy().with_damping("1e-10")
+    FLEXIBILITY_STATS.reset()
+    (Kt,), it = flexibility(Pt, np.array([float(a0)]), np.array([0.0]), return_info=True)
+    assert it.tier[0] == 3 and it.fallback[0] and not it.rel_error_float64[0] <= 1e-10
+    assert FLEXIBILITY_STATS.fallback_points == 1 and FLEXIBILITY_STATS.precision_calls >= 1

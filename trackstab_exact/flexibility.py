@@ -178,7 +178,10 @@ class FlexibilityInfo:
     tier : ndarray of int8
         1 float64, 2 longdouble (float64 estimate above rtol), 3 precision mode.
     min_im_margin : ndarray of float
-        min_k |Im p_k| / (root error estimate) — how clearly the poles' sides were decided.
+        min_k |Im p_k| / (root error estimate) — how clearly the poles' sides were decided
+        (float64 tier; sides are accepted from 4 on).
+    min_separation : ndarray of float
+        min_k (distance to the nearest other pole) / (root error estimate) (accepted from 50 on).
     cancellation : ndarray of float
         Σ|residue terms| / |Σ residue terms|.
     fallback_digits : int
@@ -188,6 +191,7 @@ class FlexibilityInfo:
     rel_error_float64: np.ndarray
     fallback: np.ndarray
     min_im_margin: np.ndarray
+    min_separation: np.ndarray
     cancellation: np.ndarray
     fallback_digits: int
     tier: np.ndarray = None
@@ -1074,14 +1078,17 @@ def _combine_terms(T1, T2, rows):
 def _float_sums(T, close_up):
     """Sums over the poles on the closing side and the a-posteriori relative error.
 
-    Returns (S, rel, margin, cancel, extra_sums); rel = inf where a side is undecided, a root is
+    Returns (S, rel, margin, cancel, extra_sums), margin (N, 2) = (min |Im p|/err, min sep/err);
+    rel = inf where a side is undecided, a root is
     not finite, or two roots are closer than 50 times their error bound."""
     n, eps = T["n"], T["eps"]
     p, err, sep = T["p"], T["err"], T["sep"]
     bad = ~np.isfinite(p).all(axis=1) | (sep < 50 * err).any(axis=1) | T["amb"].any(axis=1)
     with np.errstate(all="ignore"):
         margin_k = np.abs(p.imag) / err
-    margin = np.where(np.isfinite(margin_k), margin_k, 0).min(axis=1)
+        sep_k = sep / err
+    margin = np.stack([np.where(np.isfinite(margin_k), margin_k, 0).min(axis=1),
+                       np.where(np.isnan(sep_k), 0, sep_k).min(axis=1)], axis=1)
     sel = T["up"] if close_up else ~T["up"]
     t = np.where(sel, T["t"], 0)
     terr = np.where(sel, T["terr"], 0)
@@ -1190,7 +1197,7 @@ def _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a,
     nex = int(want_q) + int(want_a)
     S = np.zeros(M, dtype=complex)
     rel = np.full(M, np.inf)
-    margin = np.zeros(M)
+    margin = np.zeros((M, 2))
     cancel = np.ones(M)
     ex_all = [np.zeros(M, dtype=complex) for _ in range(nex)]
     R_all = np.full((M, max(deg, 1)), np.nan + 0j)
@@ -1292,7 +1299,7 @@ def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol,
     dKa = np.zeros(Npts, dtype=complex) if want_a else None
     rel = np.full(Npts, np.inf)
     rel_final = np.full(Npts, np.inf)
-    margin = np.zeros(Npts)
+    margin = np.zeros((Npts, 2))
     cancel = np.ones(Npts)
     tier = np.zeros(Npts, dtype=np.int8)
     close_up = xi >= 0
@@ -1355,7 +1362,8 @@ def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol,
                 K[i] = complex(res.mid())
             tier[i] = 3
             rel_final[i] = 10.0 ** -fallback_digits
-    info = FlexibilityInfo(rel_error=rel_final, rel_error_float64=rel, fallback=fb, min_im_margin=margin, cancellation=cancel,
+    info = FlexibilityInfo(rel_error=rel_final, rel_error_float64=rel, fallback=fb,
+                           min_im_margin=margin[:, 0], min_separation=margin[:, 1], cancellation=cancel,
                            fallback_digits=fallback_digits, tier=tier)
     return K, dKq, dKa, info
 
@@ -1470,6 +1478,7 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
                                    rel_error_float64=info.rel_error_float64.reshape(shape),
                                    fallback=info.fallback.reshape(shape),
                                    min_im_margin=info.min_im_margin.reshape(shape),
+                                   min_separation=info.min_separation.reshape(shape),
                                    cancellation=info.cancellation.reshape(shape),
                                    tier=info.tier.reshape(shape))
         return res, info
