@@ -116,6 +116,8 @@ def _check_layer(layer) -> str:
 
 def _real_array(x, name, *, nonnegative=False, positive=False) -> np.ndarray:
     """A float array from scalar/array input; ValueError naming ``name`` for NaN/inf/sign."""
+    if isinstance(x, np.generic):
+        x = x.item()
     if isinstance(x, (list, tuple, np.ndarray)):
         arr = np.asarray(x)
         if arr.dtype == object or arr.dtype.kind in "US":
@@ -238,19 +240,89 @@ def steady_deflection(params: TrackParams, alpha, xi=0, *, layer: str = "beam", 
     x = _real_array(xi, "xi")
     scalar = a.ndim == 0 and x.ndim == 0
     A, X = np.broadcast_arrays(a, x)
-    out = np.empty(A.shape)
-    for xv in np.unique(X):
-        sel = X == xv
-        av = A[sel]
-        ua, inv = np.unique(av, return_inverse=True)
-        num = [8 * c for c in _float_coeffs(params, ua, _LAYERS[layer])]
-        den = _float_coeffs(params, ua, "d3st")
-        rd = _float_radiation_dir(params, ua)
-        val = residue_integral(num, den, float(xv), radiation_dir=rd)
-        out[sel] = (np.asarray(val).reshape(-1)[inv].real) / (2 * math.pi)
+    out = _float_integral(params, A.reshape(-1), X.reshape(-1), layer).reshape(A.shape)
     if scalar:
         return float(out.reshape(()))
     return out
+
+
+#: below this |ξ| the batched (scaled) evaluation is replaced by a direct call at that ξ
+_XI_TINY = 1e-6
+
+
+def _float_integral(params, a: np.ndarray, x: np.ndarray, layer: str) -> np.ndarray:
+    """w̃ at the pairs (α_i, ξ_i) through ``residue_integral`` (float mode), batched over both.
+
+    ``residue_integral`` takes one ξ per call; the substitution u = p|ξ| makes every ξ ≠ 0 of
+    one sign a single batched call at ξ = ±1:
+
+        ∫ N(p)/D(p) e^{ipξ} dp = (1/|ξ|) ∫ Ñ(u)/D̃(u) e^{± iu} du,   ñ_k = n_k |ξ|^(−k),
+        d̃_k = d_k |ξ|^(−k)
+
+    (the radiation direction scales like D, so every pole keeps its side).  Rows are
+    normalized by their largest denominator coefficient.
+    """
+    out = np.empty(a.shape)
+    groups = [(x == 0, 0.0)]
+    groups.append((x >= _XI_TINY, 1.0))
+    groups.append((x <= -_XI_TINY, -1.0))
+    tiny = (x != 0) & (np.abs(x) < _XI_TINY)
+    for sel, sgn in groups:
+        if np.any(sel):
+            out[sel] = _batch(params, a[sel], x[sel], sgn, layer)
+    for i in np.nonzero(tiny)[0]:
+        out[i] = _batch(params, a[i:i + 1], x[i:i + 1], None, layer)[0]
+    return out
+
+
+def _batch(params, a, x, sgn, layer):
+    """One residue_integral call for pairs (α, ξ) with ξ of sign ``sgn`` (0: ξ = 0; None: as is)."""
+    ua, inv = np.unique(a, return_inverse=True)
+    num = np.stack([8 * c for c in _float_coeffs(params, ua, _LAYERS[layer])], axis=1)[inv]
+    den = np.stack(_float_coeffs(params, ua, "d3st"), axis=1)[inv]
+    rd = np.stack(_float_radiation_dir(params, ua), axis=1)[inv]
+    if sgn is None:
+        xi_call, fac = float(x[0]), np.ones(1)
+    elif sgn == 0:
+        xi_call, fac = 0.0, np.ones(a.size)
+    else:
+        xi_call = sgn
+        ax = np.abs(x)
+        fac = 1.0 / ax
+        num = num * ax[:, None] ** -np.arange(num.shape[1])
+        den = den * ax[:, None] ** -np.arange(den.shape[1])
+        rd = rd * ax[:, None] ** -np.arange(rd.shape[1])
+    norm = np.abs(den).max(axis=1)
+    num, den, rd = num / norm[:, None], den / norm[:, None], rd / norm[:, None]
+    try:
+        val = residue_integral(list(num.T), list(den.T), xi_call, radiation_dir=list(rd.T))
+        return fac * np.atleast_1d(np.asarray(val)).reshape(-1).real / (2 * math.pi)
+    except ValueError as err:
+        if "could not reach" not in str(err):
+            raise
+    # some integral vanishes exactly (see _exact_zero_fallback)
+    res = np.empty(a.size)
+    for i in range(a.size):
+        try:
+            v = residue_integral(list(num[i]), list(den[i]), xi_call, radiation_dir=list(rd[i]))
+            res[i] = fac[i] * complex(v).real / (2 * math.pi)
+        except ValueError as err:
+            if "could not reach" not in str(err):
+                raise
+            res[i] = _exact_zero_fallback(params, a[i], x[i], layer)
+    return res
+
+
+def _exact_zero_fallback(params, alpha, xi, layer):
+    """The float residue sum where ``residue_integral`` cannot certify a relative accuracy.
+
+    That happens where the integral vanishes exactly (undamped, every pole on the closing side
+    real: the residues of the even integrand cancel in pairs, as for the supercritical
+    Winkler beam at ξ = 0); the value returned is then at rounding level.
+    """
+    T = _steady_terms(params, np.array([float(alpha)]), layer)
+    k, c, _ = _side_arrays(T, 0, xi >= 0)
+    return float(_eval_side(k, c, [abs(float(xi))])[0])
 
 
 def _steady_precise(params, alpha, xi, layer, digits):
@@ -273,7 +345,12 @@ def _steady_precise(params, alpha, xi, layer, digits):
         num, den, rd = cache[a]
         # a few guard digits for the division by 2π and the real part
         val = residue_integral(num, den, x, digits=digits + 2, radiation_dir=rd)
-        out[idx] = val.real / (2 * flint.arb.pi())
+        old = flint.ctx.prec
+        flint.ctx.prec = max(old, int(3.33 * digits) + 64)
+        try:
+            out[idx] = val.real / (2 * flint.arb.pi())
+        finally:
+            flint.ctx.prec = old
     if scalar:
         return out.reshape(())[()]
     return out
@@ -522,7 +599,7 @@ def steady_shape(params: TrackParams, alpha, xi) -> SteadyShape:
 
     Same definitions as :func:`steady_deflection` (which this calls per layer).
     """
-    a = float(real_arg(alpha, "alpha", nonnegative=True))
+    a = float(_real_array(alpha, "alpha", nonnegative=True))
     x = _real_array(xi, "xi").reshape(-1)
     vals = [steady_deflection(params, a, x, layer=lay) for lay in ("beam", "sleeper", "ballast")]
     return SteadyShape(params, a, x, *vals)
@@ -685,37 +762,48 @@ def _asymptote_pair(params: TrackParams) -> complex | None:
     if params.eta_s == 0:
         return None
 
+    from trackstab_exact import resonance as res
+
     def roots(t):
+        """All roots of the resultant, without the factors ᾱ and μb ᾱ − ηs t (no factoring)."""
         P = params.with_(eta_s=params.eta_s * t)
-        return np.array([complex(r.mid()) for r, _ in _resultant_roots(P, 64)])
+        X = res._F_rows(P)
+        R = res._eliminant(X, res._x_derivative(X))
+        x = flint.fmpq_poly([0, 1])
+        while R(0) == 0:
+            R = R // x
+        line = (flint.fmpq_poly([flint.fmpq(-P.eta_s.numerator, P.eta_s.denominator),
+                                 flint.fmpq(P.mu_b.numerator, P.mu_b.denominator)])
+                if P.eta_s != 0 else None)
+        while line is not None and (R % line).is_zero():
+            R = R // line
+        return np.array([complex(r.mid()) for r, _ in res._to_fmpz_poly(R).complex_roots()])
 
     t = Fraction(1)
     cur = roots(t)
-    track = np.arange(cur.size)  # indices of the roots followed (all of them)
-    ratio = Fraction(1, 2)
-    steps = 0
-    while t > Fraction(1, 2 ** 40) and steps < 400:
-        steps += 1
-        tn = t * ratio
-        nxt = roots(tn)
-        if nxt.size != cur.size:
-            raise RuntimeError("pseudocritical_candidates: root count changed during ηs continuation")
-        d = np.abs(cur[:, None] - nxt[None, :])
-        order = np.argsort(d, axis=1)
-        near = d[np.arange(cur.size), order[:, 0]]
-        second = d[np.arange(cur.size), order[:, 1]]
-        perm = order[:, 0]
-        if np.all(near < 0.25 * second) and len(set(perm.tolist())) == cur.size:
-            cur = nxt[perm]
-            t = tn
-            ratio = max(Fraction(1, 4), ratio * ratio) if ratio > Fraction(1, 4) else ratio
+    stop = Fraction(1, 2 ** 24)
+    while t > stop:
+        tn = t / 2
+        for _depth in range(40):
+            nxt = roots(tn)
+            if nxt.size != cur.size:
+                raise RuntimeError("pseudocritical_candidates: root count changed during ηs continuation")
+            d = np.abs(cur[:, None] - nxt[None, :])
+            order = np.argsort(d, axis=1)
+            near = d[np.arange(cur.size), order[:, 0]]
+            second = d[np.arange(cur.size), order[:, 1]]
+            perm = order[:, 0]
+            if np.all(near < 0.25 * second) and len(set(perm.tolist())) == cur.size:
+                break
+            tn = (t + tn) / 2  # dyadic: small exact parameters
         else:
-            ratio = 1 - (1 - ratio) / 2
-            if ratio > Fraction(255, 256):
-                raise RuntimeError("pseudocritical_candidates: ηs continuation did not separate the roots")
+            raise RuntimeError("pseudocritical_candidates: ηs continuation did not separate the roots")
+        cur = nxt[perm]
+        t = tn
     start = roots(Fraction(1))
-    scale = max(1e-300, float(np.abs(roots(Fraction(0))).max()))
-    small = np.abs(cur) < 1e-6 * scale
+    base = np.abs(roots(Fraction(0)))
+    scale = float(base[base > 0].min()) if np.any(base > 0) else 1.0
+    small = np.abs(cur) < 1e-3 * scale
     cand = [start[i] for i in np.nonzero(small)[0] if start[i].imag > 0]
     return cand[0] if cand else None
 
@@ -924,7 +1012,7 @@ def _refine_alpha(P, layer, a0, da, curve, kind, levels=2):
     a = a0
     for lev in range(levels):
         h = da / (10 ** lev)
-        grid = a + h * np.arange(-10, 11)
+        grid = np.round(a + h * np.arange(-10, 11), 12)
         grid = grid[grid > 0]
         S = parametric_sweep(P, grid, layer=layer, progress=False)
         y = S.curve(curve)
@@ -990,7 +1078,7 @@ def pseudocritical_velocities(params: TrackParams, *, damping=None, alpha_range=
     n = int(math.floor((hi - lo) / step)) + 1
     if n > 200_000:
         raise ValueError(f"alpha_range/step gives {n} points; increase step")
-    grid = lo + step * np.arange(n)
+    grid = np.round(lo + step * np.arange(n), 12)
     # avoid evaluating exactly at an undamped resonance
     if P.undamped:
         for r in res:
