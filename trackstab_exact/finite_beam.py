@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact._numbers import real_arg
+from trackstab_exact._numbers import real_arg as _real_arg
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
 
@@ -49,6 +49,13 @@ __all__ = [
     "finite_beam_response",
     "finite_beam_field",
 ]
+
+
+def real_arg(x, name, **kw):
+    """``_numbers.real_arg`` also for numpy scalars (read as Python numbers)."""
+    if isinstance(x, np.generic):
+        x = x.item()
+    return _real_arg(x, name, **kw)
 
 
 # ----------------------------------------------------------------------------- modes
