@@ -21,6 +21,12 @@ from trackstab_exact.instability import (Classification, InstabilityBranch, Inst
                                          instability_lines, instability_points, mass_critical_velocity,
                                          singular_frequencies, stability, unstable_intervals)
 from trackstab_exact.timeseries import SamConvergence, sam_convergence, sam_time_series, sam_transform
+from trackstab_exact.steady import (PseudocriticalAnalysis, PseudocriticalCandidate, PseudocriticalVelocity,
+                                    SteadyShape, SteadySweep, parametric_sweep, pseudocritical_candidates,
+                                    pseudocritical_velocities, steady_deflection, steady_shape,
+                                    winkler_steady_deflection)
+from trackstab_exact.finite_beam import (FiniteBeamModes, FiniteBeamResponse, finite_beam_field, finite_beam_modes,
+                                         finite_beam_response)
 
 __version__ = "0.1.0"
 
@@ -79,4 +85,20 @@ __all__ = [
     "Classification",
     "branch_points",
     "singular_frequencies",
+    "steady_deflection",
+    "steady_shape",
+    "SteadyShape",
+    "winkler_steady_deflection",
+    "parametric_sweep",
+    "SteadySweep",
+    "pseudocritical_velocities",
+    "PseudocriticalVelocity",
+    "PseudocriticalAnalysis",
+    "pseudocritical_candidates",
+    "PseudocriticalCandidate",
+    "finite_beam_modes",
+    "FiniteBeamModes",
+    "finite_beam_response",
+    "FiniteBeamResponse",
+    "finite_beam_field",
 ]

@@ -1035,7 +1035,8 @@ def pseudocritical_velocities(params: TrackParams, *, damping=None, alpha_range=
     ``refine``/10.  Regions: the exact resonances (:func:`~trackstab_exact.resonance.critical_velocities`,
     CV/FCV) and the exact candidates (:func:`pseudocritical_candidates`, PCV), each owning the
     extremes inside its window (CV/FCV: ±max(2 %, 5 steps); PCV: Re α ± 3|Im α|, at least
-    ±5 steps; windows are cut halfway to the neighbouring region).  PCVs are numbered by the
+    ±5 steps; both at least ±min(25 %, 1.5 η) of α with damping η, since damping moves the
+    extremes; windows are cut halfway to the neighbouring region).  PCVs are numbered by the
     critical velocities that are missing (CV1, CV2, CV3: the branches of the dispersion
     curves), so Case 2 (only CV3) has PCV1 and PCV2.
 
@@ -1087,16 +1088,18 @@ def pseudocritical_velocities(params: TrackParams, *, damping=None, alpha_range=
 
     # regions
     regions = []
+    # damping moves the extremes away from the undamped resonances / candidates: widen by O(η)
+    shift = min(0.25, 1.5 * float(max(P.damping)))
     for r in res:
         a = float(r.alpha)
         regions.append({"kind": r.kind, "label": f"CV{r.branch}" if r.kind == "CV" else "FCV",
-                        "center": a, "half": max(0.02 * a, 5 * step), "cand": None})
+                        "center": a, "half": max(0.02 * a, 5 * step, shift * a), "cand": None})
     present = {r.branch for r in res if r.kind == "CV"}
     missing = [k for k in (1, 2, 3) if k not in present]
     for j, c in enumerate(cands):
         lab = f"PCV{missing[j]}" if len(cands) == len(missing) else f"PCV{j + 1}"
         regions.append({"kind": "PCV", "label": lab, "center": c.alpha_re,
-                        "half": max(WINDOW_FACTOR * abs(c.alpha_im), 5 * step),
+                        "half": max(WINDOW_FACTOR * abs(c.alpha_im), 5 * step, shift * c.alpha_re),
                         "cand": complex(c.alpha)})
     regions.sort(key=lambda g: g["center"])
     for i, g in enumerate(regions):
