@@ -423,10 +423,11 @@ def _bp_newton_table(T, alpha_f, p, q, iters=30, rtol=1e-12):
 
 @functools.lru_cache(maxsize=2048)
 def _branch_points_full(params: TrackParams, alpha: Fraction) -> tuple:
-    """((q_b…), (p_b…)): damped discriminant zeros (near the positive axis moved by Newton)."""
+    """((q_b…), (p_b…), (singular…)): damped discriminant zeros (those near the positive axis
+    moved by Newton to the damped model and classified by :func:`_is_singular`)."""
     q0s = _undamped_disc_roots(params, alpha)
     if not q0s:
-        return (), ()
+        return (), (), ()
     q0 = np.array(q0s, dtype=complex)
     af = float(alpha)
     P0f = _float_params(params.undamped_copy())
@@ -450,7 +451,10 @@ def _branch_points_full(params: TrackParams, alpha: Fraction) -> tuple:
             q = np.where(good, qn, q)
         out[idx] = np.where(good, q, q0[idx])
         pout[idx] = np.where(good, p, np.nan)
-    sing = tuple(bool(_is_singular(params, af, complex(qb), complex(pb))) for qb, pb in zip(out, pout))
+    # only the refined zeros near the positive axis are classified; the others stay "singular"
+    # (conservative: they only make the grid finer where K is smooth anyway)
+    sing = tuple(bool(_is_singular(params, af, complex(qb), complex(pb))) if k in set(idx.tolist()) else True
+                 for k, (qb, pb) in enumerate(zip(out, pout)))
     return tuple(complex(z) for z in out), tuple(complex(z) for z in pout), sing
 
 
@@ -549,8 +553,11 @@ def _scan_grid(bps, q_hi, c=GRID_FACTOR, h_cap=None):
     if U[-1] < q_hi:
         U = np.concatenate([U, [q_hi]])
     rho = _rho(U, b) if b.size else np.full(U.shape, np.inf)
+    rho = np.maximum(rho, 1e-13 * np.maximum(U, 1e-3))  # (a branch point left on the axis)
     dens = 1.0 / (c * np.minimum(rho, h_cap / c))
     C = np.concatenate([[0.0], np.cumsum(0.5 * (dens[1:] + dens[:-1]) * np.diff(U))])
+    if not C[-1] < 2e6:  # pragma: no cover - never seen
+        raise RuntimeError(f"the q-grid would need {C[-1]:.3g} points (branch points {b})")
     n = int(math.ceil(C[-1]))
     targets = np.arange(0, n + 1, dtype=float)
     q = np.interp(targets, C, U)
@@ -1189,6 +1196,15 @@ class _Sample:
     K: complex
 
 
+def _ref_at(ref, af):
+    """(q_b, dq_b/dα) of a reference ``ref`` = (id, q_b0, q_b0', α0, q_b0'') at α: the
+    quadratic model q_b0 + q_b0'Δ + q_b0''Δ²/2 (Δ = α − α0).  At branch offsets ~1e-8 (damping
+    1e-10) a linear model would bend the branch artificially in (α, v)."""
+    _bid, qb0, dqb0, a0, d2 = ref
+    d = af - a0
+    return qb0 + d * (dqb0 + 0.5 * d * d2), dqb0 + d * d2
+
+
 class _Tracer:
     """Pseudo-arclength continuation of g(α, q) = Im K(0, q; α)/q = 0 in (A = α/S_α, v)."""
 
@@ -1219,12 +1235,10 @@ class _Tracer:
         return complex(K[0]), complex(Kq[0]), complex(Ka[0])
 
     def ev(self, A, v, ref):
-        """Values at (A, v).  ``ref`` = (id, q_b0, dq_b0/dα, α0): inside a step the reference
-        branch point moves linearly, q_b(α) = q_b0 + (α − α0) dq_b0/dα, so the map (A, v) → q
-        is smooth and exactly known."""
+        """Values at (A, v).  Inside a step the reference branch point moves on the quadratic
+        model of :func:`_ref_at`, so the map (A, v) → q is smooth and exactly known."""
         af = A * _S_ALPHA
-        _bid, qb0, dqb, a0 = ref
-        qb = qb0 + dqb * (af - a0)
+        qb, dqb = _ref_at(ref, af)
         w = abs(qb.imag)
         if not w > 0:
             return None
@@ -1248,13 +1262,27 @@ class _Tracer:
 
     @staticmethod
     def coords(q, ref, af=None):
-        _bid, qb0, dqb, a0 = ref
-        qb = qb0 if af is None else qb0 + dqb * (af - a0)
+        qb = ref[1] if af is None else _ref_at(ref, af)[0]
         return math.asinh((q - qb.real) / abs(qb.imag))
 
     def make_ref(self, af, q):
         bid, qb, dqb = self.track.nearest(af, q)
-        return (bid, qb, dqb, af)
+        return (bid, qb, dqb, af, self.second_derivative(bid, af, dqb))
+
+    def second_derivative(self, bid, af, dqb):
+        """q_b'' at α by a central difference of the tracked q_b' (0 for the virtual origin)."""
+        if bid < 0:
+            return 0j
+        h = 1e-6 * max(af, 1e-3)
+        saved = (self.track.alpha, self.track.p, self.track.q, self.track.dq, self.track.ids,
+                 self.track.im0)
+        r1 = self.track.get(af + h, bid)
+        r0 = self.track.get(af - h, bid)
+        (self.track.alpha, self.track.p, self.track.q, self.track.dq, self.track.ids,
+         self.track.im0) = saved
+        if r0 is None or r1 is None:
+            return 0j
+        return (r1[1] - r0[1]) / (2 * h)
 
     @staticmethod
     def sample(e) -> _Sample:
@@ -1334,14 +1362,13 @@ class _Tracer:
 
     def transform_tangent(self, e, t, new_ref, lam=1.0):
         """v and the tangent direction of point ``e`` in the coordinates of ``new_ref``."""
-        _b, qb0, dqb, a0 = e["ref"]
-        qb = qb0 + dqb * (e["af"] - a0)
+        qb, dqb = _ref_at(e["ref"], e["af"])
         w = abs(qb.imag)
         v = e["v"]
         dw = math.copysign(1.0, qb.imag) * dqb.imag
         dq = t[0] * _S_ALPHA * (dqb.real + dw * math.sinh(v)) + t[1] * w * math.cosh(v)
         dA = t[0]
-        _b2, qn, dqn, _a2 = new_ref
+        qn, dqn = _ref_at(new_ref, e["af"])
         wn = abs(qn.imag)
         vn = math.asinh((e["q"] - qn.real) / wn)
         dwn = math.copysign(1.0, qn.imag) * dqn.imag
@@ -1399,8 +1426,7 @@ class _Tracer:
     def _phys_dir(self, e, t):
         """Direction (dα/ρ, dq/ρ) in the (α, q) plane of tangent t at point e (ρ: the local
         q-scale), for comparing directions across coordinate changes."""
-        _b, qb0, dqb, a0 = e["ref"]
-        qb = qb0 + dqb * (e["af"] - a0)
+        qb, dqb = _ref_at(e["ref"], e["af"])
         w = abs(qb.imag)
         dw = math.copysign(1.0, qb.imag) * dqb.imag
         da = t[0] * _S_ALPHA
@@ -1413,7 +1439,8 @@ class _Tracer:
         relative to the reference, λ = S_α max_j |q_bj' − q_ref'| / |q − q_bj| (≥ 1).  Where two
         singular curves cross, K has features ~1e-6 wide in α and λ ~ 1e4 keeps them round."""
         self.track.at(e["af"])
-        bid, qb0, dqb, _a0 = e["ref"]
+        bid = e["ref"][0]
+        dqb = _ref_at(e["ref"], e["af"])[1]
         lam = 1.0
         for k in range(self.track.q.size):
             if int(self.track.ids[k]) == bid:
@@ -1454,7 +1481,7 @@ class _Tracer:
                     cosang = lam * lam * tn[0] * t[0] + tn[1] * t[1]
                     dist = math.hypot(lam * (en["A"] - xp[0]), en["v"] - xp[1])
                     if cosang < 0.97 or dist > 0.5 * h + 1e-12:
-                        self.rejects.append(("angle" if cosang < 0.97 else "dist", h, cosang, dist, lam))
+                        self.rejects.append(("angle" if cosang < 0.97 else "dist", h, cosang, dist, lam, t, tn, fixA_dbg := abs(lam * t[0]) >= 0.3, en["G"], en["GA"], en["Gv"]))
                         tn = None
                     else:
                         # no jump to a neighbouring curve: the chord midpoint must lie next to the
@@ -1546,13 +1573,16 @@ class _Tracer:
                 lam = lam_new
             # ---------------- refresh the reference at the new α (exact position; switch to
             # another branch point when it is much closer)
-            cur = self.track.get(e["af"], e["ref"][0]) if e["ref"][0] >= 0 else (1j * _VIRTUAL_W, 0j)
-            cand = self.make_ref(e["af"], e["q"])
-            if cur is None or (cand[0] != e["ref"][0]
-                               and abs(cand[1] - e["q"]) < 0.7 * abs(cur[0] - e["q"])):
-                new_ref = cand
+            old_ref = e["ref"]
+            cur = self.track.get(e["af"], old_ref[0]) if old_ref[0] >= 0 else (1j * _VIRTUAL_W, 0j)
+            bid_c, qb_c, _dq_c = self.track.nearest(e["af"], e["q"])
+            if cur is None or (bid_c != old_ref[0]
+                               and abs(qb_c - e["q"]) < 0.7 * abs(cur[0] - e["q"])):
+                new_ref = self.make_ref(e["af"], e["q"])
             else:
-                new_ref = (e["ref"][0], cur[0], cur[1], e["af"])
+                da_ = e["af"] - old_ref[3]
+                d2 = (cur[1] - old_ref[2]) / da_ if abs(da_) > 1e-9 * max(e["af"], 1e-3) else old_ref[4]
+                new_ref = (old_ref[0], cur[0], cur[1], e["af"], d2)
             vn, t = self.transform_tangent(e, t, new_ref, lam)
             e = dict(e, v=vn, ref=new_ref)
         return samples, "max_steps", e["af"]
@@ -1623,10 +1653,8 @@ def _run_jobs(fn, items, executor, progress, desc):
             return out
         import concurrent.futures as cf
         if executor is None:
-            import multiprocessing as mp
             import os
-            own = cf.ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)),
-                                         mp_context=mp.get_context("spawn"))
+            own = cf.ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)))
             executor = own
         futs = {executor.submit(fn, it): i for i, it in enumerate(items)}
         for f in cf.as_completed(futs):
@@ -1883,13 +1911,13 @@ def _special_alphas(data, lo, hi):
 
 
 def _offset_alphas(centres, step, lo, hi, have):
-    """Slices at geometric offsets step·3^(−k), k = 1..8, on both sides of each centre."""
+    """Slices at geometric offsets step·4^(−k), k = 1..5, on both sides of each centre."""
     res = []
     hv = sorted(float(a) for a in have)
     for c in centres:
-        for k in range(1, 9):
+        for k in range(1, 6):
             for s in (-1, 1):
-                a = c + s * float(step) * 3.0 ** (-k)
+                a = c + s * float(step) * 4.0 ** (-k)
                 if float(lo) < a < float(hi):
                     res.append(Fraction(a).limit_denominator(10 ** 12))
     out = []
@@ -1998,8 +2026,11 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
         hits = {"f": [], "b": []}
         joined = {}
 
+        offset = {"f": 0, "b": 0}
+
         def matcher(piece, seed=(j, k)):
             def on_cross(jj, s, n_done):
+                n_done = n_done + offset[piece]
                 dd = data[jj]
                 best, bd = None, math.inf
                 for kk, qk in enumerate(dd.q):
@@ -2021,14 +2052,44 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
                 return False
             return on_cross
 
-        S_f, end_f, a_f = tracer.run(float(d.alpha), d.q[k], +1, slices, matcher("f"))
+        def trace_dir(sign, piece, seed=(j, k)):
+            """Trace in one direction; where the continuation stalls (inside the core of a
+            crossing of singular frequencies at very low damping, where float K is not accurate
+            enough), bridge to the point of the next slice the branch is heading for and go on."""
+            a0, q0 = float(d.alpha), d.q[k]
+            out = []
+            end, ae = "stalled", a0
+            for _ in range(200):
+                S_, end, ae = tracer.run(a0, q0, sign, slices, matcher(piece))
+                out.extend(S_ if not out else S_[1:])
+                offset[piece] = len(out) - 1
+                if end != "stalled" or len(out) < 2:
+                    return out, end, ae
+                nxt = _bridge_target(out, data, slices, tracer.lo, tracer.hi)
+                if nxt is None:
+                    return out, "stalled", ae
+                jj, kk = nxt
+                key = (jj, kk)
+                if key == seed:
+                    return out, ("closed" if piece == "f" else "stalled"), float(slices[jj])
+                if key in owner and owner[key][0] != cid:
+                    joined[piece] = owner[key]
+                    return out, "joined", float(slices[jj])
+                hits[piece].append((key, len(out)))
+                a0, q0 = float(slices[jj]), data[jj].q[kk]
+                sign = 1 if a0 > out[-1].alpha else -1
+                out.append(_Sample(a0, q0, data[jj].eta_M[kk], data[jj].sign[kk], 0j))
+                offset[piece] = len(out) - 1
+            return out, end, ae
+
+        S_f, end_f, a_f = trace_dir(+1, "f")
         if end_f == "closed":
             curves.append([S_f, ("closed", "closed"), (a_f, a_f), True])
             owner[(j, k)] = (cid, 0)
             for key, i in hits["f"]:
                 owner[key] = (cid, i)
             continue
-        S_b, end_b, a_b = tracer.run(float(d.alpha), d.q[k], -1, slices, matcher("b"))
+        S_b, end_b, a_b = trace_dir(-1, "b")
         Lb = len(S_b)
         S = list(reversed(S_b))[:-1] + list(S_f) if S_b else list(S_f)
         off = Lb - 1 if S_b else 0
@@ -2083,6 +2144,39 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
     branches.sort(key=lambda b: (b.alpha_min, b.eta_M_min))
     return InstabilityLines(params, (lo, hi), emax, tuple(branches), tuple(d.alpha for d in data),
                             unmatched[0], tracer.n_eval, digits)
+
+
+def _bridge_target(S, data, slices, lo, hi):
+    """(slice, point) the stalled trace S is heading for: the next slice in its α-direction,
+    the point nearest to the secant extrapolation of the last samples (within 5 % in q and a
+    factor 3 in ηM), or None."""
+    s1 = S[-1]
+    s0 = next((s for s in reversed(S[:-1]) if s.alpha != s1.alpha), None)
+    if s0 is None:
+        return None
+    da = s1.alpha - s0.alpha
+    slope = (s1.q - s0.q) / da
+    if da > 0:
+        js = np.nonzero(slices > s1.alpha + 1e-12)[0]
+        if js.size == 0:
+            return None
+        j = int(js[0])
+    else:
+        js = np.nonzero(slices < s1.alpha - 1e-12)[0]
+        if js.size == 0:
+            return None
+        j = int(js[-1])
+    aj = float(slices[j])
+    if not lo <= aj <= hi:
+        return None
+    qp = s1.q + slope * (aj - s1.alpha)
+    best, bd = None, math.inf
+    for kk, qk in enumerate(data[j].q):
+        rel = abs(qk - qp) / max(qk, 1e-300)
+        e = data[j].eta_M[kk]
+        if rel < 0.05 and e > 0 and s1.eta_M > 0 and 1 / 3 < e / s1.eta_M < 3 and rel < bd:
+            best, bd = kk, rel
+    return None if best is None else (j, best)
 
 
 def _polish_samples(params, S, digits):
@@ -2333,8 +2427,8 @@ class MassCriticalVelocity(TableMixin):
 
 
 def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15,
-                           executor="serial", progress=False, slice_step="0.005",
-                           chunk="0.05") -> MassCriticalVelocity:
+                           executor="serial", progress=False, slice_step="0.01",
+                           chunk="0.1") -> MassCriticalVelocity:
     """The lowest α at which a mass ηM moving on the track becomes unstable (Sec. 3.2).
 
     The range is searched upward in chunks of width ``chunk``: in each, the instability lines
@@ -2352,6 +2446,19 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
     digits = _check_digits(digits)
     width = real_arg(chunk, "chunk", positive=True)
+    own = None
+    if executor is None:
+        import concurrent.futures as cf
+        import os
+        own = executor = cf.ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)))
+    try:
+        return _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step)
+    finally:
+        if own is not None:
+            own.shutdown()
+
+
+def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step):
     a = lo
     while a < hi:
         b = min(hi, a + width)
