@@ -1,0 +1,325 @@
+"""Tests of trackstab_exact.instability (Secs. 3.2, 5.2–5.4).
+
+Reference values come from tests/reference_values.py (the paper); everything else is checked by a
+second, independent route: brute-force dense scans of Im K, the argument principle against the
+branch count, complex Newton for the mass-induced frequency q_M itself, and convergence in
+precision (15, 30, 50 digits).
+"""
+
+from __future__ import annotations
+
+import math
+from fractions import Fraction
+
+import mpmath
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import trackstab_exact as ts
+from trackstab_exact.instability import _level_newton_float, _level_newton_precision, _fast_k
+from tests.reference_values import CASE3_STABILITY, CASE4_LIMIT, LOW_DAMPING_BRANCHES, TABLE3_RESONANCES
+
+CASE4 = ts.TrackParams.preset("case4").with_damping(CASE4_LIMIT["damping"])
+CASE3 = ts.TrackParams.preset("case3").with_damping(CASE3_STABILITY["damping"])
+
+
+# ----------------------------------------------------------------------------- helpers
+def _brute_crossings(params, alpha, n_log=60000, n_local=6000):
+    """Sign changes of Im K(0, q) on a dense grid: log-uniform in (1e-7, 60) plus windows of
+    width ±30 % around every undamped singular frequency with offsets down to 1e-3·damping."""
+    eta = float(max(params.damping))
+    parts = [np.geomspace(1e-7, 60, n_log)]
+    for qs in ts.singular_frequencies(params, alpha):
+        off = np.geomspace(1e-3 * eta * qs, 0.3 * qs, n_local)
+        parts += [qs - off, qs + off]
+    q = np.unique(np.concatenate(parts))
+    q = q[q > 0]
+    K = np.concatenate([ts.flexibility(params, float(Fraction(alpha)), q[i:i + 20000], rtol=1e-4)
+                        for i in range(0, q.size, 20000)])
+    g = np.sign(K.imag)
+    idx = np.nonzero(g[1:] != g[:-1])[0]
+    return q[idx], q[idx + 1]
+
+
+def _complex_root(params, alpha, eta_M, q0, iters=60):
+    """A root of π − 2ηM q² K(0, q) by complex Newton from q0 (K at complex q by residues)."""
+    q = complex(q0)
+    for _ in range(iters):
+        K, Kq = ts.flexibility(params, alpha, q, derivative=True)
+        f = math.pi - 2 * eta_M * q * q * K
+        fp = -2 * eta_M * (2 * q * K + q * q * Kq)
+        q = q - f / fp
+    return q, abs(f)
+
+
+# ----------------------------------------------------------------------------- input checking
+def test_bad_input():
+    with pytest.raises(ValueError, match="damped"):
+        ts.instability_points(ts.TrackParams.preset("case4"), "0.45")
+    with pytest.raises(ValueError, match="alpha"):
+        ts.instability_points(CASE4, -1)
+    with pytest.raises(ValueError, match="alpha"):
+        ts.instability_points(CASE4, float("nan"))
+    with pytest.raises(ValueError, match="eta_M"):
+        ts.stability(CASE4, "0.45", 0)
+    with pytest.raises(ValueError, match="method"):
+        ts.stability(CASE4, "0.45", 60, method="guess")
+    with pytest.raises(ValueError, match="alpha_range"):
+        ts.instability_lines(CASE4, ("0.5", "0.4"), 100)
+    with pytest.raises(ValueError, match="digits"):
+        ts.instability_points(CASE4, "0.45", digits=0)
+    with pytest.raises(ValueError, match="digits"):
+        ts.mass_critical_velocity(CASE4, 60, digits=1.5)
+    with pytest.raises(ValueError, match="params"):
+        ts.instability_points("case4", "0.45")
+
+
+# ----------------------------------------------------------------------------- completeness
+@pytest.mark.parametrize("case,eta,alpha", [("case4", "1e-6", "0.4517"), ("case4", "1e-6", "0.4704"),
+                                            ("case3", "1e-5", "0.45822"), ("case1", "1e-10", "0.3801")])
+def test_points_match_brute_force_scan(case, eta, alpha):
+    P = ts.TrackParams.preset(case).with_damping(eta)
+    pts = ts.instability_points(P, alpha)
+    lo, hi = _brute_crossings(P, alpha)
+    assert len(pts) == len(lo), (pts, lo)
+    for p, a, b in zip(pts, lo, hi):
+        assert a <= p.q <= b
+        K = ts.flexibility(P, float(Fraction(alpha)), p.q)
+        assert abs(K.imag) <= 1e-8 * abs(K)
+        assert p.eta_M == pytest.approx(math.pi / (2 * p.q ** 2 * K.real), rel=1e-8)
+    # flags: non-physical points are kept, not dropped
+    assert all(p.physical == (p.eta_M > 0) for p in pts)
+
+
+def test_points_fields_and_table():
+    pts = ts.instability_points(CASE4, "0.4517")
+    assert [round(p.q, 6) for p in pts] == [0.003222, 0.006666, 0.009882]
+    assert [p.physical for p in pts] == [True, False, True]
+    assert pts.q_max >= 2.0 and pts.n_samples > 100
+    text = str(pts)
+    assert "eta_M" in text and "0.4517" in text
+    assert len(pts.to_records()) == 3
+    # slope along the branch from implicit differentiation vs a finite difference of the scan
+    p2 = ts.instability_points(CASE4, "0.45171")
+    fd = (p2[2].q - pts[2].q) / 1e-5
+    assert pts[2].dq_dalpha == pytest.approx(fd, rel=1e-3)
+
+
+def test_points_precision_mode_converges():
+    vals = {}
+    for d in (15, 30, 50):
+        pts = ts.instability_points(CASE4, "0.4517", digits=d)
+        vals[d] = [p.q for p in pts]
+        assert all(isinstance(p.q, mpmath.mpf) for p in pts)
+    for a, b, c in zip(vals[15], vals[30], vals[50]):
+        assert abs(a - c) <= 10 ** -15 * abs(c)
+        assert abs(b - c) <= 10 ** -30 * abs(c)
+
+
+# ----------------------------------------------------------------------------- reference values
+def test_case4_stable_unstable_and_sign_convention():
+    eM = CASE4_LIMIT["eta_M"]
+    assert ts.stability(CASE4, CASE4_LIMIT["stable"], eM) == 0
+    assert ts.stability(CASE4, CASE4_LIMIT["unstable"], eM) == 2
+    assert ts.stability(CASE4, CASE4_LIMIT["stable"], eM, method="branches") == 0
+    assert ts.stability(CASE4, CASE4_LIMIT["unstable"], eM, method="branches") == 2
+    # the root of π − 2ηM q² K that crosses the real axis there, found independently
+    pts = {a: ts.instability_points(CASE4, a) for a in (CASE4_LIMIT["stable"], CASE4_LIMIT["unstable"])}
+    q_st, f1 = _complex_root(CASE4, float(CASE4_LIMIT["stable"]), eM, pts[CASE4_LIMIT["stable"]][2].q + 1e-9j)
+    q_un, f2 = _complex_root(CASE4, float(CASE4_LIMIT["unstable"]), eM, pts[CASE4_LIMIT["unstable"]][2].q)
+    assert f1 < 1e-10 and f2 < 1e-10
+    assert q_st.imag > 0 > q_un.imag  # Im q_M < 0 is growth e^{iqτ}: unstable
+    # N = 2 Σ −sign(d Im K/dq) over 0 < ηM_k < ηM: the crossing has sign −1
+    assert pts[CASE4_LIMIT["unstable"]][2].sign == -1
+    assert pts[CASE4_LIMIT["unstable"]].unstable_count(eM) == 2
+
+
+def test_case4_limit_all_15_digits_and_precision_convergence():
+    eM = Fraction(CASE4_LIMIT["eta_M"])
+    p = ts.instability_points(CASE4, "0.45171")[2]
+    a1, q1 = _level_newton_float(_fast_k(CASE4), CASE4, float(eM), 0.45171, p.q)
+    res = {d: _level_newton_precision(CASE4, eM, a1, q1, d) for d in (15, 30, 50)}
+    ref = CASE4_LIMIT["alpha"]                   # 0.451710491628607, printed (truncated) digits
+    for d, (a, q, err) in res.items():
+        assert mpmath.nstr(a, 20, strip_zeros=False).startswith(ref), (d, a)
+        assert err < 10.0 ** -(d + 5)
+    assert abs(res[15][0] - res[50][0]) < mpmath.mpf(10) ** -15
+    assert abs(res[30][0] - res[50][0]) < mpmath.mpf(10) ** -30
+    # the float Newton (a different code path, fast residues) agrees to ~1e-13
+    assert abs(a1 - float(res[50][0])) < 1e-12
+
+
+def test_case3_stability_reference():
+    eM = CASE3_STABILITY["eta_M"]
+    assert ts.stability(CASE3, CASE3_STABILITY["stable"], eM) == 0
+    assert ts.stability(CASE3, CASE3_STABILITY["unstable"], eM) > 0
+    assert ts.stability(CASE3, CASE3_STABILITY["stable"], eM, method="branches") == 0
+    assert ts.stability(CASE3, CASE3_STABILITY["unstable"], eM, method="branches") > 0
+
+
+def test_narrow_unstable_interval_below_the_paper_limit():
+    """Case 4, η = 1e-6, ηM = 60: below [0.4517104916…, …) there is an unstable interval
+    [0.4470822778…, 0.4471024400…] of width 2e-5 (a dip of the main branch); its inside is
+    unstable by the argument principle, by the branch count and by the growing root q_M found by
+    complex Newton; both ends are level crossings solved to 30 digits."""
+    eM = CASE4_LIMIT["eta_M"]
+    mid = Fraction("0.44709")
+    p = min(ts.instability_points(CASE4, mid), key=lambda x: abs(x.eta_M - eM))
+    assert p.eta_M < eM and p.sign == -1
+    q, f = _complex_root(CASE4, float(mid), eM, p.q)
+    assert f < 1e-10 and q.imag < 0
+    assert ts.stability(CASE4, mid, eM) == 2
+    assert ts.stability(CASE4, "0.44706", eM) == 0 and ts.stability(CASE4, "0.44712", eM) == 0
+    ends = []
+    for a0 in ("0.44708", "0.44710"):
+        p = min(ts.instability_points(CASE4, a0), key=lambda x: abs(x.eta_M - eM))
+        a1, q1 = _level_newton_float(_fast_k(CASE4), CASE4, float(eM), float(Fraction(a0)), p.q)
+        ends.append(_level_newton_precision(CASE4, Fraction(eM), a1, q1, 30)[0])
+    assert mpmath.nstr(ends[0], 15) == "0.447082277833485"
+    assert mpmath.nstr(ends[1], 15) == "0.447102440003711"
+
+
+@pytest.mark.slow
+def test_unstable_intervals_and_critical_velocity_in_a_window():
+    eM = CASE4_LIMIT["eta_M"]
+    iv = ts.unstable_intervals(CASE4, eM, ("0.446", "0.4525"), digits=15, progress=False,
+                               executor="serial")
+    assert iv.checked
+    assert len(iv) == 2
+    (a0, b0, n0), (a1, b1, n1) = [(x.alpha_lo, x.alpha_hi, x.N) for x in iv]
+    assert mpmath.nstr(a0, 15) == "0.447082277833485" and mpmath.nstr(b0, 15) == "0.447102440003711"
+    assert mpmath.nstr(a1, 20).startswith(CASE4_LIMIT["alpha"])
+    assert b1 == Fraction("0.4525") and n0 == n1 == 2
+    r = ts.mass_critical_velocity(CASE4, eM, ("0.44", "0.46"), digits=15)
+    assert mpmath.nstr(r.alpha, 15) == "0.447082277833485"
+    assert r.unstable_components == 2
+
+
+# ----------------------------------------------------------------------------- argument principle
+@settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(a=st.floats(0.30, 0.80), logeta=st.floats(0.0, 4.0))
+def test_stability_count_equals_branch_count(a, logeta):
+    P = ts.TrackParams.preset("case4").with_damping("1e-4")
+    alpha = Fraction(round(a, 5)).limit_denominator(10 ** 5)
+    eM = Fraction(round(10 ** logeta, 3)).limit_denominator(1000)
+    pts = ts.instability_points(P, alpha)
+    if any(abs(p.eta_M - float(eM)) < 1e-6 * float(eM) for p in pts):
+        return  # on the boundary
+    assert ts.stability(P, alpha, eM) == pts.unstable_count(eM)
+
+
+# ----------------------------------------------------------------------------- lines
+def test_lines_small_window_consistent():
+    L = ts.instability_lines(CASE4, ("0.446", "0.453"), 1000, executor="serial", progress=False)
+    assert L.unmatched == 0
+    assert not any("stalled" in b.ends for b in L)
+    # the main branch through the Case 4 limit and the closed-loop finger below it
+    assert L.n_branches >= 2
+    for a, e in [("0.4518", 60), ("0.447", 100), ("0.452", 30), ("0.4485", 200), ("0.44709", 60)]:
+        assert L.unstable_count(a, e) == ts.stability(CASE4, a, e)
+    text = str(L)
+    assert "eta_M_min" in text
+    rows = L.sample_records()
+    assert rows and set(rows[0]) == {"branch", "alpha", "q", "eta_M", "sign_dImK_dq"}
+
+
+def test_lines_executor_and_progress(tmp_path):
+    import concurrent.futures as cf
+
+    with cf.ThreadPoolExecutor(2) as ex:
+        L1 = ts.instability_lines(CASE4, ("0.46", "0.48"), 1e4, executor=ex, progress=False)
+    L2 = ts.instability_lines(CASE4, ("0.46", "0.48"), 1e4, executor="serial", progress=False)
+    assert L1.n_branches == L2.n_branches
+    for b1, b2 in zip(L1, L2):
+        assert b1.alpha_min == pytest.approx(b2.alpha_min) and b1.eta_M_min == pytest.approx(b2.eta_M_min)
+
+
+# ----------------------------------------------------------------------------- classification
+def _synthetic_lines(branches, damping="1e-4"):
+    P = ts.TrackParams.preset("case1").with_damping(damping)
+    return ts.InstabilityLines(P, (Fraction(1, 10), Fraction(5)), 1e4, tuple(branches), ())
+
+
+def _br(a, e, ends):
+    return ts.InstabilityBranch(np.array(a, float), np.array(a, float) * 0.01, np.array(e, float),
+                                -np.ones(len(a), int), False, ends, (a[0], a[-1]))
+
+
+def test_classify_regular_and_irregular():
+    res = [(0.151, "CV"), (0.152, "FCV"), (0.627, "CV"), (0.851, "FCV"), (4.244, "CV")]
+    assert [r[0] for r in res] == [x[0] for x in TABLE3_RESONANCES["case1"]]
+    good = _synthetic_lines([_br([0.2, 0.3, 0.5], [1e4, 50, 1e4], ("eta_M_max", "eta_M_max")),
+                             _br([0.7, 1.0, 3.0], [1e4, 80, 9e3], ("q->0", "eta_M_max")),
+                             _br([4.5, 4.8, 5.0], [1e4, 30, 10], ("eta_M_max", "alpha_max"))])
+    c = ts.classify(good, res)
+    assert c.kind == "regular" and c.failed == () and c.regular
+    bad = _synthetic_lines([_br([0.2, 0.3, 0.5], [1e4, 50, 1e4], ("eta_M_max", "eta_M_max")),
+                            _br([0.3, 0.4, 0.45], [1e4, 60, 1e4], ("eta_M_max", "K->0")),
+                            _br([0.5, 0.7, 1.0], [1e4, 40, 1e4], ("eta_M_max", "eta_M_max"))])
+    c = ts.classify(bad, res)
+    assert c.kind == "irregular" and {"i", "ii"} <= set(c.failed)
+    # (iii): a lower damping level above a higher one
+    hi_d = _synthetic_lines([_br([0.2, 0.3, 0.5], [1e4, 50, 1e4], ("eta_M_max", "eta_M_max"))], "1e-2")
+    lo_d = _synthetic_lines([_br([0.2, 0.3, 0.5], [1e4, 80, 1e4], ("eta_M_max", "eta_M_max"))], "1e-4")
+    assert "iii" in ts.classify([hi_d, lo_d], res).failed
+    ok_lo = _synthetic_lines([_br([0.2, 0.3, 0.5], [1e4, 30, 1e4], ("eta_M_max", "eta_M_max"))], "1e-4")
+    assert "iii" not in ts.classify([hi_d, ok_lo], res).failed
+    with pytest.raises(ValueError):
+        ts.classify(good, [(0.152, "FCV")])
+
+
+# ----------------------------------------------------------------------------- plots and CLI
+def test_plots(tmp_path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from trackstab_exact import plotting
+
+    L = ts.instability_lines(CASE4, ("0.46", "0.48"), 1e4, executor="serial", progress=False)
+    fig = plotting.plot_instability_lines([L], [(0.437, "CV"), (0.442, "FCV"), (0.456, "CV")], pcv=[0.293])
+    fig.savefig(tmp_path / "lines.png")
+    fig = plotting.plot_qm(L)
+    fig.savefig(tmp_path / "qm.png")
+    assert (tmp_path / "lines.png").stat().st_size > 1000
+
+
+def test_cli_instability(tmp_path, capsys):
+    from trackstab_exact.cli import main
+
+    out = tmp_path / "l.csv"
+    rc = main(["instability", "--preset", "case4", "--damping", "1e-6", "--alpha", "0.46", "0.48",
+               "--eta-max", "1e4", "--serial", "--quiet", "--csv", str(out), "--no-resonances"])
+    assert rc == 0
+    assert "branches" in capsys.readouterr().out
+    assert out.read_text().startswith("branch,alpha,q,eta_M")
+
+
+# ----------------------------------------------------------------------------- slow: the paper's cases
+@pytest.mark.slow
+def test_mass_critical_velocity_15_and_30_digits_agree():
+    r15 = ts.mass_critical_velocity(CASE4, 60, digits=15)
+    r30 = ts.mass_critical_velocity(CASE4, 60, digits=30)
+    assert mpmath.nstr(r15.alpha, 15) == mpmath.nstr(r30.alpha, 15) == "0.447082277833485"
+    assert abs(r15.alpha - r30.alpha) < mpmath.mpf(10) ** -15
+
+
+@pytest.mark.slow
+def test_track_preset_one_branch_above_cv():
+    P = ts.TrackParams.preset("track")
+    L = ts.instability_lines(P, ("0.3", "2.0"), 1e4, progress=False)
+    cv = float(ts.critical_velocities(P.undamped_copy(), digits=15)[0].alpha)
+    assert cv == pytest.approx(0.983, abs=5e-4)
+    assert L.n_branches == 1
+    assert L[0].alpha_min > cv - 0.02  # the branch lies in the region of the CV (Fig. 6)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case,eta", [("case3", "1e-4"), ("case4", "1e-4"), ("case4", "1e-6")])
+def test_low_damping_branch_counts_close_to_paper(case, eta):
+    P = ts.TrackParams.preset(case).with_damping(eta)
+    L = ts.instability_lines(P, ("0.25", "0.8"), 1e4, progress=False)
+    n_paper, _closed = LOW_DAMPING_BRANCHES[case][eta]
+    assert L.unmatched == 0
+    assert abs(L.n_branches - n_paper) <= 1, str(L)
