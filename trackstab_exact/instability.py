@@ -1534,8 +1534,11 @@ class _Tracer:
                 v_lin = e["v"] + fr * (en["v"] - e["v"])
                 ec = self.correct_fixed_alpha(aj / _S_ALPHA, v_lin, e["ref"])
                 if ec is None:
-                    continue
-                sc = self.sample(ec)
+                    # interpolated point (matched with a looser tolerance)
+                    q_lin = e["q"] + fr * (en["q"] - e["q"])
+                    sc = _Sample(aj, q_lin, math.nan, e["Kq"].imag > 0 and 1 or -1, 0j)
+                else:
+                    sc = self.sample(ec)
                 res = on_cross(int(j), sc, len(samples))
                 if res == "join":
                     samples.append(sc)
@@ -2033,8 +2036,9 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
                 n_done = n_done + offset[piece]
                 dd = data[jj]
                 best, bd = None, math.inf
+                loose = not math.isfinite(s.eta_M)
                 for kk, qk in enumerate(dd.q):
-                    tol = max(1e-5 * dd.rho[kk], 1e-10 * qk)
+                    tol = max(1e-5 * dd.rho[kk], 1e-10 * qk) if not loose else 1e-3 * qk
                     dist = abs(s.q - qk)
                     if dist <= tol and dist < bd:
                         best, bd = kk, dist
@@ -2044,7 +2048,7 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
                     return False
                 key = (jj, best)
                 if key == seed:
-                    return n_done >= 3  # back at the seed after a genuine tour: closed
+                    return n_done >= 3 and not loose  # back at the seed after a tour: closed
                 if key in owner and owner[key][0] != cid:
                     joined[piece] = owner[key]
                     return "join"
@@ -2131,6 +2135,8 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
             if O_new is not None:
                 curves[c_old] = O_new
                 continue
+            if curve[1][0] == "joined" and curve[1][1] == "joined":
+                continue  # a duplicate of parts of curves traced already
         curves.append(curve)
         for key, i in idx.items():
             owner[key] = (cid, i)
