@@ -228,7 +228,7 @@ def test_lines_small_window_consistent():
 def test_lines_executor_and_progress(tmp_path):
     import concurrent.futures as cf
 
-    with cf.ThreadPoolExecutor(2) as ex:
+    with cf.ProcessPoolExecutor(2) as ex:  # (threads: python-flint precision is process-global)
         L1 = ts.instability_lines(CASE4, ("0.46", "0.48"), 1e4, executor=ex, progress=False)
     L2 = ts.instability_lines(CASE4, ("0.46", "0.48"), 1e4, executor="serial", progress=False)
     assert L1.n_branches == L2.n_branches

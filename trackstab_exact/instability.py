@@ -1026,7 +1026,7 @@ def _stability_argument(params, alpha: Fraction, eta_M: float, *, grid_factor=GR
                 "the point is on an instability line")
         rho = _rho(q, bps)
         rho = np.where(np.isfinite(rho), rho, np.maximum(q, 1.0))
-        Mf = np.abs(f - np.pi) + np.pi * 0 + rho * np.abs(fp)
+        Mf = np.abs(f - np.pi) + rho * np.abs(fp)
         h = np.diff(q)
         rho_i = np.maximum(np.minimum(rho[:-1], rho[1:]), 1e-300)
         ratio = np.minimum(h / (grid_factor * rho_i), 4.0)
@@ -1221,7 +1221,10 @@ class _Tracer:
         self.fast = _FastK(params)
         self.n_eval = 0
         self.n_slow = 0
-        self.rejects = []
+        self.rejects = {}
+
+    def _reject(self, why):
+        self.rejects[why] = self.rejects.get(why, 0) + 1
 
     # ---------------------------------------------------------------- evaluation
     def K3(self, af, q):
@@ -1453,8 +1456,9 @@ class _Tracer:
     # ---------------------------------------------------------------- the trace
     def run(self, seed_alpha, seed_q, direction, slices, on_cross):
         """Trace from a seed point; ``direction`` ±1 orients the first tangent (+1: towards
-        increasing α, or increasing q at a vertical tangent).  ``on_cross(j, sample)`` is called at
-        every crossing of slice j; it returns True when the crossing is the seed itself (closed).
+        increasing α, or increasing v at a vertical tangent).  ``on_cross(j, sample, n)`` is
+        called at every crossing of slice j (n: samples so far); it returns True when the crossing
+        is the seed itself (closed), "join" when it is a point owned by another branch.
         Returns (samples, end, end_alpha)."""
         self.track = _BPTrack(self.params)
         A0 = seed_alpha / _S_ALPHA
@@ -1481,7 +1485,7 @@ class _Tracer:
                     cosang = lam * lam * tn[0] * t[0] + tn[1] * t[1]
                     dist = math.hypot(lam * (en["A"] - xp[0]), en["v"] - xp[1])
                     if cosang < 0.97 or dist > 0.5 * h + 1e-12:
-                        self.rejects.append(("angle" if cosang < 0.97 else "dist", h, cosang, dist, lam, t, tn, fixA_dbg := abs(lam * t[0]) >= 0.3, en["G"], en["GA"], en["Gv"]))
+                        self._reject("angle" if cosang < 0.97 else "dist")
                         tn = None
                     else:
                         # no jump to a neighbouring curve: the chord midpoint must lie next to the
@@ -1490,12 +1494,12 @@ class _Tracer:
                         chord = math.hypot(lam * (en["A"] - e["A"]), en["v"] - e["v"])
                         grad = math.hypot(e["GA"] / lam, e["Gv"])
                         if em is None or abs(em["G"]) > 0.05 * grad * chord + 1e-9:
-                            self.rejects.append(("jump", h, chord))
+                            self._reject("jump")
                             tn = None
                 else:
-                    self.rejects.append(("tangent", h))
+                    self._reject("tangent")
             else:
-                self.rejects.append(("newton", h, its, lam))
+                self._reject("newton")
             if tn is None:
                 h *= 0.3
                 if h < self.H_MIN:
@@ -1947,8 +1951,10 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
         None: float samples.  An int: every sample is re-solved at its α in ball arithmetic
         (Newton on Im K = 0) to ``digits`` digits (the arrays stay float64).
     executor : concurrent.futures.Executor, "serial" or None
-        Runs the slice scans (pure picklable work items); None → a local process pool;
-        a dask.distributed ``Client.get_executor()`` works as well.
+        Runs the slice scans (pure picklable work items ``_slice_job((params, α, grid_factor))``);
+        None → a local process pool; a dask.distributed ``Client.get_executor()`` works the same
+        way (only ``submit`` and ``concurrent.futures.as_completed`` are used).  Use processes,
+        not threads: python-flint's working precision is process-global.
     progress : bool
         tqdm progress bar over the slices.
     slice_step : number
