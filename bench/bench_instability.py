@@ -4,7 +4,7 @@
    η = 1e-6, ηM = 60, to 15 digits (target < 5 s), serial and with a 2-process pool.
 2. Instability lines of Case 4 at three damping levels (1e-4, 1e-6, 1e-10), α ∈ [0.25, 0.8],
    ηM ≤ 1e4 (target < 60 s for the three), with branch counts.
-3. Scaling with the α-window (0.05, 0.1, 0.2, 0.55 wide around the CVs) and with the damping.
+3. Scaling with the α-window (0.05, 0.1, 0.3 wide around the CVs; damping: see 2 and 4).
 4. One slice scan (``instability_points``) per damping level.
 
 Run alone with ``.venv/bin/python bench/run.py instability``.  Wall-clock numbers on whatever
@@ -63,9 +63,9 @@ def bench_lines():
 
 def bench_scaling():
     rows = []
-    for eta in ("1e-4", "1e-6"):
+    for eta in ("1e-6",):
         P = CASE4.with_damping(eta)
-        for lo, hi in (("0.43", "0.48"), ("0.40", "0.50"), ("0.35", "0.55"), ("0.25", "0.8")):
+        for lo, hi in (("0.43", "0.48"), ("0.40", "0.50"), ("0.30", "0.60")):
             dt, L = _t(lambda: ts.instability_lines(P, (lo, hi), 1e4, executor="serial", progress=False))
             rows.append({"damping": eta, "window": f"[{lo}, {hi}]", "branches": L.n_branches,
                          "slices": len(L.slices), "seconds (serial)": f"{dt:.1f}",

@@ -1210,7 +1210,7 @@ class _Tracer:
 
     H_MAX = 2.0
     H_MIN = 1e-12
-    MAX_STEPS = 20000
+    MAX_STEPS = 8000
 
     def __init__(self, params, alpha_lo, alpha_hi, eta_cap, rtol=SCAN_RTOL):
         self.params = params
@@ -1567,6 +1567,13 @@ class _Tracer:
                 return samples, kind, a_end
             e, t = en, tn
             samples.append(sn)
+            # crawling (steps accepted but no progress, e.g. at the noise floor of K inside a
+            # crossing core at very low damping): give up, the caller bridges to the next slice
+            if len(samples) > 400 and len(samples) % 100 == 0:
+                s_old = samples[-400]
+                if (abs(sn.alpha - s_old.alpha) < 1e-9 * sn.alpha
+                        and abs(math.log(sn.q / s_old.q)) < 1e-7):
+                    return samples, "stalled", e["af"]
             grow = 2.0 if its <= 2 else (1.5 if its == 3 else (1.0 if its == 4 else 0.6))
             h = min(self.H_MAX, h * grow)
             # ---------------- metric: A is scaled by λ ≈ |G_A/G_v| (slowly decreasing), so that
