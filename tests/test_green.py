@@ -164,7 +164,7 @@ def test_width_estimate_tracks_damping():
     """Near the Case 4 instability (η = 1e-6) the feature width estimate is of order η."""
     m = _model(CASE4, Fraction(4517, 10000))
     q = np.linspace(0.0, 0.02, 2001)
-    _, _, _, lam = _sum_float_core(m, 1j * q)
+    _, _, _, lam, t4 = _sum_float_core(m, 1j * q, full=True)
     w4 = _width_estimate(m, q, lam).min()
     m3 = _model(CASE3, A3)
     _, _, _, lam3 = _sum_float_core(m3, 1j * q)
@@ -320,3 +320,31 @@ def test_bad_arguments_misc():
         ts.green_sum(CASE3, A3, complex("nan"))
     with pytest.raises(ValueError):
         ts.green_sum("case3", A3, 1j)
+
+
+# ------------------------------------------------------------------ CLI
+def test_cli_stability(tmp_path, capsys):
+    from trackstab_exact.cli import main
+
+    png, csvf = tmp_path / "dd.png", tmp_path / "dd.csv"
+    assert main(["stability", "--preset", "case3", "--damping", "0.01", "--alpha", "0.46370", "--eta-M", "60",
+                 "--plot", str(png), "--csv", str(csvf), "--growth", "9425.049"]) == 0
+    out = capsys.readouterr().out
+    assert "UNSTABLE (2 roots" in out and png.exists() and csvf.exists()
+    assert main(["stability", "--preset", "case3", "--damping", "0.01", "--alpha", "0.46369", "--eta-M", "60",
+                 "--kappa-c", "9425.049"]) == 0
+    assert "STABLE" in capsys.readouterr().out
+    assert main(["stability", "--preset", "case3", "--alpha", "0.46369", "--eta-M", "60"]) == 2
+    assert "damped" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize("case,alpha,eta_M", [("case3", "1.5", 0.1), ("case1", "0.1", 0.1), ("case4", "1.5", 1000)])
+def test_verdict_far_tail(case, alpha, eta_M):
+    """Small ηM pushes the asymptotic regime of Z far out (q ~ 1e4, roots |λ| ~ q/α): the tail
+    is reached in float (the foundation roots' uncertain sides only carry tiny terms)."""
+    from trackstab_exact.instability import instability_points
+
+    P = TrackParams.preset(case).with_damping("0.01")
+    d = ts.d_decomposition(P, alpha, eta_M)
+    assert d.q.size < 5000 and abs(d.asymptotic_ratio - 1) < 0.3
+    assert d.unstable_roots == instability_points(P, alpha).unstable_count(eta_M)

@@ -105,3 +105,18 @@ def test_bad_arguments(kw):
     with pytest.raises(ValueError):
         ts.sam_time_series(args["params"], args["alpha"], args["eta_M"], args["taus"], args["a"],
                            args["q_max"], args["dq"], method=method)
+
+
+def test_cli_timeseries(tmp_path, capsys):
+    from trackstab_exact.cli import main
+
+    f, png = tmp_path / "w.csv", tmp_path / "w.png"
+    assert main(["timeseries", "--preset", "case3", "--damping", "0.01", "--alpha", "0.46369", "--eta-M", "60",
+                 "--tau-max", "100", "--green", "9425.049", "rigid", "--sam", "--a", "1e-3", "--dq", "2e-4",
+                 "--csv", str(f), "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "rms_diff_vs_SAM_%" in out and f.exists() and png.exists()
+    lines = f.read_text().strip().splitlines()
+    assert lines[0] == "tau,SAM,GFM_kc_9425.049,GFM_kc_rigid" and len(lines) == 22
+    assert main(["timeseries", "--preset", "case3", "--damping", "0.01", "--alpha", "0.46369", "--eta-M", "60",
+                 "--tau-max", "100"]) == 2

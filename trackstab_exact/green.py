@@ -378,13 +378,17 @@ def _roots_batch(c: np.ndarray, coarse: int = 16):
     return z, last
 
 
-def _sum_float_core(model: _Model, qbar: np.ndarray, *, coarse: int = 16):
+def _sum_float_core(model: _Model, qbar: np.ndarray, *, coarse: int = 16, full: bool = False):
     """S(α, q̄) = Σ_{Re λ>0} R(λ)/H'(λ) vectorized, with an a-posteriori error estimate.
 
-    Returns (S, rel_err, margin, lam): ``margin`` is min over roots of |Re λ| / (estimated root
-    error) — below ~100 the side of a root is not trustworthy.  The error model: a root is
-    known to 2ε Σ|h_j||λ|^(8−j)/|H'(λ)| (or the last Newton step, if larger), propagated
-    through R/H'; calibrated against ball arithmetic it overestimates by about 10–100×.
+    Returns (S, rel_err, margin, lam) (and the terms R/H' of every root if ``full``).  The error
+    model: a root is known to δλ = 2ε Σ|h_j||λ|^(8−j)/|H'(λ)| (or the last Newton step, if
+    larger), propagated through R/H'; a root whose side is uncertain (|Re λ| < 100 δλ) adds its
+    whole term |R/H'|, since it might belong to the other side.  (Far out, the roots near
+    λ ≈ iq/α of the foundation layers are barely off the axis and their side is uncertain in
+    float, but their terms are tiny: this keeps such points in float.)  Calibrated against ball
+    arithmetic the estimate is pessimistic by about 10–100×.  ``margin`` is the smallest
+    |Re λ|/δλ over the roots whose terms are not negligible.
     """
     h = model.h(qbar)
     r = model.r(qbar)
@@ -399,10 +403,18 @@ def _sum_float_core(model: _Model, qbar: np.ndarray, *, coarse: int = 16):
         tsens = (np.abs(dR) + np.abs(Rv) * np.abs(d2H / dH)) / np.abs(dH) * dlam
     right = lam.real > 0
     S = np.where(right, terms, 0).sum(axis=1)
+    aS = np.abs(S)
+    at = np.abs(terms)
+    unsure = ~(margin >= 100)
     with np.errstate(all="ignore"):
-        err = (np.where(right, np.abs(terms) * 8 * _EPS + tsens, 0).sum(axis=1)) / np.abs(S)
+        e = np.where(right, at * 8 * _EPS + tsens, 0) + np.where(unsure, at, 0)
+        err = e.sum(axis=1) / aS
+        relevant = at > 1e-13 * aS[:, None]
     err = np.where(np.isfinite(err), err, np.inf)
-    return S, err, margin.min(axis=1), lam
+    mm = np.where(relevant, margin, np.inf).min(axis=1)
+    if full:
+        return S, err, mm, lam, terms
+    return S, err, mm, lam
 
 
 # =============================================================================== precision core
@@ -434,7 +446,8 @@ def _sum_acb(params: TrackParams, alpha: Fraction, qbar: GaussianRational, digit
             dH = Hp.derivative()
             cf = [complex(c.mid()) for c in hh]
             bound = max([1.0] + [2 * abs(cf[j] / cf[0]) ** (1.0 / j) for j in range(1, len(cf)) if cf[j]])
-            tol = flint.arb(2) ** (-(target + 16)) * flint.arb(bound)
+            # root radius tied to the working precision, so that raising it sharpens the roots
+            tol = flint.arb(2) ** (-max(target + 16, (3 * prec) // 4)) * flint.arb(bound)
             try:
                 lams = Hp.roots(tol=tol, maxprec=4 * prec)
             except ValueError as e:
@@ -461,19 +474,26 @@ def _sum_acb(params: TrackParams, alpha: Fraction, qbar: GaussianRational, digit
                      "a root of H on the imaginary axis means Z is undefined there — add damping)")
 
 
+def _fallback(params, a_ex, qbar, S, err, tol):
+    """Recompute in ball arithmetic the points whose error estimate exceeds ``tol`` (array/scalar)."""
+    bad = ~(err <= tol)
+    if bad.any():
+        tmin = float(np.min(np.broadcast_to(tol, err.shape)[bad]))
+        fd = max(4, int(math.ceil(-math.log10(max(tmin, 1e-30)))) + 3)
+        for i in np.nonzero(bad)[0]:
+            S[i] = complex(_sum_acb(params, a_ex, to_complex_fraction(complex(qbar[i]), "qbar"), fd))
+            err[i] = 10.0 ** (-fd)
+    return S, err
+
+
 def _sum_float(params: TrackParams, a_ex: Fraction, qbar: np.ndarray, rtol: float, *, coarse: int = 16,
                return_roots: bool = False):
     """Float S with the precision fallback for doubtful points (1-D qbar)."""
     model = _model(params, a_ex)
-    S, err, margin, lam = _sum_float_core(model, qbar, coarse=coarse)
-    bad = ~(err <= rtol) | ~(margin > 100)
-    if bad.any():
-        fd = max(4, int(math.ceil(-math.log10(rtol))) + 3)
-        for i in np.nonzero(bad)[0]:
-            S[i] = complex(_sum_acb(params, a_ex, to_complex_fraction(complex(qbar[i]), "qbar"), fd))
-            err[i] = 10.0 ** (-fd)
+    S, err, margin, lam, terms = _sum_float_core(model, qbar, coarse=coarse, full=True)
+    S, err = _fallback(params, a_ex, qbar, S, err, rtol)
     if return_roots:
-        return S, err, lam
+        return S, err, lam, terms
     return S, err
 
 
@@ -570,15 +590,19 @@ def z_function(params, alpha, qbar, eta_M, *, kappa_c=None, digits=None, rtol=1e
 
 
 # =============================================================================== D-decomposition
-def _width_estimate(model: _Model, q: np.ndarray, lam: np.ndarray) -> np.ndarray:
+def _width_estimate(model: _Model, q: np.ndarray, lam: np.ndarray, terms=None, S=None) -> np.ndarray:
     """Local feature width of Z(α, iq) in q.
 
     Z(α, iq) has narrow features where a root of H from the right half λ-plane and one from
     the left half pinch the imaginary axis (a nearly undamped wave of the track; the feature is
-    about as wide as the damping).  Roots on the same side may approach each other freely (their
-    terms in S combine into a symmetric, analytic function).  The estimate is the minimum over
-    right roots i and left roots k of |λ_i − λ_k| / (|dλ_i/dq| + |dλ_k/dq|), with
-    |dλ/dq| = |H_q̄(λ)/H_λ(λ)| (exact derivative of the h_j in q̄).
+    about as wide as the damping, and both roots' terms R/H' grow like the inverse of their
+    distance).  Roots on the same side may approach each other freely (their terms in S combine
+    into a symmetric, analytic function).  The estimate is the minimum over right roots i and
+    left roots k of |λ_i − λ_k| / (|dλ_i/dq| + |dλ_k/dq|), with |dλ/dq| = |H_q̄(λ)/H_λ(λ)|
+    (exact derivative of the h_j in q̄); pairs whose terms are both below 1e-6 |S| cannot move
+    Z visibly and are skipped (given ``terms`` and ``S``) — far out in q the foundation roots
+    near λ ≈ iq/α have terms ~1e-9 |S| and float positions too rough to estimate a width; where
+    the curve comes close to (1, 0) the |ΔZ| < 0.2 |1 − Z| rule resolves it anyway.
     """
     qb = 1j * q
     h = model.h(qb)
@@ -589,6 +613,9 @@ def _width_estimate(model: _Model, q: np.ndarray, lam: np.ndarray) -> np.ndarray
         dl = np.abs(Hq / Hl)
         right = lam.real > 0
         pair = right[:, :, None] & ~right[:, None, :]
+        if terms is not None:
+            big = np.abs(terms) >= 1e-6 * np.abs(S)[:, None]
+            pair &= big[:, :, None] | big[:, None, :]
         dist = np.abs(lam[:, :, None] - lam[:, None, :])
         w = dist / (dl[:, :, None] + dl[:, None, :])
     w = np.where(pair & np.isfinite(w), w, np.inf)
@@ -661,13 +688,26 @@ class DDecomposition(TableMixin):
 
 
 def _zc_samples(params, a_ex, model, q, eta_M, kc, rtol=1e-10):
-    """Z_c(α, iq) and the roots of H for real q ≥ 0 (float, precision fallback)."""
+    """Z_c(α, iq) and the local feature width for real q ≥ 0.
+
+    Float first; a point is recomputed in ball arithmetic only if its error estimate exceeds
+    max(rtol, 1e-3 |1 − Z|/|Z|): the verdict needs Z accurately only where the curve comes
+    near the point (1, 0) (far out in q, |1 − Z| ≈ |Z| is large and 1e-3 is plenty).
+    """
     qb = 1j * q
-    S, _, lam = _sum_float(params, a_ex, qb, rtol, return_roots=True)
+    S, err, _, lam, terms = _sum_float_core(model, qb, full=True)
     z = 4 * eta_M * qb * qb * S
     if kc is not None:
         z = z - eta_M * qb * qb / kc
-    return z, _width_estimate(model, q, lam)
+    with np.errstate(all="ignore"):
+        tol = np.maximum(rtol, 1e-3 * np.abs(1 - z) / np.abs(z))
+    tol = np.where(np.isfinite(tol), tol, rtol)
+    if np.any(~(err <= tol)):
+        S, err = _fallback(params, a_ex, qb, S, err, tol)
+        z = 4 * eta_M * qb * qb * S
+        if kc is not None:
+            z = z - eta_M * qb * qb / kc
+    return z, _width_estimate(model, q, lam, terms, S)
 
 
 def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None,
@@ -812,7 +852,7 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
         zeta = 0.5 * d1[k] / dz if dz > 0 else 1e-4
         zeta = float(min(max(zeta, 1e-12), max(1e-4, 0.02 * eta_max)))
     qb = zeta + 1j * q
-    S_sh, _ = _sum_float(params, a_ex, qb, 1e-8)
+    S_sh = _sum_float_core(model, qb)[0]      # for the picture only: float, no fallback
     z_sh = 4 * eMf * qb * qb * S_sh
     if kcf is not None:
         z_sh = z_sh - eMf * qb * qb / kcf

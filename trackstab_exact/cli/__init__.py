@@ -15,6 +15,8 @@ import sys
 SUBCOMMAND_MODULES = [
     "resonances",
     "flexibility",
+    "stability",
+    "timeseries",
     "instability",
     "critical",
 ]

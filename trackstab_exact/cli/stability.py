@@ -1,0 +1,80 @@
+"""``trackstab stability``: the Green's-function stability verdict at (α, ηM) by D-decomposition.
+
+Counts the roots of Z(α, q̄) = 1 with Re q̄ > 0 (Eq. 98; Im q < 0, growth e^{iqτ}) from the
+winding of the curve Z(α, ±iq) around (1, 0), optionally with a contact spring κc; draws the
+D-decomposition diagram (like Figs. 3, 4, 20), finds the stability limit between two α, or
+tabulates the growth rate of the critical root against κc.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import trackstab_exact as ts
+from trackstab_exact.cli.common import add_params_options, params_from_args
+from trackstab_exact.results import format_table
+
+HELP = "stability verdict at (alpha, eta_M) by D-decomposition (Green's function method)"
+
+
+def register(subparsers) -> None:
+    ap = subparsers.add_parser(
+        "stability", help=HELP, description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="Examples:\n"
+               "  trackstab stability --preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60 --plot dd.png\n"
+               "  trackstab stability --preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60 --kappa-c 94.25049\n"
+               "  trackstab stability --preset case4 --damping 1e-6 --alpha 0.4517 --eta-M 60 --limit 0.4518\n"
+               "  trackstab stability --preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60 "
+               "--growth 94.25049 9425.049\n")
+    add_params_options(ap)
+    ap.add_argument("--alpha", required=True, help="velocity ratio α")
+    ap.add_argument("--eta-M", dest="eta_M", required=True, help="moving-mass ratio ηM = Mχ/m")
+    ap.add_argument("--kappa-c", dest="kappa_c", help="contact-spring stiffness κc (default: rigid contact)")
+    ap.add_argument("--plot", metavar="FILE", help="draw the D-decomposition diagram (whole curve + zoom at (1, 0))")
+    ap.add_argument("--csv", metavar="FILE", help="write the sampled curve q, Re Z, Im Z")
+    ap.add_argument("--limit", metavar="ALPHA_HI",
+                    help="also find the stability limit between --alpha and ALPHA_HI (Green's route)")
+    ap.add_argument("--growth", nargs="+", metavar="KC",
+                    help="tabulate the critical root and its growth rate for these κc (and rigid)")
+    ap.set_defaults(func=run)
+
+
+def run(args) -> int:
+    params, _ = params_from_args(args)
+    res = ts.d_decomposition(params, args.alpha, args.eta_M, kappa_c=args.kappa_c)
+    print(f"{params}")
+    print(res)
+    print("verdict:", "STABLE" if res.stable else f"UNSTABLE ({res.unstable_roots} roots with Im q < 0)")
+    if args.limit:
+        a, qm = ts.green_stability_limit(params, args.eta_M, args.alpha, args.limit)
+        print(format_table([{"alpha_limit": repr(a), "Re q_M": qm.real, "Im q_M": qm.imag}],
+                           "stability limit (Im q_M = 0)"))
+    if args.growth:
+        print(ts.contact_growth_rates(params, args.alpha, args.eta_M, args.growth, q0=res.closest_q))
+    if args.csv:
+        import csv
+
+        q, z = res.curve
+        with open(args.csv, "w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(["q", "Re_Z", "Im_Z"])
+            for qv, zv in zip(q, z):
+                w.writerow([f"{qv:.12g}", f"{zv.real:.15g}", f"{zv.imag:.15g}"])
+        print(f"wrote {args.csv}")
+    if args.plot:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        from trackstab_exact import plotting
+
+        fig, axs = plt.subplots(1, 2, figsize=(10, 4.6), layout="constrained")
+        plotting.plot_d_decomposition(res, axs[0])
+        plotting.plot_d_decomposition(res, axs[1], zoom="auto", legend=False,
+                                      title=f"near (1, 0): closest distance {res.closest_distance:.3g}")
+        fig.savefig(args.plot, dpi=150)
+        plt.close(fig)
+        print(f"wrote {args.plot}")
+    return 0
