@@ -226,6 +226,18 @@ def test_series_rigid_and_stiff_vs_sam_short():
     assert np.allclose(stiff.z - stiff.w, 2 * stiff.contact_force / float(stiff.kappa_c), atol=1e-9)
 
 
+def test_cq_second_order_in_dtau():
+    """Rigid contact (the SAM model): the error against SAM falls by ~4 when Δτ halves."""
+    taus = np.arange(0.0, 401, 5.0)
+    sam = ts.sam_time_series(CASE3, A3, EM, taus, "1e-3", "2.5", "1e-4")
+    err = []
+    for dt in (0.1, 0.05):
+        s = ts.green_time_series(CASE3, A3, EM, None, 400, dt)
+        err.append(np.sqrt(np.mean((s.at(taus) - sam) ** 2)) / np.sqrt(np.mean(sam ** 2)))
+    assert 3.2 < err[0] / err[1] < 4.8
+    assert err[1] < 3e-5
+
+
 def test_growth_rate_from_series_matches_root():
     """κc = 94.25049 (Fig. 21a): the fitted growth of the series equals −Im q_M of the root."""
     s = ts.green_time_series(CASE3, A3, EM, FIG21["kappa_c_unstable"], 5000, 0.0258)
