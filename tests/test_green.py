@@ -157,7 +157,12 @@ def test_verdict_agrees_with_instability_points(case, damping, alpha, log_eta):
     etas = [float(p.eta_M) for p in pts if p.physical]
     if any(abs(eta_M / e - 1) < 0.05 for e in etas):
         return  # too close to a stability boundary to be a fair test
-    assert ts.d_decomposition(P, a, eta_M).unstable_roots == pts.unstable_count(eta_M)
+    n = ts.d_decomposition(P, a, eta_M).unstable_roots
+    assert n == pts.unstable_count(eta_M)
+    from trackstab_exact import instability
+
+    if hasattr(instability, "stability"):   # the residue route's own argument principle
+        assert n == instability.stability(P, a, eta_M)
 
 
 def test_width_estimate_tracks_damping():
