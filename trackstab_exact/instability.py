@@ -536,9 +536,9 @@ def _scan_grid(bps, q_hi, c=GRID_FACTOR, h_cap=None):
     b = np.asarray(bps, dtype=complex)
     parts = [np.linspace(0.0, q_hi, int(math.ceil(q_hi / h_cap)) * 2 + 1)]
     for z in b:
-        w = abs(z.imag)
         x = z.real
-        if not (w > 0) or x + q_hi < 0 or x - q_hi > q_hi:
+        w = max(abs(z.imag), 1e-13 * max(abs(x), 1e-3))
+        if x + q_hi < 0 or x - q_hi > q_hi:
             continue
         nmax = math.asinh(2 * q_hi / w) / (0.5 * c)
         n = np.arange(0, int(math.ceil(nmax)) + 1) * (0.5 * c)
