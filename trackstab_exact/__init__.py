@@ -7,6 +7,8 @@ parameters (:mod:`~trackstab_exact.params`) → generated polynomials
 
 from trackstab_exact import _generated as polynomials
 from trackstab_exact._numbers import GaussianRational
+from trackstab_exact.cache import cached_call
+from trackstab_exact.results import format_table
 from trackstab_exact.params import PRESETS, TABLE2_RANGES, PhysicalScaling, TrackParams
 from trackstab_exact.flexibility import PoleOnRealAxisError, flexibility, residue_integral
 from trackstab_exact.resonance import (DegenerateResonanceError, Resonance, ResonanceCountError, ResonanceTable,
@@ -31,6 +33,8 @@ from trackstab_exact.finite_beam import (FiniteBeamModes, FiniteBeamResponse, fi
 __version__ = "0.1.0"
 
 __all__ = [
+    "cached_call",
+    "format_table",
     "__version__",
     "GaussianRational",
     "PRESETS",
