@@ -323,3 +323,17 @@ def test_low_damping_branch_counts_close_to_paper(case, eta):
     n_paper, _closed = LOW_DAMPING_BRANCHES[case][eta]
     assert L.unmatched == 0
     assert abs(L.n_branches - n_paper) <= 1, str(L)
+
+
+def test_case1_sudden_jump_at_low_damping():
+    """Fig. 17 (Case 1): at η = 1e-10 a new interval of instability appears just above CV1
+    (α ≈ 0.1534–0.1546 for ηM = 50), far below the onset α ≈ 0.466 of the earlier one; at
+    η = 1e-4 the motion is stable there."""
+    P4 = ts.TrackParams.preset("case1").with_damping("1e-4")
+    P10 = ts.TrackParams.preset("case1").with_damping("1e-10")
+    assert ts.stability(P4, "0.154", 50) == 0
+    assert ts.stability(P10, "0.154", 50) > 0
+    assert ts.stability(P10, "0.154", 50, method="branches") == ts.stability(P10, "0.154", 50)
+    assert ts.stability(P10, "0.16", 50) == 0 and ts.stability(P10, "0.3", 50) == 0
+    assert ts.stability(P4, "0.5", 50) > 0 and ts.stability(P10, "0.5", 50) > 0
+    assert ts.stability(P4, "0.45", 50) == 0
