@@ -25,8 +25,7 @@ import numpy as np
 
 import trackstab_exact as ts
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
-from reference_values import CASE3_STABILITY, FIG21  # noqa: E402
+from trackstab_exact.paper_values import CASE3_STABILITY, FIG21  # noqa: E402
 
 
 def _timed(fn):

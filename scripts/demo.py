@@ -1,26 +1,45 @@
-"""The main job (`make demo`): what the toolkit computes, on the paper's parameter sets."""
+"""The main job (`make demo`): resonance tables, the critical velocity of a mass, Fig. 19.
+
+Uses only the public API.  Results of the long computations are cached in .trackstab_cache/
+(delete it to recompute); the figure goes to figures/.
+"""
 
 from __future__ import annotations
 
+import sys
+import time
+from pathlib import Path
+
 import trackstab_exact as ts
 
+ROOT = Path(__file__).resolve().parents[1]
 
-def main() -> None:
-    print(f"trackstab_exact {ts.__version__}\n")
-    print("Presets (the paper's Sec. 5.2 track and Table 3 cases):")
+
+def main() -> int:
+    t0 = time.perf_counter()
+    print(f"trackstab_exact {ts.__version__} — Dimitrovová & Mazilu, Materials 2024, 17, 279\n")
     for name in ts.TrackParams.preset_names():
-        print(f"  {name:6s} {ts.TrackParams.preset(name)}")
-    if hasattr(ts, "critical_velocities"):
-        for name in ts.TrackParams.preset_names():
-            print(f"\nCritical velocities of a moving force, {name}:")
-            print(ts.critical_velocities(ts.TrackParams.preset(name), digits=20))
-    else:
-        P = ts.TrackParams.preset("track")
-        c = ts.polynomials.d3st(ts.GaussianRational(1), *P.as_tuple())
-        print("\nTrack preset, steady-state determinant d3st(p; α = 1) (exact coefficients of p^k):")
-        for k, ck in enumerate(c):
-            print(f"  p^{k}: {ck}")
+        P = ts.TrackParams.preset(name)
+        print(ts.critical_velocities(P, digits=20))
+        print()
+
+    P = ts.TrackParams.preset("case4").with_damping("1e-6")
+    print("Critical velocity of a moving mass, Case 4, ηp = ηb = ηf = 1e-6, ηM = 60 (15 digits):")
+    cv = ts.cached_call(ts.mass_critical_velocity, P, 60, digits=15)
+    print(cv)
+    print("  the paper (Sec. 5.5): stable at 0.4517, unstable at 0.4518, limit 0.451710491628607")
+    iv = ts.cached_call(ts.unstable_intervals, P, 60, progress=False)
+    print(iv)
+    print()
+
+    out = ROOT / "figures"
+    print(f"Reproducing Fig. 19 into {out}/ …")
+    written = ts.reproduce_figure(19, out, fast=False)
+    for w in written:
+        print(f"  wrote {w}")
+    print(f"\ndone in {time.perf_counter() - t0:.0f} s")
+    return 0
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())

@@ -19,6 +19,7 @@ SUBCOMMAND_MODULES = [
     "timeseries",
     "instability",
     "critical",
+    "reproduce",
 ]
 
 

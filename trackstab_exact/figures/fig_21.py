@@ -26,8 +26,10 @@ import numpy as np  # noqa: E402
 import trackstab_exact as ts  # noqa: E402
 from trackstab_exact import plotting  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests"))
-from reference_values import CASE3_STABILITY, FIG21  # noqa: E402
+from trackstab_exact.paper_values import CASE3_STABILITY, FIG21  # noqa: E402
+
+
+PROVIDES = (21,)
 
 
 def make(outdir: Path, fast: bool) -> list[Path]:

@@ -23,6 +23,9 @@ from trackstab_exact import plotting  # noqa: E402
 PRESETS = ["track", "case1", "case2", "case3", "case4"]
 
 
+PROVIDES = ("dispersion",)
+
+
 def make(outdir: Path, fast: bool) -> list[Path]:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)

@@ -1,0 +1,35 @@
+"""``trackstab reproduce FIG``: draw one of the paper's figures into the current folder."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import trackstab_exact as ts
+
+HELP = "reproduce a figure of the paper (PNG, PDF and CSV data) into the current folder"
+
+
+def register(subparsers) -> None:
+    ap = subparsers.add_parser(
+        "reproduce", help=HELP, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="Examples:\n  trackstab reproduce 19 --fast\n  trackstab reproduce 21 --out figs/\n"
+               "  trackstab reproduce --list\n")
+    ap.add_argument("fig", nargs="?", help="figure number (e.g. 19) or name (dispersion, finite_beam)")
+    ap.add_argument("--fast", action="store_true", help="reduced resolution (well under a minute)")
+    ap.add_argument("--out", default=".", help="output folder (default: the current folder)")
+    ap.add_argument("--list", action="store_true", help="list the figures that can be reproduced")
+    ap.set_defaults(func=run)
+
+
+def run(args) -> int:
+    figs = ts.available_figures()
+    if args.list or not args.fig:
+        keys = sorted(figs, key=lambda k: (isinstance(k, str), k))
+        for k in keys:
+            doc = (figs[k].__doc__ or "").strip().splitlines()[0]
+            print(f"{str(k):>12}  {doc}")
+        return 0 if args.list else 2
+    for p in ts.reproduce_figure(args.fig, Path(args.out), fast=args.fast):
+        print(f"wrote {p}")
+    return 0

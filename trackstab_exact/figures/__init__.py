@@ -1,0 +1,67 @@
+"""Reproductions of the paper's figures (the last stage: results → plots → files).
+
+Each module ``fig_<name>.py`` here defines ``make(outdir, fast) -> list[Path]`` (PNG, PDF and the
+plotted data as CSV) and ``PROVIDES``: the figure numbers (or names) it draws.  A module that draws
+several figures accepts ``only=`` (a set of ``"fig_NN"`` names) to draw a subset.
+Long computations go through :func:`trackstab_exact.cached_call`, so a second run is fast.
+"""
+
+from __future__ import annotations
+
+import importlib
+import inspect
+import pkgutil
+from pathlib import Path
+
+__all__ = ["available_figures", "reproduce_figure", "reproduce_all"]
+
+
+def _modules():
+    pkg = Path(__file__).resolve().parent
+    for info in sorted(pkgutil.iter_modules([str(pkg)]), key=lambda m: m.name):
+        if info.name.startswith("fig_"):
+            yield importlib.import_module(f"{__name__}.{info.name}")
+
+
+def available_figures() -> dict:
+    """Map figure number (int) or name (str) → the module that draws it."""
+    out = {}
+    for mod in _modules():
+        for key in getattr(mod, "PROVIDES", ()):
+            out[key] = mod
+    return out
+
+
+def _key(fig):
+    s = str(fig).strip().lower().removeprefix("fig").removeprefix("_").removeprefix(".")
+    return int(s) if s.isdigit() else s
+
+
+def reproduce_figure(fig, outdir=".", *, fast: bool = False) -> list[Path]:
+    """Draw one of the paper's figures into ``outdir``; returns the files written.
+
+    ``fig`` is the figure number (``19``, ``"19"``, ``"fig19"``) or a name from
+    :func:`available_figures` (``"dispersion"``, ``"finite_beam"``).
+    """
+    figs = available_figures()
+    key = _key(fig)
+    if key not in figs:
+        raise ValueError(f"no reproduction of figure {fig!r}; available: "
+                         f"{', '.join(str(k) for k in sorted(figs, key=lambda k: (isinstance(k, str), k)))}")
+    mod = figs[key]
+    outdir = Path(outdir)
+    outdir.mkdir(parents=True, exist_ok=True)
+    if "only" in inspect.signature(mod.make).parameters and isinstance(key, int):
+        return mod.make(outdir, fast, only={f"fig_{key:02d}"})
+    return mod.make(outdir, fast)
+
+
+def reproduce_all(outdir=".", *, fast: bool = False, progress: bool = True) -> list[Path]:
+    """Every reproduced figure into ``outdir`` (each module once)."""
+    from tqdm import tqdm
+
+    mods = list(_modules())
+    written = []
+    for mod in tqdm(mods, desc="figures", unit="module", disable=not progress):
+        written += mod.make(Path(outdir), fast)
+    return written
