@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: demo test test-slow derive derive-check bench figures clean venv
+.PHONY: demo test test-slow derive derive-check bench figures readme-table clean venv
 
 $(STAMP): pyproject.toml derivations/requirements.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -43,6 +43,10 @@ bench: $(STAMP)
 ## Every reproduced figure into figures/.
 figures: $(STAMP)
 	$(PY) scripts/figures.py
+
+## Regenerate the README's table of the paper's values next to ours.
+readme-table: $(STAMP)
+	$(PY) scripts/reference_table.py
 
 clean:
 	rm -rf $(VENV) .pytest_cache .hypothesis figures
