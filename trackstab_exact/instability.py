@@ -1210,7 +1210,7 @@ class _Tracer:
 
     H_MAX = 2.0
     H_MIN = 1e-12
-    MAX_STEPS = 8000
+    MAX_STEPS = 3000
 
     def __init__(self, params, alpha_lo, alpha_hi, eta_cap, rtol=SCAN_RTOL):
         self.params = params
@@ -2076,12 +2076,16 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
             a0, q0 = float(d.alpha), d.q[k]
             out = []
             end, ae = "stalled", a0
-            for _ in range(200):
+            short = 0
+            for _ in range(30):
                 S_, end, ae = tracer.run(a0, q0, sign, slices, matcher(piece))
                 out.extend(S_ if not out else S_[1:])
                 offset[piece] = len(out) - 1
                 if end != "stalled" or len(out) < 2:
                     return out, end, ae
+                short = short + 1 if len(S_) < 5 else 0
+                if short >= 3:  # stalls again right after every bridge: give up here
+                    return out, "stalled", ae
                 nxt = _bridge_target(out, data, slices, tracer.lo, tracer.hi)
                 if nxt is None:
                     return out, "stalled", ae
