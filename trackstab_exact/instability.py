@@ -54,6 +54,17 @@ come from complete slice scans on an α grid; every slice point must lie on a tr
 near-misses (an extremum of g in q close to zero compared with |∂g/∂α|·Δα) add slices, so closed
 branches born between slices are found.
 
+Limits of the continuation
+--------------------------
+Where two singular frequencies cross (and near a CV, where one reaches q = 0) the zero set of
+Im K has structure on the scale of the damping in both α and q; down to η ≈ 1e-6 the tracer
+resolves it (folds of width ≪ 1e-6 in α are followed; the metric scale λ of the step is set
+by how fast other branch points move past the point).  At η ≈ 1e-10 the float values of K in
+those cores are not accurate enough for the corrector: the trace then *stalls*, and is
+bridged to the point of the next slice it is heading for (secant prediction, 5 % in q, a factor
+3 in ηM).  Such ends are reported as "stalled" (never hidden), and branch counts at 1e-10
+should be read with that in mind; the slice scans themselves stay complete.
+
 Sign convention of the branch count
 -----------------------------------
 Along the real axis f has Im f = −2ηM q² Im K and, at a crossing q_k, Re f = π(1 − ηM/ηM_k).
