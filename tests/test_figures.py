@@ -8,7 +8,7 @@ from trackstab_exact.cli import main
 
 def test_registry_lists_the_papers_figures():
     figs = ts.available_figures()
-    for k in (20, 21, 22, "dispersion"):
+    for k in (5, 9, 12, 13, 17, 18, 19, 20, 21, 22, "dispersion", "finite_beam"):
         assert k in figs
 
 

@@ -25,6 +25,9 @@ import trackstab_exact as ts  # noqa: E402
 from trackstab_exact import plotting  # noqa: E402
 
 
+PROVIDES = (5,)
+
+
 def make(outdir: Path, fast: bool) -> list[Path]:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)

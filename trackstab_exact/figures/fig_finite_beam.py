@@ -34,6 +34,9 @@ def _write(path, header, cols):
     return path
 
 
+PROVIDES = ("finite_beam",)
+
+
 def make(outdir: Path, fast: bool) -> list[Path]:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)

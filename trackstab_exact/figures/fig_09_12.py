@@ -30,11 +30,16 @@ FIGS = [
 ]
 
 
-def make(outdir: Path, fast: bool) -> list[Path]:
+PROVIDES = (9, 10, 11, 12)
+
+
+def make(outdir: Path, fast: bool, only=None) -> list[Path]:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     written = []
     for num, case, scales, pstep in FIGS:
+        if only and f"fig_{num:02d}" not in only:
+            continue
         P = ts.TrackParams.preset(case)
         # the CV/FCV/PCV table (coarser in fast mode)
         step = 5 * pstep if fast else pstep

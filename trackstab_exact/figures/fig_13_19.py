@@ -25,8 +25,7 @@ import trackstab_exact as ts  # noqa: E402
 from trackstab_exact import plotting  # noqa: E402
 from trackstab_exact.cache import cached_call  # noqa: E402
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "tests"))
-from reference_values import TABLE3_PCV  # noqa: E402
+from trackstab_exact.paper_values import TABLE3_PCV  # noqa: E402
 
 TRACK = ts.TrackParams.preset("track")
 TRACK_DAMPINGS = [None, "1e-4", "1e-5", "1e-6"]  # None: the track's own damping
@@ -71,11 +70,17 @@ def _case_name(P):
     return "track"
 
 
-def make(outdir: Path, fast: bool) -> list[Path]:
+PROVIDES = (6, 7, 8, 13, 14, 15, 16, 17, 18, 19)
+
+
+def make(outdir: Path, fast: bool, only=None) -> list[Path]:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     out = []
-    for name, (P0, levels, window, top, step, log, panels, qm) in (FAST if fast else FIGURES).items():
+    todo = dict(FAST if fast else FIGURES)
+    if only:
+        todo = {n: (FAST.get(n, FIGURES[n]) if fast else FIGURES[n]) for n in FIGURES if n in only}
+    for name, (P0, levels, window, top, step, log, panels, qm) in todo.items():
         res = ts.critical_velocities(P0.undamped_copy(), digits=15)
         pcv = PCV.get(_case_name(P0), [])
         lines = []
