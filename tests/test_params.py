@@ -96,3 +96,13 @@ def test_kappa_eff_and_ranges():
     P = TrackParams(1, 2, 1, 1)
     assert P.kappa_eff == Fraction(1, 3)
     assert TrackParams.preset("track").in_table2()
+
+
+def test_numpy_scalars_are_read_like_floats():
+    import numpy as np
+
+    from trackstab_exact._numbers import to_fraction
+
+    assert to_fraction(np.float64(0.8)) == Fraction(4, 5)
+    assert to_fraction(np.float32(0.5)) == Fraction(1, 2)
+    assert TrackParams(mu_s=np.float64(3.8), mu_b=2, kappa_p=1, kappa_b=1).mu_s == Fraction(19, 5)

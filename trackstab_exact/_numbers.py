@@ -183,7 +183,7 @@ def to_fraction(x, name: str = "value") -> Fraction:
     if isinstance(x, float):
         if not math.isfinite(x):
             raise ValueError(f"{name} must be finite, got {x!r}")
-        return Fraction(repr(x))
+        return Fraction(repr(float(x)))  # float(): numpy scalars print as np.float64(...)
     if isinstance(x, mpmath.mpf):
         if not mpmath.isfinite(x):
             raise ValueError(f"{name} must be finite, got {x}")
