@@ -753,59 +753,102 @@ def _resultant_roots(params: TrackParams, prec: int):
         flint.ctx.prec = old
 
 
-def _asymptote_pair(params: TrackParams) -> complex | None:
-    """The root ᾱ (Im ᾱ > 0) of the ballast-shear pair, by continuation ηs → 0 (None if ηs = 0).
+def _asymptote_pair(params: TrackParams) -> list:
+    """The two roots ᾱ of the ballast-shear pair, by continuation in ηs ([] if ηs = 0).
 
     For ηs > 0 the resultant has two roots more than for ηs = 0; followed along ηs·t, t → 0,
     they tend to ᾱ = 0 (like t ηs/μb), all others to the ηs = 0 roots.
     """
     if params.eta_s == 0:
-        return None
+        return []
 
-    from trackstab_exact import resonance as res
+    # the resultant once as a polynomial in (ᾱ, s = ηs): Res_p̄(F, ∂F/∂p̄) with symbolic ηs
+    ctx = flint.fmpq_mpoly_ctx.get(("x", "a", "s"), "lex")
+    x, a, s = ctx.gens()
+    vals = [flint.fmpq(v.numerator, v.denominator) for v in params.undamped_copy().as_tuple()]
+    vals[4] = s
+    F = gen.F_undamped(*vals)
+    Fm = ctx.from_dict({})
+    for j, row in enumerate(F):
+        for k, c in enumerate(row):
+            if hasattr(c, "derivative") or c != 0:
+                Fm = Fm + c * x ** j * a ** k
+    Rs = Fm.resultant(Fm.derivative("x"), "x")
+    es = params.eta_s
+    mu_b = params.mu_b
 
     def roots(t):
-        """All roots of the resultant, without the factors ᾱ and μb ᾱ − ηs t (no factoring)."""
-        P = params.with_(eta_s=params.eta_s * t)
-        X = res._F_rows(P)
-        R = res._eliminant(X, res._x_derivative(X))
-        x = flint.fmpq_poly([0, 1])
+        """Roots ᾱ of the resultant at ηs·t without the factors ᾱ and μb ᾱ − ηs t (float)."""
+        st = es * t
+        sv = flint.fmpq(st.numerator, st.denominator)
+        d = Rs.subs({"s": sv}).to_dict()
+        deg = max(e[1] for e in d)
+        cs = [flint.fmpq(0)] * (deg + 1)
+        for e, v in d.items():
+            cs[e[1]] = v
+        R = flint.fmpq_poly(cs)
+        # drop ᾱ = 0 and the leading-coefficient line μb ᾱ = ηs t exactly (no double roots there)
+        xa = flint.fmpq_poly([0, 1])
         while R(0) == 0:
-            R = R // x
-        line = (flint.fmpq_poly([flint.fmpq(-P.eta_s.numerator, P.eta_s.denominator),
-                                 flint.fmpq(P.mu_b.numerator, P.mu_b.denominator)])
-                if P.eta_s != 0 else None)
-        while line is not None and (R % line).is_zero():
+            R = R // xa
+        line = flint.fmpq_poly([-sv, flint.fmpq(mu_b.numerator, mu_b.denominator)])
+        while st != 0 and (R % line).is_zero():
             R = R // line
-        return np.array([complex(r.mid()) for r, _ in res._to_fmpz_poly(R).complex_roots()])
+        c = np.array([float(v) for v in R.coeffs()])
+        return np.roots(c[::-1] / np.abs(c).max())
 
-    t = Fraction(1)
-    cur = roots(t)
-    stop = Fraction(1, 2 ** 24)
-    while t > stop:
-        tn = t / 2
-        for _depth in range(40):
-            nxt = roots(tn)
-            if nxt.size != cur.size:
-                raise RuntimeError("pseudocritical_candidates: root count changed during ηs continuation")
-            d = np.abs(cur[:, None] - nxt[None, :])
-            order = np.argsort(d, axis=1)
-            near = d[np.arange(cur.size), order[:, 0]]
-            second = d[np.arange(cur.size), order[:, 1]]
-            perm = order[:, 0]
-            if np.all(near < 0.25 * second) and len(set(perm.tolist())) == cur.size:
-                break
-            tn = (t + tn) / 2  # dyadic: small exact parameters
-        else:
-            raise RuntimeError("pseudocritical_candidates: ηs continuation did not separate the roots")
-        cur = nxt[perm]
-        t = tn
-    start = roots(Fraction(1))
+    # start where the extra pair is tiny (|ᾱ| ~ ηs t/μb) and the others are near the ηs = 0 roots
     base = np.abs(roots(Fraction(0)))
     scale = float(base[base > 0].min()) if np.any(base > 0) else 1.0
-    small = np.abs(cur) < 1e-3 * scale
-    cand = [start[i] for i in np.nonzero(small)[0] if start[i].imag > 0]
-    return cand[0] if cand else None
+    t = Fraction(1)
+    while float(es * t / mu_b) > 1e-7 * scale:
+        t /= 2
+    if t < Fraction(1, 2 ** 40):
+        raise RuntimeError("pseudocritical_candidates: ηs/μb too large for the continuation start")
+    r = roots(t)
+    extra = r[np.abs(r) < 1e-3 * scale]
+    if extra.size != 2:
+        raise RuntimeError(f"pseudocritical_candidates: expected two extra roots near ᾱ = 0 for small ηs, "
+                           f"found {extra.size}")
+    t0 = t
+    return [_follow(roots, complex(e), t0) for e in extra]
+
+
+def _follow(roots, cur: complex, t: Fraction) -> complex:
+    """Follow one root of ``roots(t)`` from t up to 1 (secant predictor in log t, first step
+    ∝ t; the step is halved while the nearest root is not clearly the nearest)."""
+    prev = None
+    step = Fraction(8)
+    def snap(v: Fraction) -> Fraction:  # keep t on a dyadic grid: exact arithmetic stays small
+        return min(Fraction(1), max(Fraction(math.ceil(v * 2 ** 48), 2 ** 48), t + Fraction(1, 2 ** 48)))
+
+    while t < 1:
+        tn = snap(t * step)
+        for _depth in range(30):
+            nxt = roots(tn)
+            if prev is None:
+                pred = cur * float(tn / t)
+            else:
+                lt, ltn = math.log(t), math.log(tn)
+                pred = cur + (cur - prev[1]) * (ltn - lt) / (lt - prev[0])
+            dist = np.abs(nxt - pred)
+            i = int(np.argmin(dist))
+            d = np.sort(dist)
+            if d[0] < 0.25 * d[1]:
+                break
+            tn = snap((t + tn) / 2)
+        else:
+            raise RuntimeError("pseudocritical_candidates: the ηs continuation of the shear-asymptote pair "
+                               "is ambiguous (it meets another root)")
+        ratio = tn / t
+        if ratio < 1 + Fraction(1, 2 ** 20):
+            raise RuntimeError("pseudocritical_candidates: the ηs continuation of the shear-asymptote pair "
+                               "is ambiguous (it meets another root)")
+        step = min(Fraction(8), ratio * ratio) if _depth == 0 else ratio
+        prev = (math.log(t), cur)
+        cur, t = complex(nxt[i]), tn
+    return cur
+
 
 
 @dataclass(frozen=True)
@@ -868,7 +911,11 @@ def pseudocritical_candidates(params: TrackParams, *, digits: int = 15) -> list:
         raise ValueError(f"digits must be a positive integer, got {digits!r}")
     prec = int(digits * 3.33) + 30
     roots = _resultant_roots(params, prec)
-    skip = _asymptote_pair(params)
+    try:
+        skip = _asymptote_pair(params)
+    except RuntimeError as err:
+        warnings.warn(f"{err}; no root is excluded as the shear-asymptote pair", UserWarning, stacklevel=2)
+        skip = []
     out = []
     with mpmath.workdps(digits + 5):
         for r, pb in roots:
@@ -877,7 +924,7 @@ def pseudocritical_candidates(params: TrackParams, *, digits: int = 15) -> list:
             if not (r.real > 0):
                 continue
             rc = complex(r.mid())
-            if skip is not None and abs(rc - skip) <= 1e-8 * abs(skip):
+            if any(abs(rc - z) <= 1e-6 * abs(z) for z in skip):
                 continue
             a = mpmath.sqrt(mpmath.mpc(r.real.mid().str(digits + 5, radius=False),
                                        r.imag.mid().str(digits + 5, radius=False)))
