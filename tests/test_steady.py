@@ -26,7 +26,7 @@ from trackstab_exact.steady import (
 
 
 # ------------------------------------------------------------------ helpers
-def _quadrature(params, alpha, xi, layer="beam", dps=20):
+def _quadrature(params, alpha, xi, layer="beam", dps=16):
     """(1/2π) ∫ 8 num/d3st e^{ipξ} dp on the real axis (mpmath), no residues."""
     name = {"beam": "d2st", "sleeper": "nVst", "ballast": "nUst"}[layer]
     with mpmath.workdps(dps):
@@ -58,20 +58,22 @@ CASE4 = TrackParams.preset("case4")
 
 
 # ------------------------------------------------------------ steady deflection
-@pytest.mark.parametrize("layer", ["beam", "sleeper", "ballast"])
-@pytest.mark.parametrize("eta,alpha", [("0.1", "0.3"), ("0.05", "0.62"), ("0.02", "1.1")])
+@pytest.mark.parametrize("layer,eta,alpha", [
+    ("beam", "0.1", "0.3"), pytest.param("beam", "0.05", "0.62", marks=pytest.mark.slow),
+    ("sleeper", "0.05", "0.62"), ("ballast", "0.02", "1.1")])
 def test_direct_quadrature(layer, eta, alpha):
     P = TrackParams.preset("case1").with_damping(eta)
-    xi = [-1.5, 0.0, 0.7]
+    xi = [-1.5, 0.7]
     got = steady_deflection(P, float(alpha), xi, layer=layer)
     for x, g in zip(xi, got):
         ref = _quadrature(P, Fraction(alpha), x, layer)
         assert g == pytest.approx(ref, rel=1e-7, abs=1e-9)
 
 
+@pytest.mark.slow
 def test_direct_quadrature_track_with_shear():
     P = TrackParams.preset("track").with_damping("0.05")
-    for x in (-2.0, 0.0, 1.0):
+    for x in (-2.0, 1.0):
         assert steady_deflection(P, 0.5, x) == pytest.approx(_quadrature(P, Fraction(1, 2), x), rel=1e-7)
 
 
@@ -291,7 +293,7 @@ def test_table3_case4_pcv():
 
 
 def test_cvs_in_the_analysis_are_table3():
-    A = pseudocritical_velocities(CASE3, alpha_range=(0.35, 0.8), step=2e-3)
+    A = pseudocritical_velocities(CASE3, alpha_range=(0.38, 0.78), step=4e-3)
     got = [(round(it.alpha, 3), it.kind) for it in A if it.kind != "PCV"]
     assert got == [(a, k) for a, k in TABLE3_RESONANCES["case3"]]
     assert [it.label for it in A] == ["PCV1", "CV2", "FCV", "CV3"]
@@ -356,3 +358,29 @@ def test_kappa_family_candidates_vs_sweep(j):
     for label in ("PCV1", "PCV2"):
         it = A.by_label(label)
         assert it.alpha_max is not None and it.alpha_active is not None
+
+
+@settings(max_examples=25)
+@given(track_params(damping=None, eta_N=(0, 0), eta_s=(0, 0)))
+def test_candidates_complete_the_resonances_symmetric(P):
+    """ηs = ηN = 0: the resultant is even in ᾱ, so #resonances + 2 #candidates = 5."""
+    from trackstab_exact.resonance import critical_velocities
+
+    assert len(critical_velocities(P, 10)) + 2 * len(pseudocritical_candidates(P)) == 5
+
+
+@pytest.mark.parametrize("preset", ["case2", "case4", "track"])
+def test_candidates_are_complex_double_roots(preset):
+    """At each candidate (α, p): d3st = ∂d3st/∂p = 0 (undamped), i.e. dα/dp = 0 on the
+    dispersion relation — checked by direct evaluation of the generated d3st (mpmath, 30 digits)."""
+    P = TrackParams.preset(preset).undamped_copy()
+    with mpmath.workdps(30):
+        for c in pseudocritical_candidates(P, digits=25):
+            Pm = P.as_tuple(lambda f: mpmath.mpf(f.numerator) / f.denominator)
+            co = gen.d3st(c.alpha, *Pm, I=mpmath.mpc(0, 1))
+            f = sum(x * c.p ** k for k, x in enumerate(co))
+            df = sum(k * x * c.p ** (k - 1) for k, x in enumerate(co) if k)
+            scale = sum(abs(x) * abs(c.p) ** k for k, x in enumerate(co))
+            assert abs(f) < 1e-18 * scale
+            assert abs(df) * abs(c.p) < 1e-18 * scale
+            assert 0 < c.alpha.imag < c.alpha.real

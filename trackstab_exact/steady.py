@@ -1157,6 +1157,9 @@ def pseudocritical_velocities(params: TrackParams, *, damping=None, alpha_range=
             a_hi = min(a_hi, 0.5 * (regions[i + 1]["center"] + g["center"]))
         g["lo"], g["hi"] = a_lo, a_hi
 
+    def in_undamped_resonance(a):
+        return P.undamped and any(g["kind"] != "PCV" and g["lo"] <= a <= g["hi"] for g in regions)
+
     found = []  # (curve, alpha refined, value, alpha on the grid)
     for curve, kind in (("max", 1), ("min", -1), ("active", 0)):
         y = S.curve(curve)
@@ -1165,6 +1168,8 @@ def pseudocritical_velocities(params: TrackParams, *, damping=None, alpha_range=
         for i in _local_extremes(S.alphas, ys, 1 if kind == 0 else kind):
             if abs(y[i]) <= floor:
                 continue  # numerical zeros (e.g. w̃(0) ≈ 0 between resonances, undamped)
+            if in_undamped_resonance(float(S.alphas[i])):
+                continue  # undamped, the curves diverge at the resonance itself
             a, v = _refine_alpha(P, layer, float(S.alphas[i]), refine, curve, kind)
             found.append((curve, a, v, float(S.alphas[i])))
     # undamped resonances: the curves diverge there; do not count the grid points next to them
