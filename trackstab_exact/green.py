@@ -67,7 +67,6 @@ precision mode.
 
 from __future__ import annotations
 
-import contextlib
 import functools
 import math
 from dataclasses import dataclass, field
@@ -78,6 +77,7 @@ import numpy as np
 
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import GaussianRational, to_acb, to_arb, to_complex_fraction, to_fraction
+from trackstab_exact.flexibility import working_precision  # a utility only: Z is computed from h_j, r_j, not from K
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
 
@@ -155,14 +155,7 @@ def _as_complex_array(x, name) -> np.ndarray:
     return a
 
 
-@contextlib.contextmanager
-def _workprec(bits: int):
-    old = flint.ctx.prec
-    flint.ctx.prec = int(bits)
-    try:
-        yield
-    finally:
-        flint.ctx.prec = old
+_workprec = working_precision  # one context manager for flint precision (flexibility module)
 
 
 # =============================================================================== coefficient tables
