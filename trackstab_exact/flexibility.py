@@ -351,12 +351,7 @@ class _Model:
         key = (name, alpha, "shift", np.dtype(dtype).str)
         B = self._alpha_cache.get(key)
         if B is None:
-            polys = self.shifted_polys(name, alpha)
-            nq = max((len(c) for c in polys), default=1) or 1
-            B = np.zeros((len(polys), nq), dtype=dtype)
-            for k, cs in enumerate(polys):
-                for iq, (re, im) in enumerate(cs):
-                    B[k, iq] = _to_complex_dtype(re, im, dtype)
+            B = _polys_to_array(self.shifted_polys(name, alpha), dtype)
             self._alpha_cache[key] = B
         return B
 
@@ -381,14 +376,19 @@ class _Model:
         key = (name, alpha, np.dtype(dtype).str)
         B = self._alpha_cache.get(key)
         if B is None:
-            polys = self.alpha_polys(name, alpha)
-            nq = max((len(c) for c in polys), default=1) or 1
-            B = np.zeros((len(polys), nq), dtype=dtype)
-            for k, cs in enumerate(polys):
-                for iq, (re, im) in enumerate(cs):
-                    B[k, iq] = _to_complex_dtype(re, im, dtype)
+            B = _polys_to_array(self.alpha_polys(name, alpha), dtype)
             self._alpha_cache[key] = B
         return B
+
+
+def _polys_to_array(polys, dtype):
+    """Complex array B[k, iq] from per-power lists of exact (re, im) q-coefficients, correctly rounded."""
+    nq = max((len(c) for c in polys), default=1) or 1
+    B = np.zeros((len(polys), nq), dtype=dtype)
+    for k, cs in enumerate(polys):
+        for iq, (re, im) in enumerate(cs):
+            B[k, iq] = _to_complex_dtype(re, im, dtype)
+    return B
 
 
 @functools.lru_cache(maxsize=64)

@@ -268,22 +268,7 @@ def _bp_newton(Pf, alpha_f, p, q, iters=40, rtol=1e-12):
 @functools.lru_cache(maxsize=64)
 def _d3_table(params: TrackParams) -> np.ndarray:
     """Dense complex table T[k, i, j] with d3 = Σ_k p^k Σ_{i,j} T[k, i, j] q^i α^j (exact → float)."""
-    ctx = flint.fmpq_mpoly_ctx.get(("q", "a", "i"), "lex")
-    q, a, i = ctx.gens()
-    coeffs = gen.d3(q, a, *[_fmpq(v) for v in params.as_tuple()], I=i)
-    entries = []
-    for k, c in enumerate(coeffs):
-        if hasattr(c, "to_dict"):
-            for (eq, ea, ei), v in c.to_dict().items():
-                entries.append((k, int(eq), int(ea), (1, 1j, -1, -1j)[int(ei) % 4] * float(v)))
-        elif c != 0:
-            entries.append((k, 0, 0, complex(float(c))))
-    nq = 1 + max(e[1] for e in entries)
-    na = 1 + max(e[2] for e in entries)
-    T = np.zeros((len(coeffs), nq, na), dtype=complex)
-    for k, eq, ea, v in entries:
-        T[k, eq, ea] += v
-    return T
+    return _dense_table(params, gen.d3)
 
 
 @functools.lru_cache(maxsize=64)
