@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import trackstab_exact as ts
-from trackstab_exact.instability import _level_newton_float, _level_newton_precision, _fast_k
+from trackstab_exact.level_crossing import certify_level_crossing, level_newton_float
 from tests.reference_values import CASE3_STABILITY, CASE4_LIMIT, LOW_DAMPING_BRANCHES, TABLE3_RESONANCES
 
 CASE4 = ts.TrackParams.preset("case4").with_damping(CASE4_LIMIT["damping"])
@@ -139,16 +139,20 @@ def test_case4_stable_unstable_and_sign_convention():
 def test_case4_limit_all_15_digits_and_precision_convergence():
     eM = Fraction(CASE4_LIMIT["eta_M"])
     p = ts.instability_points(CASE4, "0.45171")[2]
-    a1, q1 = _level_newton_float(_fast_k(CASE4), CASE4, float(eM), 0.45171, p.q)
-    res = {d: _level_newton_precision(CASE4, eM, a1, q1, d) for d in (15, 30, 50)}
+    a1, q1 = level_newton_float(CASE4, eM, 0.45171, p.q)
+    res = {d: certify_level_crossing(CASE4, eM, a1, q1, digits=d) for d in (15, 30, 50)}
     ref = CASE4_LIMIT["alpha"]                   # 0.451710491628607, printed (truncated) digits
-    for d, (a, q, err) in res.items():
-        assert mpmath.nstr(a, 20, strip_zeros=False).startswith(ref), (d, a)
-        assert err < 10.0 ** -(d + 5)
-    assert abs(res[15][0] - res[50][0]) < mpmath.mpf(10) ** -15
-    assert abs(res[30][0] - res[50][0]) < mpmath.mpf(10) ** -30
-    # the float Newton (a different code path, fast residues) agrees to ~1e-13
-    assert abs(a1 - float(res[50][0])) < 1e-12
+    for d, c in res.items():
+        with mpmath.workdps(d + 10):
+            assert mpmath.nstr(c.alpha, 20, strip_zeros=False).startswith(ref), (d, c.alpha)
+        # a proven error bound, and tighter than the digits asked for
+        assert 0 < c.alpha_err < 10.0 ** -(d + 2) * float(c.alpha)
+        assert c.dN == 2  # the root enters the lower half plane as α grows (stable → unstable)
+    # the enclosures are nested-consistent: each lies within the others' bounds
+    for d in (15, 30):
+        assert abs(res[d].alpha - res[50].alpha) <= res[d].alpha_err + res[50].alpha_err
+    # the float Newton (a different code path: float residues) agrees to ~1e-13
+    assert abs(a1 - float(res[50].alpha)) < 1e-12
 
 
 def test_case3_stability_reference():
@@ -175,8 +179,8 @@ def test_narrow_unstable_interval_below_the_paper_limit():
     ends = []
     for a0 in ("0.44708", "0.44710"):
         p = min(ts.instability_points(CASE4, a0), key=lambda x: abs(x.eta_M - eM))
-        a1, q1 = _level_newton_float(_fast_k(CASE4), CASE4, float(eM), float(Fraction(a0)), p.q)
-        ends.append(_level_newton_precision(CASE4, Fraction(eM), a1, q1, 30)[0])
+        a1, q1 = level_newton_float(CASE4, eM, float(Fraction(a0)), p.q)
+        ends.append(certify_level_crossing(CASE4, Fraction(eM), a1, q1, digits=30).alpha)
     assert mpmath.nstr(ends[0], 15) == "0.447082277833485"
     assert mpmath.nstr(ends[1], 15) == "0.447102440003711"
 

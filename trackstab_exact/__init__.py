@@ -11,7 +11,9 @@ from trackstab_exact.cache import cached_call
 from trackstab_exact.figures import available_figures, reproduce_all, reproduce_figure
 from trackstab_exact.results import format_table
 from trackstab_exact.params import PRESETS, TABLE2_RANGES, PhysicalScaling, TrackParams
-from trackstab_exact.flexibility import PoleOnRealAxisError, flexibility, residue_integral
+from trackstab_exact.flexibility import (FlexibilityPoint, PoleOnRealAxisError, flexibility, flexibility_box,
+                                         flexibility_point,
+                                         residue_integral)
 from trackstab_exact.resonance import (DegenerateResonanceError, Resonance, ResonanceCountError, ResonanceTable,
                                        alpha_branches, critical_velocities, dispersion_branches,
                                        modal_critical_velocities, resonance_agreement, static_stability_limit_ok)
@@ -46,6 +48,9 @@ __all__ = [
     "TABLE2_RANGES",
     "TrackParams",
     "flexibility",
+    "flexibility_point",
+    "flexibility_box",
+    "FlexibilityPoint",
     "residue_integral",
     "PoleOnRealAxisError",
     "polynomials",

@@ -101,6 +101,9 @@ __all__ = [
     "PoleOnRealAxisError",
     "FLEXIBILITY_STATS",
     "working_precision",
+    "flexibility_point",
+    "FlexibilityPoint",
+    "flexibility_box",
 ]
 
 _LOG2_10 = math.log2(10)
@@ -276,9 +279,14 @@ class _Model:
         self.tables["d3_deta"] = d_eta
         self._dense = {}
         self._alpha_cache = {}
+        self._box_tables = {}
 
     # dense complex-float arrays A[k, iq, ja] for the float path
     def dense(self, name, dtype=complex):
+        key = (name, dtype)
+        A = self._dense.get(key)
+        if A is not None:
+            return A
         key = (name, np.dtype(dtype).str)
         A = self._dense.get(key)
         if A is None:
@@ -290,7 +298,53 @@ class _Model:
                 for (iq, ja), (re, im) in row.items():
                     A[k, iq, ja] = _to_complex_dtype(re, im, dtype)
             self._dense[key] = A
+        self._dense[(name, dtype)] = A
         return A
+
+    @functools.cached_property
+    def dense_degrees(self):
+        """(1 + max q-degree, 1 + max α-degree) over the dense tables."""
+        shapes = [self.dense(n).shape for n in _POLY_NAMES]
+        return max(s[1] for s in shapes), max(s[2] for s in shapes)
+
+    def dense_abs(self, name, dtype=complex):
+        """|dense(name)| as a real array (for error bounds), cached."""
+        key = (name, "abs", np.dtype(dtype).str)
+        A = self._dense.get(key)
+        if A is None:
+            A = np.abs(self.dense(name, dtype)).astype(float if np.dtype(dtype) == np.dtype(complex)
+                                                       else np.longdouble)
+            self._dense[key] = A
+        return A
+
+    def box_poly(self, name, a, q):
+        """``name`` as an acb_poly in p with coefficients evaluated at the balls α = ``a``,
+        q = ``q`` from the exact table (each coefficient: Horner in α of acb polynomials in q)."""
+        key = (name, flint.ctx.prec)
+        rows = self._box_tables.get(key)
+        if rows is None:
+            rows = []
+            for row in self.tables[name]:
+                na = 1 + max((ja for (_iq, ja) in row), default=-1)
+                nq = 1 + max((iq for (iq, _ja) in row), default=-1)
+                cols = []
+                for ja in range(na):
+                    cs = [acb(0)] * nq
+                    for (iq, j), (re, im) in row.items():
+                        if j == ja:
+                            cs[iq] = acb(arb(re), arb(im))
+                    cols.append(acb_poly(cs))
+                rows.append(cols)
+            self._box_tables[key] = rows
+        coeffs = []
+        for cols in rows:
+            c = acb(0)
+            for P in reversed(cols):
+                c = c * a + P(q)
+            coeffs.append(c)
+        while len(coeffs) > 1 and coeffs[-1] == 0:
+            coeffs.pop()
+        return acb_poly(coeffs)
 
     def alpha_polys(self, name, alpha: Fraction):
         """Exact q-polynomial coefficients at fixed α: list over p-power k of list over q-power
@@ -759,7 +813,6 @@ def _flexibility_precision(model: _Model, alpha: Fraction, q: GaussianRational, 
     want_a = derivative == "both"
     params = model.params
     real_poly = params.undamped and q.im == 0
-    close_up = xi >= 0
     deg = _exact_degree(model.alpha_polys("d3", alpha), q)
     if deg < 1:
         raise ValueError(f"d3 has degree {deg} in p at alpha={alpha}, q={q}: K is not defined")
@@ -769,71 +822,162 @@ def _flexibility_precision(model: _Model, alpha: Fraction, q: GaussianRational, 
         if ndeg > deg - 2 and not (xi != 0 and ndeg <= deg - 1):
             raise ValueError(f"deg d2 = {ndeg} > deg d3 - 2 = {deg - 2}: the integral does not converge")
     seed_box = [seeds]
+    names = [n for n, flag in (("dq", want_q), ("dalpha", want_a)) if flag]
 
     def attempt(prec, bits):
         qa = _acb_from_gauss(q)
-        xa = arb(_fmpq(xi)) if xi != 0 else None
 
         def pcoeffs(name, n=None):
             return _eval_qpolys(model.alpha_polys_acb(name, alpha, prec), qa, n)
 
-        den = pcoeffs("d3", deg)
-        lead = den.coeffs()[-1]
-        if lead.contains(0):
-            raise _NeedPrecision()
-        num = pcoeffs("d2")
-        want = 1 if close_up else -1
-        deta = pcoeffs("d3_deta", deg) if radiation else None
-        roots, sides, dden = _roots_and_sides(den, prec, maxprec, seed_box[0], want=want,
-                                              real_poly=real_poly, radiation=radiation,
-                                              direction_poly=deta)
-        seed_box[0] = [complex(r.mid()) for r in roots]
-        two_pi_i = acb(0, 2) * arb.pi()
-        sgn = two_pi_i if close_up else -two_pi_i
-        K = acb(0)
-        terms = []
-        for p, s_ in zip(roots, sides):
-            if s_ != want:
-                continue
-            e = (acb(0, 1) * p * xa).exp() if xa is not None else None
-            D1 = dden(p)
-            N0 = num(p)
-            r = N0 / D1
-            terms.append((p, e, D1, N0, r))
-            K += r if e is None else r * e
-        K = sgn * K
-        if not _acb_ok(K, bits):
-            raise _NeedPrecision(prec + max(32, bits - max(K.rel_accuracy_bits(), 0)))
-        out = [K]
-        if want_q or want_a:
-            ddden = dden.derivative()
-            dnum = num.derivative()
-        for wname, nname, flag in (("d3_dq", "d2_dq", want_q), ("d3_dalpha", "d2_dalpha", want_a)):
-            if not flag:
-                continue
-            Dv = pcoeffs(wname, deg)
-            Nv = pcoeffs(nname)
-            dDv = Dv.derivative()
-            G = acb(0)
-            for p, e, D1, N0, r in terms:
-                dp = -Dv(p) / D1
-                g = (Nv(p) + dnum(p) * dp) / D1 - N0 * (dDv(p) + ddden(p) * dp) / (D1 * D1)
-                if e is not None:
-                    g = (g + r * acb(0, 1) * xa * dp) * e
-                G += g
-            G = sgn * G
-            if not _acb_ok(G, bits):
-                raise _NeedPrecision(prec + max(32, bits - max(G.rel_accuracy_bits(), 0)))
-            out.append(G)
+        polys = _BallPolys(pcoeffs("d3", deg), pcoeffs("d2"),
+                           [(pcoeffs("d3_" + n, deg), pcoeffs("d2_" + n)) for n in names],
+                           pcoeffs("d3_deta", deg) if radiation else None)
+        out, seed_box[0] = _ball_residues(polys, xi, prec, maxprec, seed_box[0], bits,
+                                          real_poly=real_poly, radiation=radiation)
         return out[0] if len(out) == 1 else tuple(out)
 
     return _precision_loop(attempt, digits, maxprec)
 
 
+@dataclasses.dataclass
+class _BallPolys:
+    """The acb polynomials in p of one evaluation: den = d3, num = d2, (∂d3, ∂d2) pairs of the
+    parameter derivatives wanted, and the damping direction of d3 (radiation rule) or None."""
+
+    den: acb_poly
+    num: acb_poly
+    extras: list
+    deta: object = None
+
+
+def _ball_residues(polys: _BallPolys, xi, prec, maxprec, seeds, bits, *, real_poly=False,
+                   radiation=False):
+    """[K, ∂K…] by residues in ball arithmetic from the polynomials of one evaluation (exact
+    coefficients, or balls covering a box of (α, q)); ``bits`` = None accepts any finite
+    enclosure (box mode), else :class:`_NeedPrecision` until the relative accuracy is ``bits``.
+    Returns (values, root midpoints for seeding)."""
+    den, num = polys.den, polys.num
+    close_up = xi >= 0
+    xa = arb(_fmpq(xi)) if xi != 0 else None
+    if den.coeffs()[-1].contains(0):
+        raise _NeedPrecision()
+    want = 1 if close_up else -1
+    roots, sides, dden = _roots_and_sides(den, prec, maxprec, seeds, want=want, real_poly=real_poly,
+                                          radiation=radiation, direction_poly=polys.deta)
+    two_pi_i = acb(0, 2) * arb.pi()
+    sgn = two_pi_i if close_up else -two_pi_i
+
+    def accurate(x):
+        if bits is None:
+            if not x.is_finite():
+                raise _NeedPrecision()
+        elif not _acb_ok(x, bits):
+            raise _NeedPrecision(prec + max(32, bits - max(x.rel_accuracy_bits(), 0)))
+        return x
+
+    K = acb(0)
+    terms = []
+    for p, s_ in zip(roots, sides):
+        if s_ != want:
+            continue
+        e = (acb(0, 1) * p * xa).exp() if xa is not None else None
+        D1 = dden(p)
+        N0 = num(p)
+        r = N0 / D1
+        terms.append((p, e, D1, N0, r))
+        K += r if e is None else r * e
+    out = [accurate(sgn * K)]
+    if polys.extras:
+        ddden = dden.derivative()
+        dnum = num.derivative()
+    for Dv, Nv in polys.extras:
+        dDv = Dv.derivative()
+        G = acb(0)
+        for p, e, D1, N0, r in terms:
+            dp = -Dv(p) / D1
+            g = (Nv(p) + dnum(p) * dp) / D1 - N0 * (dDv(p) + ddden(p) * dp) / (D1 * D1)
+            if e is not None:
+                g = (g + r * acb(0, 1) * xa * dp) * e
+            G += g
+        out.append(accurate(sgn * G))
+    return out, [complex(r.mid()) for r in roots]
+
+
+def flexibility_box(params, alpha, q, *, prec=128):
+    """Enclosures of K(0, q), ∂K/∂q, ∂K/∂α valid for EVERY (α, q) in a box (ball arithmetic).
+
+    ``alpha`` is an ``arb`` ball (real) and ``q`` an ``acb`` ball (or exact numbers); the
+    coefficients of d3, d2 and their derivatives are evaluated on the box from the dense exact
+    tables, so each coefficient ball covers its values over the box, and the pole enclosures
+    (Newton inclusion discs / Krawczyk) hold for every polynomial of the family.  This is the
+    Jacobian over a box that interval Newton (Krawczyk) tests need.  Returns (K, Kq, Ka) as acb
+    balls, or None if the box is too large for the poles to be separated or their sides decided.
+
+    Examples
+    --------
+    >>> import flint, trackstab_exact as ts
+    >>> P = ts.TrackParams.preset("case4").with_damping("1e-6")
+    >>> K, Kq, Ka = ts.flexibility_box(P, flint.arb("0.4517", 1e-12), flint.acb("0.05", 0))
+    >>> K.contains(ts.flexibility(P, "0.4517", "0.05", digits=20))
+    True
+    """
+    _check_params(params)
+    model = _model(params)
+    with working_precision(int(prec)):
+        a = alpha if isinstance(alpha, arb) else arb(_fmpq(_exact_real(alpha, "alpha", nonnegative=True)))
+        if isinstance(q, acb):
+            qa = q
+        elif isinstance(q, arb):
+            qa = acb(q)
+        else:
+            qa = _acb_from_gauss(_exact_complex(q, "q"))
+        if not a > 0:
+            raise ValueError("alpha must be a ball of positive numbers")
+        polys = _BallPolys(model.box_poly("d3", a, qa), model.box_poly("d2", a, qa),
+                           [(model.box_poly("d3_" + n, a, qa), model.box_poly("d2_" + n, a, qa))
+                            for n in ("dq", "dalpha")])
+        deg = polys.den.degree()
+        polys.extras = [(Dv if Dv.degree() <= deg else acb_poly(Dv.coeffs()[:deg + 1]), Nv)
+                        for Dv, Nv in polys.extras]
+        try:
+            out, _ = _ball_residues(polys, 0, int(prec), int(prec), None, None)
+        except (_NeedPrecision, PoleOnRealAxisError):
+            return None
+    return tuple(out)
+
+
 # ----------------------------------------------------------------------------- float core
-def _horner_cols(C, x):
-    """Σ_k C[:, k] x^k (C shape (N, n+1); x shape (N,) or (N, m), evaluated row-wise)."""
+#: batches of at most this many rows are evaluated through power tables (a few numpy calls)
+#: instead of Horner loops (one numpy call per coefficient): the single-point path
+_SMALL = 4
+
+
+def _powers(x, n):
+    """x^0 … x^n along a new last axis (cumulative products; same dtype as x)."""
+    V = np.empty(x.shape + (n + 1,), dtype=x.dtype)
+    V[..., 0] = 1
+    if n:
+        V[..., 1:] = x[..., None]
+        np.cumprod(V[..., 1:], axis=-1, out=V[..., 1:])
+    return V
+
+
+def _small_powers(x, n):
+    """The power table of x for a small batch (see :data:`_SMALL`), else None."""
+    return _powers(x, n) if x.shape[0] <= _SMALL else None
+
+
+def _horner_cols(C, x, V=None):
+    """Σ_k C[:, k] x^k (C shape (N, n+1); x shape (N,) or (N, m), evaluated row-wise).
+
+    ``V``: a power table of x (:func:`_powers`, at least n + 1 powers) to evaluate with instead."""
     n = C.shape[-1] - 1
+    if V is None and C.shape[0] <= _SMALL:
+        V = _powers(np.asarray(x, dtype=np.result_type(C, x)), n)
+    if V is not None:
+        dt = np.result_type(C, V)
+        return np.einsum("n...k,nk->n...", V[..., :n + 1].astype(dt, copy=False), C.astype(dt, copy=False))
     if x.ndim == 2:
         acc = np.empty(x.shape, dtype=np.result_type(C, x))
         acc[...] = C[:, n:n + 1]
@@ -847,10 +991,22 @@ def _horner_cols(C, x):
     return acc
 
 
-def _horner_d(C, x, nder=1):
-    """Row-wise value and the first ``nder`` (1 or 2) derivatives at x (N, m) in one pass."""
+def _horner_d(C, x, nder=1, V=None):
+    """Row-wise value and the first ``nder`` (1 or 2) derivatives at x (N, m) in one pass
+    (``V``: a power table of x to evaluate with, as in :func:`_horner_cols`)."""
     n = C.shape[-1] - 1
     dt = np.result_type(C, x)
+    if V is None and C.shape[0] <= _SMALL:
+        V = _powers(x.astype(dt), n)
+    if V is not None:
+        V = V[..., :n + 1]
+        k = np.arange(n + 1)
+        Cd = C.astype(dt, copy=False)
+        f = np.einsum("nmk,nk->nm", V, Cd)
+        d1 = np.einsum("nmk,nk->nm", V[..., :-1], Cd[:, 1:] * k[1:])
+        if nder > 1:
+            return f, d1, np.einsum("nmk,nk->nm", V[..., :-2], Cd[:, 2:] * (k[2:] * k[1:-1]))
+        return f, d1
     f = np.empty(x.shape, dtype=dt)
     f[...] = C[:, n:n + 1]
     d1 = np.zeros(x.shape, dtype=dt)
@@ -926,6 +1082,10 @@ def _separation(R):
     N, n = R.shape
     if n < 2:
         return np.full(R.shape, np.inf)
+    if N <= _SMALL:
+        d = np.abs(R[:, :, None].astype(complex) - R[:, None, :].astype(complex))
+        d[:, np.arange(n), np.arange(n)] = np.inf
+        return d.min(axis=2)
     Re = np.ascontiguousarray(R.real, dtype=float)
     Im = np.ascontiguousarray(R.imag, dtype=float)
     sep2 = np.full(R.shape, np.inf)
@@ -953,8 +1113,9 @@ def _root_quality(C, Cabs, R, eps=_EPS, max_extra=3):
     """
     n = C.shape[1] - 1
     R, _step = _newton_steps(C, R, 1)
-    f, D1, D2 = _horner_d(C, R, 2)
-    scale = _horner_cols(Cabs, np.abs(R))
+    V = _small_powers(R, n)
+    f, D1, D2 = _horner_d(C, R, 2, V=V)
+    scale = _horner_cols(Cabs, np.abs(R), V=None if V is None else np.abs(V))
     for _ in range(max_extra):
         with np.errstate(all="ignore"):
             resid = np.abs(f) > 20 * n * eps * scale
@@ -1013,14 +1174,16 @@ def _float_terms(C, Cabs, Nm, xi, *, radiation_dir=None, extra=None, order=None,
         margin_k = np.abs(im) / err
     up = im > 0
     amb = ~(margin_k >= 4)
+    V = _small_powers(R, n)
+    aV = None if V is None else np.abs(V)
     if radiation_dir is not None and amb.any():
-        Deta = _horner_cols(radiation_dir, R)
+        Deta = _horner_cols(radiation_dir, R, V=V)
         with np.errstate(all="ignore"):
             v = -Deta / D1
         vdecided = np.abs(v.imag) > 1e-6 * np.abs(v)
         up = np.where(amb & vdecided, v.imag > 0, up)
         amb = amb & ~vdecided
-    N0, N1 = _horner_d(Nm, R)
+    N0, N1 = _horner_d(Nm, R, V=V)
     absR = np.abs(R)
     absD1 = np.abs(D1)
     with np.errstate(all="ignore"):
@@ -1029,8 +1192,8 @@ def _float_terms(C, Cabs, Nm, xi, *, radiation_dir=None, extra=None, order=None,
         t = r if E is None else r * E
         dr = (N1 * D1 - N0 * D2) / (D1 * D1)
         dt = dr if E is None else dr * E + (1j * xi) * t
-        nscale = _horner_cols(np.abs(Nm).astype(float), absR.astype(float))
-        scale = _horner_cols(Cabs.astype(float), absR.astype(float))
+        nscale = _horner_cols(np.abs(Nm).astype(float), absR.astype(float), V=aV)
+        scale = _horner_cols(Cabs.astype(float), absR.astype(float), V=aV)
         aE = 1.0 if E is None else np.abs(E)
         terr = np.abs(dt) * err + 4 * n * eps * (nscale / absD1 + np.abs(N0) * scale / absD1 ** 2) * aE
     gs, gerrs = [], []
@@ -1040,9 +1203,9 @@ def _float_terms(C, Cabs, Nm, xi, *, radiation_dir=None, extra=None, order=None,
             sens = err * (3.0 / sep + np.abs(D2 / D1) + abs(xi) + 1.0)
         for Dv, Nv in extra:
             with np.errstate(all="ignore"):
-                Dp, dDv = _horner_d(Dv, R)
+                Dp, dDv = _horner_d(Dv, R, V=V)
                 dp = -Dp / D1
-                Np = _horner_cols(Nv, R)
+                Np = _horner_cols(Nv, R, V=V)
                 g = (Np + N1 * dp) / D1 - N0 * (dDv + D2 * dp) / D1sq
                 if E is not None:
                     g = g * E + t * (1j * xi) * dp
@@ -1130,6 +1293,9 @@ def _horner_q(B, q):
     """Rows Σ_i B[:, i] q^i for every q: (N, K) from B (K, nq) (Horner; no BLAS call, which
     with a threaded BLAS costs more than it saves at these sizes)."""
     nq = B.shape[1]
+    if q.shape[0] <= _SMALL:
+        dt = np.result_type(B, q)
+        return _powers(q.astype(dt), nq - 1) @ B.T.astype(dt)
     C = np.empty((q.shape[0], B.shape[0]), dtype=np.result_type(B, q))
     C[...] = B[:, nq - 1]
     qc = q[:, None]
@@ -1139,10 +1305,12 @@ def _horner_q(B, q):
     return C
 
 
-def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True, shifted=False):
+def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True, shifted=False,
+                  pw=None):
     """(C, Cabs): coefficients in p (or, ``shifted``, in x = p − q/α) of ``name`` at each (q, α)
     point, and a bound of their magnitude plus evaluation error (in the float type ``dtype``:
-    complex or clongdouble)."""
+    complex or clongdouble).  ``pw``: power tables (of q, of α) shared by the calls for a small
+    batch (:func:`_point_powers`)."""
     eps = _EPS if np.dtype(dtype) == np.dtype(complex) else _EPS_LD
     q = q.astype(dtype)
     if alpha_scalar is not None:
@@ -1156,6 +1324,14 @@ def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True,
     A = model.dense(name, dtype)  # (K, nq, na)
     K_, nq, na = A.shape
     a = a.astype(dtype)
+    if q.shape[0] <= _SMALL:
+        Vq, Va = pw if pw is not None else _point_powers(model, q, a, dtype)
+        Vq, Va = Vq[:, :nq], Va[:, :na]
+        C = np.einsum("kij,ni,nj->nk", A, Vq, Va)
+        if not want_abs:
+            return C, None
+        Ca = np.einsum("kij,ni,nj->nk", model.dense_abs(name, dtype), np.abs(Vq), np.abs(Va))
+        return C, np.abs(C) + 4 * (nq + na) * eps * Ca
     C = _horner_q(A[:, :, na - 1], q)
     for j in range(na - 2, -1, -1):
         C *= a[:, None]
@@ -1170,6 +1346,12 @@ def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True,
         Ca += _horner_q(Aa[:, :, j], qa)
     Cabs = np.abs(C) + 4 * (nq + na) * eps * Ca
     return C, Cabs
+
+
+def _point_powers(model, q, a, dtype):
+    """Power tables of q and α (up to the largest degree of the dense tables) for a small batch."""
+    nq, na = model.dense_degrees
+    return _powers(q.astype(dtype), nq - 1), _powers(a.astype(dtype), na - 1)
 
 
 #: rows per chunk in float mode (keeps temporaries in cache)
@@ -1210,14 +1392,17 @@ def _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a,
     for start in range(0, M, _CHUNK):
         rows = order[start:start + _CHUNK]
         qc, ac = qg[rows], ag[rows]
-        C, Cabs = _float_coeffs(model, "d3", qc, ac, af, dtype)
+        pw = _point_powers(model, qc, ac, dtype) if af is None and rows.size <= _SMALL else None
+        C, Cabs = _float_coeffs(model, "d3", qc, ac, af, dtype, pw=pw)
         C = C[:, :deg + 1]
         Cabs = Cabs[:, :deg + 1]
         ok = np.nonzero(C[:, deg] != 0)[0]
         if ok.size == 0:
             continue
         qo, ao = qc[ok], ac[ok]
-        Nm, extra, rdir = _side_inputs(model, qo, ao, af, dtype, deg, want_q, want_a, radiation)
+        if pw is not None and ok.size < rows.size:
+            pw = (pw[0][ok], pw[1][ok])
+        Nm, extra, rdir = _side_inputs(model, qo, ao, af, dtype, deg, want_q, want_a, radiation, pw=pw)
         r = rows[ok]
         T = _float_terms(C[ok], Cabs[ok], Nm, xif, radiation_dir=rdir, extra=extra,
                          order=None if R0 is not None else np.arange(ok.size),
@@ -1242,14 +1427,14 @@ def _group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a,
     return S, rel, margin, cancel, ex_all, R_all
 
 
-def _side_inputs(model, q, a, af, dtype, deg, want_q, want_a, radiation, shifted=False):
+def _side_inputs(model, q, a, af, dtype, deg, want_q, want_a, radiation, shifted=False, pw=None):
     """Numerator, derivative and radiation-direction coefficient arrays for a chunk."""
-    Nm, _ = _float_coeffs(model, "d2", q, a, af, dtype, want_abs=False, shifted=shifted)
+    Nm, _ = _float_coeffs(model, "d2", q, a, af, dtype, want_abs=False, shifted=shifted, pw=pw)
     extra = []
     for flag, dn, nn in ((want_q, "d3_dq", "d2_dq"), (want_a, "d3_dalpha", "d2_dalpha")):
         if flag:
-            Dv, _ = _float_coeffs(model, dn, q, a, af, dtype, want_abs=False, shifted=shifted)
-            Nv, _ = _float_coeffs(model, nn, q, a, af, dtype, want_abs=False, shifted=shifted)
+            Dv, _ = _float_coeffs(model, dn, q, a, af, dtype, want_abs=False, shifted=shifted, pw=pw)
+            Nv, _ = _float_coeffs(model, nn, q, a, af, dtype, want_abs=False, shifted=shifted, pw=pw)
             extra.append((Dv[:, :deg + 1], Nv))
     rdir = None
     # the float path applies the radiation rule only to an undamped model; with damping an
@@ -1368,6 +1553,128 @@ def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol,
     return K, dKq, dKa, info
 
 
+# ----------------------------------------------------------------------------- single point
+@dataclasses.dataclass(frozen=True)
+class FlexibilityPoint:
+    """K(ξ, q), ∂K/∂q and ∂K/∂α at one point, from :func:`flexibility_point`.
+
+    Attributes
+    ----------
+    K, Kq, Ka : complex
+        K and its analytic q- and α-derivatives (Eq. 37 by residues).
+    rel_error : float
+        Relative error bound of all three: the float tiers' a-posteriori estimate (first-order
+        root error bounds, side and separation margins, residue errors, cancellation), or for
+        tier 3 the radius of the ball result (10^-digits guaranteed).
+    tier : int
+        1 float64, 2 numpy longdouble, 3 ball arithmetic (python-flint).
+    poles : numpy array of complex
+        The poles p_k (float), a seed for the next point of a continuation.
+    """
+
+    K: complex
+    Kq: complex
+    Ka: complex
+    rel_error: float
+    tier: int
+    poles: np.ndarray = dataclasses.field(repr=False, compare=False, default=None)
+
+    @property
+    def guarantee(self) -> str:
+        return "certified ball" if self.tier == 3 else "a-posteriori estimate"
+
+
+def _digits_for(rtol: float) -> int:
+    """Digits of the ball-arithmetic tier for a relative tolerance ``rtol``."""
+    return max(4, int(math.ceil(-math.log10(rtol))) + 3)
+
+
+def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tier=1,
+                      maxprec=DEFAULT_MAXPREC) -> FlexibilityPoint:
+    """K(ξ, q), ∂K/∂q, ∂K/∂α at ONE point (α, q), cheaply, with a real error bound (Eq. 37).
+
+    The single-point path of :func:`flexibility` for continuations that need thousands of
+    sequential values at ever new α: the coefficients come from the dense (q, α) tables (no
+    per-α exact work), the float machinery is the same as the vectorized float mode's (same
+    root error bounds, margins and residue error estimate; small batches are evaluated through
+    power tables), and so are the fallback tiers: float64 → longdouble → ball arithmetic at
+    ``digits(rtol) + 3`` digits, each taken only when the previous tier's estimate exceeds
+    ``rtol``.
+
+    Parameters
+    ----------
+    params : TrackParams
+    alpha : real number ≥ 0
+        Read as its exact binary value when a float (like the float mode).
+    q : real or complex number
+    xi : real
+    rtol : float
+        Accepted relative error of K, ∂K/∂q and ∂K/∂α.
+    seeds : array of complex, optional
+        Approximate poles (e.g. ``previous.poles``): Newton from them instead of companion
+        eigenvalues; if the seeded set fails its checks the eigenvalues are computed anyway.
+    min_tier : {1, 2, 3}
+        Skip the cheaper tiers (3: go straight to ball arithmetic).
+
+    Returns
+    -------
+    FlexibilityPoint
+
+    Examples
+    --------
+    >>> import trackstab_exact as ts
+    >>> P = ts.TrackParams.preset("case4").with_damping("1e-6")
+    >>> v = ts.flexibility_point(P, 0.4517, 0.05)
+    >>> v.tier, v.rel_error < 1e-10
+    (1, True)
+    >>> abs(v.K - ts.flexibility(P, 0.4517, 0.05)) < 1e-9 * abs(v.K)
+    True
+    """
+    _check_params(params)
+    rtol = float(rtol)
+    if not (0 < rtol < 1):
+        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
+    if min_tier not in (1, 2, 3):
+        raise ValueError(f"min_tier must be 1, 2 or 3, got {min_tier!r}")
+    af = float(_exact_real(alpha, "alpha", nonnegative=True, binary_float=True))
+    xif = float(_exact_real(xi, "xi", binary_float=True))
+    qc = complex(q) if isinstance(q, (int, float, complex, np.number)) else complex(_exact_complex(q, "q"))
+    if not (math.isfinite(af) and math.isfinite(qc.real) and math.isfinite(qc.imag)):
+        raise ValueError("alpha and q must be finite")
+    model = _model(params)
+    close_up = xif >= 0
+    sgn = (2j * np.pi) if close_up else (-2j * np.pi)
+    idx = np.zeros(1, dtype=int)
+    q_arr, a_arr = np.array([qc]), np.array([af])
+    R = None
+    if min_tier <= 2:
+        R0 = None if seeds is None else np.asarray(seeds, dtype=complex)[None, :]
+        tries = ((R0, complex),) if R0 is None else ((R0, complex), (None, complex))
+        for seed, dt in tries:
+            if seed is not None and seed.shape[1] != len(model.tables["d3"]) - 1:
+                continue
+            S, rel, _m, _c, ex, R = _group_eval(model, idx, None, q_arr, a_arr, xif, close_up,
+                                                True, True, False, dtype=dt, R0=seed, rtol=rtol)
+            if min_tier == 1 and rel[0] <= rtol:
+                return FlexibilityPoint(complex(sgn * S[0]), complex(sgn * ex[0][0]),
+                                        complex(sgn * ex[1][0]), float(rel[0]), 1, R[0])
+        if _HAVE_LD and R is not None and np.isfinite(R).all():
+            FLEXIBILITY_STATS.longdouble_points += 1
+            S, rel, _m, _c, ex, _R2 = _group_eval(model, idx, None, q_arr, a_arr, xif, close_up,
+                                                  True, True, False, dtype=np.clongdouble, R0=R,
+                                                  rtol=rtol)
+            if rel[0] <= rtol:
+                return FlexibilityPoint(complex(sgn * S[0]), complex(sgn * ex[0][0]),
+                                        complex(sgn * ex[1][0]), float(rel[0]), 2, R[0])
+    digits = _digits_for(rtol)
+    qg = GaussianRational(Fraction(qc.real), Fraction(qc.imag))
+    K, Kq, Ka = _flexibility_precision(model, Fraction(af), qg, Fraction(xif), digits, "both",
+                                       False, int(maxprec))
+    poles = R[0] if R is not None else None
+    return FlexibilityPoint(complex(K.mid()), complex(Kq.mid()), complex(Ka.mid()),
+                            10.0 ** -digits, 3, poles)
+
+
 # ----------------------------------------------------------------------------- public API
 def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiation=False,
                 progress=False, rtol=1e-10, return_info=False, maxprec=DEFAULT_MAXPREC):
@@ -1441,7 +1748,7 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
     rtol = float(rtol)
     if not (0 < rtol < 1):
         raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
-    fallback_digits = max(4, int(math.ceil(-math.log10(rtol))) + 3)
+    fallback_digits = _digits_for(rtol)
     scalar_out = np.ndim(alpha) == 0 and np.ndim(q) == 0
     try:
         A = np.asarray(alpha, dtype=float)

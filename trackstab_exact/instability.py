@@ -89,7 +89,8 @@ import numpy as np
 
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import real_arg, real_range, to_fraction
-from trackstab_exact.flexibility import flexibility
+from trackstab_exact.flexibility import flexibility, flexibility_point
+from trackstab_exact.level_crossing import CrossingNotCertified, certify_level_crossing, level_newton_float
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
 
@@ -99,6 +100,7 @@ __all__ = [
     "instability_points",
     "InstabilityBranch",
     "InstabilityLines",
+    "UnresolvedPiece",
     "instability_lines",
     "OnStabilityBoundary",
     "stability",
@@ -107,6 +109,7 @@ __all__ = [
     "UnstableInterval",
     "UnstableIntervals",
     "unstable_intervals",
+    "IncompleteResultError",
     "Classification",
     "classify",
     "branch_points",
@@ -116,7 +119,17 @@ __all__ = [
 GRID_FACTOR = 0.15
 #: float-mode error level accepted while scanning (points above it go to ball arithmetic)
 SCAN_RTOL = 1e-6
+#: error bound of K accepted while tracing (the corrector's tolerances follow the actual bound);
+#: slice crossings are re-solved at MATCH_RTOL
+TRACE_RTOL = 1e-6
+MATCH_RTOL = 1e-10
+#: (rtol, min_tier) of K when a trace stalls: float tiers to a tighter bound, then balls only
+_ESCALATION = ((TRACE_RTOL, 1), (1e-10, 1), (1e-13, 3))
 _HERMITE_EPS = 4e-3
+#: damping ratios ηp, ηb, ηf supported by the instability analysis (bounded time; refused outside)
+DAMPING_RANGE = (Fraction(1, 10 ** 12), Fraction(1))
+#: largest velocity ratio α supported by the instability analysis
+ALPHA_MAX = 20
 
 
 # ============================================================================ helpers
@@ -128,12 +141,28 @@ def _check_params(params) -> TrackParams:
             "params must be damped (eta_p, eta_b, eta_f > 0): K(0, q) has poles on the real p-axis "
             f"otherwise; got damping {tuple(str(d) for d in params.damping)} — use "
             "params.with_damping(eta)")
+    lo, hi = DAMPING_RANGE
+    for name, d in (("eta_p", params.eta_p), ("eta_b", params.eta_b), ("eta_f", params.eta_f)):
+        if not lo <= d <= hi:
+            raise ValueError(
+                f"{name} = {float(d):.3g} is outside the supported damping range [{float(lo):g}, "
+                f"{float(hi):g}] of the instability analysis (below it the singular structure of K "
+                "is finer than the bounded-time search resolves) — use params.with_damping(eta)")
     return params
 
 
 def _check_alpha(alpha, name="alpha") -> Fraction:
     a = real_arg(alpha, name, positive=True)
+    if a > ALPHA_MAX:
+        raise ValueError(f"{name} = {float(a):g} is above the supported α ≤ {ALPHA_MAX} of the "
+                         "instability analysis")
     return a
+
+
+def _check_alpha_range(lo, hi):
+    if hi > ALPHA_MAX:
+        raise ValueError(f"alpha_range ends at {float(hi):g}, above the supported α ≤ {ALPHA_MAX} of "
+                         "the instability analysis")
 
 
 def _fmpq(f: Fraction):
@@ -294,80 +323,6 @@ def _dense_table(params, fun):
     for k, eq, ea, v in entries:
         T[k, eq, ea] += v
     return T
-
-
-class _FastK:
-    """Low-overhead float K(0, q), ∂K/∂q, ∂K/∂α at ONE point (Eq. 37 by residues), for the
-    continuation, which needs thousands of sequential single-point values (the vectorized
-    :func:`flexibility` float path costs ~3 ms per new α there).  Points where the residue sum
-    is not clearly decided (a pole within 1e-7 of the real axis, near-coincident poles, a
-    vanishing leading coefficient) return None and the caller falls back to
-    :func:`flexibility`.  Every traced branch is matched against slice scans done with
-    :func:`flexibility` at each slice it crosses."""
-
-    def __init__(self, params):
-        self.T3 = _d3_table(params)
-        self.T2 = _d2_table(params)
-        self.n3q, self.n3a = self.T3.shape[1:]
-        self.n2q, self.n2a = self.T2.shape[1:]
-        m = max(self.n3q, self.n3a, self.n2q, self.n2a)
-        self._iq = np.arange(m, dtype=float)
-        self._ia = np.arange(m, dtype=float)
-
-    def _coef(self, T, nq, na, q, a):
-        Vq = q ** self._iq[:nq]
-        Va = a ** self._ia[:na]
-        dVq = self._iq[:nq] * np.concatenate([[0.0], Vq[:-1]])
-        dVa = self._ia[:na] * np.concatenate([[0.0], Va[:-1]])
-        TV = T @ Va
-        return TV @ Vq, TV @ dVq, (T @ dVa) @ Vq
-
-    def __call__(self, af, q):
-        c3, c3q, c3a = self._coef(self.T3, self.n3q, self.n3a, q, af)
-        c2, c2q, c2a = self._coef(self.T2, self.n2q, self.n2a, q, af)
-        n = c3.size - 1
-        lead = c3[n]
-        if abs(lead) <= 1e-10 * np.max(np.abs(c3)):
-            return None
-        C = np.zeros((n, n), dtype=complex)
-        C[0, :] = -c3[n - 1::-1] / lead
-        C[np.arange(1, n), np.arange(n - 1)] = 1.0
-        r = np.linalg.eigvals(C)
-        k = np.arange(n + 1)
-        # columns: d3, d3', d3'', |d3|-scale, d2, d2', ∂q d3, ∂q d3', ∂q d2, ∂α d3, ∂α d3', ∂α d2
-        M = np.zeros((n + 1, 12), dtype=complex)
-        M[:, 0] = c3
-        M[:-1, 1] = c3[1:] * k[1:]
-        M[:-2, 2] = c3[2:] * k[2:] * k[1:-1]
-        M[:c2.size, 4] = c2
-        M[:c2.size - 1, 5] = c2[1:] * np.arange(1, c2.size)
-        for col, (cd3, cd2) in ((6, (c3q, c2q)), (9, (c3a, c2a))):
-            M[:, col] = cd3
-            M[:-1, col + 1] = cd3[1:] * k[1:]
-            M[:cd2.size, col + 2] = cd2
-        V = r[:, None] ** k[None, :]
-        Y = V @ M
-        r = r - Y[:, 0] / Y[:, 1]  # one Newton polish
-        V = r[:, None] ** k[None, :]
-        Y = V @ M
-        D1 = Y[:, 1]
-        scale = np.abs(V) @ np.abs(c3)
-        err = 1e-14 * scale / np.abs(D1)
-        if np.any(np.abs(r.imag) <= 8 * err):
-            return None
-        sep = np.abs(r[:, None] - r[None, :]) + np.eye(n) * 1e300
-        if np.any(sep.min(axis=1) <= 1e4 * err):
-            return None
-        up = r.imag > 0
-        Yu, D1u = Y[up], D1[up]
-        N0, N1, D2 = Yu[:, 4], Yu[:, 5], Yu[:, 2]
-        K = 2j * np.pi * np.sum(N0 / D1u)
-        out = [K]
-        for col in (6, 9):
-            dp = -Yu[:, col] / D1u
-            dres = (Yu[:, col + 2] + N1 * dp) / D1u - N0 * (Yu[:, col + 1] + D2 * dp) / D1u ** 2
-            out.append(2j * np.pi * np.sum(dres))
-        return complex(out[0]), complex(out[1]), complex(out[2])
 
 
 def _table_eval(T, q, a):
@@ -596,31 +551,6 @@ def _evaluate(params, alpha_f, q, rtol=SCAN_RTOL):
     return _Samples(np.atleast_1d(q), K, Kq, rel)
 
 
-@functools.lru_cache(maxsize=16)
-def _fast_k(params):
-    return _FastK(params)
-
-
-def _evaluate_fast(params, fast, alpha_f, q, rtol=SCAN_RTOL):
-    """As :func:`_evaluate` for a few points: the low-overhead path, flexibility() where it
-    declines (points it cannot decide)."""
-    q = np.atleast_1d(np.asarray(q, dtype=float))
-    K = np.zeros(q.size, complex)
-    Kq = np.zeros(q.size, complex)
-    slow = []
-    for i, qi in enumerate(q):
-        r = fast(alpha_f, float(qi)) if qi > 0 else None
-        if r is None:
-            slow.append(i)
-        else:
-            K[i], Kq[i] = r[0], r[1]
-    rel = np.full(q.size, 1e-11)
-    if slow:
-        s = _evaluate(params, alpha_f, q[slow], rtol)
-        K[slow], Kq[slow], rel[slow] = s.K, s.Kq, s.rel
-    return _Samples(q, K, Kq, rel)
-
-
 def _sign_certain(params, alpha: Fraction, q: float, what="K") -> int:
     """Sign of Im K(0, q) (what="K") or of Im ∂K/∂q (what="Kq", used at q = 0) in ball arithmetic."""
     for digits in (12, 25, 50, 100):
@@ -785,12 +715,11 @@ def _refine_roots(params, af, scan: _Scan, rtol=SCAN_RTOL, iters=80):
         x = np.where(exact, lo, lo - ga * (hi - lo) / (gb - ga))
     x = np.where(np.isfinite(x) & (x > lo) & (x < hi), x, 0.5 * (lo + hi))
     act = ~exact
-    fast = _fast_k(params)
     for _ in range(iters):
         ia = np.nonzero(act)[0]
         if ia.size == 0:
             break
-        t = _evaluate_fast(params, fast, af, x[ia], rtol)
+        t = _evaluate(params, af, x[ia], rtol)
         g, gp = t.g, t.gp
         sgn = np.sign(g)
         # update brackets
@@ -1190,6 +1119,7 @@ class _Sample:
     eta_M: float
     sign: int
     K: complex
+    bracket: tuple = None  # a window-edge point: the traced samples (inside, outside) around it
 
 
 def _ref_at(ref, af):
@@ -1208,34 +1138,40 @@ class _Tracer:
     H_MIN = 1e-12
     MAX_STEPS = 3000
 
-    def __init__(self, params, alpha_lo, alpha_hi, eta_cap, rtol=SCAN_RTOL):
+    def __init__(self, params, alpha_lo, alpha_hi, eta_cap, rtol=None):
         self.params = params
         self.lo, self.hi = float(alpha_lo), float(alpha_hi)
         self.eta_cap = float(eta_cap)
-        self.rtol = rtol
+        self.rtol = TRACE_RTOL if rtol is None else rtol
+        self.min_tier = 1
         self.track = _BPTrack(params)
-        self.fast = _FastK(params)
         self.n_eval = 0
-        self.n_slow = 0
+        self.tiers = [0, 0, 0, 0]
         self.rejects = {}
+        self.last_err = 0.0
+        self._seeds = None
+        self.level = 0
+        self.escalations = [0] * len(_ESCALATION)
 
     def _reject(self, why):
         self.rejects[why] = self.rejects.get(why, 0) + 1
 
     # ---------------------------------------------------------------- evaluation
-    def K3(self, af, q):
+    def K3(self, af, q, rtol=None):
+        """K, ∂K/∂q, ∂K/∂α at (α, q) from :func:`flexibility_point` (seeded with the poles of the
+        previous evaluation); the relative error bound is kept in ``last_err``."""
         self.n_eval += 1
-        r = self.fast(af, q)
-        if r is not None:
-            return r
-        self.n_slow += 1
-        K, Kq, Ka = flexibility(self.params, np.array([af]), np.array([q]), derivative="both",
-                                rtol=self.rtol)
-        return complex(K[0]), complex(Kq[0]), complex(Ka[0])
+        v = flexibility_point(self.params, af, q, rtol=min(rtol or 1.0, self.rtol), seeds=self._seeds,
+                              min_tier=self.min_tier)
+        self._seeds = v.poles
+        self.tiers[v.tier] += 1
+        self.last_err = v.rel_error
+        return v.K, v.Kq, v.Ka
 
-    def ev(self, A, v, ref):
+    def ev(self, A, v, ref, rtol=None):
         """Values at (A, v).  Inside a step the reference branch point moves on the quadratic
-        model of :func:`_ref_at`, so the map (A, v) → q is smooth and exactly known."""
+        model of :func:`_ref_at`, so the map (A, v) → q is smooth and exactly known.  ``tol`` is
+        the noise level of G = Im K/|K| (from the error bound of K at ``rtol``)."""
         af = A * _S_ALPHA
         qb, dqb = _ref_at(ref, af)
         w = abs(qb.imag)
@@ -1244,7 +1180,7 @@ class _Tracer:
         q = qb.real + w * math.sinh(v)
         if not (q > 0 and math.isfinite(q)):
             return None
-        K, Kq, Ka = self.K3(af, q)
+        K, Kq, Ka = self.K3(af, q, rtol)
         g = K.imag / q
         gq = (q * Kq.imag - K.imag) / (q * q)
         ga = Ka.imag / q
@@ -1257,7 +1193,12 @@ class _Tracer:
         G = g / scale
         GA = (ga * _S_ALPHA + gq * dq_dA) / scale
         Gv = gq * dq_dv / scale
-        return dict(A=A, v=v, af=af, q=q, K=K, Kq=Kq, Ka=Ka, G=G, GA=GA, Gv=Gv, ref=ref)
+        # noise level of G: the error bound of K, plus what the float coordinates can resolve
+        # (next to the cores of crossings at damping 1e-10, K changes by ~1e-6 per ulp of α)
+        floor = (abs(Gv) * max(math.ulp(v), math.ulp(q) / dq_dv)
+                 + abs(GA) * max(math.ulp(A), math.ulp(af) / _S_ALPHA))
+        tol = max(1e-10, 4 * self.last_err) + 2 * floor
+        return dict(A=A, v=v, af=af, q=q, K=K, Kq=Kq, Ka=Ka, G=G, GA=GA, Gv=Gv, ref=ref, tol=tol)
 
     @staticmethod
     def coords(q, ref, af=None):
@@ -1290,23 +1231,24 @@ class _Tracer:
         return _Sample(e["af"], e["q"], eta, int(np.sign(e["Kq"].imag)), K)
 
     # ---------------------------------------------------------------- pieces
-    def correct_fixed_alpha(self, A, v0, ref, iters=14):
-        """Newton in v at fixed A (used at seeds, slice crossings and window edges)."""
+    def correct_fixed_alpha(self, A, v0, ref, iters=14, rtol=None):
+        """Newton in v at fixed A (used at seeds, slice crossings and window edges); converged
+        when the step is below 1e-11 or stagnates at the noise level of G."""
         v = v0
         d_prev = math.inf
         for _ in range(iters):
-            e = self.ev(A, v, ref)
+            e = self.ev(A, v, ref, rtol)
             if e is None or e["Gv"] == 0:
                 return None
             dv = -e["G"] / e["Gv"]
             if not math.isfinite(dv):
                 return None
-            if abs(e["G"]) < 1e-9 and abs(dv) > 0.5 * d_prev:
+            if abs(e["G"]) < e["tol"] and abs(dv) > 0.5 * d_prev:
                 return e
             v += dv
             if abs(dv) < 1e-11 * max(1.0, abs(v)):
-                e = self.ev(A, v, ref)
-                return e if (e is not None and abs(e["G"]) < 1e-8) else None
+                e = self.ev(A, v, ref, rtol)
+                return e if (e is not None and abs(e["G"]) < 10 * e["tol"]) else None
             d_prev = abs(dv)
         return None
 
@@ -1329,7 +1271,7 @@ class _Tracer:
             if not math.isfinite(d) or abs(d) * (1.0 if fix_A else lam) > 2.0:
                 return None, it
             small = abs(d) < 1e-10 * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
-            stagnant = abs(e["G"]) < 1e-9 and abs(d) > 0.5 * d_prev
+            stagnant = abs(e["G"]) < e["tol"] and abs(d) > 0.5 * d_prev
             if stagnant:
                 return e, it
             if fix_A:
@@ -1338,7 +1280,7 @@ class _Tracer:
                 A += d
             if small:
                 e = self.ev(A, v, ref)
-                if e is None or not abs(e["G"]) < 1e-8:
+                if e is None or not abs(e["G"]) < 10 * e["tol"]:
                     return None, it
                 return e, it
             d_prev = abs(d)
@@ -1387,6 +1329,8 @@ class _Tracer:
             if h1 == h0:
                 break
             a2 = a1 - h1 * (a1 - a0) / (h1 - h0)
+            if not (a2 > 0 and abs(a2 - af) < 0.05):
+                return None
             a0, h0, a1 = a1, h1, a2
             h1 = h(a1)
             if abs(a1 - a0) < 1e-14 * abs(a1):
@@ -1397,7 +1341,7 @@ class _Tracer:
         """(α0, q0) with K(0, q0; α0) = 0 near (af, q) (a branch through a zero of K, ηM → ±∞)."""
         a = af
         for _ in range(40):
-            if not q > 0:
+            if not (q > 0 and a > 0):
                 return None
             K, Kq, Ka = self.K3(a, q)
             det = Ka.real * Kq.imag - Kq.real * Ka.imag
@@ -1447,7 +1391,16 @@ class _Tracer:
             d = abs(e["q"] - self.track.q[k])
             if d > 0:
                 lam = max(lam, _S_ALPHA * abs(self.track.dq[k] - dqb) / d)
-        return min(lam, 1e9)
+        return min(lam, 1e14)
+
+    def _set_level(self, level) -> bool:
+        """Accuracy level of K for the trace (index into :data:`_ESCALATION`); False if none."""
+        if level >= len(_ESCALATION):
+            return False
+        self.level = level
+        self.rtol, self.min_tier = _ESCALATION[level]
+        self.escalations[level] += 1
+        return True
 
     # ---------------------------------------------------------------- the trace
     def run(self, seed_alpha, seed_q, direction, slices, on_cross):
@@ -1455,8 +1408,13 @@ class _Tracer:
         increasing α, or increasing v at a vertical tangent).  ``on_cross(j, sample, n)`` is
         called at every crossing of slice j (n: samples so far); it returns True when the crossing
         is the seed itself (closed), "join" when it is a point owned by another branch.
-        Returns (samples, end, end_alpha)."""
+        Returns (samples, end, end_alpha).
+
+        Where the corrector fails at the smallest step (twice, from fresh restarts) the accuracy
+        of K is raised (:data:`_ESCALATION`: tighter error bounds, then ball arithmetic only)
+        before the trace is given up as "stalled"."""
         self.track = _BPTrack(self.params)
+        self._set_level(0)
         A0 = seed_alpha / _S_ALPHA
         ref = self.make_ref(seed_alpha, seed_q)
         e = self.correct_fixed_alpha(A0, self.coords(seed_q, ref), ref)
@@ -1489,7 +1447,7 @@ class _Tracer:
                         em = self.ev(0.5 * (e["A"] + en["A"]), 0.5 * (e["v"] + en["v"]), e["ref"])
                         chord = math.hypot(lam * (en["A"] - e["A"]), en["v"] - e["v"])
                         grad = math.hypot(e["GA"] / lam, e["Gv"])
-                        if em is None or abs(em["G"]) > 0.05 * grad * chord + 1e-9:
+                        if em is None or abs(em["G"]) > 0.05 * grad * chord + em["tol"]:
                             self._reject("jump")
                             tn = None
                 else:
@@ -1500,7 +1458,9 @@ class _Tracer:
                 h *= 0.3
                 if h < self.H_MIN:
                     if restarts >= 2:
-                        return samples, "stalled", e["af"]
+                        if not self._set_level(self.level + 1):
+                            return samples, "stalled", e["af"]
+                        restarts = 0
                     # restart from the last point: fresh reference, metric and tangent
                     restarts += 1
                     self.track = _BPTrack(self.params)
@@ -1532,7 +1492,7 @@ class _Tracer:
                     continue
                 fr = (aj - a_old) / (a_new - a_old)
                 v_lin = e["v"] + fr * (en["v"] - e["v"])
-                ec = self.correct_fixed_alpha(aj / _S_ALPHA, v_lin, e["ref"])
+                ec = self.correct_fixed_alpha(aj / _S_ALPHA, v_lin, e["ref"], rtol=MATCH_RTOL)
                 if ec is None:
                     # interpolated point (matched with a looser tolerance)
                     q_lin = e["q"] + fr * (en["q"] - e["q"])
@@ -1549,7 +1509,8 @@ class _Tracer:
             if a_new < self.lo or a_new > self.hi:
                 ab = self.lo if a_new < self.lo else self.hi
                 fr = (ab - a_old) / (a_new - a_old)
-                eb = self.correct_fixed_alpha(ab / _S_ALPHA, e["v"] + fr * (en["v"] - e["v"]), e["ref"])
+                eb = self.correct_fixed_alpha(ab / _S_ALPHA, e["v"] + fr * (en["v"] - e["v"]), e["ref"],
+                                              rtol=MATCH_RTOL)
                 if eb is not None:
                     samples.append(self.sample(eb))
                 return samples, ("alpha_min" if ab == self.lo else "alpha_max"), ab
@@ -1569,7 +1530,8 @@ class _Tracer:
                 s_old = samples[-400]
                 if (abs(sn.alpha - s_old.alpha) < 1e-9 * sn.alpha
                         and abs(math.log(sn.q / s_old.q)) < 1e-7):
-                    return samples, "stalled", e["af"]
+                    if not self._set_level(self.level + 1):
+                        return samples, "stalled", e["af"]
             grow = 2.0 if its <= 2 else (1.5 if its == 3 else (1.0 if its == 4 else 0.6))
             h = min(self.H_MAX, h * grow)
             # ---------------- metric: A is scaled by λ ≈ |G_A/G_v| (slowly decreasing), so that
@@ -1614,6 +1576,7 @@ class _SliceData:
     n_samples: int
     bp_q: tuple = ()   # singular branch points near the positive real axis
     bp_dq: tuple = ()  # their dq_b/dα
+    bp_p: tuple = ()   # the double root p_b of each
 
 
 def _slice_job(args) -> _SliceData:
@@ -1634,13 +1597,14 @@ def _slice_job(args) -> _SliceData:
     qs, ps = np.array(qs, dtype=complex), np.array(ps, dtype=complex)
     sel = (np.array(sing, bool) & np.isfinite(ps) & (qs.real > 0) & (np.abs(qs.imag) < 0.1 * qs.real)
            & (np.abs(qs.imag) > 1e-13 * np.abs(qs)))
-    bq, bdq = qs[:0], qs[:0]
+    bq, bdq, bp = qs[:0], qs[:0], qs[:0]
     if sel.any():
-        _p, bq, _ok, bdq = _bp_newton_table(_d3_table(params), float(alpha), ps[sel], qs[sel])
+        bp, bq, _ok, bdq = _bp_newton_table(_d3_table(params), float(alpha), ps[sel], qs[sel])
     return _SliceData(alpha, tuple(p.q for p in pts), tuple(p.eta_M for p in pts),
                       tuple(p.sign for p in pts), tuple(p.dq_dalpha for p in pts),
                       tuple(p.deta_M_dalpha for p in pts), rho, tuple(near), len(scan.samples.q),
-                      tuple(complex(z) for z in bq), tuple(complex(z) for z in bdq))
+                      tuple(complex(z) for z in bq), tuple(complex(z) for z in bdq),
+                      tuple(complex(z) for z in bp))
 
 
 def _run_jobs(fn, items, executor, progress, desc):
@@ -1709,6 +1673,7 @@ class InstabilityBranch:
     closed: bool
     ends: tuple
     end_alpha: tuple
+    end_brackets: tuple = field(default=(None, None), repr=False, compare=False)
 
     @property
     def alpha_min(self) -> float:
@@ -1726,13 +1691,31 @@ class InstabilityBranch:
         return len(self.alpha)
 
 
+_UNRESOLVED_ENDS = ("stalled", "max_steps")
+
+
+@dataclass(frozen=True)
+class UnresolvedPiece:
+    """Where a traced branch could not be continued (even with ball arithmetic): the branch is
+    not known beyond this point.  ``reason``: "stalled" (the corrector fails at the smallest
+    step) or "max_steps" (the step budget of one trace was used up)."""
+
+    alpha: float
+    q: float
+    eta_M: float
+    reason: str
+
+
 @dataclass(frozen=True)
 class InstabilityLines(TableMixin):
     """Result of :func:`instability_lines`: the branches in the α–ηM window.
 
     ``slices`` are the α of the complete scans that seeded and checked the continuation;
     ``unmatched`` counts slice crossings of a traced branch that matched no scanned point and
-    scanned points (inside the window) that no branch passed (both 0 for a consistent result).
+    scanned points (inside the window) that no branch passed (both 0 for a consistent result);
+    ``unresolved`` lists the ends where a trace stalled (:class:`UnresolvedPiece`); the result is
+    ``complete`` only when both are empty.  ``evaluation_tiers`` counts the single-point values
+    of K the tracer used per tier (float64, longdouble, ball arithmetic).
     """
 
     params: TrackParams
@@ -1743,6 +1726,13 @@ class InstabilityLines(TableMixin):
     unmatched: int = 0
     n_evaluations: int = 0
     digits: int | None = None
+    unresolved: tuple = ()
+    evaluation_tiers: tuple = ()
+
+    @property
+    def complete(self) -> bool:
+        """True when every trace resolved its curve and every slice point was matched."""
+        return not self.unresolved and self.unmatched == 0
 
     table_title = "instability branches"
 
@@ -1845,14 +1835,17 @@ def _level_point(s0, s1, level):
     lv = math.log(level)
     fr = (lv - l0) / (l1 - l0) if l1 != l0 else 0.0
     fr = min(max(fr, 0.0), 1.0)
+    inside, outside = (s0, s1) if s0.eta_M <= level else (s1, s0)
     return _Sample(s0.alpha + fr * (s1.alpha - s0.alpha), s0.q + fr * (s1.q - s0.q), level,
-                   s0.sign if fr < 0.5 else s1.sign, s0.K)
+                   s0.sign if fr < 0.5 else s1.sign, s0.K, (inside, outside))
 
 
 def _branch(run, closed, ends, end_alpha):
+    brackets = tuple(None if s.bracket is None else tuple((b.alpha, b.q) for b in s.bracket)
+                     for s in (run[0], run[-1]))
     return InstabilityBranch(np.array([s.alpha for s in run]), np.array([s.q for s in run]),
                              np.array([s.eta_M for s in run]), np.array([s.sign for s in run], dtype=int),
-                             closed, tuple(ends), tuple(float(a) for a in end_alpha))
+                             closed, tuple(ends), tuple(float(a) for a in end_alpha), brackets)
 
 
 def _slice_alphas(lo: Fraction, hi: Fraction, step: Fraction):
@@ -1889,54 +1882,106 @@ def _near_miss_alphas(data, lo, hi):
     return res
 
 
-def _special_alphas(data, lo, hi):
-    """α where two singular frequencies cross or merge, or one reaches q = 0 (a CV), predicted
-    to first order from the branch points of each slice: K's structure is most intricate there
-    (closed branches attach to such crossings)."""
+@dataclass(frozen=True)
+class _Special:
+    """An α where two singular frequencies cross (or one reaches q = 0, a CV), refined by
+    Newton on the tracked branch points; ``width`` is the α-scale of its core at this damping
+    (|Im q_b| over the relative speed of the branch points), where K's structure is finest."""
+
+    alpha: float
+    q: float
+    width: float
+
+
+def _special_candidates(data, lo, hi):
+    """First-order predictions (α, p_i, q_i, p_k, q_k) of the crossings from each slice's branch
+    points (k = None: q_i reaching q = 0)."""
     out = []
     al = [float(d.alpha) for d in data]
     for j, d in enumerate(data):
         a = al[j]
         gap_l = a - al[j - 1] if j > 0 else 0.0
         gap_r = al[j + 1] - a if j + 1 < len(al) else 0.0
-        qs = [z.real for z in d.bp_q]
-        dqs = [z.real for z in d.bp_dq]
-        cands = []
+        qs, dqs = list(d.bp_q), list(d.bp_dq)
+        ps = list(d.bp_p) if d.bp_p else [complex(np.nan)] * len(qs)
         for i in range(len(qs)):
-            if dqs[i] != 0:
-                cands.append(a - qs[i] / dqs[i])
+            pairs = [(None, -qs[i].real / dqs[i].real if dqs[i].real != 0 else math.inf)]
             for k in range(i + 1, len(qs)):
-                dd = dqs[i] - dqs[k]
-                if dd != 0:
-                    cands.append(a - (qs[i] - qs[k]) / dd)
-        for c in cands:
-            if (a - 0.5 * gap_l) <= c <= (a + 0.5 * gap_r) and float(lo) < c < float(hi):
-                out.append(c)
-    out.sort()
-    res = []
-    for c in out:
-        if not res or abs(c - res[-1]) > 1e-7:
-            res.append(c)
-    return res
-
-
-def _offset_alphas(centres, step, lo, hi, have):
-    """Slices at geometric offsets step·4^(−k), k = 1..5, on both sides of each centre."""
-    res = []
-    hv = sorted(float(a) for a in have)
-    for c in centres:
-        for k in range(1, 6):
-            for s in (-1, 1):
-                a = c + s * float(step) * 4.0 ** (-k)
-                if float(lo) < a < float(hi):
-                    res.append(Fraction(a).limit_denominator(10 ** 12))
-    out = []
-    for a in sorted(set(res)):
-        i = np.searchsorted(hv, float(a))
-        if any(abs(float(a) - hv[m]) < 1e-9 for m in (i - 1, i) if 0 <= m < len(hv)):
-            continue
-        out.append(a)
+                dd = (dqs[i] - dqs[k]).real
+                pairs.append((k, -(qs[i] - qs[k]).real / dd if dd != 0 else math.inf))
+            for k, da in pairs:
+                c = a + da
+                if (a - 0.5 * gap_l) <= c <= (a + 0.5 * gap_r) and float(lo) < c < float(hi):
+                    pk = (ps[k], qs[k] + dqs[k] * da) if k is not None else (None, None)
+                    out.append((c, ps[i], qs[i] + dqs[i] * da, pk[0], pk[1]))
     return out
+
+
+def _refine_special(T, c, p1, q1, p2, q2, iters=12):
+    """Newton in α on Re(q_b1(α) − q_b2(α)) = 0 (or Re q_b1(α) = 0 when p2 is None), the branch
+    points followed by Newton on d3 = ∂d3/∂p = 0; a :class:`_Special` or None."""
+    pair = p2 is not None
+    p = np.array([p1, p2] if pair else [p1], dtype=complex)
+    q = np.array([q1, q2] if pair else [q1], dtype=complex)
+    if not np.all(np.isfinite(p)):
+        return None
+    for _ in range(iters):
+        pn, qn, ok, dq = _bp_newton_table(T, c, p, q)
+        if not ok.all():
+            return None
+        h = (qn[0] - qn[1]).real if pair else qn[0].real
+        dh = (dq[0] - dq[1]).real if pair else dq[0].real
+        if dh == 0 or not math.isfinite(dh):
+            return None
+        im = float(np.max(np.abs(qn.imag)))
+        width = max(im / abs(dh), 1e-15 * c)
+        step = -h / dh
+        c_new = c + step
+        if not c_new > 0 or abs(step) > 0.05 * c:
+            return None
+        p, q = pn, qn + dq * step
+        c = c_new
+        if abs(step) <= 1e-3 * width:
+            return _Special(c, float(q[0].real), width)
+    return None
+
+
+def _special_points(params, data, lo, hi):
+    """α where two singular frequencies cross, or one reaches q = 0 (a CV), each refined to its
+    core (:func:`_refine_special`); near-duplicates merged."""
+    T = _d3_table(params)
+    found = []
+    for c, p1, q1, p2, q2 in _special_candidates(data, lo, hi):
+        sp = _refine_special(T, c, p1, q1, p2, q2)
+        if sp is not None and float(lo) < sp.alpha < float(hi):
+            found.append(sp)
+    found.sort(key=lambda s: s.alpha)
+    out = []
+    for sp in found:
+        if out and abs(sp.alpha - out[-1].alpha) <= 10 * max(sp.width, out[-1].width) + 1e-15:
+            continue
+        out.append(sp)
+    return out
+
+
+_LADDER_RATIO = 8.0
+
+
+def _ladder_alphas(specials, step, lo, hi, have):
+    """Slices at α_c ± w·8^k (k = 0, 1, …, up to the slice step) around every special point:
+    from the core of the crossing (w its width) out to the seeding slices, so that the
+    continuation meets a complete scan on every scale of the structure."""
+    res = []
+    for sp in specials:
+        off = sp.width
+        while off < float(step):
+            for sgn in (-1, 1):
+                a = sp.alpha + sgn * off
+                if float(lo) < a < float(hi):
+                    res.append(Fraction(a))
+            off *= _LADDER_RATIO
+    have = set(have)
+    return sorted(a for a in set(res) if a not in have)
 
 
 def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=None, progress=True,
@@ -1981,6 +2026,7 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
     """
     params = _check_params(params)
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    _check_alpha_range(lo, hi)
     emax = float(real_arg(eta_M_max, "eta_M_max", positive=True))
     step = real_arg(slice_step, "slice_step", positive=True)
     gf = float(grid_factor)
@@ -1991,8 +2037,8 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
     data = _run_jobs(_slice_job, [(params, a, gf) for a in alphas], executor, progress,
                      "instability slices")
     data.sort(key=lambda d: d.alpha)
-    special = _special_alphas(data, lo, hi)
-    extra = _offset_alphas(special, step, lo, hi, [d.alpha for d in data])
+    special = _special_points(params, data, lo, hi)
+    extra = _ladder_alphas(special, step, lo, hi, [d.alpha for d in data])
     data += _run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
                       "crossing slices")
     for _ in range(3):
@@ -2065,39 +2111,14 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
                 return False
             return on_cross
 
-        def trace_dir(sign, piece, seed=(j, k)):
-            """Trace in one direction; where the continuation stalls (inside the core of a
-            crossing of singular frequencies at very low damping, where float K is not accurate
-            enough), bridge to the point of the next slice the branch is heading for and go on."""
-            a0, q0 = float(d.alpha), d.q[k]
-            out = []
-            end, ae = "stalled", a0
-            short = 0
-            for _ in range(30):
-                S_, end, ae = tracer.run(a0, q0, sign, slices, matcher(piece))
-                out.extend(S_ if not out else S_[1:])
-                offset[piece] = len(out) - 1
-                if end != "stalled" or len(out) < 2:
-                    return out, end, ae
-                short = short + 1 if len(S_) < 5 else 0
-                if short >= 3:  # stalls again right after every bridge: give up here
-                    return out, "stalled", ae
-                nxt = _bridge_target(out, data, slices, tracer.lo, tracer.hi)
-                if nxt is None:
-                    return out, "stalled", ae
-                jj, kk = nxt
-                key = (jj, kk)
-                if key == seed:
-                    return out, ("closed" if piece == "f" else "stalled"), float(slices[jj])
-                if key in owner and owner[key][0] != cid:
-                    joined[piece] = owner[key]
-                    return out, "joined", float(slices[jj])
-                hits[piece].append((key, len(out)))
-                a0, q0 = float(slices[jj]), data[jj].q[kk]
-                sign = 1 if a0 > out[-1].alpha else -1
-                out.append(_Sample(a0, q0, data[jj].eta_M[kk], data[jj].sign[kk], 0j))
-                offset[piece] = len(out) - 1
-            return out, end, ae
+        def trace_dir(sign, piece):
+            """Trace in one direction.  A trace that stalls even with ball arithmetic ends
+            "stalled" there: the end is reported as an unresolved piece, never bridged."""
+            S_, end, ae = tracer.run(float(d.alpha), d.q[k], sign, slices, matcher(piece))
+            offset[piece] = len(S_) - 1
+            if not S_:
+                S_ = [_Sample(float(d.alpha), d.q[k], d.eta_M[k], d.sign[k], 0j)]
+            return S_, end, ae
 
         S_f, end_f, a_f = trace_dir(+1, "f")
         if end_f == "closed":
@@ -2156,46 +2177,19 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
     if bar:
         bar.close()
     branches = []
+    unresolved = []
     for S, ends, ea, closed in curves:
+        for end, s_end in ((ends[0], S[0]), (ends[1], S[-1])):
+            if end in _UNRESOLVED_ENDS:
+                unresolved.append(UnresolvedPiece(float(s_end.alpha), float(s_end.q),
+                                                  float(s_end.eta_M), end))
         if digits is not None:
             S = _polish_samples(params, S, int(digits))
         branches.extend(_clip_curve(S, ends, ea, closed, emax))
     branches.sort(key=lambda b: (b.alpha_min, b.eta_M_min))
     return InstabilityLines(params, (lo, hi), emax, tuple(branches), tuple(d.alpha for d in data),
-                            unmatched[0], tracer.n_eval, digits)
-
-
-def _bridge_target(S, data, slices, lo, hi):
-    """(slice, point) the stalled trace S is heading for: the next slice in its α-direction,
-    the point nearest to the secant extrapolation of the last samples (within 5 % in q and a
-    factor 3 in ηM), or None."""
-    s1 = S[-1]
-    s0 = next((s for s in reversed(S[:-1]) if s.alpha != s1.alpha), None)
-    if s0 is None:
-        return None
-    da = s1.alpha - s0.alpha
-    slope = (s1.q - s0.q) / da
-    if da > 0:
-        js = np.nonzero(slices > s1.alpha + 1e-12)[0]
-        if js.size == 0:
-            return None
-        j = int(js[0])
-    else:
-        js = np.nonzero(slices < s1.alpha - 1e-12)[0]
-        if js.size == 0:
-            return None
-        j = int(js[-1])
-    aj = float(slices[j])
-    if not lo <= aj <= hi:
-        return None
-    qp = s1.q + slope * (aj - s1.alpha)
-    best, bd = None, math.inf
-    for kk, qk in enumerate(data[j].q):
-        rel = abs(qk - qp) / max(qk, 1e-300)
-        e = data[j].eta_M[kk]
-        if rel < 0.05 and e > 0 and s1.eta_M > 0 and 1 / 3 < e / s1.eta_M < 3 and rel < bd:
-            best, bd = kk, rel
-    return None if best is None else (j, best)
+                            unmatched[0], tracer.n_eval, digits, tuple(unresolved),
+                            tuple(tracer.tiers[1:]))
 
 
 def _polish_samples(params, S, digits):
@@ -2210,72 +2204,28 @@ def _polish_samples(params, S, digits):
 
 
 # ============================================================================ critical velocity
-def _level_newton_float(fast, params, emax, a, q, iters=30):
-    """Float Newton on F(α, q) = π − 2ηM q² K(0, q; α) = 0 in the real unknowns (α, q)."""
-    for _ in range(iters):
-        r = fast(a, q)
-        if r is None:
-            K, Kq, Ka = flexibility(params, a, q, derivative="both")
-        else:
-            K, Kq, Ka = r
-        F = math.pi - 2 * emax * q * q * K
-        Fq = -2 * emax * (2 * q * K + q * q * Kq)
-        Fa = -2 * emax * q * q * Ka
-        det = Fa.real * Fq.imag - Fq.real * Fa.imag
-        if det == 0 or not math.isfinite(det):
-            return None
-        da = (-F.real * Fq.imag + Fq.real * F.imag) / det
-        dq = (-Fa.real * F.imag + Fa.imag * F.real) / det
-        a, q = a + da, q + dq
-        if not (a > 0 and q > 0):
-            return None
-        if abs(da) < 1e-15 * a and abs(dq) < 1e-15 * q:
-            break
-    return a, q
+class IncompleteResultError(RuntimeError):
+    """A result would rest on a piece the code could not resolve: a trace that stalled even in
+    ball arithmetic, a scanned point no branch passed, or counts that disagree.  ``partial`` is
+    the result as far as it goes (never to be read as complete)."""
 
-
-def _level_newton_precision(params, eta_M: Fraction, a0, q0, digits):
-    """Newton on π − 2ηM q² K(0, q; α) = 0 in (α, q) in ball arithmetic at digits + 15 digits.
-
-    Returns (α, q) as mpmath numbers and the size of the last correction (an error estimate).
-    """
-    from trackstab_exact.flexibility import working_precision
-
-    wd = digits + 15
-    a, q = Fraction(a0), Fraction(q0)
-    tol = Fraction(1, 10 ** (digits + 8))
-    last = None
-    with working_precision(_bits(wd)):
-        e2 = 2 * flint.arb(_fmpq(eta_M))
-        pi = flint.arb.pi()
-        for _ in range(60):
-            K, Kq, Ka = flexibility(params, a, q, digits=wd, derivative="both")
-            qa = flint.acb(flint.arb(_fmpq(q)))
-            F = pi - e2 * qa * qa * K
-            Fq = -e2 * (2 * qa * K + qa * qa * Kq)
-            Fa = -e2 * qa * qa * Ka
-            det = Fa.real * Fq.imag - Fq.real * Fa.imag
-            da = (-F.real * Fq.imag + Fq.real * F.imag) / det
-            dq = (-Fa.real * F.imag + Fa.imag * F.real) / det
-            an = _arb_to_fraction(flint.arb(_fmpq(a)) + da)
-            qn = _arb_to_fraction(flint.arb(_fmpq(q)) + dq)
-            last = max(abs(an - a) / abs(an), abs(qn - q) / abs(qn))
-            a, q = an, qn
-            if last <= tol:
-                break
-        with mpmath.workdps(wd):
-            am = mpmath.mpf(a.numerator) / a.denominator
-            qm = mpmath.mpf(q.numerator) / q.denominator
-    return am, qm, float(last)
+    def __init__(self, message, partial=None):
+        super().__init__(message)
+        self.partial = partial
 
 
 @dataclass(frozen=True)
 class UnstableInterval:
-    """An α-interval of instability at fixed ηM with ``N`` unstable mass-induced frequencies."""
+    """An α-interval of instability at fixed ηM with ``N`` unstable mass-induced frequencies.
+
+    ``lo_err`` / ``hi_err`` bound the error of each end (Krawczyk boxes of the level crossing;
+    0 at an end of the searched range, which is exact)."""
 
     alpha_lo: object
     alpha_hi: object
     N: int
+    lo_err: float = 0.0
+    hi_err: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -2283,7 +2233,10 @@ class UnstableIntervals(TableMixin):
     """Result of :func:`unstable_intervals`: every α-interval of instability in the range.
 
     ``intervals`` are maximal intervals of constant N > 0; ``checked`` is True when the count
-    inside every interval was confirmed by the argument principle (:func:`stability`).
+    inside every interval was confirmed by the argument principle (:func:`stability`) and every
+    jump of N equals the certified direction of its crossing (±2); ``complete`` is True when
+    the instability lines behind it have no unresolved piece (see ``unresolved``);
+    ``guarantee`` says what the ends and the counts rest on.
     """
 
     params: TrackParams
@@ -2293,6 +2246,9 @@ class UnstableIntervals(TableMixin):
     digits: int
     checked: bool
     lines: object = field(default=None, repr=False, compare=False)
+    complete: bool = True
+    unresolved: tuple = ()
+    guarantee: str = ""
 
     table_title = "unstable α-intervals"
 
@@ -2307,60 +2263,160 @@ class UnstableIntervals(TableMixin):
 
     def to_records(self):
         d = self.digits
-        return [{"alpha_lo": mpmath.nstr(iv.alpha_lo, d) if not isinstance(iv.alpha_lo, float) else iv.alpha_lo,
-                 "alpha_hi": mpmath.nstr(iv.alpha_hi, d) if not isinstance(iv.alpha_hi, float) else iv.alpha_hi,
-                 "N": iv.N} for iv in self.intervals]
+
+        def fmt(x):
+            return x if isinstance(x, float) else mpmath.nstr(x, d)
+
+        return [{"alpha_lo": fmt(iv.alpha_lo), "lo_err": iv.lo_err, "alpha_hi": fmt(iv.alpha_hi),
+                 "hi_err": iv.hi_err, "N": iv.N} for iv in self.intervals]
 
 
-def _events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=True):
-    """Level crossings ηM_k(α) = ηM on the traced branches → intervals of constant N."""
-    e = float(eta_M)
-    fast = _fast_k(params)
-    events = []
+@dataclass(frozen=True)
+class _Event:
+    """A crossing of the level ηM by a traced branch (float position, certified on demand)."""
+
+    alpha: float
+    q: float
+
+
+def _level_events(params, e: float, lo, hi, lines) -> list:
+    """The crossings of the level ηM (= the window top of ``lines``) by the traced branches:
+    at every clipped end "eta_M_max" the crossing is bracketed by two traced samples (inside and
+    outside the window) and solved along that chord (:func:`_level_on_chord`), then by Newton
+    in (α, q); duplicates merged."""
+    found = []
     for b in lines.branches:
-        for end, idx in ((b.ends[0], 0), (b.ends[1], -1)):
+        for k, (end, idx) in enumerate(((b.ends[0], 0), (b.ends[1], -1))):
             if end != "eta_M_max":
                 continue
-            r = _level_newton_float(fast, params, e, float(b.alpha[idx]), float(b.q[idx]))
-            if r is None or not (float(lo) < r[0] < float(hi)):
-                continue
-            events.append(r)
-    events.sort()
-    uniq = []
-    for a, q in events:
-        if not uniq or abs(a - uniq[-1][0]) > 1e-13 * a:
-            uniq.append((a, q))
-    cuts = [float(lo)] + [a for a, _ in uniq] + [float(hi)]
-    counts = []
-    ok = True
-    for i in range(len(cuts) - 1):
-        mid = 0.5 * (cuts[i] + cuts[i + 1])
+            start = (float(b.alpha[idx]), float(b.q[idx]))
+            if b.end_brackets[k] is not None:
+                start = _level_on_chord(params, e, *b.end_brackets[k]) or start
+            r = level_newton_float(params, e, *start)
+            if r is not None and float(lo) < r[0] < float(hi):
+                found.append(_Event(*r))
+    found.sort(key=lambda ev: ev.alpha)
+    out = []
+    for ev in found:
+        if any(abs(ev.alpha - o.alpha) <= 1e-13 * ev.alpha and abs(ev.q - o.q) <= 1e-9 * ev.q
+               for o in out[-3:]):
+            continue
+        out.append(ev)
+    return out
+
+
+def _level_on_chord(params, e: float, inside, outside, iters=40):
+    """The point of the branch where ηM = e between two traced samples (α, q) inside (ηM < e)
+    and outside the window: points t of the chord are moved onto Im K = 0 along its normal (in
+    coordinates scaled by the chord), and ηM − e is bracketed in t (Illinois regula falsi)."""
+    (a0, q0), (a1, q1) = inside, outside
+    da, dq = a1 - a0, q1 - q0
+    da = da if da != 0 else 1e-16 * a0
+    dq = dq if dq != 0 else 1e-16 * q0
+    seeds = [None]
+
+    def on_curve(t):
+        s = 0.0
+        for _ in range(30):
+            a, q = a0 + (t + s) * da, q0 + (t - s) * dq
+            if not (a > 0 and q > 0):
+                return None
+            v = flexibility_point(params, a, q, rtol=1e-8, seeds=seeds[0])
+            seeds[0] = v.poles
+            gs = v.Ka.imag * da - v.Kq.imag * dq  # d Im K / ds
+            if gs == 0 or not math.isfinite(gs):
+                return None
+            step = -v.K.imag / gs
+            s += step
+            # converged at the noise level of K or at the resolution of the float coordinates
+            if (abs(v.K.imag) <= 4 * v.rel_error * abs(v.K)
+                    or (abs(step * da) <= 4 * math.ulp(a) and abs(step * dq) <= 4 * math.ulp(q))):
+                return a, q, math.pi / (2 * q * q * v.K.real) - e
+        return None
+
+    lo_, hi_ = (0.0, on_curve(0.0)), (1.0, on_curve(1.0))
+    if lo_[1] is None or hi_[1] is None or not (lo_[1][2] < 0 < hi_[1][2] or hi_[1][2] < 0 < lo_[1][2]):
+        return None
+    side = 0
+    for _ in range(iters):
+        (t0, r0), (t1, r1) = lo_, hi_
+        f0, f1 = r0[2], r1[2]
+        t = t0 - f0 * (t1 - t0) / (f1 - f0)
+        r = on_curve(t)
+        if r is None:
+            return None
+        if abs(r[2]) <= 1e-13 * e or abs(t1 - t0) <= 1e-15:
+            return r[0], r[1]
+        if (r[2] < 0) == (f0 < 0):
+            lo_ = (t, r)
+            if side == -1:
+                hi_ = (t1, (r1[0], r1[1], r1[2] / 2))
+            side = -1
+        else:
+            hi_ = (t, r)
+            if side == 1:
+                lo_ = (t0, (r0[0], r0[1], r0[2] / 2))
+            side = 1
+    return r[0], r[1]
+
+
+def _interval_counts(params, e: float, cuts, lines, check: bool):
+    """N on each interval between consecutive cuts: the branch count, confirmed by the
+    argument principle at the midpoint (``check``); returns (counts, agreed)."""
+    counts, ok = [], True
+    for a0, a1 in zip(cuts[:-1], cuts[1:]):
+        mid = 0.5 * (a0 + a1)
         N = lines.unstable_count(mid, e)
-        if check and cuts[i + 1] - cuts[i] > 1e-12:
+        if check and a1 - a0 > 1e-15 * a1:
             try:
                 Na = _stability_argument(params, Fraction(mid), e)
+            except (OnStabilityBoundary, RuntimeError):  # pragma: no cover
+                ok = False
+            else:
                 if Na != N:
                     ok = False
                     N = Na
-            except (OnStabilityBoundary, RuntimeError):  # pragma: no cover
-                ok = False
         counts.append(N)
-    # exact event positions
-    exact = {}
+    return counts, ok
 
-    def pos(i):
+
+def _events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=True):
+    """Level crossings ηM_k(α) = ηM on the traced branches → intervals of constant N.
+
+    Every crossing that bounds an interval is certified (Krawczyk, :func:`certify_level_crossing`)
+    and its direction (±2) must equal the jump of N there.  Returns (intervals, agreed, events,
+    crossings)."""
+    e = float(eta_M)
+    events = _level_events(params, e, lo, hi, lines)
+    cuts = [float(lo)] + [ev.alpha for ev in events] + [float(hi)]
+    counts, ok = _interval_counts(params, e, cuts, lines, check)
+    crossings = {}
+
+    def crossing(i):  # the event between intervals i-1 and i
+        if i not in crossings:
+            ev = events[i - 1]
+            try:
+                crossings[i] = certify_level_crossing(params, eta_M, ev.alpha, ev.q, digits=digits or 15)
+            except CrossingNotCertified:
+                crossings[i] = None
+        return crossings[i]
+
+    def end(i):
         if i == 0:
-            return lo if isinstance(lo, Fraction) else Fraction(lo)
+            return Fraction(lo), 0.0
         if i == len(cuts) - 1:
-            return hi if isinstance(hi, Fraction) else Fraction(hi)
-        if i not in exact:
-            a, q = uniq[i - 1]
-            if digits is None:
-                exact[i] = a
-            else:
-                exact[i] = _level_newton_precision(params, eta_M, a, q, digits)[0]
-        return exact[i]
+            return Fraction(hi), 0.0
+        c = crossing(i)
+        if c is None:
+            return events[i - 1].alpha, math.inf
+        return (c.alpha if digits is not None else float(c.alpha)), c.alpha_err
 
+    for i in range(1, len(counts)):
+        jump = counts[i] - counts[i - 1]
+        if jump != 0 or counts[i] > 0 or counts[i - 1] > 0:
+            c = crossing(i)
+            if c is None or c.dN != jump:
+                ok = False
     intervals = []
     i = 0
     while i < len(counts):
@@ -2370,30 +2426,60 @@ def _events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=
         j = i
         while j + 1 < len(counts) and counts[j + 1] == counts[i]:
             j += 1
-        intervals.append(UnstableInterval(pos(i), pos(j + 1), int(counts[i])))
+        (a0, e0), (a1, e1) = end(i), end(j + 1)
+        intervals.append(UnstableInterval(a0, a1, int(counts[i]), e0, e1))
         i = j + 1
-    return intervals, ok, uniq
+    return intervals, ok, events, crossings
+
+
+_GUARANTEE_INTERVALS = (
+    "ends: Krawczyk boxes of π − 2ηM q²K(0, q; α) = 0 (ball arithmetic); N: branch formula on the "
+    "traced lines = argument principle at each interval's midpoint = sum of the certified "
+    "crossing directions; completeness: complete scans on the slices (seeding grid, ladders down "
+    "to the cores of singular-frequency crossings, near-miss slices) joined by continuation — "
+    "no proof between slices")
 
 
 def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15, executor=None,
-                       progress=True, slice_step="0.005") -> UnstableIntervals:
+                       progress=False, slice_step="0.005", strict=False) -> UnstableIntervals:
     """Every α-interval of instability of a mass ηM in ``alpha_range`` (Secs. 3.2, 5.3–5.4).
 
     The instability lines are traced in the window ηM_k ≤ ηM; their crossings of the level ηM
-    are solved exactly (Newton on π − 2ηM q² K = 0 in (α, q), ball arithmetic at digits + 15);
-    N between crossings is the branch count and is confirmed by the argument principle.
-    Intervals are maximal intervals of constant N > 0 (their ends are mpmath numbers, or the
-    range ends).  Intervals can be very narrow at low damping (they are found by the
-    continuation, which follows folds of width ≪ 1e-6 in α).
+    are certified (Krawczyk in (α, q), :mod:`trackstab_exact.level_crossing`) and give each end
+    with a proven error bound (``lo_err``/``hi_err``); N between crossings is the branch count,
+    confirmed by the argument principle and by the certified crossing directions.  Intervals
+    are maximal intervals of constant N > 0.  They can be very narrow at low damping (widths
+    ~1e-8 at damping 1e-10 next to crossings of singular frequencies); the slices reach down to
+    the cores of those crossings.
+
+    ``strict=True`` raises :class:`IncompleteResultError` when a trace could not be resolved or
+    the counts disagree; otherwise the result says so (``complete`` / ``checked``).
     """
     params = _check_params(params)
     e = real_arg(eta_M, "eta_M", positive=True)
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    _check_alpha_range(lo, hi)
     digits = _check_digits(digits)
     lines = instability_lines(params, (lo, hi), e, executor=executor, progress=progress,
                               slice_step=slice_step)
-    ivs, ok, _ = _events_and_intervals(params, e, lo, hi, lines, digits)
-    return UnstableIntervals(params, e, (lo, hi), tuple(ivs), digits, ok, lines)
+    ivs, ok, _ev, _cr = _events_and_intervals(params, e, lo, hi, lines, digits)
+    res = UnstableIntervals(params, e, (lo, hi), tuple(ivs), digits, ok, lines, lines.complete,
+                            lines.unresolved, _GUARANTEE_INTERVALS)
+    if strict and not (ok and lines.complete):
+        raise IncompleteResultError(_incomplete_message(lines, ok), res)
+    return res
+
+
+def _incomplete_message(lines, ok):
+    parts = []
+    if lines.unresolved:
+        parts.append(f"{len(lines.unresolved)} trace(s) stalled even in ball arithmetic, first at "
+                     f"α = {lines.unresolved[0].alpha:.12g}, q = {lines.unresolved[0].q:.6g}")
+    if lines.unmatched:
+        parts.append(f"{lines.unmatched} slice crossing(s) matched no scanned point")
+    if not ok:
+        parts.append("N from the branches, the argument principle and the crossing directions disagree")
+    return "the instability lines are not complete: " + "; ".join(parts)
 
 
 def _check_digits(digits):
@@ -2414,18 +2500,26 @@ class MassCriticalVelocity(TableMixin):
     ----------
     alpha : mpmath.mpf
         The critical velocity ratio, correct to ``digits`` digits (below it the motion is
-        stable in the whole searched range).
+        stable in the whole searched range, see ``completeness``).
+    alpha_err : float
+        Proven bound of the error of ``alpha`` (radius of the Krawczyk box of the crossing).
     q : mpmath.mpf
         The real mass-induced frequency at the limit (the root of π − 2ηM q² K that crosses the
-        real axis there).
+        real axis there); ``q_err`` its proven error bound.
     eta_M : Fraction
     digits : int
     unstable_components : int
         Number of mass-induced frequencies with Im q_M < 0 just above ``alpha``.
     error : float
-        Relative size of the last Newton correction at the working precision (digits + 15).
+        ``alpha_err`` relative to ``alpha``.
     alpha_range : (Fraction, Fraction)
         The searched range.
+    certificate : str
+        What was proved about the crossing itself.
+    complete : bool
+        True when everything below ``alpha`` rests on resolved traces and agreeing counts.
+    completeness : str
+        How the absence of instability below ``alpha`` was established (and what is not proved).
     """
 
     params: TrackParams
@@ -2436,33 +2530,48 @@ class MassCriticalVelocity(TableMixin):
     unstable_components: int
     error: float
     alpha_range: tuple
+    alpha_err: float = math.inf
+    q_err: float = math.inf
+    certificate: str = ""
+    complete: bool = False
+    completeness: str = ""
 
     table_title = "critical velocity of the moving mass"
 
     def to_records(self):
         return [{"eta_M": str(self.eta_M), "alpha": mpmath.nstr(self.alpha, self.digits),
-                 "q": mpmath.nstr(self.q, self.digits), "N_above": self.unstable_components,
-                 "digits": self.digits}]
+                 "alpha_err": f"{self.alpha_err:.2g}", "q": mpmath.nstr(self.q, self.digits),
+                 "N_above": self.unstable_components, "digits": self.digits,
+                 "complete": self.complete}]
 
 
 def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15,
                            executor="serial", progress=False, slice_step="0.01",
-                           chunk="0.1") -> MassCriticalVelocity:
+                           chunk="0.1", strict=True) -> MassCriticalVelocity:
     """The lowest α at which a mass ηM moving on the track becomes unstable (Sec. 3.2).
 
     The range is searched upward in chunks of width ``chunk``: in each, the instability lines
-    of the window ηM_k ≤ ηM are traced (complete slice scans + continuation); the first crossing
-    of the level ηM after which N > 0 (confirmed by the argument principle) is solved by Newton
-    on π − 2ηM q² K(0, q; α) = 0 in (α, q) in ball arithmetic at ``digits`` + 15 digits.
+    of the window ηM_k ≤ ηM are traced (complete slice scans every ``slice_step``, ladders of
+    slices down to the cores of singular-frequency crossings, continuation with error-bounded
+    values of K that escalate to ball arithmetic); the first crossing of the level ηM after
+    which N > 0 (confirmed by the argument principle and by the crossing's certified direction)
+    is enclosed by a Krawczyk test in (α, q): ``alpha_err`` is a proven bound.
+
+    With ``strict=True`` (default) a search that rests on an unresolved trace below the answer
+    raises :class:`IncompleteResultError` (its ``partial`` holds the result as far as it goes);
+    with ``strict=False`` the result is returned with ``complete=False``.
 
     Raises
     ------
     ValueError
         When the motion is stable in the whole range (or unstable at its lower end).
+    IncompleteResultError
+        See ``strict``.
     """
     params = _check_params(params)
     e = real_arg(eta_M, "eta_M", positive=True)
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    _check_alpha_range(lo, hi)
     digits = _check_digits(digits)
     width = real_arg(chunk, "chunk", positive=True)
     own = None
@@ -2471,34 +2580,61 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
         import os
         own = executor = cf.ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)))
     try:
-        return _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step)
+        return _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step,
+                                     strict)
     finally:
         if own is not None:
             own.shutdown()
 
 
-def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step):
+def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step, strict):
     a = lo
+    stats = {"slices": 0, "specials": 0, "unresolved": [], "unmatched": 0, "agreed": True}
     while a < hi:
         b = min(hi, a + width)
         lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
                                   slice_step=slice_step)
-        ivs, _ok, ev = _events_and_intervals(params, e, a, b, lines, None)
+        ivs, ok, _ev, crossings = _events_and_intervals(params, e, a, b, lines, digits)
+        stats["slices"] += len(lines.slices)
+        stats["unmatched"] += lines.unmatched
+        stats["agreed"] &= ok
         if ivs:
             first = ivs[0]
             if first.alpha_lo == a and a == lo:
                 raise ValueError(f"the motion is already unstable at the lower end α = {float(lo)} "
                                  "of alpha_range; lower it")
-            if first.alpha_lo == a:
-                # the instability continues from the previous chunk: its onset is that chunk's end
-                # (cannot happen: the previous chunk would have reported it), keep looking
-                pass
-            a0 = float(first.alpha_lo)
-            q0 = min(ev, key=lambda t: abs(t[0] - a0))[1]
-            am, qm, err = _level_newton_precision(params, e, a0, q0, digits)
-            return MassCriticalVelocity(params, e, am, qm, digits, first.N, err, (lo, hi))
+            onset = float(first.alpha_lo)
+            stats["unresolved"] += [u for u in lines.unresolved if u.alpha <= onset]
+            c = next(c for c in crossings.values() if c is not None and c.alpha == first.alpha_lo)
+            return _mass_result(params, e, c, first.N, digits, (lo, hi), stats, strict)
+        stats["unresolved"] += list(lines.unresolved)
         a = b
+    if stats["unresolved"] or stats["unmatched"] or not stats["agreed"]:
+        raise IncompleteResultError(
+            f"no instability of ηM = {float(e)} found in alpha_range = ({float(lo)}, {float(hi)}), "
+            f"but {len(stats['unresolved'])} trace(s) stalled and {stats['unmatched']} slice crossing(s) "
+            "were unmatched: the search is not complete")
     raise ValueError(f"no instability of ηM = {float(e)} in alpha_range = ({float(lo)}, {float(hi)})")
+
+
+def _mass_result(params, e, c, N, digits, rng, stats, strict):
+    complete = not stats["unresolved"] and not stats["unmatched"] and stats["agreed"]
+    how = (f"{stats['slices']} complete slice scans below the onset joined by continuation "
+           f"(error-bounded K, escalating to balls); N by branch formula = argument principle = "
+           f"certified crossing directions; {len(stats['unresolved'])} unresolved trace(s), "
+           f"{stats['unmatched']} unmatched slice crossing(s); between slices: continuation and "
+           "near-miss slices (not a proof)")
+    res = MassCriticalVelocity(params, e, c.alpha, c.q, digits, N, c.alpha_err / float(c.alpha), rng,
+                               c.alpha_err, c.q_err, c.guarantee, complete, how)
+    if strict and not complete:
+        u = stats["unresolved"]
+        where = f" (first at α = {u[0].alpha:.12g}, q = {u[0].q:.6g})" if u else ""
+        raise IncompleteResultError(
+            f"the onset α = {float(c.alpha):.15g} was found, but the search below it is not complete: "
+            f"{len(u)} trace(s) stalled even in ball arithmetic{where}, {stats['unmatched']} slice "
+            "crossing(s) unmatched" + ("" if stats["agreed"] else ", counts disagree")
+            + "; pass strict=False to get the result marked incomplete", res)
+    return res
 
 
 # ============================================================================ classification

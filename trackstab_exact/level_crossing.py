@@ -1,0 +1,222 @@
+"""Crossings of a level ηM by the instability lines: F(α, q) = π − 2ηM q² K(0, q; α) = 0.
+
+At fixed ηM a mass-induced frequency crosses the real q-axis exactly where the complex equation
+
+    F(α, q) = π − 2 ηM q² K(0, q; α) = 0          (Eqs. 41–43 with q real, Sec. 3.2)
+
+holds for real (α, q): two real equations (Re F = Im F = 0) in two real unknowns, so the
+crossings are isolated points.  They are the ends of the α-intervals of instability.
+
+* :func:`level_newton_float` — Newton in (α, q) with single-point float values of K
+  (:func:`~trackstab_exact.flexibility.flexibility_point`, error-bounded, escalating to balls).
+* :func:`certify_level_crossing` — Newton in ball arithmetic at raised precision, then an
+  interval-Newton (Krawczyk) test on a box X around the approximation:
+
+      𝒦(X) = x̃ − Y F(x̃) + (I − Y J(X)) (X − x̃) ⊂ int X
+
+  with J(X) the Jacobian of (Re F, Im F) over the whole box (ball values of K, ∂K/∂q, ∂K/∂α
+  valid on X, :func:`~trackstab_exact.flexibility.flexibility_box`) and Y ≈ J(x̃)⁻¹.  Then X
+  holds exactly one zero of F (Krawczyk's theorem), and it lies in 𝒦(X) ∩ X: the α-radius of
+  that box is a proven error bound.  The same balls decide the direction in which the root
+  crosses: dq_M/dα = −F_α/F_q, and N (the number of frequencies with Im q_M < 0, counted with
+  the mirror root −conj q_M) grows by 2 with α when Im(dq_M/dα) < 0.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from fractions import Fraction
+
+import flint
+import mpmath
+
+from trackstab_exact.flexibility import (flexibility, flexibility_box, flexibility_point,
+                                         working_precision)
+
+__all__ = ["LevelCrossing", "certify_level_crossing", "level_newton_float",
+           "CrossingNotCertified"]
+
+
+class CrossingNotCertified(ArithmeticError):
+    """The Krawczyk test failed: no box around the Newton approximation could be proved to hold
+    exactly one crossing (a near-tangency of the level and the branch, or a failed Newton)."""
+
+
+def _bits(digits: int) -> int:
+    return int(math.ceil(digits * math.log2(10))) + 16
+
+
+def _fmpq(f: Fraction):
+    return flint.fmpq(f.numerator, f.denominator)
+
+
+def _arb_to_fraction(x) -> Fraction:
+    m, e = x.mid().man_exp()
+    m, e = int(m), int(e)
+    return Fraction(m * 2 ** e) if e >= 0 else Fraction(m, 2 ** (-e))
+
+
+def _mpf(x):
+    """The midpoint of an arb as an mpmath number, exactly (at the precision it needs)."""
+    m, e = x.mid().man_exp()
+    m, e = int(m), int(e)
+    with mpmath.workprec(max(53, m.bit_length() + 8)):
+        return mpmath.ldexp(mpmath.mpf(m), e)
+
+
+@dataclass(frozen=True)
+class LevelCrossing:
+    """A certified crossing of the level ηM at (α, q) (result of :func:`certify_level_crossing`).
+
+    Attributes
+    ----------
+    alpha, q : mpmath.mpf
+        Midpoints of the certified enclosure.
+    alpha_err, q_err : float
+        Proven bounds of |α − alpha| and |q − q_true| (radii of the Krawczyk box, rounded up).
+    dN : int
+        Change of the number of unstable frequencies N when α increases through the crossing
+        (+2: a root enters the lower half plane; −2: it leaves), decided in ball arithmetic.
+    guarantee : str
+        What was proved, and how.
+    """
+
+    alpha: object
+    q: object
+    alpha_err: float
+    q_err: float
+    dN: int
+    guarantee: str
+
+
+def _F_and_J(eta2, qa, K, Kq, Ka):
+    """F = π − ηM' q² K and its complex partials (ηM' = 2ηM) from balls."""
+    F = flint.arb.pi() - eta2 * qa * qa * K
+    Fq = -eta2 * (2 * qa * K + qa * qa * Kq)
+    Fa = -eta2 * qa * qa * Ka
+    return F, Fq, Fa
+
+
+def level_newton_float(params, eta_M, alpha, q, *, iters=40, rtol=1e-10):
+    """Newton on F(α, q) = π − 2ηM q² K(0, q; α) = 0 in the real unknowns (α, q), with
+    single-point values of K whose relative error is below ``rtol``.
+
+    Returns (α, q) as floats, or None if Newton leaves α > 0, q > 0 or does not converge.
+    """
+    e = float(eta_M)
+    a, q = float(alpha), float(q)
+    seeds = None
+    for _ in range(iters):
+        v = flexibility_point(params, a, q, rtol=rtol, seeds=seeds)
+        seeds = v.poles
+        F = math.pi - 2 * e * q * q * v.K
+        Fq = -2 * e * (2 * q * v.K + q * q * v.Kq)
+        Fa = -2 * e * q * q * v.Ka
+        det = Fa.real * Fq.imag - Fq.real * Fa.imag
+        if det == 0 or not math.isfinite(det):
+            return None
+        da = (-F.real * Fq.imag + Fq.real * F.imag) / det
+        dq = (-Fa.real * F.imag + Fa.imag * F.real) / det
+        a, q = a + da, q + dq
+        if not (a > 0 and q > 0):
+            return None
+        if abs(da) <= 4 * math.ulp(a) and abs(dq) <= 4 * math.ulp(q):
+            return a, q
+    return (a, q) if abs(da) <= 1e-12 * a and abs(dq) <= 1e-12 * q else None
+
+
+def _ball_newton(params, eta_M: Fraction, a: Fraction, q: Fraction, wd: int):
+    """Newton in ball arithmetic at ``wd`` digits; returns exact (α, q) and the last step."""
+    tol = Fraction(1, 10 ** (wd - 5))
+    eta2 = 2 * flint.arb(_fmpq(eta_M))
+    last = math.inf
+    for _ in range(60):
+        K, Kq, Ka = flexibility(params, a, q, digits=wd, derivative="both")
+        qa = flint.acb(flint.arb(_fmpq(q)))
+        F, Fq, Fa = _F_and_J(eta2, qa, K, Kq, Ka)
+        det = Fa.real * Fq.imag - Fq.real * Fa.imag
+        da = (-F.real * Fq.imag + Fq.real * F.imag) / det
+        dq = (-Fa.real * F.imag + Fa.imag * F.real) / det
+        an = _arb_to_fraction(flint.arb(_fmpq(a)) + da)
+        qn = _arb_to_fraction(flint.arb(_fmpq(q)) + dq)
+        if an <= 0 or qn <= 0:
+            raise CrossingNotCertified(f"ball Newton left α > 0, q > 0 from (α, q) ≈ ({float(a)}, {float(q)})")
+        last = max(abs(an - a) / abs(an), abs(qn - q) / abs(qn))
+        a, q = an, qn
+        if last <= tol:
+            return a, q, last
+    raise CrossingNotCertified(f"ball Newton did not converge near (α, q) ≈ ({float(a)}, {float(q)})")
+
+
+def _krawczyk(params, eta2, a: Fraction, q: Fraction, Fx, rel, prec):
+    """The Krawczyk image of X = (a, q)(1 ± rel) (arbs), or None if J(X) cannot be enclosed."""
+    ra, rq = abs(a) * rel, abs(q) * rel
+    Xa = flint.arb(_fmpq(a), float(ra))
+    Xq = flint.arb(_fmpq(q), float(rq))
+    box = flexibility_box(params, Xa, flint.acb(Xq), prec=prec)
+    if box is None:
+        return None
+    K, Kq, Ka = box
+    _F, Fq, Fa = _F_and_J(eta2, flint.acb(Xq), K, Kq, Ka)
+    J = [[Fa.real, Fq.real], [Fa.imag, Fq.imag]]
+    m = [[float(x.mid()) for x in row] for row in J]
+    det = m[0][0] * m[1][1] - m[0][1] * m[1][0]
+    if det == 0 or not math.isfinite(det):
+        return None
+    Y = [[flint.arb(m[1][1] / det), flint.arb(-m[0][1] / det)],
+         [flint.arb(-m[1][0] / det), flint.arb(m[0][0] / det)]]
+    F = [Fx.real, Fx.imag]
+    x = [flint.arb(_fmpq(a)), flint.arb(_fmpq(q))]
+    d = [Xa - x[0], Xq - x[1]]
+    out = []
+    for i in range(2):
+        acc = x[i] - (Y[i][0] * F[0] + Y[i][1] * F[1])
+        for k in range(2):
+            c = (1 if i == k else 0) - (Y[i][0] * J[0][k] + Y[i][1] * J[1][k])
+            acc += c * d[k]
+        out.append(acc)
+    return (Xa, Xq), out, (Fa, Fq)
+
+
+def certify_level_crossing(params, eta_M, alpha, q, *, digits=15) -> LevelCrossing:
+    """Prove that F(α, q) = π − 2ηM q² K(0, q; α) has exactly one zero near (alpha, q) and
+    enclose it (ball Newton at digits + 15, then a Krawczyk test in (α, q); see the module
+    docstring).
+
+    Raises
+    ------
+    CrossingNotCertified
+        When no box could be proved (the level is tangent to the branch there, or Newton fails).
+    """
+    eta = Fraction(eta_M) if not isinstance(eta_M, Fraction) else eta_M
+    wd = int(digits) + 15
+    prec = _bits(wd) + 32
+    with working_precision(prec):
+        a, qx, _step = _ball_newton(params, eta, Fraction(alpha), Fraction(q), wd)
+    with working_precision(prec):
+        eta2 = 2 * flint.arb(_fmpq(eta))
+        K = flexibility(params, a, qx, digits=wd)
+        Fx = flint.arb.pi() - eta2 * flint.acb(flint.arb(_fmpq(qx))) ** 2 * K
+        for k in range(8):
+            rel = Fraction(1, 10 ** (int(digits) + 6 - 2 * k))
+            res = _krawczyk(params, eta2, a, qx, Fx, rel, prec)
+            if res is None:
+                continue
+            (Xa, Xq), (Ka_, Kq_), (Fa, Fq) = res
+            inside = (Ka_.lower() > Xa.lower() and Ka_.upper() < Xa.upper()
+                      and Kq_.lower() > Xq.lower() and Kq_.upper() < Xq.upper())
+            if not inside:
+                continue
+            slope = (-Fa / Fq).imag
+            if not (slope > 0 or slope < 0):
+                raise CrossingNotCertified(
+                    f"the crossing at α ≈ {float(a):.15g} is certified but its direction is not decided")
+            dN = 2 if slope < 0 else -2
+            am, qm = _mpf(Ka_), _mpf(Kq_)
+            return LevelCrossing(am, qm, float(Ka_.rad()) * (1 + 1e-12), float(Kq_.rad()) * (1 + 1e-12), dN,
+                                 "Krawczyk (interval Newton) in (α, q): exactly one zero of "
+                                 "π − 2ηM q²K(0, q; α) in the box; ball arithmetic (python-flint)")
+    raise CrossingNotCertified(
+        f"Krawczyk test failed near α ≈ {float(a):.15g}, q ≈ {float(qx):.15g} (ηM = {float(eta)}): "
+        "the level may be tangent to the instability line there")
