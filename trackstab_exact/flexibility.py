@@ -217,7 +217,7 @@ def _to_real_dtype(x, dtype):
     if x == 0:
         return dtype(0)
     if dtype is np.float64 or dtype is float:
-        return float(Fraction(int(x.p), int(x.q)))
+        return int(x.p) / int(x.q)  # int / int is correctly rounded
     with working_precision(192):
         return dtype(arb(x).str(26, radius=False))
 
@@ -1126,10 +1126,7 @@ def _root_quality(C, Cabs, R, eps=_EPS, max_extra=3):
         R[rows] = Rr
         f[rows], D1[rows], D2[rows] = _horner_d(C[rows], Rr, 2)
         scale[rows] = _horner_cols(Cabs[rows], np.abs(Rr))
-    with np.errstate(all="ignore"):
-        err = (2 * n * eps * scale + np.abs(f)) / np.abs(D1)
-    err = np.where(np.isfinite(err), err, np.inf)
-    return R, err, _separation(R), D1, D2
+    return R, _root_error(f, D1, scale, n, eps), _separation(R), D1, D2
 
 
 def _float_terms(C, Cabs, Nm, xi, *, radiation_dir=None, extra=None, order=None, R0=None,
@@ -1184,7 +1181,31 @@ def _float_terms(C, Cabs, Nm, xi, *, radiation_dir=None, extra=None, order=None,
         up = np.where(amb & vdecided, v.imag > 0, up)
         amb = amb & ~vdecided
     N0, N1 = _horner_d(Nm, R, V=V)
-    absR = np.abs(R)
+    absR = np.abs(R).astype(float)
+    nscale = _horner_cols(np.abs(Nm).astype(float), absR, V=aV)
+    scale = _horner_cols(Cabs.astype(float), absR, V=aV)
+    ex_vals = []
+    for Dv, Nv in (extra or ()):
+        Dp, dDv = _horner_d(Dv, R, V=V)
+        ex_vals.append((Dp, dDv, _horner_cols(Nv, R, V=V)))
+    T = _residue_terms_float(p, err, sep, D1, D2, N0, N1, scale, nscale, ex_vals, xi, n, eps)
+    T.update(up=up, amb=amb)
+    return T
+
+
+def _root_error(f, D1, scale, n, eps):
+    """First-order error bound of a root p: (|f(p)| + 2nε Σ c̄_j |p|^j) / |f'(p)| (inf if undefined)."""
+    with np.errstate(all="ignore"):
+        err = (2 * n * eps * scale + np.abs(f)) / np.abs(D1)
+    return np.where(np.isfinite(err), err, np.inf)
+
+
+def _residue_terms_float(p, err, sep, D1, D2, N0, N1, scale, nscale, ex_vals, xi, n, eps):
+    """Residues d2/d3' e^{ipξ} at the poles, their parameter derivatives and error bounds (the
+    formulas of the float mode, from the values of the polynomials at the poles).
+
+    ``ex_vals``: per parameter (∂d3(p), ∂d3'(p), ∂d2(p)); the error of a derivative term is its
+    size times the sensitivity err·(3/sep + |d3''/d3'| + |ξ| + 1) to the pole position."""
     absD1 = np.abs(D1)
     with np.errstate(all="ignore"):
         r = N0 / D1
@@ -1192,27 +1213,21 @@ def _float_terms(C, Cabs, Nm, xi, *, radiation_dir=None, extra=None, order=None,
         t = r if E is None else r * E
         dr = (N1 * D1 - N0 * D2) / (D1 * D1)
         dt = dr if E is None else dr * E + (1j * xi) * t
-        nscale = _horner_cols(np.abs(Nm).astype(float), absR.astype(float), V=aV)
-        scale = _horner_cols(Cabs.astype(float), absR.astype(float), V=aV)
         aE = 1.0 if E is None else np.abs(E)
         terr = np.abs(dt) * err + 4 * n * eps * (nscale / absD1 + np.abs(N0) * scale / absD1 ** 2) * aE
-    gs, gerrs = [], []
-    if extra:
-        with np.errstate(all="ignore"):
+        gs, gerrs = [], []
+        if ex_vals:
             D1sq = D1 * D1
             sens = err * (3.0 / sep + np.abs(D2 / D1) + abs(xi) + 1.0)
-        for Dv, Nv in extra:
-            with np.errstate(all="ignore"):
-                Dp, dDv = _horner_d(Dv, R, V=V)
-                dp = -Dp / D1
-                Np = _horner_cols(Nv, R, V=V)
-                g = (Np + N1 * dp) / D1 - N0 * (dDv + D2 * dp) / D1sq
-                if E is not None:
-                    g = g * E + t * (1j * xi) * dp
-                gs.append(g)
-                gerrs.append(np.abs(g) * sens)
-    return {"p": p, "err": err, "sep": sep, "up": up, "amb": amb, "t": t, "terr": terr,
-            "g": gs, "gerr": gerrs, "n": n, "eps": eps}
+        for Dp, dDv, Np in ex_vals:
+            dp = -Dp / D1
+            g = (Np + N1 * dp) / D1 - N0 * (dDv + D2 * dp) / D1sq
+            if E is not None:
+                g = g * E + t * (1j * xi) * dp
+            gs.append(g)
+            gerrs.append(np.abs(g) * sens)
+    return {"p": p, "err": err, "sep": sep, "t": t, "terr": terr, "g": gs, "gerr": gerrs, "n": n,
+            "eps": eps}
 
 
 def _combine_terms(T1, T2, rows):
@@ -1584,6 +1599,99 @@ class FlexibilityPoint:
         return "certified ball" if self.tier == 3 else "a-posteriori estimate"
 
 
+@dataclasses.dataclass(frozen=True)
+class _PointStack:
+    """The dense tables of the six polynomials stacked for single-point evaluation: one
+    contraction gives every coefficient at (q, α), one matrix product the columns
+    [d3, d3', d3'', d2, d2', ∂q d3, ∂q d3', ∂q d2, ∂α d3, ∂α d3', ∂α d2] (ascending in p)."""
+
+    T: np.ndarray      # (L, NQ, NA) complex
+    A3: np.ndarray     # |d3 table| (n+1, NQ, NA)
+    D: np.ndarray      # (11 (n+1), L) real selection/derivative map
+    n: int
+    m: int             # degree of d2
+    nqa3: int          # nq + na of the d3 table (its evaluation error bound)
+
+
+def _point_stack(model) -> _PointStack:
+    st = model._dense.get("_point_stack")
+    if st is not None:
+        return st
+    tabs = [model.dense(name) for name in _POLY_NAMES]
+    NQ = max(t.shape[1] for t in tabs)
+    NA = max(t.shape[2] for t in tabs)
+    offs = np.cumsum([0] + [t.shape[0] for t in tabs])
+    T = np.zeros((offs[-1], NQ, NA), dtype=complex)
+    for o, t in zip(offs, tabs):
+        T[o:o + t.shape[0], :t.shape[1], :t.shape[2]] = t
+    n = tabs[0].shape[0] - 1
+    m = tabs[1].shape[0] - 1
+    A3 = np.zeros((n + 1, NQ, NA))
+    A3[:, :tabs[0].shape[1], :tabs[0].shape[2]] = np.abs(tabs[0])
+    D = np.zeros((11, n + 1, offs[-1]))
+
+    def put(col, poly, der):
+        o, size = offs[poly], tabs[poly].shape[0]
+        for k in range(der, size):
+            fac = 1
+            for j in range(der):
+                fac *= k - j
+            D[col, k - der, o + k] = fac
+
+    for col, (poly, der) in enumerate(((0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (2, 0), (2, 1),
+                                       (3, 0), (4, 0), (4, 1), (5, 0))):
+        put(col, poly, der)
+    st = _PointStack(T, A3, D.reshape(11 * (n + 1), -1), n, m, tabs[0].shape[1] + tabs[0].shape[2])
+    model._dense["_point_stack"] = st
+    return st
+
+
+def _point_terms(model, af: float, q: complex, seeds=None):
+    """The float64 residue terms (as :func:`_float_terms`) of K, ∂K/∂q, ∂K/∂α at ONE point,
+    with a handful of array operations: power tables and matrix products instead of Horner
+    rows, the same root polish (one Newton step, up to three more while the residual exceeds
+    20nε·scale), the same error bounds (:func:`_root_error`, :func:`_residue_terms_float`).
+    None if the leading coefficient vanishes in floating point."""
+    st = _point_stack(model)
+    n, eps = st.n, _EPS
+    Vq = _powers(np.array([complex(q)]), st.T.shape[1] - 1)[0]
+    Va = _powers(np.array([complex(af)]), st.T.shape[2] - 1)[0]
+    c = (st.T @ Va) @ Vq
+    if c[n] == 0 or not np.all(np.isfinite(c)):
+        return None
+    Ca3 = np.abs(c[:n + 1]) + 4 * st.nqa3 * eps * ((st.A3 @ np.abs(Va)) @ np.abs(Vq))
+    M = (st.D @ c).reshape(11, n + 1).T
+    if seeds is not None and len(seeds) == n and np.all(np.isfinite(seeds)):
+        R = np.array(seeds, dtype=complex)
+    else:
+        R = _companion_roots(c[None, :n + 1])[0]
+    for it in range(4):
+        V = _powers(R, n)
+        Y = V @ M[:, :2]
+        if it > 0:
+            scale = np.abs(V) @ Ca3
+            if not np.any(np.abs(Y[:, 0]) > 20 * n * eps * scale):
+                break
+        with np.errstate(all="ignore"):
+            dz = Y[:, 0] / Y[:, 1]
+        R = R - np.where(np.isfinite(dz), dz, 0)
+    V = _powers(R, n)
+    Y = V @ M
+    aV = np.abs(V)
+    scale = aV @ Ca3
+    nscale = aV[:, :st.m + 1] @ np.abs(M[:st.m + 1, 3])
+    err = _root_error(Y[:, 0], Y[:, 1], scale, n, eps)
+    sep = _separation(R[None])[0]
+    T = _residue_terms_float(R, err, sep, Y[:, 1], Y[:, 2], Y[:, 3], Y[:, 4], scale, nscale,
+                             [(Y[:, 5], Y[:, 6], Y[:, 7]), (Y[:, 8], Y[:, 9], Y[:, 10])], 0.0, n, eps)
+    with np.errstate(all="ignore"):
+        margin = np.abs(R.imag) / err
+    T = {k: (v[None] if isinstance(v, np.ndarray) else ([x[None] for x in v] if isinstance(v, list) else v))
+         for k, v in T.items()}
+    T.update(up=(R.imag > 0)[None], amb=(~(margin >= 4))[None])
+    return T
+
+
 def _digits_for(rtol: float) -> int:
     """Digits of the ball-arithmetic tier for a relative tolerance ``rtol``."""
     return max(4, int(math.ceil(-math.log10(rtol))) + 3)
@@ -1648,16 +1756,23 @@ def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tie
     q_arr, a_arr = np.array([qc]), np.array([af])
     R = None
     if min_tier <= 2:
-        R0 = None if seeds is None else np.asarray(seeds, dtype=complex)[None, :]
-        tries = ((R0, complex),) if R0 is None else ((R0, complex), (None, complex))
-        for seed, dt in tries:
-            if seed is not None and seed.shape[1] != len(model.tables["d3"]) - 1:
-                continue
-            S, rel, _m, _c, ex, R = _group_eval(model, idx, None, q_arr, a_arr, xif, close_up,
-                                                True, True, False, dtype=dt, R0=seed, rtol=rtol)
+        tries = (None,) if seeds is None else (np.asarray(seeds, dtype=complex), None)
+        for seed in tries:
+            if xif == 0:
+                T = _point_terms(model, af, qc, seed)
+                if T is None:
+                    break
+                S, rel, _m, _c, ex = _float_sums(T, close_up)
+                R = T["p"]
+            else:
+                S, rel, _m, _c, ex, R = _group_eval(
+                    model, idx, None, q_arr, a_arr, xif, close_up, True, True, False,
+                    R0=None if seed is None else seed[None, :], rtol=rtol)
             if min_tier == 1 and rel[0] <= rtol:
                 return FlexibilityPoint(complex(sgn * S[0]), complex(sgn * ex[0][0]),
                                         complex(sgn * ex[1][0]), float(rel[0]), 1, R[0])
+            if not np.isfinite(R).all():
+                R = None
         if _HAVE_LD and R is not None and np.isfinite(R).all():
             FLEXIBILITY_STATS.longdouble_points += 1
             S, rel, _m, _c, ex, _R2 = _group_eval(model, idx, None, q_arr, a_arr, xif, close_up,
