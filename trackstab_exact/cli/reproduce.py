@@ -6,6 +6,7 @@ import argparse
 from pathlib import Path
 
 import trackstab_exact as ts
+from trackstab_exact.figures import describe_figure
 
 HELP = "reproduce a figure of the paper (PNG, PDF and CSV data) into the current folder"
 
@@ -27,8 +28,7 @@ def run(args) -> int:
     if args.list or not args.fig:
         keys = sorted(figs, key=lambda k: (isinstance(k, str), k))
         for k in keys:
-            doc = (figs[k].__doc__ or "").strip().splitlines()[0]
-            print(f"{str(k):>12}  {doc}")
+            print(f"{str(k):>12}  {describe_figure(k)}")
         return 0 if args.list else 2
     for p in ts.reproduce_figure(args.fig, Path(args.out), fast=args.fast):
         print(f"wrote {p}")

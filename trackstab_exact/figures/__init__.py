@@ -2,7 +2,9 @@
 
 Each module ``fig_<name>.py`` here defines ``make(outdir, fast) -> list[Path]`` (PNG, PDF and the
 plotted data as CSV) and ``PROVIDES``: the figure numbers (or names) it draws.  A module that draws
-several figures accepts ``only=`` (a set of ``"fig_NN"`` names) to draw a subset.
+several figures accepts ``only=`` (a set of ``"fig_NN"`` names) to draw a subset and has
+``DESCRIPTIONS`` (figure → one line); :func:`describe_figure` falls back to the first paragraph
+of the module's docstring.
 Long computations go through :func:`trackstab_exact.cached_call`, so a second run is fast.
 """
 
@@ -13,7 +15,7 @@ import inspect
 import pkgutil
 from pathlib import Path
 
-__all__ = ["available_figures", "reproduce_figure", "reproduce_all"]
+__all__ = ["available_figures", "describe_figure", "reproduce_figure", "reproduce_all"]
 
 
 def _modules():
@@ -30,6 +32,24 @@ def available_figures() -> dict:
         for key in getattr(mod, "PROVIDES", ()):
             out[key] = mod
     return out
+
+
+def describe_figure(fig) -> str:
+    """One line saying what figure ``fig`` (a number or name of :func:`available_figures`) shows.
+
+    >>> describe_figure(19).startswith("Fig. 19:")
+    True
+    """
+    figs = available_figures()
+    key = _key(fig)
+    if key not in figs:
+        raise ValueError(f"no reproduction of figure {fig!r}")
+    mod = figs[key]
+    own = getattr(mod, "DESCRIPTIONS", {}).get(key)
+    if own:
+        return own
+    para = (mod.__doc__ or "").strip().split("\n\n")[0]
+    return " ".join(para.split())
 
 
 def _key(fig):

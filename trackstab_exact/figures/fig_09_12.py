@@ -32,6 +32,9 @@ FIGS = [
 
 PROVIDES = (9, 10, 11, 12)
 
+DESCRIPTIONS = {n: f"Fig. {n}: steady-state parametric analysis of {case.replace('case', 'Case ')} (undamped): max/min "
+                   f"deflection and the active point against α, with CV/FCV and PCV" for n, case, _, _ in FIGS}
+
 
 def make(outdir: Path, fast: bool, only=None) -> list[Path]:
     outdir = Path(outdir)

@@ -3,16 +3,24 @@
 of the critical velocity), 18–19 (Cases 3 and 4 at low damping, one panel per level).
 
 Each figure: PNG + PDF, and a CSV of every branch sample (figure, damping, branch, α, q, ηM,
-sign).  The lines are cached (trackstab_exact.cache) — delete ``.trackstab_cache`` to recompute.
-The α- and ηM-windows are ours (the paper does not state them); see the report for the branch
-counts next to the paper's.  ``fast``: Fig. 19 (1e-4, 1e-6) in α ∈ [0.43, 0.48] and Fig. 8 in a
-narrow window only.
+sign).  One colour per branch (a colour family per damping level where levels share an axes),
+closed branches thick, the region near the critical velocities zoomed in an inset, and for
+Fig. 19 the paper's mass ηM = 60 at damping 1e-6 with its unstable α-intervals shaded.  The
+α- and ηM-windows are ours (the paper does not state them); the titles give the branch counts
+next to the paper's where the paper states them (Figs. 18, 19; Sec. 5.4), and ``docs/errata.md``
+says where our counts and the paper's differ.  The lines are cached (trackstab_exact.cache) —
+delete ``.trackstab_cache`` to recompute.
+
+``fast``: every figure in a narrowed α-window around its critical velocities, without the
+1e-10 level and with coarser slices (well under a minute each).  A narrowed window holds fewer
+branches, so fast titles never set their counts next to the paper's.
 """
 
 from __future__ import annotations
 
 import csv
-import sys
+import textwrap
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import matplotlib
@@ -24,98 +32,250 @@ import matplotlib.pyplot as plt  # noqa: E402
 import trackstab_exact as ts  # noqa: E402
 from trackstab_exact import plotting  # noqa: E402
 from trackstab_exact.cache import cached_call  # noqa: E402
+from trackstab_exact.paper_values import CASE4_LIMIT, LOW_DAMPING_BRANCHES, TABLE3_PCV  # noqa: E402
 
-from trackstab_exact.paper_values import TABLE3_PCV  # noqa: E402
+__all__ = ["LinesFigure", "FIGURES", "FAST", "figure_spec", "compute_lines", "level_intervals",
+           "draw", "PROVIDES", "DESCRIPTIONS", "make"]
 
 TRACK = ts.TrackParams.preset("track")
-TRACK_DAMPINGS = [None, "1e-4", "1e-5", "1e-6"]  # None: the track's own damping
+TRACK_DAMPINGS = (None, "1e-4", "1e-5", "1e-6")  # None: the track's own damping
 
-#: name: (params, damping levels, α-window, ηM top, slice step, log axis, one panel per level, q_M plot)
+
+@dataclass(frozen=True)
+class LinesFigure:
+    """The settings of one instability-line figure (one source for ``make`` and the notebooks).
+
+    ``levels`` are damping values (None: the parameter set's own damping); ``window`` the
+    α-window, ``top`` the ηM top, ``step`` the slice spacing; ``panels``: one panel per level
+    (else all levels on one axes); ``qm``: a second panel with the real q_M; ``inset``: the
+    zoomed region (α_lo, α_hi[, ηM_lo, ηM_hi]); ``level``: (damping, ηM) of a mass whose unstable
+    α-intervals are shaded; ``paper``: the paper's (branches, closed) per damping level, where
+    it states them; ``fast``: the narrowed settings of a quick run.
+    """
+
+    name: str
+    title: str
+    case: str
+    params: ts.TrackParams
+    levels: tuple
+    window: tuple
+    top: float
+    step: str
+    log: bool = True
+    panels: bool = False
+    qm: bool = False
+    inset: tuple | None = None
+    level: tuple | None = None
+    paper: dict | None = None
+    fast: bool = False
+
+    @property
+    def number(self) -> int:
+        return int(self.name.removeprefix("fig_"))
+
+    def damped(self, eta) -> ts.TrackParams:
+        """The parameter set at damping level ``eta`` (None: its own damping)."""
+        return self.params if eta is None else self.params.with_damping(eta)
+
+    def paper_counts(self, eta):
+        """The paper's (branches, closed) at ``eta`` — None in fast mode (a narrowed window) or
+        where the paper states no count."""
+        if self.fast or not self.paper:
+            return None
+        return self.paper.get(eta)
+
+
+def _case(name):
+    return ts.TrackParams.preset(name)
+
+
+_LOW = {"case3": LOW_DAMPING_BRANCHES["case3"], "case4": LOW_DAMPING_BRANCHES["case4"]}
+
 FIGURES = {
-    "fig_06": (TRACK, TRACK_DAMPINGS, ("0.3", "2.0"), 1e3, "0.01", False, False, False),
-    "fig_07": (TRACK.with_(kappa_p=8), TRACK_DAMPINGS, ("0.3", "2.5"), 1e3, "0.01", True, False, False),
-    "fig_08": (TRACK.with_(kappa_p=8), TRACK_DAMPINGS, ("0.3", "2.5"), 1e3, "0.01", True, False, True),
-    "fig_13": (ts.TrackParams.preset("case1"), ["0.1", "0.05", "1e-4", "1e-10"], ("0.1", "5.0"), 1e3, "0.01",
-               True, False, True),
-    "fig_14": (ts.TrackParams.preset("case2"), ["0.1", "0.05", "1e-4", "1e-10"], ("0.1", "3.0"), 1e3, "0.01",
-               True, False, True),
-    "fig_15": (ts.TrackParams.preset("case3"), ["0.1", "0.05", "0.01", "1e-4", "1e-10"], ("0.3", "0.74"), 1e3,
-               "0.005", True, False, False),
-    "fig_16": (ts.TrackParams.preset("case4"), ["0.1", "0.05", "0.01", "1e-4", "1e-10"], ("0.25", "0.6"), 1e3,
-               "0.005", True, False, False),
-    "fig_17": (ts.TrackParams.preset("case1"), ["1e-4", "1e-10"], ("0.14", "0.63"), 1e5, "0.005", True, False,
-               False),
-    "fig_18": (ts.TrackParams.preset("case3"), ["1e-4", "1e-5", "1e-10"], ("0.25", "0.8"), 1e4, "0.005", True,
-               True, False),
-    "fig_19": (ts.TrackParams.preset("case4"), ["1e-4", "1e-6", "1e-10"], ("0.25", "0.8"), 1e4, "0.005", True,
-               True, False),
+    "fig_06": LinesFigure("fig_06", "track (Sec. 5.2), κp = 0.8", "track", TRACK, TRACK_DAMPINGS,
+                          ("0.3", "2.0"), 1e3, "0.01", log=False, inset=("0.97", "1.1", "0", "300")),
+    "fig_07": LinesFigure("fig_07", "track (Sec. 5.2), κp = 8", "track", TRACK.with_(kappa_p=8),
+                          TRACK_DAMPINGS, ("0.3", "2.5"), 1e3, "0.01", inset=("1.0", "1.6")),
+    "fig_08": LinesFigure("fig_08", "track with κp = 8 (Sec. 5.2), with the real mass-induced frequencies q_M",
+                          "track", TRACK.with_(kappa_p=8), TRACK_DAMPINGS, ("0.3", "2.5"), 1e3, "0.01", qm=True),
+    "fig_13": LinesFigure("fig_13", "Case 1 of Table 3", "case1", _case("case1"), ("0.1", "0.05", "1e-4", "1e-10"),
+                          ("0.1", "5.0"), 1e3, "0.01", qm=True),
+    "fig_14": LinesFigure("fig_14", "Case 2 of Table 3", "case2", _case("case2"), ("0.1", "0.05", "1e-4", "1e-10"),
+                          ("0.1", "3.0"), 1e3, "0.01", qm=True),
+    "fig_15": LinesFigure("fig_15", "Case 3 of Table 3", "case3", _case("case3"),
+                          ("0.1", "0.05", "0.01", "1e-4", "1e-10"), ("0.3", "0.74"), 1e3, "0.005",
+                          inset=("0.43", "0.5")),
+    "fig_16": LinesFigure("fig_16", "Case 4 of Table 3", "case4", _case("case4"),
+                          ("0.1", "0.05", "0.01", "1e-4", "1e-10"), ("0.25", "0.6"), 1e3, "0.005",
+                          inset=("0.43", "0.475")),
+    "fig_17": LinesFigure("fig_17", "Case 1 at low damping: the sudden jump of the critical velocity", "case1",
+                          _case("case1"), ("1e-4", "1e-10"), ("0.14", "0.63"), 1e5, "0.005", panels=True,
+                          inset=("0.145", "0.165")),
+    "fig_18": LinesFigure("fig_18", "Case 3 at low damping", "case3", _case("case3"), ("1e-4", "1e-5", "1e-10"),
+                          ("0.25", "0.8"), 1e4, "0.005", panels=True, inset=("0.43", "0.5"), paper=_LOW["case3"]),
+    "fig_19": LinesFigure("fig_19", "Case 4 at low damping", "case4", _case("case4"), ("1e-4", "1e-6", "1e-10"),
+                          ("0.25", "0.8"), 1e4, "0.005", panels=True, inset=("0.43", "0.475"),
+                          level=("1e-6", CASE4_LIMIT["eta_M"]), paper=_LOW["case4"]),
 }
+
+#: narrowed settings for ``fast=True`` (no 1e-10 level, a window around the critical velocities)
 FAST = {
-    "fig_19": (ts.TrackParams.preset("case4"), ["1e-4", "1e-6"], ("0.43", "0.48"), 1e4, "0.005", True, True, False),
-    "fig_08": (TRACK.with_(kappa_p=8), [None, "1e-4"], ("0.9", "1.6"), 1e3, "0.02", True, False, True),
+    "fig_06": replace(FIGURES["fig_06"], levels=(None, "1e-4"), window=("0.85", "1.3"), step="0.02",
+                      inset=("0.95", "1.05"), fast=True),
+    "fig_07": replace(FIGURES["fig_07"], levels=(None, "1e-4"), window=("0.9", "1.6"), step="0.02",
+                      inset=None, fast=True),
+    "fig_08": replace(FIGURES["fig_08"], levels=(None, "1e-4"), window=("0.9", "1.6"), step="0.02", fast=True),
+    "fig_13": replace(FIGURES["fig_13"], levels=("0.1", "1e-4"), window=("0.5", "1.0"), step="0.02", fast=True),
+    "fig_14": replace(FIGURES["fig_14"], levels=("0.1", "1e-4"), window=("2.0", "3.0"), step="0.04", fast=True),
+    "fig_15": replace(FIGURES["fig_15"], levels=("0.1", "0.01"), window=("0.43", "0.5"), step="0.005",
+                      inset=None, fast=True),
+    "fig_16": replace(FIGURES["fig_16"], levels=("0.1", "0.01"), window=("0.43", "0.48"), step="0.005",
+                      inset=None, fast=True),
+    "fig_17": replace(FIGURES["fig_17"], levels=("1e-4",), window=("0.14", "0.16"), step="0.005",
+                      inset=None, fast=True),
+    "fig_18": replace(FIGURES["fig_18"], levels=("1e-4",), window=("0.44", "0.48"), step="0.005",
+                      inset=None, fast=True),
+    "fig_19": replace(FIGURES["fig_19"], levels=("1e-4", "1e-6"), window=("0.43", "0.48"), step="0.005",
+                      inset=None, fast=True),
 }
+
+PROVIDES = tuple(FIGURES[n].number for n in FIGURES)
+
+DESCRIPTIONS = {
+    6: "Fig. 6: instability lines (α–ηM) of the track, κp = 0.8, at its own damping and 1e-4, 1e-5, 1e-6",
+    7: "Fig. 7: instability lines of the track with κp = 8 at its own damping and 1e-4, 1e-5, 1e-6",
+    8: "Fig. 8: real mass-induced frequencies q_M on the instability lines of the track, κp = 8",
+    13: "Fig. 13: instability lines and real q_M of Case 1 at damping 0.1, 0.05, 1e-4, 1e-10",
+    14: "Fig. 14: instability lines and real q_M of Case 2 at damping 0.1, 0.05, 1e-4, 1e-10",
+    15: "Fig. 15: instability lines of Case 3 at damping 0.1, 0.05, 0.01, 1e-4, 1e-10",
+    16: "Fig. 16: instability lines of Case 4 at damping 0.1, 0.05, 0.01, 1e-4, 1e-10",
+    17: "Fig. 17: Case 1 at damping 1e-4 and 1e-10 — the sudden jump of the critical velocity",
+    18: "Fig. 18: Case 3 at damping 1e-4, 1e-5, 1e-10, one panel per level, branch counts vs the paper",
+    19: "Fig. 19: Case 4 at damping 1e-4, 1e-6, 1e-10, with the unstable α-intervals of ηM = 60",
+}
+
 PCV = {"case2": [TABLE3_PCV["case2"]["PCV1"], TABLE3_PCV["case2"]["PCV2"]],
        "case3": [TABLE3_PCV["case3"]["PCV1"]], "case4": []}
 
 
-def _lines(P, window, top, step):
-    return cached_call(ts.instability_lines, P, window, top, slice_step=step, progress=False)
+def figure_spec(fig, fast: bool = False) -> LinesFigure:
+    """The settings of figure ``fig`` (17, "17" or "fig_17"); the narrowed ones if ``fast``.
+
+    >>> figure_spec(19).levels
+    ('1e-4', '1e-6', '1e-10')
+    >>> figure_spec("19", fast=True).paper_counts("1e-6") is None   # never compared in fast mode
+    True
+    """
+    s = str(fig).strip().lower().removeprefix("fig").removeprefix("_").removeprefix(".")
+    name = f"fig_{int(s):02d}" if s.isdigit() else f"fig_{s}"
+    if name not in FIGURES:
+        raise ValueError(f"no instability-line figure {fig!r}; these are {', '.join(map(str, PROVIDES))}")
+    return FAST[name] if fast else FIGURES[name]
 
 
-def _case_name(P):
-    for name in ("case1", "case2", "case3", "case4"):
-        base = ts.TrackParams.preset(name)
-        if P.undamped_copy() == base:
-            return name
-    return "track"
+def compute_lines(spec: LinesFigure, *, progress: bool = False) -> list:
+    """The instability lines of every damping level of ``spec`` (cached)."""
+    return [cached_call(ts.instability_lines, spec.damped(eta), spec.window, spec.top, slice_step=spec.step,
+                        progress=progress) for eta in spec.levels]
 
 
-PROVIDES = (6, 7, 8, 13, 14, 15, 16, 17, 18, 19)
+def level_intervals(spec: LinesFigure, *, progress: bool = False):
+    """The unstable α-intervals of the mass ``spec.level`` = (damping, ηM) in the window (cached),
+    or None when the figure draws no level."""
+    if spec.level is None:
+        return None
+    eta, eta_M = spec.level
+    return cached_call(ts.unstable_intervals, spec.damped(eta), eta_M, spec.window, digits=15,
+                       slice_step=spec.step, progress=progress)
+
+
+def _count_title(spec, eta, L) -> str:
+    n, nc = L.n_branches, L.n_closed
+    ours = f"{n} branch{'es' if n != 1 else ''}, {'none' if nc == 0 else nc} closed"
+    stalled = sum(1 for b in L.branches if "stalled" in b.ends)
+    if stalled:
+        ours += f", {stalled} with unresolved (stalled) ends"
+    paper = spec.paper_counts(eta)
+    if paper is not None:
+        return f"{ours}; the paper: {paper[0]}, {'none' if paper[1] == 0 else paper[1]} closed"
+    if spec.fast:
+        return f"{ours} in the narrowed window"
+    return ours
+
+
+def _suptitle(spec: LinesFigure) -> str:
+    lo, hi = spec.window
+    win = f"α ∈ [{lo}, {hi}], ηM ≤ {spec.top:g}"
+    mode = "\nfast mode: a narrowed window, so the branch counts are not comparable with the paper's" \
+        if spec.fast else ""
+    return f"Fig. {spec.number}: instability lines of the moving mass, {spec.title}\n({win}){mode}"
+
+
+def draw(spec: LinesFigure, lines, resonances=None, intervals=None):
+    """The matplotlib figure of ``spec`` from its computed ``lines`` (one per damping level).
+
+    ``resonances``: the moving-force CV/FCV (default: :func:`critical_velocities` of the
+    undamped case); ``intervals``: an :class:`UnstableIntervals` for ``spec.level`` (default:
+    :func:`level_intervals`).
+    """
+    if resonances is None:
+        resonances = ts.critical_velocities(spec.params.undamped_copy(), digits=15)
+    if intervals is None and spec.level is not None:
+        intervals = level_intervals(spec)
+    pcv = PCV.get(spec.case, [])
+    kw = dict(pcv=pcv, log=spec.log, alpha_range=spec.window, eta_M_max=spec.top)
+    if spec.panels:
+        fig, axs = plt.subplots(1, len(lines), figsize=(6.2 * len(lines), 7.0), layout="constrained",
+                                squeeze=False)
+        for ax, eta, L in zip(axs[0], spec.levels, lines):
+            show = spec.level is not None and spec.level[0] == eta
+            plotting.plot_instability_lines(
+                L, resonances, ax=ax, inset=spec.inset, intervals=intervals if show else None,
+                title=f"{plotting.damping_label(L.params)}\n{_count_title(spec, eta, L)}", **kw)
+    elif spec.qm:
+        fig, axs = plt.subplots(1, 2, figsize=(13, 6.2), layout="constrained")
+        plotting.plot_instability_lines(lines, resonances, ax=axs[0], inset=spec.inset,
+                                        title="instability lines", **kw)
+        plotting.plot_qm(lines, resonances, pcv=pcv, ax=axs[1], alpha_range=spec.window,
+                         title="real mass-induced frequency on the lines")
+    else:
+        fig, ax = plt.subplots(figsize=(8.5, 6.6), layout="constrained")
+        plotting.plot_instability_lines(lines, resonances, ax=ax, inset=spec.inset, **kw)
+    chars = int(fig.get_size_inches()[0] * 72 / (10 * 0.55))
+    fig.suptitle("\n".join(textwrap.fill(t, chars) for t in _suptitle(spec).split("\n")), fontsize=10)
+    return fig
+
+
+def _write_csv(path, spec, lines):
+    with path.open("w", newline="") as fh:
+        w = csv.writer(fh)
+        w.writerow(["figure", "damping", "branch", "alpha", "q", "eta_M", "sign_dImK_dq", "closed",
+                    "start", "end"])
+        for L in lines:
+            d = "/".join(f"{float(x):g}" for x in L.params.damping)
+            for i, b in enumerate(L.branches):
+                for a, q, e, s in zip(b.alpha, b.q, b.eta_M, b.sign):
+                    w.writerow([spec.name, d, i, f"{a:.15g}", f"{q:.15g}", f"{e:.15g}", int(s), b.closed,
+                                b.ends[0], b.ends[1]])
 
 
 def make(outdir: Path, fast: bool, only=None) -> list[Path]:
     outdir = Path(outdir)
     outdir.mkdir(parents=True, exist_ok=True)
     out = []
-    todo = dict(FAST if fast else FIGURES)
-    if only:
-        todo = {n: (FAST.get(n, FIGURES[n]) if fast else FIGURES[n]) for n in FIGURES if n in only}
-    for name, (P0, levels, window, top, step, log, panels, qm) in todo.items():
-        res = ts.critical_velocities(P0.undamped_copy(), digits=15)
-        pcv = PCV.get(_case_name(P0), [])
-        lines = []
-        for eta in levels:
-            P = P0 if eta is None else P0.with_damping(eta)
-            lines.append(_lines(P, window, top, step))
-        if panels:
-            fig, axs = plt.subplots(1, len(lines), figsize=(5.5 * len(lines), 4.6), layout="constrained",
-                                    squeeze=False)
-            for ax, L in zip(axs[0], lines):
-                plotting.plot_instability_lines(L, res, pcv=pcv, ax=ax, log=log)
-                ax.set_title(f"{name}: {L.n_branches} branches, {L.n_closed} closed", fontsize=9, pad=24)
-        elif qm:
-            fig, axs = plt.subplots(1, 2, figsize=(12, 4.8), layout="constrained")
-            plotting.plot_instability_lines(lines, res, pcv=pcv, ax=axs[0], log=log)
-            plotting.plot_qm(lines, res, pcv=pcv, ax=axs[1])
-        else:
-            fig, ax = plt.subplots(figsize=(7.5, 5), layout="constrained")
-            plotting.plot_instability_lines(lines, res, pcv=pcv, ax=ax, log=log)
+    for name in FIGURES:
+        if only and name not in only:
+            continue
+        spec = figure_spec(name, fast)
+        lines = compute_lines(spec)
+        fig = draw(spec, lines)
         for ext in ("png", "pdf"):
             p = outdir / f"{name}.{ext}"
             fig.savefig(p, dpi=130)
             out.append(p)
         plt.close(fig)
         p = outdir / f"{name}.csv"
-        with p.open("w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["figure", "damping", "branch", "alpha", "q", "eta_M", "sign_dImK_dq", "closed",
-                        "start", "end"])
-            for L in lines:
-                d = "/".join(f"{float(x):g}" for x in L.params.damping)
-                for i, b in enumerate(L.branches):
-                    for a, q, e, s in zip(b.alpha, b.q, b.eta_M, b.sign):
-                        w.writerow([name, d, i, f"{a:.15g}", f"{q:.15g}", f"{e:.15g}", int(s), b.closed,
-                                    b.ends[0], b.ends[1]])
+        _write_csv(p, spec, lines)
         out.append(p)
     return out
 
