@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: demo test test-slow derive derive-check bench figures readme-table clean venv
+.PHONY: demo test test-slow derive derive-check bench figures notebooks readme-table clean venv
 
 $(STAMP): pyproject.toml derivations/requirements.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -43,6 +43,11 @@ bench: $(STAMP)
 ## Every reproduced figure into figures/.
 figures: $(STAMP)
 	$(PY) scripts/figures.py
+
+## Execute the notebooks of Figs. 17–19 at full resolution into docs/notebooks/ (.ipynb with outputs
+## + .html).  `make notebooks TRACKSTAB_FAST=1`: a quick check, written into build/notebooks-fast/.
+notebooks: $(STAMP)
+	TRACKSTAB_FAST=$(TRACKSTAB_FAST) $(PY) scripts/notebooks.py
 
 ## Regenerate the README's table of the paper's values next to ours.
 readme-table: $(STAMP)

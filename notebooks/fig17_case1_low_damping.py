@@ -1,85 +1,64 @@
 # %% [markdown]
-# # Fig. 17 — Case 1 at low damping: the sudden jump
+# # Fig. 17 — Case 1 at low damping: the sudden jump of the critical velocity
 #
-# Dimitrovová & Mazilu, *Materials* 2024, 17, 279, Sec. 5.4 and Fig. 17.
+# Dimitrovová & Mazilu, *Materials* 2024, 17, 279, Sec. 5.4 (Fig. 17).
 # **Case 1** of Table 3: μs = 6, μb = 35, κp = 300, κb = 7, ηs = 0 (ηN = 0), with equal damping
-# ηp = ηb = ηf = 1e-4 and 1e-10: the initial part of the first branch. The paper: "for realistic ηM, there is a
-# sudden jump, and two more closed intervals of instability appear at a specific damping value, covering
-# α-values significantly lower than the previous ones" (window ours: α ∈ [0.14, 0.63], ηM ≤ 10⁵).
+# ηp = ηb = ηf = 1e-4 and 1e-10: the initial part of the first branch. The paper: "for realistic
+# ηM, there is a sudden jump, and two more closed intervals of instability appear at a specific
+# damping value, covering α-values significantly lower than the previous ones".
 #
-# Everything below uses the public API only. Set `TRACKSTAB_FAST=1` for a coarse, quick run.
+# The paper does not state the window of its figure; we draw α ∈ [0.14, 0.63], ηM ≤ 10⁵ (CV1 ≈ 0.151
+# to CV2 ≈ 0.627). Everything below is computed with the package's public API through one helper,
+# `trackstab_exact.figures.low_damping.low_damping_study`, which the notebooks of Figs. 18 and 19
+# share. Run with `TRACKSTAB_FAST=1` for a quick check in a narrowed window at damping 1e-4 only
+# (its counts are then not the paper's). Results are cached in `.trackstab_cache/`.
 
 # %%
+# %matplotlib inline
 import os
 
-import matplotlib.pyplot as plt
-
-import trackstab_exact as ts
-from trackstab_exact import plotting
+from trackstab_exact.figures.low_damping import low_damping_study
 
 FAST = os.environ.get("TRACKSTAB_FAST") == "1"
-CASE = "case1"
-DAMPINGS = ["1e-4"] if FAST else ["1e-4", "1e-10"]
-ALPHA_RANGE = ("0.14", "0.16") if FAST else ("0.14", "0.63")
-ETA_M_MAX = 1e5
-SLICE_STEP = "0.01" if FAST else "0.005"
-CV_RANGE = ALPHA_RANGE if FAST else ("0.05", "5")  # the whole range for the critical velocity
-ETA_M_CHECK = [6000] if FAST else [60, 600, 6000]
+study = low_damping_study(17, fast=FAST)
+print(study.settings())
 
 # %% [markdown]
 # ## Moving-force critical velocities (exact, Sec. 3.3)
+# CV1 ≈ 0.1509 and the false critical velocity FCV ≈ 0.1522 lie 0.0013 apart — the inset of the
+# figure zooms into them.
 
 # %%
-P0 = ts.TrackParams.preset(CASE)
-resonances = ts.critical_velocities(P0, digits=20)
-print(resonances)
+print(study.resonances())
 
 # %% [markdown]
-# ## Instability lines at each damping level (cached: delete `.trackstab_cache/` to recompute)
+# ## Instability lines at each damping level
+# One colour per branch; the legend says where each branch enters and leaves the window and its
+# lowest ηM; closed branches are drawn thick with ● at their lowest ηM.
 
 # %%
-lines = {}
-for eta in DAMPINGS:
-    P = P0.with_damping(eta)
-    lines[eta] = ts.cached_call(ts.instability_lines, P, ALPHA_RANGE, ETA_M_MAX, slice_step=SLICE_STEP,
-                                executor="serial" if FAST else None, progress=False)
-    print(f"η = {eta}: {lines[eta].n_branches} branches, {lines[eta].n_closed} closed")
+study.figure()
 
 # %%
-fig, axes = plt.subplots(1, len(DAMPINGS), figsize=(5 * len(DAMPINGS), 4.5), squeeze=False,
-                         constrained_layout=True)
-for ax, eta in zip(axes[0], DAMPINGS):
-    plotting.plot_instability_lines(lines[eta], resonances, ax=ax, eta_M_max=ETA_M_MAX)
-    ax.set_title(f"{CASE}, ηp = ηb = ηf = {eta}")
-fig
+print(study.counts())
 
 # %% [markdown]
-# ## What the figure shows, next to the paper
+# ## What the paper says and what we compare
+# The paper gives no branch count for Fig. 17, only the "two more closed intervals of instability"
+# at 1e-10, so the table above has no paper column to compare. The sudden jump is a statement
+# about the critical velocity: at damping 1e-10 a mass of realistic ηM becomes unstable at a much
+# lower α than at 1e-4. The next cell computes the critical velocity of the moving mass at both
+# levels for ηM = 60, 600, 6000 in α ∈ [0.05, 5] — the jump shows as a lower critical α at 1e-10.
+# A row whose note shows an error is a computation that did not finish; it is shown, never
+# replaced by a guess. (A branch with *stalled* ends in the table above is likewise an unresolved
+# piece of the continuation at that damping.)
 
 # %%
-paper = {"1e-4": ("-", "-"), "1e-10": ("-", "more closed")}
-rows = []
-for eta in DAMPINGS:
-    L = lines[eta]
-    rows.append({"damping": eta, "branches": L.n_branches, "closed": L.n_closed,
-                 "paper branches": paper[eta][0], "paper closed": paper[eta][1]})
-print(ts.format_table(rows, "Branches in the window"))
-
-# %%
-rows = []
-for eta in DAMPINGS:
-    for eta_M in ETA_M_CHECK:
-        try:
-            cv = ts.cached_call(ts.mass_critical_velocity, P0.with_damping(eta), eta_M, CV_RANGE, digits=15)
-            rows.append({"damping": eta, "ηM": eta_M, "critical α": str(cv.alpha), "q_M": str(cv.q)})
-        except ValueError as err:  # no instability of this ηM in the range
-            rows.append({"damping": eta, "ηM": eta_M, "critical α": "none", "q_M": str(err)})
-print(ts.format_table(rows, "Critical velocity of the moving mass (15 digits): the jump to lower α at low damping"))
+print(study.critical_velocities())
 
 # %% [markdown]
-# Every α-interval of instability (with the number of unstable components) for the first ηM above —
-# narrow intervals at low damping are the point of this figure.
+# Every unstable α-interval at the first checked level and mass — the closed intervals of
+# instability the paper describes appear here as separate rows.
 
 # %%
-P_check = P0.with_damping(rows[0]["damping"])
-print(ts.cached_call(ts.unstable_intervals, P_check, ETA_M_CHECK[0], CV_RANGE, progress=False))
+print(study.intervals())

@@ -1,85 +1,77 @@
 # %% [markdown]
 # # Fig. 18 — Case 3 at low damping: instability lines
 #
-# Dimitrovová & Mazilu, *Materials* 2024, 17, 279, Sec. 5.4 and Fig. 18.
+# Dimitrovová & Mazilu, *Materials* 2024, 17, 279, Sec. 5.4 (Fig. 18) and Sec. 5.5.
 # **Case 3** of Table 3: μs = 6, μb = 5, κp = 0.03, κb = 3, ηs = 0 (ηN = 0), with equal damping
-# ηp = ηb = ηf = 1e-4, 1e-5 and 1e-10. The paper's text: "six, six, and seven branches … Each mentioned case
-# has one of the branches closed" (the plotted windows are not stated; we use α ∈ [0.25, 0.8], ηM ≤ 10⁴).
-# At damping 0.01 and ηM = 60 the paper finds the limit between α = 0.46369 (stable) and 0.46370 (Sec. 5.5).
+# ηp = ηb = ηf = 1e-4, 1e-5 and 1e-10. The paper's text: "six, six, and seven branches … Each
+# mentioned case has one of the branches closed". At damping 0.01 and ηM = 60 the paper finds the
+# stability limit between α = 0.46369 (stable) and 0.46370 (unstable).
 #
-# Everything below uses the public API only. Set `TRACKSTAB_FAST=1` for a coarse, quick run.
+# The paper does not state the window of its figure; we draw α ∈ [0.25, 0.8], ηM ≤ 10⁴.
+# Everything below is computed with the package's public API through one helper,
+# `trackstab_exact.figures.low_damping.low_damping_study`, which the notebooks of Figs. 17 and 19
+# share. Run with `TRACKSTAB_FAST=1` for a quick check in a narrowed window (its counts are then
+# *not* the paper's and are not compared with them). Results are cached in `.trackstab_cache/`.
 
 # %%
+# %matplotlib inline
 import os
 
-import matplotlib.pyplot as plt
-
-import trackstab_exact as ts
-from trackstab_exact import plotting
+from trackstab_exact.figures.low_damping import low_damping_study
 
 FAST = os.environ.get("TRACKSTAB_FAST") == "1"
-CASE = "case3"
-DAMPINGS = ["1e-4"] if FAST else ["1e-4", "1e-5", "1e-10"]
-ALPHA_RANGE = ("0.44", "0.48") if FAST else ("0.25", "0.8")
-ETA_M_MAX = 1e4
-SLICE_STEP = "0.01" if FAST else "0.005"
-CV_RANGE = ALPHA_RANGE if FAST else ("0.05", "5")  # the whole range for the critical velocity
-ETA_M_CHECK = [60] if FAST else [60, 600, 6000]
+study = low_damping_study(18, fast=FAST)
+print(study.settings())
 
 # %% [markdown]
 # ## Moving-force critical velocities (exact, Sec. 3.3)
+# CV2 ≈ 0.445 and the close pair FCV ≈ 0.7455, CV3 ≈ 0.7500 are the vertical lines of the figure;
+# the pseudocritical velocity PCV1 ≈ 0.404 (Table 3) is drawn dashed.
 
 # %%
-P0 = ts.TrackParams.preset(CASE)
-resonances = ts.critical_velocities(P0, digits=20)
-print(resonances)
+print(study.resonances())
 
 # %% [markdown]
-# ## Instability lines at each damping level (cached: delete `.trackstab_cache/` to recompute)
+# ## Instability lines at each damping level
+# One colour per branch; the legend says where each branch enters and leaves the window and its
+# lowest ηM; closed branches are drawn thick with ● at their lowest ηM. The inset zooms into the
+# region just above CV2 where the branches crowd at low damping.
 
 # %%
-lines = {}
-for eta in DAMPINGS:
-    P = P0.with_damping(eta)
-    lines[eta] = ts.cached_call(ts.instability_lines, P, ALPHA_RANGE, ETA_M_MAX, slice_step=SLICE_STEP,
-                                executor="serial" if FAST else None, progress=False)
-    print(f"η = {eta}: {lines[eta].n_branches} branches, {lines[eta].n_closed} closed")
+study.figure()
 
 # %%
-fig, axes = plt.subplots(1, len(DAMPINGS), figsize=(5 * len(DAMPINGS), 4.5), squeeze=False,
-                         constrained_layout=True)
-for ax, eta in zip(axes[0], DAMPINGS):
-    plotting.plot_instability_lines(lines[eta], resonances, ax=ax, eta_M_max=ETA_M_MAX)
-    ax.set_title(f"{CASE}, ηp = ηb = ηf = {eta}")
-fig
+print(study.counts())
 
 # %% [markdown]
-# ## What the figure shows, next to the paper
+# ## Where our counts differ from the paper's
+# The paper counts branches in a window it does not state, so a count can differ for three
+# reasons, each checked here rather than assumed:
+#
+# 1. **the ηM cap** — a closed loop whose top lies above our cap ηM = 10⁴ is open inside our
+#    window (both ends leave through the top); the next cell re-traces each level with the cap
+#    raised 100-fold and lists the loops that close there;
+# 2. **arcs counted separately** — one of our branches can look like two arcs in a printed figure
+#    where it leaves the window briefly (compare the legend's "a dip in from the top" entries
+#    with the paper's figure);
+# 3. **unresolved pieces** — at 1e-10 the continuation can stall where two singular frequencies
+#    cross; a level whose table row shows *stalled* ends has an incomplete count, which is not a
+#    disagreement with the paper.
 
 # %%
-paper = {"1e-4": (6, 1), "1e-5": (6, 1), "1e-10": (7, 1)}
-rows = []
-for eta in DAMPINGS:
-    L = lines[eta]
-    rows.append({"damping": eta, "branches": L.n_branches, "closed": L.n_closed,
-                 "paper branches": paper[eta][0], "paper closed": paper[eta][1]})
-print(ts.format_table(rows, "Branches in the window"))
-
-# %%
-rows = []
-for eta_M in ETA_M_CHECK:
-    try:
-        cv = ts.cached_call(ts.mass_critical_velocity, P0.with_damping("0.01"), eta_M, CV_RANGE, digits=15)
-        rows.append({"damping": "0.01", "ηM": eta_M, "critical α": str(cv.alpha), "q_M": str(cv.q)})
-    except ValueError as err:  # no instability of this ηM in the range
-        rows.append({"damping": "0.01", "ηM": eta_M, "critical α": "none", "q_M": str(err)})
-print(ts.format_table(rows, "Critical velocity of the moving mass (15 digits)"))
-print("paper, ηM = 60, damping 0.01: between 0.46369 (stable) and 0.46370 (unstable)")
+print(study.closing_above())
 
 # %% [markdown]
-# Every α-interval of instability (with the number of unstable components) for the first ηM above —
-# narrow intervals at low damping are the point of this figure.
+# ## Critical velocity of the moving mass (Sec. 5.5)
+# At damping 0.01 (the paper's Fig. 20/21 setting) the lowest unstable α for ηM = 60 should lie
+# between the paper's 0.46369 (stable) and 0.46370 (unstable); the last cell checks that the
+# start of our unstable interval lies there.
 
 # %%
-P_check = P0.with_damping(rows[0]["damping"])
-print(ts.cached_call(ts.unstable_intervals, P_check, ETA_M_CHECK[0], CV_RANGE, progress=False))
+print(study.critical_velocities())
+
+# %%
+print(study.intervals())
+
+# %%
+print(study.paper_limit())

@@ -1,85 +1,75 @@
 # %% [markdown]
-# # Fig. 19 — Case 4 at low damping: instability lines
+# # Fig. 19 — Case 4 at low damping: instability lines and the narrow unstable intervals
 #
-# Dimitrovová & Mazilu, *Materials* 2024, 17, 279, Sec. 5.4 and Fig. 19.
+# Dimitrovová & Mazilu, *Materials* 2024, 17, 279, Sec. 5.4 (Fig. 19) and Sec. 5.5.
 # **Case 4** of Table 3: μs = 3, μb = 10, κp = 0.03, κb = 0.1, ηs = 0 (ηN = 0), with equal damping
-# ηp = ηb = ηf = 1e-4, 1e-6 and 1e-10. The paper's text: "five, six, and six branches … one of the branches
-# is closed only for 1e-6 and 1e-10" (the plotted windows are not stated; we use α ∈ [0.25, 0.8],
-# ηM ≤ 10⁴), and the stability limit at ηM = 60, η = 1e-6 is α = 0.451710491628607 (Sec. 5.5).
+# ηp = ηb = ηf = 1e-4, 1e-6 and 1e-10. The paper's text: "five, six, and six branches … one of the
+# branches is closed only for 1e-6 and 1e-10", and at ηM = 60, damping 1e-6, the stability limit
+# α = 0.451710491628607 (stable at 0.4517, unstable at 0.4518).
 #
-# Everything below uses the public API only. Set `TRACKSTAB_FAST=1` for a coarse, quick run.
+# The paper does not state the window of its figure; we draw α ∈ [0.25, 0.8], ηM ≤ 10⁴.
+# Everything below is computed with the package's public API through one helper,
+# `trackstab_exact.figures.low_damping.low_damping_study`, which the notebooks of Figs. 17 and 18
+# share. Run with `TRACKSTAB_FAST=1` for a quick check in a narrowed window (its counts are then
+# *not* the paper's and are not compared with them). Results are cached in `.trackstab_cache/`.
 
 # %%
+# %matplotlib inline
 import os
 
-import matplotlib.pyplot as plt
-
-import trackstab_exact as ts
-from trackstab_exact import plotting
+from trackstab_exact.figures.low_damping import low_damping_study
 
 FAST = os.environ.get("TRACKSTAB_FAST") == "1"
-CASE = "case4"
-DAMPINGS = ["1e-6"] if FAST else ["1e-4", "1e-6", "1e-10"]
-ALPHA_RANGE = ("0.44", "0.47") if FAST else ("0.25", "0.8")
-ETA_M_MAX = 1e4
-SLICE_STEP = "0.01" if FAST else "0.005"
-CV_RANGE = ALPHA_RANGE if FAST else ("0.05", "5")  # the whole range for the critical velocity
-ETA_M_CHECK = [60] if FAST else [60, 600, 6000]
+study = low_damping_study(19, fast=FAST)
+print(study.settings())
 
 # %% [markdown]
 # ## Moving-force critical velocities (exact, Sec. 3.3)
+# The vertical lines of the figure: CV2, the false critical velocity FCV and CV3 lie within 0.02
+# of each other — the crowded region the figure's inset zooms into.
 
 # %%
-P0 = ts.TrackParams.preset(CASE)
-resonances = ts.critical_velocities(P0, digits=20)
-print(resonances)
+print(study.resonances())
 
 # %% [markdown]
-# ## Instability lines at each damping level (cached: delete `.trackstab_cache/` to recompute)
+# ## Instability lines at each damping level
+# One colour per branch; the legend says where each branch enters and leaves the window and its
+# lowest ηM. The panel of damping 1e-6 also draws the paper's mass ηM = 60 (dashed) with its
+# unstable α-intervals shaded (▼ marks an interval too narrow to see at this scale).
 
 # %%
-lines = {}
-for eta in DAMPINGS:
-    P = P0.with_damping(eta)
-    lines[eta] = ts.cached_call(ts.instability_lines, P, ALPHA_RANGE, ETA_M_MAX, slice_step=SLICE_STEP,
-                                executor="serial" if FAST else None, progress=False)
-    print(f"η = {eta}: {lines[eta].n_branches} branches, {lines[eta].n_closed} closed")
+study.figure()
 
 # %%
-fig, axes = plt.subplots(1, len(DAMPINGS), figsize=(5 * len(DAMPINGS), 4.5), squeeze=False,
-                         constrained_layout=True)
-for ax, eta in zip(axes[0], DAMPINGS):
-    plotting.plot_instability_lines(lines[eta], resonances, ax=ax, eta_M_max=ETA_M_MAX)
-    ax.set_title(f"{CASE}, ηp = ηb = ηf = {eta}")
-fig
+print(study.counts())
 
 # %% [markdown]
-# ## What the figure shows, next to the paper
+# ## Where our counts differ from the paper's
+# The paper counts branches in a window it does not state. A branch that is a closed loop can
+# reach above our cap ηM = 10⁴: inside our window it is then open (both ends leave through the
+# top). The next cell re-traces each level with the cap raised 100-fold and lists the branches
+# that close there: these loops are the paper's "closed" branches if the table shows them at
+# the levels where the paper reports one (1e-6, 1e-10) and not at 1e-4. A branch with *stalled*
+# ends (the table above) is a piece the continuation could not resolve at that damping; the
+# count at that level is then not complete and is not a disagreement with the paper.
 
 # %%
-paper = {"1e-4": (5, 0), "1e-6": (6, 1), "1e-10": (6, 1)}
-rows = []
-for eta in DAMPINGS:
-    L = lines[eta]
-    rows.append({"damping": eta, "branches": L.n_branches, "closed": L.n_closed,
-                 "paper branches": paper[eta][0], "paper closed": paper[eta][1]})
-print(ts.format_table(rows, "Branches in the window"))
-
-# %%
-rows = []
-for eta_M in ETA_M_CHECK:
-    try:
-        cv = ts.cached_call(ts.mass_critical_velocity, P0.with_damping("1e-6"), eta_M, CV_RANGE, digits=15)
-        rows.append({"damping": "1e-6", "ηM": eta_M, "critical α": str(cv.alpha), "q_M": str(cv.q)})
-    except ValueError as err:  # no instability of this ηM in the range
-        rows.append({"damping": "1e-6", "ηM": eta_M, "critical α": "none", "q_M": str(err)})
-print(ts.format_table(rows, "Critical velocity of the moving mass (15 digits)"))
-print("paper, ηM = 60: 0.451710491628607")
+print(study.closing_above())
 
 # %% [markdown]
-# Every α-interval of instability (with the number of unstable components) for the first ηM above —
-# narrow intervals at low damping are the point of this figure.
+# ## Critical velocity of the moving mass and every unstable interval (Sec. 5.5)
+# The critical velocity is the lowest unstable α. The paper reports 0.451710491628607 for
+# ηM = 60 at damping 1e-6; we reproduce that value to all its 15 digits as the start of an
+# unstable interval, but a narrow unstable interval (width ≈ 2·10⁻⁵) lies below it, so the
+# lowest unstable α is smaller. That interval is confirmed by the argument principle, by the
+# branch count and by the D-decomposition of the Green's-function route; `docs/errata.md` lists
+# it with the tests that show it.
 
 # %%
-P_check = P0.with_damping(rows[0]["damping"])
-print(ts.cached_call(ts.unstable_intervals, P_check, ETA_M_CHECK[0], CV_RANGE, progress=False))
+print(study.critical_velocities())
+
+# %%
+print(study.intervals())
+
+# %%
+print(study.paper_limit())

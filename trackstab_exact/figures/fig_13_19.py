@@ -23,16 +23,12 @@ import textwrap
 from dataclasses import dataclass, replace
 from pathlib import Path
 
-import matplotlib
+from matplotlib.figure import Figure
 
-matplotlib.use("Agg")
-
-import matplotlib.pyplot as plt  # noqa: E402
-
-import trackstab_exact as ts  # noqa: E402
-from trackstab_exact import plotting  # noqa: E402
-from trackstab_exact.cache import cached_call  # noqa: E402
-from trackstab_exact.paper_values import CASE4_LIMIT, LOW_DAMPING_BRANCHES, TABLE3_PCV  # noqa: E402
+import trackstab_exact as ts
+from trackstab_exact import plotting
+from trackstab_exact.cache import cached_call
+from trackstab_exact.paper_values import CASE4_LIMIT, LOW_DAMPING_BRANCHES, TABLE3_PCV
 
 __all__ = ["LinesFigure", "FIGURES", "FAST", "figure_spec", "compute_lines", "level_intervals",
            "draw", "PROVIDES", "DESCRIPTIONS", "make"]
@@ -185,7 +181,7 @@ def level_intervals(spec: LinesFigure, *, progress: bool = False):
     if spec.level is None:
         return None
     eta, eta_M = spec.level
-    return cached_call(ts.unstable_intervals, spec.damped(eta), eta_M, spec.window, digits=15,
+    return cached_call(ts.unstable_intervals, spec.damped(eta), eta_M, spec.window, digits=20,
                        slice_step=spec.step, progress=progress)
 
 
@@ -214,6 +210,9 @@ def _suptitle(spec: LinesFigure) -> str:
 def draw(spec: LinesFigure, lines, resonances=None, intervals=None):
     """The matplotlib figure of ``spec`` from its computed ``lines`` (one per damping level).
 
+    A :class:`matplotlib.figure.Figure` not registered with pyplot (nothing to close; it
+    displays in a notebook and saves with ``savefig``).
+
     ``resonances``: the moving-force CV/FCV (default: :func:`critical_velocities` of the
     undamped case); ``intervals``: an :class:`UnstableIntervals` for ``spec.level`` (default:
     :func:`level_intervals`).
@@ -225,21 +224,23 @@ def draw(spec: LinesFigure, lines, resonances=None, intervals=None):
     pcv = PCV.get(spec.case, [])
     kw = dict(pcv=pcv, log=spec.log, alpha_range=spec.window, eta_M_max=spec.top)
     if spec.panels:
-        fig, axs = plt.subplots(1, len(lines), figsize=(6.2 * len(lines), 7.0), layout="constrained",
-                                squeeze=False)
+        fig = Figure(figsize=(6.2 * len(lines), 7.0), layout="constrained")
+        axs = fig.subplots(1, len(lines), squeeze=False)
         for ax, eta, L in zip(axs[0], spec.levels, lines):
             show = spec.level is not None and spec.level[0] == eta
             plotting.plot_instability_lines(
                 L, resonances, ax=ax, inset=spec.inset, intervals=intervals if show else None,
                 title=f"{plotting.damping_label(L.params)}\n{_count_title(spec, eta, L)}", **kw)
     elif spec.qm:
-        fig, axs = plt.subplots(1, 2, figsize=(13, 6.2), layout="constrained")
+        fig = Figure(figsize=(13, 6.2), layout="constrained")
+        axs = fig.subplots(1, 2)
         plotting.plot_instability_lines(lines, resonances, ax=axs[0], inset=spec.inset,
                                         title="instability lines", **kw)
         plotting.plot_qm(lines, resonances, pcv=pcv, ax=axs[1], alpha_range=spec.window,
                          title="real mass-induced frequency on the lines")
     else:
-        fig, ax = plt.subplots(figsize=(8.5, 6.6), layout="constrained")
+        fig = Figure(figsize=(8.5, 6.6), layout="constrained")
+        ax = fig.subplots()
         plotting.plot_instability_lines(lines, resonances, ax=ax, inset=spec.inset, **kw)
     chars = int(fig.get_size_inches()[0] * 72 / (10 * 0.55))
     fig.suptitle("\n".join(textwrap.fill(t, chars) for t in _suptitle(spec).split("\n")), fontsize=10)
@@ -273,7 +274,6 @@ def make(outdir: Path, fast: bool, only=None) -> list[Path]:
             p = outdir / f"{name}.{ext}"
             fig.savefig(p, dpi=130)
             out.append(p)
-        plt.close(fig)
         p = outdir / f"{name}.csv"
         _write_csv(p, spec, lines)
         out.append(p)

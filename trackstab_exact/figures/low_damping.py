@@ -1,0 +1,283 @@
+"""The low-damping studies of Sec. 5.4 (Figs. 17–19): the one helper the three notebooks call.
+
+:func:`low_damping_study` returns a :class:`LowDampingStudy` for figure 17, 18 or 19.  Its
+settings are those of :mod:`trackstab_exact.figures.fig_13_19` (the same figure ``make
+figures`` draws), and each step is a method that computes (through the result cache) and
+returns a printable result:
+
+* :meth:`LowDampingStudy.resonances` — the exact moving-force CV/FCV (Sec. 3.3);
+* :meth:`LowDampingStudy.lines` / :meth:`~LowDampingStudy.figure` — the instability lines
+  per damping level and the figure;
+* :meth:`LowDampingStudy.counts` — branches and closed branches, next to the paper's only for
+  the paper's full window (never in fast mode, whose window is narrowed);
+* :meth:`LowDampingStudy.closing_above` — which open branches close when the ηM cap is raised
+  (a loop whose top lies above the window is open in the window);
+* :meth:`LowDampingStudy.critical_velocities`, :meth:`~LowDampingStudy.intervals` and
+  :meth:`~LowDampingStudy.paper_limit` — the critical velocity of the moving mass, every
+  unstable α-interval, and the paper's stability limit against ours (Sec. 5.5).
+
+Only the package's public API is used.
+"""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import mpmath
+
+import trackstab_exact as ts
+from trackstab_exact.cache import cached_call
+from trackstab_exact.figures import fig_13_19
+from trackstab_exact.paper_values import CASE3_STABILITY, CASE4_LIMIT
+from trackstab_exact.results import TableMixin, format_table
+
+__all__ = ["LowDampingStudy", "StudyTable", "low_damping_study"]
+
+#: the full α-range of the critical-velocity search (the paper's Sec. 5.5 search)
+CV_RANGE = ("0.05", "5")
+
+#: digits of the interval ends (20: the paper's 15-digit limit can be seen to be truncated or rounded)
+INTERVAL_DIGITS = 20
+
+#: per figure: damping levels of the critical-velocity checks, their ηM, and the fast subset
+CHECKS = {
+    17: {"dampings": ("1e-4", "1e-10"), "eta_M": (60, 600, 6000), "fast_dampings": ("1e-4",),
+         "fast_eta_M": (6000,)},
+    18: {"dampings": ("0.01",), "eta_M": (60, 600, 6000), "fast_dampings": ("0.01",), "fast_eta_M": (60,)},
+    19: {"dampings": ("1e-6",), "eta_M": (60, 600, 6000), "fast_dampings": ("1e-6",), "fast_eta_M": (60,)},
+}
+
+#: the paper's stability limits (Sec. 5.5) that a study can set next to ours
+PAPER_LIMITS = {
+    18: {"damping": "0.01", "eta_M": CASE3_STABILITY["eta_M"], "stable": CASE3_STABILITY["stable"],
+         "unstable": CASE3_STABILITY["unstable"], "alpha": None},
+    19: {"damping": "1e-6", "eta_M": CASE4_LIMIT["eta_M"], "stable": CASE4_LIMIT["stable"],
+         "unstable": CASE4_LIMIT["unstable"], "alpha": CASE4_LIMIT["alpha"]},
+}
+
+
+@dataclass(frozen=True)
+class StudyTable(TableMixin):
+    """A small printable table of a study step: a title, rows (dicts) and notes in words."""
+
+    title: str
+    rows: tuple
+    notes: tuple = ()
+
+    def to_records(self):
+        return [dict(r) for r in self.rows]
+
+    def __str__(self):
+        text = format_table(self.to_records(), self.title)
+        return "\n".join([text, *self.notes])
+
+    def __len__(self):
+        return len(self.rows)
+
+
+def _mp(x):
+    if isinstance(x, Fraction):
+        return mpmath.mpf(x.numerator) / x.denominator
+    return mpmath.mpf(x)
+
+
+def _fmt(x, digits=15) -> str:
+    if isinstance(x, Fraction):
+        return str(float(x)) if x.denominator != 1 else str(x.numerator)
+    return mpmath.nstr(x, digits)
+
+
+@dataclass
+class LowDampingStudy:
+    """One of the paper's low-damping figures (17, 18, 19) step by step; see the module doc."""
+
+    figure_number: int
+    fast: bool = False
+    spec: fig_13_19.LinesFigure = field(init=False)
+
+    def __post_init__(self):
+        if self.figure_number not in CHECKS:
+            raise ValueError(f"low-damping studies exist for figures {sorted(CHECKS)}, not {self.figure_number!r}")
+        self.spec = fig_13_19.figure_spec(self.figure_number, fast=self.fast)
+
+    # ------------------------------------------------------------------ settings
+    @property
+    def params(self) -> ts.TrackParams:
+        return self.spec.params
+
+    @property
+    def cv_range(self) -> tuple:
+        """The α-range of the critical-velocity search: the paper's (0.05, 5), or the narrowed
+        window in fast mode."""
+        return self.spec.window if self.fast else CV_RANGE
+
+    @property
+    def check_dampings(self) -> tuple:
+        c = CHECKS[self.figure_number]
+        return c["fast_dampings"] if self.fast else c["dampings"]
+
+    @property
+    def check_eta_M(self) -> tuple:
+        c = CHECKS[self.figure_number]
+        return c["fast_eta_M"] if self.fast else c["eta_M"]
+
+    def settings(self) -> StudyTable:
+        """What is computed: the case, damping levels, windows and the mode."""
+        s = self.spec
+        rows = ({"setting": "parameters", "value": str(s.params)},
+                {"setting": "damping levels (ηp = ηb = ηf)", "value": ", ".join(map(str, s.levels))},
+                {"setting": "α-window of the lines", "value": f"[{s.window[0]}, {s.window[1]}]"},
+                {"setting": "ηM window", "value": f"0 < ηM ≤ {s.top:g}"},
+                {"setting": "slice spacing", "value": s.step},
+                {"setting": "critical-velocity search", "value": f"α ∈ [{self.cv_range[0]}, {self.cv_range[1]}]"})
+        notes = (("FAST mode: a narrowed window and fewer levels — a quick check that the notebook runs; "
+                  "its counts are not the paper's and are not compared with them."),) if self.fast else ()
+        return StudyTable(f"Fig. {self.figure_number} — {s.title}", rows, notes)
+
+    # ------------------------------------------------------------------ steps
+    @functools.cached_property
+    def _resonances(self):
+        return ts.critical_velocities(self.params.undamped_copy(), digits=20)
+
+    def resonances(self):
+        """The exact moving-force critical velocities of the undamped case (Sec. 3.3)."""
+        return self._resonances
+
+    @functools.cached_property
+    def _lines(self):
+        return dict(zip(self.spec.levels, fig_13_19.compute_lines(self.spec)))
+
+    def lines(self) -> dict:
+        """Damping level → :class:`InstabilityLines` in the figure's window."""
+        return self._lines
+
+    @functools.cached_property
+    def _level_intervals(self):
+        return fig_13_19.level_intervals(self.spec)
+
+    def figure(self):
+        """The figure (one panel per damping level), as ``make figures`` draws it."""
+        return fig_13_19.draw(self.spec, list(self._lines.values()), self._resonances, self._level_intervals)
+
+    def counts(self) -> StudyTable:
+        """Branches and closed branches per level; the paper's counts only for the full window."""
+        rows = []
+        for eta, L in self._lines.items():
+            row = {"damping": eta, "branches": L.n_branches, "closed": L.n_closed,
+                   "with stalled ends": sum(1 for b in L.branches if "stalled" in b.ends)}
+            paper = self.spec.paper_counts(eta)
+            if not self.fast:
+                row["paper: branches"] = paper[0] if paper else "not stated"
+                row["paper: closed"] = paper[1] if paper else "not stated"
+            rows.append(row)
+        lo, hi = self.spec.window
+        title = f"Branches in α ∈ [{lo}, {hi}], ηM ≤ {self.spec.top:g}"
+        notes = ["FAST mode: the window is narrowed, so these counts are not comparable with the paper's "
+                 "(not compared)."] if self.fast else []
+        if any(r["with stalled ends"] for r in rows):
+            notes.append("A stalled end is a piece of the curve the continuation could not resolve: such a "
+                         "count is not complete.")
+        return StudyTable(title, tuple(rows), tuple(notes))
+
+    def closing_above(self, factor: float = 100) -> StudyTable:
+        """Re-trace with the ηM cap raised ``factor``-fold: the branches that close there are loops
+        whose top lies above the figure's window (open in it).  Runs for the levels whose count
+        the paper states (in fast mode: the last level, in the narrowed window)."""
+        if self.fast:
+            levels = self.spec.levels[-1:]
+        else:
+            levels = tuple(eta for eta in self.spec.levels if self.spec.paper and eta in self.spec.paper)
+        rows = []
+        top = self.spec.top * float(factor)
+        for eta in levels:
+            L = self._lines[eta]
+            hi = cached_call(ts.instability_lines, self.spec.damped(eta), self.spec.window, top,
+                             slice_step=self.spec.step, progress=False)
+            new = [b for b in hi.branches if b.closed]
+            rows.append({"damping": eta, f"branches (ηM ≤ {self.spec.top:g})": L.n_branches,
+                         f"closed (ηM ≤ {self.spec.top:g})": L.n_closed,
+                         f"branches (ηM ≤ {top:g})": hi.n_branches, f"closed (ηM ≤ {top:g})": hi.n_closed,
+                         "closed loops (α-range, top ηM)": "; ".join(
+                             f"[{b.alpha_min:.5f}, {b.alpha_max:.5f}] up to {float(b.eta_M.max()):.3g}"
+                             for b in new) or "none"})
+        notes = () if rows else ("The paper states no branch count for this figure.",)
+        return StudyTable(f"Open branches that close above the window (cap raised {factor:g}×)", tuple(rows),
+                          notes)
+
+    def critical_velocities(self, digits: int = 15) -> StudyTable:
+        """The critical velocity of the moving mass (lowest unstable α in :attr:`cv_range`) for each
+        checked damping level and ηM; a failure is shown with its message, never hidden."""
+        rows = []
+        for eta in self.check_dampings:
+            for eM in self.check_eta_M:
+                row = {"damping": eta, "ηM": eM}
+                try:
+                    cv = cached_call(ts.mass_critical_velocity, self.spec.damped(eta), eM, self.cv_range,
+                                     digits=digits)
+                    row.update({"critical α": _fmt(cv.alpha, digits), "q_M": _fmt(cv.q, digits),
+                                "unstable roots above": cv.unstable_components, "note": ""})
+                except ValueError as err:  # stable in the whole range, or refused: say which
+                    row.update({"critical α": "none", "q_M": "", "unstable roots above": "",
+                                "note": str(err)})
+                rows.append(row)
+        lo, hi = self.cv_range
+        return StudyTable(f"Critical velocity of the moving mass in α ∈ [{lo}, {hi}] ({digits} digits)",
+                          tuple(rows))
+
+    @functools.cached_property
+    def _intervals(self):
+        eta, eM = self.check_dampings[0], self.check_eta_M[0]
+        return cached_call(ts.unstable_intervals, self.spec.damped(eta), eM, self.cv_range, digits=INTERVAL_DIGITS,
+                           slice_step=self.spec.step, progress=False)
+
+    def intervals(self):
+        """Every unstable α-interval of the first checked (damping, ηM) in :attr:`cv_range`
+        (ends to :data:`INTERVAL_DIGITS` digits)."""
+        return self._intervals
+
+    def paper_limit(self) -> StudyTable:
+        """The paper's stability limit (Sec. 5.5) against the start of our unstable interval that
+        contains it — for any search range that holds the paper's α (checked, not assumed)."""
+        ref = PAPER_LIMITS.get(self.figure_number)
+        if ref is None:
+            return StudyTable("The paper's stability limit", (), ("The paper states no limit for this case.",))
+        lo, hi = (Fraction(x) for x in self.cv_range)
+        if not lo < ref["stable"] < ref["unstable"] < hi:
+            return StudyTable("The paper's stability limit", (),
+                              (f"The paper's limit lies outside the searched range [{lo}, {hi}].",))
+        P = self.spec.damped(ref["damping"])
+        iv = cached_call(ts.unstable_intervals, P, ref["eta_M"], self.cv_range, digits=INTERVAL_DIGITS,
+                         slice_step=self.spec.step, progress=False)
+        stable, unstable = _mp(ref["stable"]), _mp(ref["unstable"])
+        starts = [x for x in iv.intervals if stable <= _mp(x.alpha_lo) <= unstable]
+        paper = ref["alpha"] or f"between {_fmt(ref['stable'])} (stable) and {_fmt(ref['unstable'])} (unstable)"
+        if not starts:
+            ours, agree = "no interval starts there", False
+        else:
+            a = starts[0].alpha_lo
+            ours = _fmt(a, 20)
+            # the paper prints 15 digits: agreement when they are ours, truncated or rounded
+            agree = (ours[:len(ref["alpha"])] == ref["alpha"] or _fmt(a, 15) == ref["alpha"]) if ref["alpha"] \
+                else True
+        below = [x for x in iv.intervals if _mp(x.alpha_hi) <= stable]
+        notes = []
+        if below:
+            notes.append(f"{len(below)} unstable interval(s) lie below the paper's limit (first: "
+                         f"[{_fmt(below[0].alpha_lo)}, {_fmt(below[0].alpha_hi)}]); see docs/errata.md.")
+        row = {"damping": ref["damping"], "ηM": ref["eta_M"], "the paper": paper,
+               "ours (20 digits): start of the unstable interval": ours, "agree": "yes" if agree else "NO"}
+        return StudyTable("The paper's stability limit (Sec. 5.5) and ours", (row,), tuple(notes))
+
+
+def low_damping_study(fig, *, fast: bool = False) -> LowDampingStudy:
+    """The study behind notebook ``fig17_*``, ``fig18_*`` or ``fig19_*`` (``fig`` = 17, 18, 19).
+
+    >>> s = low_damping_study(19, fast=True)
+    >>> s.spec.levels, s.cv_range
+    (('1e-4', '1e-6'), ('0.43', '0.48'))
+    >>> "not comparable" in str(s.settings())
+    True
+    """
+    return LowDampingStudy(int(str(fig).lower().removeprefix("fig").removeprefix("_")), fast=bool(fast))
