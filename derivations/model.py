@@ -3,7 +3,7 @@
 This module is the single source of truth for every formula of the toolkit.  It
 types the transformed operator of the paper once (Dimitrovová & Mazilu,
 *Materials* 2024, 17, 279, Eqs. 24–33, with the signs restored from the PDEs
-Eqs. 16–18; see ``../shared/paper/EQUATIONS.md``) and the finite-beam matrices
+Eqs. 16–18; ``docs/errata.md`` lists the corrections) and the finite-beam matrices
 of Eq. 67 once, and derives from them
 
 * the moving-mass determinant ``d3(p; q, α)`` and minor ``d2`` (Eqs. 33–34),
@@ -26,8 +26,8 @@ of Eq. 33 equals the corresponding entry of the operator ``L_{ξ,q̄}`` of Eq. 8
 at ``λ = ip``, ``q̄ = iq`` — so ``d3(p; q) = H(λ = ip; q̄ = iq)`` exactly
 (constant 1) and ``d2(p; q) = R(λ = ip; q̄ = iq)``.
 
-Note on EQUATIONS.md: Eq. 25 of the paper's text has "+4κb" in the (2,3)
-entry; Eq. 33 and the PDE Eq. 17 have "+κb".  We follow the PDE.
+Note on Eq. 25: the paper's text has "+4κb" in the (2,3) entry; Eq. 33 and
+the PDE Eq. 17 have "+κb".  We follow the PDE (docs/errata.md, entry 6).
 """
 
 from __future__ import annotations

@@ -54,7 +54,7 @@ def rows():
                 mpmath.nstr(lim, 15) if lim is not None else "?"))
     cv = ts.cached_call(ts.mass_critical_velocity, P4, c4["eta_M"], digits=15)
     out.append(("Case 4, η = 1e-6, ηM = 60: lowest unstable α in (0.05, 5)", c4["alpha"] + " (as the critical velocity)",
-                f"{mpmath.nstr(cv.alpha, 15)} (a narrow interval below; see issue notes)"))
+                f"{mpmath.nstr(cv.alpha, 15)} (a narrow interval below; see docs/errata.md)"))
     for case, levels in pv.LOW_DAMPING_BRANCHES.items():
         for eta, (nb, nc) in levels.items():
             L = ts.cached_call(ts.instability_lines, ts.TrackParams.preset(case).with_damping(eta),

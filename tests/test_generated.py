@@ -1,7 +1,7 @@
 """Property tests of the generated coefficient functions against independent transcriptions.
 
 The matrix of Eq. 33 and Appendix A are typed here a second time, by hand, from
-``../shared/paper/EQUATIONS.md`` and the paper, as the independent check of what
+the paper (with the corrections listed in docs/errata.md), as the independent check of what
 ``derivations/`` generates.  All comparisons with Fractions are exact (GaussianRational).
 """
 
@@ -41,7 +41,7 @@ def det3(A):
 
 
 def matrix_eq33(P: TrackParams, p, q, alpha):
-    """Independent transcription of Eqs. 27–33 (EQUATIONS.md), s = q − αp."""
+    """Independent transcription of Eqs. 27–33 (signs from the PDEs, Eqs. 16–18), s = q − αp."""
     s = q - alpha * p
     D1 = p**4 - 4 * s**2 - 4 * P.eta_N * p**2
     D2 = P.kappa_p + 2 * Ii * P.eta_p * s
@@ -61,7 +61,7 @@ def test_d3_d2_equal_direct_determinant(P, p, q, alpha):
     assert peval(gen.d3(q, alpha, *P.as_tuple()), p) == det3(A)
     minor = A[1][1] * A[2][2] - A[1][2] * A[2][1]
     assert peval(gen.d2(q, alpha, *P.as_tuple()), p) == minor
-    # the expanded formula of EQUATIONS.md: d3 = D1 d2 + 4 D2 [D3 (D4+D5+D6) + D4 (D5+D6)]
+    # the expanded formula (Eq. 33 by the first row): d3 = D1 d2 + 4 D2 [D3 (D4+D5+D6) + D4 (D5+D6)]
     s = q - alpha * p
     D1 = p**4 - 4 * s**2 - 4 * P.eta_N * p**2
     D2 = P.kappa_p + 2 * Ii * P.eta_p * s

@@ -321,8 +321,8 @@ def test_low_damping_lines_consistent(case, eta):
     """Figs. 18–19 windows (α ∈ [0.25, 0.8], ηM ≤ 1e4): every traced sample is on Im K = 0, no
     continuation stalls, every slice crossing matches a scanned point, and the branch picture
     gives the same unstable count as the argument principle at random points.  (The paper's
-    counts, LOW_DAMPING_BRANCHES, are compared in the report: they count visually distinct arcs
-    in windows the text does not give.)"""
+    counts, LOW_DAMPING_BRANCHES, are set next to ours in Figs. 18-19 and the notebooks; docs/errata.md
+    says why they differ: the paper's windows are not given.)"""
     P = ts.TrackParams.preset(case).with_damping(eta)
     L = ts.instability_lines(P, ("0.25", "0.8"), 1e4, progress=False)
     assert LOW_DAMPING_BRANCHES[case][eta][0] >= 1

@@ -43,8 +43,8 @@ The mass and the beam are joined by a spring that can only push (Heaviside conta
 (ηM/2) z̃'' = ηC − η̃Pc, η̃Pc = (κc/2)(z̃ − w̃(0, τ)) H(z̃ − w̃(0, τ)), w̃(0, τ) = 8 ∫ g_w(τ − ς)
 η̃Pc(ς) dς, g_w(τ) = (1/2π) ∫ G_w(0, 0, iq) e^{iqτ} dq, g_z(τ) = 2τ/ηM.  The spring is
 compressed when the mass is *below* the beam (downward displacements positive), so it pushes
-when z̃ > w̃; EQUATIONS.md's "(w̃ − z̃) H(w̃ − z̃)" has the sign lost in the extraction (with it
-the static contact would be an anti-spring).
+when z̃ > w̃; the "(w̃ − z̃) H(w̃ − z̃)" of Eqs. 103, 107, 117 as read has the wrong sign (with it
+the static contact would be an anti-spring; docs/errata.md, entry 1).
 
 The literal scheme of Eqs. 114–117 (g_w and η̃Pc linear per step) is only conditionally
 stable: near τ = 0, g_w ≈ √τ/(4√π), and once the contact spring is stiff compared with the

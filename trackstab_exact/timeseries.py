@@ -13,8 +13,8 @@ q = −ia + q_r with a > 0 (Eq. 41):
 
 using W̃(0, −ia − q_r) = conj W̃(0, −ia + q_r) (w̃ is real).  The factors check out:
 (1/2π)·4/(i q) = −2i/(π q) is Eq. 120's 2iηC K/(q π(…)) with its minus sign lost in the
-extraction, and EQUATIONS.md's form above is right.  Checks: the final-value theorem gives
-w̃(0, ∞) = lim q̄W̃ = 4 ηC K(0, 0)/π for a stable motion, and w̃(0, 0) = 0.
+extraction, and the form above is right (docs/errata.md, entry 7).  Checks: the final-value
+theorem gives w̃(0, ∞) = lim q̄W̃ = 4 ηC K(0, 0)/π for a stable motion, and w̃(0, 0) = 0.
 
 Quadrature: the trapezoidal rule on q_r = 0, dq, …, q_max, half weight at q_r = 0 (and at
 q_max).  By the symmetry the half-line rule *is* the full-line trapezoidal rule, which for this

@@ -3,7 +3,7 @@
 # Written by derivations/generate.py from derivations/model.py with
 # SymPy 1.14.0.  Regenerate with `make derive`; `make derive-check`
 # fails if this file differs from what the generator writes.
-# Source digest (model.py + generate.py): 1aa60724a32f5a0b
+# Source digest (model.py + generate.py): 44cd80765c1de1ff
 # ----------------------------------------------------------------------------
 
 """Coefficient functions of the model (generated).
