@@ -5,9 +5,9 @@ from __future__ import annotations
 import math
 from fractions import Fraction
 
-from hypothesis import strategies as st
+from hypothesis import assume, strategies as st
 
-from trackstab_exact import TrackParams
+from trackstab_exact import TrackParams, static_stability_limit_ok
 
 
 def _decimal(lo: float, hi: float, *, log: bool = False, sig: int = 4):
@@ -22,8 +22,12 @@ def _decimal(lo: float, hi: float, *, log: bool = False, sig: int = 4):
 
 
 @st.composite
-def track_params(draw, damping=(0.0, 0.1), eta_N=(-0.3, 0.3), eta_s=(0.0, 70.0)):
-    """TrackParams inside Table 2 (μs 1–6, μb 2–45, κp 0.03–42000, κb 0.04–6000, ηs 0–70)."""
+def track_params(draw, damping=(0.0, 0.1), eta_N=(-0.3, 0.3), eta_s=(0.0, 70.0), allow_buckled=True):
+    """TrackParams inside Table 2 (μs 1–6, μb 2–45, κp 0.03–42000, κb 0.04–6000, ηs 0–70).
+
+    ``allow_buckled=False`` keeps only statically stable sets (ηN below the buckling load): the
+    moving-load functions refuse the others (trackstab_exact.guards).
+    """
     mu_s = draw(_decimal(1, 6))
     mu_b = draw(_decimal(2, 45))
     kappa_p = draw(_decimal(0.03, 42000, log=True))
@@ -36,7 +40,10 @@ def track_params(draw, damping=(0.0, 0.1), eta_N=(-0.3, 0.3), eta_s=(0.0, 70.0))
     else:
         d = _decimal(max(damping[0], 1e-10), damping[1], log=True)
         dp, db, df = draw(d), draw(d), draw(d)
-    return TrackParams(mu_s, mu_b, kappa_p, kappa_b, es, eN, dp, db, df)
+    P = TrackParams(mu_s, mu_b, kappa_p, kappa_b, es, eN, dp, db, df)
+    if not allow_buckled:
+        assume(static_stability_limit_ok(P))
+    return P
 
 
 def small_rationals(lo=-5, hi=5, sig=4):

@@ -147,7 +147,7 @@ def test_static_limit_kappa_eff(P):
     assert abs(4 * K2 / np.pi - float(expect.mid())) < 1e-3 * float(expect.mid())
 
 
-@given(track_params(damping=(1e-6, 1e-1)), st.floats(0.05, 5))
+@given(track_params(damping=(1e-6, 1e-1), allow_buckled=False), st.floats(0.05, 5))
 @settings(max_examples=20)
 def test_identities_property(P, alpha):
     """Over Table 2: K(0, −q) = conj K(0, q) for real q, and K decays for large |q| (the beam
@@ -175,7 +175,7 @@ def test_decay_large_q():
 
 
 # --------------------------------------------------------------------------- float vs precision
-@given(track_params(damping=(1e-10, 1e-1)),
+@given(track_params(damping=(1e-10, 1e-1), allow_buckled=False),
        st.floats(0.05, 5),
        st.floats(-5, 5))
 @settings(max_examples=25)

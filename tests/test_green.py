@@ -40,7 +40,7 @@ def test_z_equals_flexibility_relation_float_case3():
 
 
 @settings(max_examples=25, deadline=None)
-@given(P=track_params(damping=(1e-3, 0.2)), alpha=st.floats(0.05, 2.0), qr=st.floats(-8, 8),
+@given(P=track_params(damping=(1e-3, 0.2), allow_buckled=False), alpha=st.floats(0.05, 2.0), qr=st.floats(-8, 8),
        qi=st.floats(0, 0.5), eta_M=st.floats(0.1, 500))
 def test_z_equals_flexibility_relation_random(P, alpha, qr, qi, eta_M):
     """Z(α, q̄ = iq) = 2ηM q² K(0, q)/π on the real axis and below it (Im q ≤ 0)."""

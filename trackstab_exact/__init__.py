@@ -11,6 +11,7 @@ from trackstab_exact.cache import cached_call
 from trackstab_exact.figures import available_figures, reproduce_all, reproduce_figure
 from trackstab_exact.results import format_table
 from trackstab_exact.params import PRESETS, TABLE2_RANGES, PhysicalScaling, TrackParams
+from trackstab_exact.guards import AccuracyWarning, BucklingError, buckling_load
 from trackstab_exact.flexibility import PoleOnRealAxisError, flexibility, residue_integral
 from trackstab_exact.resonance import (DegenerateResonanceError, Resonance, ResonanceCountError, ResonanceTable,
                                        alpha_branches, critical_velocities, dispersion_branches,
@@ -45,6 +46,9 @@ __all__ = [
     "PhysicalScaling",
     "TABLE2_RANGES",
     "TrackParams",
+    "BucklingError",
+    "buckling_load",
+    "AccuracyWarning",
     "flexibility",
     "residue_integral",
     "PoleOnRealAxisError",

@@ -39,6 +39,7 @@ import numpy as np
 
 from trackstab_exact import _generated as gen
 from trackstab_exact._numbers import real_arg as _real_arg
+from trackstab_exact.guards import BucklingError, buckling_message
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
 
@@ -213,7 +214,7 @@ def finite_beam_modes(params: TrackParams, length, *, n_modes: int | None = None
     p = n * (math.pi / L)
     lam = _cubic_roots(p, Pt)
     if np.any(lam <= 0):
-        raise ValueError("params: a natural frequency ϖ² ≤ 0 (axial force ηN beyond buckling?)")
+        raise BucklingError(f"a natural frequency ϖ² ≤ 0 of this finite beam: {buckling_message(params)}")
     Sp = _symmetric_stiffness(p, Pt)
     Mp = np.diag([1.0, float(params.mu_s), float(params.mu_b)])
     v = _null_vectors(Sp, Mp, lam)

@@ -92,6 +92,7 @@ from flint import acb, acb_poly, arb, fmpq
 
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import GaussianRational, to_complex_fraction, to_fraction
+from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
 
 __all__ = [
@@ -692,7 +693,7 @@ def _precision_loop(attempt, digits, maxprec, prec0=None):
 def _check_params(params):
     if not isinstance(params, TrackParams):
         raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
-    return params
+    return require_static_stability(params)
 
 
 def _check_digits(digits):

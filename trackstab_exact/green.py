@@ -78,6 +78,7 @@ import numpy as np
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import GaussianRational, to_acb, to_arb, to_complex_fraction, to_fraction
 from trackstab_exact.flexibility import working_precision  # a utility only: Z is computed from h_j, r_j, not from K
+from trackstab_exact.guards import require_damped, require_static_stability
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
 
@@ -105,15 +106,10 @@ _LOG2_10 = math.log2(10)
 def _check_params(params) -> TrackParams:
     if not isinstance(params, TrackParams):
         raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
-    return params
+    return require_static_stability(params)
 
 
-def _check_damped(params: TrackParams, what: str) -> None:
-    if params.undamped:
-        raise ValueError(
-            f"{what} needs a damped model (eta_p, eta_b, eta_f not all 0): without damping the "
-            "roots of H sit on the imaginary axis for real q and Z(α, iq) is singular; use "
-            "params.with_damping(small) (the paper's limit of vanishing damping)")
+_check_damped = require_damped
 
 
 def _alpha_exact(alpha) -> Fraction:

@@ -90,6 +90,7 @@ import numpy as np
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import real_arg, real_range, to_fraction
 from trackstab_exact.flexibility import flexibility
+from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
 
@@ -128,7 +129,7 @@ def _check_params(params) -> TrackParams:
             "params must be damped (eta_p, eta_b, eta_f > 0): K(0, q) has poles on the real p-axis "
             f"otherwise; got damping {tuple(str(d) for d in params.damping)} — use "
             "params.with_damping(eta)")
-    return params
+    return require_static_stability(params)
 
 
 def _check_alpha(alpha, name="alpha") -> Fraction:

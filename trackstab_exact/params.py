@@ -15,7 +15,6 @@ import dataclasses
 import math
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import NamedTuple
 
 import mpmath
 
@@ -40,20 +39,60 @@ _SYMBOLS = {
 }
 
 
-def _fmt(f: Fraction) -> str:
-    if f.denominator == 1:
-        return str(f.numerator)
-    # a short decimal if exact, else the fraction
+def _terminating(f: Fraction) -> bool:
     d = f.denominator
     while d % 2 == 0:
         d //= 2
     while d % 5 == 0:
         d //= 5
-    if d == 1:
+    return d == 1
+
+
+def _decimal(f: Fraction) -> str:
+    """The exact decimal string of a terminating fraction (``Fraction(3, 5)`` → ``"0.6"``)."""
+    sign = "-" if f < 0 else ""
+    f = abs(f)
+    k = 0
+    while (f * 10 ** k).denominator != 1:
+        k += 1
+    n = f.numerator * 10 ** k // f.denominator
+    if k == 0:
+        return f"{sign}{n}"
+    s = str(n).rjust(k + 1, "0")
+    out = f"{s[:-k]}.{s[-k:]}".rstrip("0").rstrip(".")
+    if len(out) > 24:  # long decimals in scientific notation, still exact
+        digits = str(n).rstrip("0")
+        exp = len(str(n)) - 1 - k
+        mant = digits[0] + ("." + digits[1:] if len(digits) > 1 else "")
+        out = f"{mant}e{exp}"
+    return sign + out
+
+
+def _fmt(f: Fraction) -> str:
+    """Exact text of a parameter: a decimal when it terminates (``0.6``), else ``p/q``."""
+    if f.denominator == 1:
+        return str(f.numerator)
+    if _terminating(f):
         s = f"{float(f):.15g}"
-        if Fraction(s) == f:
-            return s
+        return s if Fraction(s) == f else _decimal(f)
     return f"{f.numerator}/{f.denominator}"
+
+
+def _short(f, sig: int = 7) -> str:
+    """A short decimal for display (≤ ``sig`` significant digits; exact values print exactly).
+
+    >>> _short(Fraction(3, 5)), _short(Fraction(416666666666666666666666666667, 10**30))
+    ('0.6', '0.4166667')
+    """
+    f = Fraction(f)
+    s = f"{float(f):.{sig}g}"
+    return s.replace("e-0", "e-").replace("e+0", "e+").replace("e+", "e")
+
+
+def _short_eq(symbol: str, f: Fraction, sig: int = 7) -> str:
+    """``symbol=value``, with ``≈`` when the short decimal is not the exact value."""
+    s = _short(f, sig)
+    return f"{symbol}={s}" if Fraction(s) == f else f"{symbol}≈{s}"
 
 
 @dataclass(frozen=True)
@@ -155,14 +194,14 @@ class TrackParams:
 
     # ------------------------------------------------------------------ output
     def __str__(self) -> str:
-        return "TrackParams(" + ", ".join(f"{_SYMBOLS[n]}={_fmt(getattr(self, n))}" for n in FIELDS) + ")"
+        return "TrackParams(" + ", ".join(_short_eq(_SYMBOLS[n], getattr(self, n)) for n in FIELDS) + ")"
 
     def __repr__(self) -> str:
         return "TrackParams(" + ", ".join(f"{n}={_fmt(getattr(self, n))!r}" for n in FIELDS) + ")"
 
     def to_records(self) -> list[dict]:
-        return [{"parameter": n, "symbol": _SYMBOLS[n], "value": _fmt(getattr(self, n)),
-                 "exact": str(getattr(self, n))} for n in FIELDS]
+        return [{"parameter": n, "symbol": _SYMBOLS[n], "value": float(getattr(self, n)),
+                 "exact": _fmt(getattr(self, n))} for n in FIELDS]
 
     # ------------------------------------------------------------ constructors
     @classmethod
@@ -241,15 +280,54 @@ class TrackParams:
                 eta_b=rnd(f["c_b"] / (2 * sq_mkf)),
                 eta_f=rnd(f["c_f"] / (2 * sq_mkf)),
             )
-            return PhysicalScaling(params, +chi, +v_ref)
+            return PhysicalScaling(params, +chi, +v_ref, tuple(vals.items()))
 
 
-class PhysicalScaling(NamedTuple):
-    """Result of :meth:`TrackParams.from_physical`: unpack as ``params, chi, v_ref``."""
+@dataclass(frozen=True)
+class PhysicalScaling:
+    """Result of :meth:`TrackParams.from_physical`: unpack as ``params, chi, v_ref``.
+
+    It iterates (and indexes) as the 3-tuple ``(params, chi, v_ref)``; the physical inputs are
+    kept in ``inputs`` (exact Fractions, SI) for the conversions below.
+
+    Attributes
+    ----------
+    params : TrackParams
+    chi : mpmath.mpf
+        χ = (k_f/4EI)^(1/4) [1/m] (Eq. 10): x̃ = χ x.
+    v_ref : mpmath.mpf
+        v_ref = (4 k_f EI/m²)^(1/4) [m/s] (Eq. 10): v = α v_ref.
+    inputs : tuple of (name, Fraction)
+        EI, m, m_s, … as given (SI).
+
+    >>> sc = TrackParams.from_physical(EI="6.4e6", m=60, m_s=228, m_b=960, k_p="48e6", k_b="108e6",
+    ...                                k_f="60e6")
+    >>> params, chi, v_ref = sc
+    >>> round(float(v_ref), 3), round(float(sc.velocity_kmh("0.5")), 2)
+    (808.206, 1454.77)
+    >>> round(float(sc.eta_M_of_mass(12000)), 4)
+    247.4616
+    """
 
     params: TrackParams
     chi: mpmath.mpf
     v_ref: mpmath.mpf
+    inputs: tuple = field(default=(), compare=False, repr=False)
+
+    def __iter__(self):
+        return iter((self.params, self.chi, self.v_ref))
+
+    def __len__(self):
+        return 3
+
+    def __getitem__(self, i):
+        return (self.params, self.chi, self.v_ref)[i]
+
+    def _input(self, name):
+        d = dict(self.inputs)
+        if name not in d:
+            raise ValueError(f"this PhysicalScaling does not hold {name}; build it with TrackParams.from_physical")
+        return mpmath.mpf(d[name].numerator) / d[name].denominator
 
     def velocity_mps(self, alpha) -> mpmath.mpf:
         """v = α v_ref in m/s."""
@@ -257,12 +335,34 @@ class PhysicalScaling(NamedTuple):
         return mpmath.mpf(a.numerator) / a.denominator * self.v_ref
 
     def velocity_kmh(self, alpha) -> mpmath.mpf:
+        """v = 3.6 α v_ref in km/h."""
         return self.velocity_mps(alpha) * mpmath.mpf("3.6")
 
     def alpha_of(self, v_mps) -> mpmath.mpf:
         """α = v / v_ref for a speed in m/s."""
         v = to_fraction(v_mps, "v")
         return mpmath.mpf(v.numerator) / v.denominator / self.v_ref
+
+    def eta_M_of_mass(self, mass_kg) -> mpmath.mpf:
+        """ηM = M χ / m (Eq. 14) for a moving mass M in kg (m: the rail mass per length)."""
+        M = to_fraction(mass_kg, "mass")
+        if M <= 0:
+            raise ValueError(f"mass must be > 0 kg, got {_fmt(M)}")
+        return mpmath.mpf(M.numerator) / M.denominator * self.chi / self._input("m")
+
+    def mass_of_eta_M(self, eta_M) -> mpmath.mpf:
+        """M = ηM m / χ in kg."""
+        e = to_fraction(eta_M, "eta_M")
+        return mpmath.mpf(e.numerator) / e.denominator * self._input("m") / self.chi
+
+    def axial_force_of(self, eta_N) -> mpmath.mpf:
+        """N = 2 ηN √(k_f EI) in newtons (Eq. 14)."""
+        e = to_fraction(eta_N, "eta_N")
+        return 2 * mpmath.mpf(e.numerator) / e.denominator * mpmath.sqrt(self._input("k_f") * self._input("EI"))
+
+    def __str__(self) -> str:
+        return (f"v_ref = {mpmath.nstr(self.v_ref, 8)} m/s ({mpmath.nstr(self.v_ref * 3.6, 8)} km/h), "
+                f"chi = {mpmath.nstr(self.chi, 8)} 1/m for {self.params}")
 
 
 PRESETS: dict[str, dict] = {

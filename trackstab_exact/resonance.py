@@ -81,7 +81,8 @@ import mpmath
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact.params import TrackParams, _fmt
+from trackstab_exact.guards import require_static_stability
+from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
 
 __all__ = [
@@ -598,12 +599,7 @@ def static_stability_limit_ok(params: TrackParams) -> bool:
 
 
 def _require_static_stability(params: TrackParams) -> None:
-    if not static_stability_limit_ok(params):
-        raise ValueError(
-            f"params {params}: det S(p) ≤ 0 for some p > 0 — the axial compression eta_N = "
-            f"{_fmt(params.eta_N)} exceeds the static buckling limit of this beam on its foundation "
-            f"(the lowest branch ϖ_1(p)² is negative on a band of p), so the moving force has no "
-            "steady state and no critical velocity; lower eta_N")
+    require_static_stability(params)  # one guard and one message for every public function
 
 
 def _check_structure(res: list, params: TrackParams, method: str) -> None:

@@ -80,6 +80,7 @@ import numpy as np
 from trackstab_exact import _generated as gen
 from trackstab_exact._numbers import GaussianRational, real_arg, real_range, to_fraction
 from trackstab_exact.flexibility import residue_integral
+from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
 
@@ -105,7 +106,7 @@ _EPS = np.finfo(float).eps
 def _check_params(params) -> TrackParams:
     if not isinstance(params, TrackParams):
         raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
-    return params
+    return require_static_stability(params)
 
 
 def _check_layer(layer) -> str:
