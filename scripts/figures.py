@@ -23,6 +23,7 @@ def main(argv=None) -> int:
     ap.add_argument("--fast", action="store_true", help="reduced resolution")
     ap.add_argument("--out", default=str(ROOT / "figures"))
     a = ap.parse_args(argv)
+    ts.set_progress_default(True)  # bars on (on a terminal) for every call that leaves progress=None
     out = Path(a.out)
     if a.figs:
         written = []

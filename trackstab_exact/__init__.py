@@ -8,6 +8,7 @@ parameters (:mod:`~trackstab_exact.params`) → generated polynomials
 from trackstab_exact import _generated as polynomials
 from trackstab_exact._numbers import GaussianRational
 from trackstab_exact.cache import cached_call
+from trackstab_exact.progress import progress_default, set_progress_default
 from trackstab_exact.figures import available_figures, reproduce_all, reproduce_figure
 from trackstab_exact.results import format_table
 from trackstab_exact.params import PRESETS, TABLE2_RANGES, PhysicalScaling, TrackParams
@@ -36,6 +37,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "cached_call",
+    "set_progress_default",
+    "progress_default",
     "available_figures",
     "reproduce_all",
     "reproduce_figure",

@@ -93,7 +93,9 @@ from flint import acb, acb_poly, arb, fmpq
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import GaussianRational, to_complex_fraction, to_fraction
 from trackstab_exact.guards import require_static_stability
-from trackstab_exact.params import TrackParams
+from trackstab_exact.params import TrackParams, _short
+from trackstab_exact.progress import resolve as _resolve_progress
+from trackstab_exact.results import ArrayResult, TableMixin, certified
 
 __all__ = [
     "flexibility",
@@ -200,6 +202,50 @@ class FlexibilityInfo:
     @property
     def n_fallback(self) -> int:
         return int(np.count_nonzero(self.fallback))
+
+
+class FlexibilityValues(ArrayResult, TableMixin):
+    """Float-mode K(ξ, q) on arrays (result of :func:`flexibility`): a complex numpy array that
+    also prints (q, α, Re K, Im K; long arrays by head and tail), converts (``to_frame()``,
+    ``to_csv()``) and plots (:meth:`plot`).  ``values`` is the bare array; arithmetic and numpy
+    functions give plain arrays, as before.
+    """
+
+    table_title = "equivalent flexibility K(ξ, q) (Eq. 37)"
+
+    def _columns(self):
+        m = self._meta
+        K = self.values.ravel()
+        q = np.broadcast_to(np.asarray(m["q"]), self.shape).ravel()
+        a = np.broadcast_to(np.asarray(m["alpha"], dtype=float), self.shape).ravel()
+        return a, q, K
+
+    def _n_records(self) -> int:
+        return int(self.size)
+
+    def _records_at(self, idx) -> list[dict]:
+        a, q, K = self._columns()
+        real_q = not np.iscomplexobj(q) or np.all(np.imag(q) == 0)
+        return [{"alpha": float(a[i]), "q": float(np.real(q[i])) if real_q else complex(q[i]),
+                 "Re K": float(K[i].real), "Im K": float(K[i].imag)} for i in idx]
+
+    def to_records(self) -> list[dict]:
+        return self._records_at(range(self.size))
+
+    @property
+    def table_title(self) -> str:  # type: ignore[override]
+        return f"K(ξ={_short(Fraction(self._meta['xi']))}, q) (Eq. 37) for {self._meta['params']}"
+
+    def plot(self, ax=None, title=None):
+        """Re K and Im K against q (or against α when q is fixed)."""
+        from trackstab_exact.plotting import plot_flexibility
+
+        a, q, K = self._columns()
+        x = np.real(q) if np.ptp(np.real(q)) > 0 or np.ptp(a) == 0 else a
+        fig = plot_flexibility(x, K, title=title or self.table_title, ax=ax)
+        if x is a:
+            fig.axes[-1].set_xlabel("α")
+        return fig
 
 
 # ----------------------------------------------------------------------------- exact tables
@@ -1371,7 +1417,7 @@ def _flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol,
 
 # ----------------------------------------------------------------------------- public API
 def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiation=False,
-                progress=False, rtol=1e-10, return_info=False, maxprec=DEFAULT_MAXPREC):
+                progress=None, rtol=1e-10, return_info=False, maxprec=DEFAULT_MAXPREC):
     """Equivalent flexibility K(ξ, q) of Eq. 37 by residues (Eqs. 36–38, 43).
 
     Parameters
@@ -1395,8 +1441,8 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
         Assign poles on the real axis to the half plane they move to under vanishing positive
         damping (see the module docstring).  Without it such a pole raises
         :class:`PoleOnRealAxisError`.
-    progress : bool
-        tqdm bar over the points recomputed in precision mode (float mode) or over q (precision).
+    progress : bool or None
+        tqdm bar (None: the session default, see :mod:`trackstab_exact.progress`) over the points recomputed in precision mode (float mode) or over q (precision).
     rtol : float
         Float mode: points whose a-posteriori relative error estimate exceeds ``rtol`` are
         recomputed in precision mode (``fallback_digits`` = digits of rtol + 3).
@@ -1412,6 +1458,7 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
     every other exact input.
     """
     _check_params(params)
+    progress = _resolve_progress(progress)
     if derivative not in (False, True, "both"):
         raise ValueError(f"derivative must be False, True or 'both', got {derivative!r}")
     xi_f = _exact_real(xi, "xi", binary_float=digits is None)
@@ -1424,7 +1471,8 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
         if a_scalar and q_scalar:
             a = _exact_real(alpha, "alpha", nonnegative=True)
             qq = _exact_complex(q, "q")
-            return _flexibility_precision(model, a, qq, xi_f, digits, derivative, radiation, maxprec)
+            return _balls(_flexibility_precision(model, a, qq, xi_f, digits, derivative, radiation, maxprec),
+                          digits)
         A = np.asarray(alpha, dtype=object)
         Q = np.asarray(q, dtype=object)
         A, Q = np.broadcast_arrays(A, Q)
@@ -1436,7 +1484,8 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
         for a_, q_ in it:
             a = _exact_real(a_, "alpha", nonnegative=True)
             qq = _exact_complex(q_, "q")
-            out.append(_flexibility_precision(model, a, qq, xi_f, digits, derivative, radiation, maxprec))
+            out.append(_balls(_flexibility_precision(model, a, qq, xi_f, digits, derivative, radiation,
+                                                     maxprec), digits))
         return out
     # float mode
     rtol = float(rtol)
@@ -1474,6 +1523,9 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
         res = (shaped(K), shaped(dKq), shaped(dKa))
     else:
         res = shaped(K)
+        if not scalar_out:
+            res = FlexibilityValues(res, params=params, alpha=A.reshape(shape) if np.ndim(alpha) else float(A.flat[0]),
+                                    q=Q.reshape(shape), xi=float(xi_f))
     if return_info:
         info = dataclasses.replace(info, rel_error=info.rel_error.reshape(shape),
                                    rel_error_float64=info.rel_error_float64.reshape(shape),
@@ -1484,6 +1536,13 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
                                    tier=info.tier.reshape(shape))
         return res, info
     return res
+
+
+def _balls(res, digits):
+    """Precision-mode results as balls that print the digits they certify."""
+    if isinstance(res, tuple):
+        return tuple(certified(x, digits) for x in res)
+    return certified(res, digits)
 
 
 def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e-10,

@@ -69,6 +69,7 @@ from __future__ import annotations
 
 import functools
 import math
+import warnings
 from dataclasses import dataclass, field
 from fractions import Fraction
 
@@ -78,8 +79,9 @@ import numpy as np
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import GaussianRational, to_acb, to_arb, to_complex_fraction, to_fraction
 from trackstab_exact.flexibility import working_precision  # a utility only: Z is computed from h_j, r_j, not from K
-from trackstab_exact.guards import require_damped, require_static_stability
-from trackstab_exact.params import TrackParams
+from trackstab_exact.guards import AccuracyWarning, require_damped, require_static_stability
+from trackstab_exact.params import TrackParams, _short
+from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import TableMixin
 
 __all__ = [
@@ -700,7 +702,7 @@ def _zc_samples(params, a_ex, model, q, eta_M, kc, rtol=1e-10):
 
 
 def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None,
-                    max_points: int = 400_000, rtol: float = 1e-9, progress: bool = False) -> DDecomposition:
+                    max_points: int = 400_000, rtol: float = 1e-9, progress=None) -> DDecomposition:
     """D-decomposition of the moving mass (Sec. 4.1): the curve Z(α, ±iq) and the verdict.
 
     Parameters
@@ -719,7 +721,7 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
     max_points : cap on the number of samples (ValueError beyond).
     rtol : relative accuracy of Z at the samples (float path; doubtful points are recomputed in
         ball arithmetic).
-    progress : tqdm bar over the samples.
+    progress : tqdm bar over the samples (None: the session default, :mod:`trackstab_exact.progress`).
 
     Returns
     -------
@@ -784,7 +786,7 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
         return eMf * qb * qb / kcf
 
     from tqdm import tqdm
-    bar = tqdm(desc="D-decomposition", unit="pt", disable=not progress, leave=False)
+    bar = tqdm(desc="D-decomposition", unit="pt", disable=not _resolve_progress(progress), leave=False)
     q = np.unique(base)
     z, wid = _zc_samples(params, a_ex, model, q, eMf, kcf, rtol)
     bar.update(q.size)
@@ -1139,7 +1141,7 @@ def _fft_len(n: int) -> int:
 
 
 def green_kernel(params, alpha, dtau, n_steps, *, weights: str = "cq", n_fft=None, rtol: float = 1e-10,
-                 with_g: bool = True, progress: bool = False) -> GreenKernel:
+                 with_g: bool = True, progress=None) -> GreenKernel:
     """The beam's Green's function at the mass, g_w(τ) (Eqs. 109–112), as convolution weights.
 
     g_w(τ) = (1/2π) ∫ G_w(0, 0, iq) e^{iqτ} dq is the inverse Laplace transform of
@@ -1191,7 +1193,7 @@ def green_kernel(params, alpha, dtau, n_steps, *, weights: str = "cq", n_fft=Non
         raise ValueError(f"n_fft must be a power of 2 and >= 2 (n_steps + 2), got {n_fft!r}")
     M = N // 2 + 1
     from tqdm import tqdm
-    bar = tqdm(desc="Green's function g_w", unit="pt", disable=not progress, leave=False)
+    bar = tqdm(desc="Green's function g_w", unit="pt", disable=not _resolve_progress(progress), leave=False)
     k = np.arange(n + 2)
     G0 = float((-_sum_float(params, a_ex, np.array([0j]), rtol)[0][0]).real)
     if weights == "cq":
@@ -1372,6 +1374,14 @@ class GreenTimeSeries(TableMixin):
     ----------
     tau : τ_n = nΔτ;  w : w̃(0, τ_n) (beam under the mass);  z : z̃(τ_n) (the mass);
     contact_force : η̃Pc(τ_n) (0 where contact is lost);  kernel : the :class:`GreenKernel` used.
+    dtau_error : float or None
+        Estimated max |error of w̃| / max |w̃| from the step: |w̃_Δτ − w̃_2Δτ|/3 at the common
+        times (Richardson, second order); None when not checked (``check=False``), NaN when the
+        run at 2Δτ diverged.
+    dtau_needed : float or None
+        The Δτ that brings the estimate to ``rtol`` (set when the check failed).
+    rtol : float
+        The requested accuracy of the check.
     """
 
     params: TrackParams
@@ -1385,8 +1395,26 @@ class GreenTimeSeries(TableMixin):
     z: np.ndarray = field(repr=False)
     contact_force: np.ndarray = field(repr=False)
     kernel: GreenKernel = field(repr=False)
+    dtau_error: float | None = None
+    dtau_needed: float | None = None
+    rtol: float | None = None
 
-    table_title = "Green's-function time series (Eqs. 114–117)"
+    @property
+    def table_title(self) -> str:  # type: ignore[override]
+        kc = "rigid" if self.kappa_c is None else _short(self.kappa_c)
+        acc = ""
+        if self.dtau_error is not None:
+            acc = (f"; Δτ error ≈ {self.dtau_error:.2g}" if self.dtau_needed is None else
+                   f"; Δτ error ≈ {self.dtau_error:.2g} > rtol — use Δτ ≤ {self.dtau_needed:.3g}")
+        return (f"Green's-function time series (Eqs. 114–117), α = {_short(self.alpha)}, ηM = {_short(self.eta_M)}, "
+                f"κc = {kc}, Δτ = {self.kernel.dtau:g}{acc}")
+
+    def _n_records(self) -> int:
+        return int(self.tau.size)
+
+    def _records_at(self, idx) -> list[dict]:
+        return [{"tau": float(self.tau[i]), "w": float(self.w[i]), "z": float(self.z[i]),
+                 "contact_force": float(self.contact_force[i])} for i in idx]
 
     @property
     def contact(self) -> np.ndarray:
@@ -1428,13 +1456,64 @@ class GreenTimeSeries(TableMixin):
         return float(slope)
 
     def to_records(self) -> list[dict]:
-        return [{"tau": float(t), "w": float(a), "z": float(b), "contact_force": float(c)}
-                for t, a, b, c in zip(self.tau, self.w, self.z, self.contact_force)]
+        return self._records_at(range(self.tau.size))
+
+    def plot(self, ax=None, **kw):
+        """w̃(0, τ) and z̃(τ) against τ (:func:`trackstab_exact.plotting.plot_green_series`)."""
+        from trackstab_exact.plotting import plot_green_series
+
+        return plot_green_series([self], ax, **kw)
+
+
+_COARSE_KERNELS: dict = {}
+
+
+def _coarse_kernel(params, a_ex, dt, n, weights):
+    """The kernel at 2Δτ for the step check (kept for the next series with the same settings)."""
+    key = (params, a_ex, dt, n, weights)
+    if key not in _COARSE_KERNELS:
+        if len(_COARSE_KERNELS) >= 4:
+            _COARSE_KERNELS.pop(next(iter(_COARSE_KERNELS)))
+        _COARSE_KERNELS[key] = green_kernel(params, a_ex, dt, n, weights=weights, with_g=False, progress=False)
+    return _COARSE_KERNELS[key]
+
+
+def _step_series(kernel, dt, n, eM, kc, eC, unilateral, weights, bar):
+    """(w, z, P) of Eqs. 115–117 on n steps of Δτ = dt with the weights of ``kernel``."""
+    st = _Stepper(kernel.omega, dt, float(eM), None if kc is None else float(kc), float(eC),
+                  bool(unilateral), "cq" if weights == "cq" else "product", n, bar)
+    msg = ("the time stepping diverged (weights='exact'/'paper' are unstable for stiff contact "
+           "springs; use weights='cq' or a smaller dtau)")
+    try:
+        with np.errstate(over="raise", invalid="raise", divide="raise", under="ignore"):
+            st.solve(0, st.L)
+    except FloatingPointError:
+        raise ValueError(msg) from None
+    if not np.all(np.isfinite(st.w[: n + 1])):
+        raise ValueError(msg)
+    return st.w[: n + 1].copy(), st.z[: n + 1].copy(), st.P[: n + 1].copy()
+
+
+def _dtau_check(params, a_ex, dt, n, eM, kc, eC, unilateral, weights, w, rtol):
+    """(error estimate, Δτ needed or None): the series again at 2Δτ, Richardson for order 2."""
+    n2 = n // 2
+    if n2 < 4:
+        return None, None
+    try:
+        k2 = _coarse_kernel(params, a_ex, 2 * dt, n2, weights)
+        w2 = _step_series(k2, 2 * dt, n2, eM, kc, eC, unilateral, weights, None)[0]
+    except ValueError:
+        return math.nan, dt / 2
+    scale = float(np.max(np.abs(w))) or 1.0
+    err = float(np.max(np.abs(w[: 2 * n2 + 1: 2] - w2))) / 3 / scale
+    if err <= rtol:
+        return err, None
+    return err, dt * math.sqrt(rtol / err) * 0.9
 
 
 def green_time_series(params, alpha, eta_M, kappa_c, tau_max, dtau, *, eta_C=1, unilateral: bool = True,
                       weights: str = "cq", kernel: GreenKernel | None = None,
-                      progress: bool = False) -> GreenTimeSeries:
+                      progress=None, rtol: float = 1e-3, check: bool = True) -> GreenTimeSeries:
     """Time history of the moving mass on the beam with a contact spring (Sec. 4.2, Eqs. 99–117).
 
     Beam and mass start at rest, the spring unstressed; at τ = 0 the force ηC starts to act on
@@ -1458,7 +1537,11 @@ def green_time_series(params, alpha, eta_M, kappa_c, tau_max, dtau, *, eta_C=1, 
     weights : "cq" (default, unconditionally stable), "exact" or "paper" — see
         :func:`green_kernel` (the latter two are unstable for stiff springs)
     kernel : a precomputed :class:`GreenKernel` (same α, Δτ, weights, enough steps) to reuse
-    progress : tqdm bars
+    progress : tqdm bars (None: the session default, :mod:`trackstab_exact.progress`)
+    rtol, check : the step check: the series is recomputed at 2Δτ (half the steps, about half
+        the cost) and the difference gives the error of the Δτ series (Richardson, order 2);
+        above ``rtol`` (relative to max |w̃|) an :class:`~trackstab_exact.AccuracyWarning` names
+        the Δτ needed.  The estimate is in ``dtau_error``/``dtau_needed`` of the result.
 
     Returns
     -------
@@ -1479,21 +1562,24 @@ def green_time_series(params, alpha, eta_M, kappa_c, tau_max, dtau, *, eta_C=1, 
     elif kernel.alpha != a_ex or kernel.dtau != dt or kernel.n_steps < n or kernel.weights != weights:
         raise ValueError("kernel does not match (alpha, dtau, weights) or is too short")
     from tqdm import tqdm
-    bar = tqdm(total=n + 1, desc="Green's series", unit="step", disable=not progress, leave=False)
-    st = _Stepper(kernel.omega, dt, float(eM), None if kc is None else float(kc), float(eC),
-                  bool(unilateral), "cq" if weights == "cq" else "product", n, bar)
-    msg = ("the time stepping diverged (weights='exact'/'paper' are unstable for stiff contact "
-           "springs; use weights='cq' or a smaller dtau)")
+    bar = tqdm(total=n + 1, desc="Green's series", unit="step", disable=not _resolve_progress(progress),
+               leave=False)
     try:
-        with np.errstate(over="raise", invalid="raise", divide="raise", under="ignore"):
-            st.solve(0, st.L)
-    except FloatingPointError:
-        raise ValueError(msg) from None
+        w, z, P = _step_series(kernel, dt, n, eM, kc, eC, unilateral, weights, bar)
     finally:
         bar.close()
-    if not np.all(np.isfinite(st.w[: n + 1])):
-        raise ValueError(msg)
+    err = need = None
+    rtol = float(rtol)
+    if not 0 < rtol < 1:
+        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
+    if check:
+        err, need = _dtau_check(params, a_ex, dt, n, eM, kc, eC, unilateral, weights, w, rtol)
+        if need is not None:
+            what = ("the check at 2Δτ diverged" if math.isnan(err) else
+                    f"its estimated error is {err:.2g} of max |w| (rtol = {rtol:g})")
+            warnings.warn(f"green_time_series: Δτ = {dt:g} is too coarse: {what}; use dtau ≤ {need:.3g}",
+                          AccuracyWarning, stacklevel=2)
     tau = np.arange(n + 1) * dt
     return GreenTimeSeries(params=params, alpha=a_ex, eta_M=eM, kappa_c=kc, eta_C=eC, unilateral=bool(unilateral),
-                           tau=tau, w=st.w[: n + 1].copy(), z=st.z[: n + 1].copy(),
-                           contact_force=st.P[: n + 1].copy(), kernel=kernel)
+                           tau=tau, w=w, z=z, contact_force=P, kernel=kernel, dtau_error=err, dtau_needed=need,
+                           rtol=rtol)

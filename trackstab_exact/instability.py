@@ -92,7 +92,8 @@ from trackstab_exact._numbers import real_arg, real_range, to_fraction
 from trackstab_exact.flexibility import flexibility
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
-from trackstab_exact.results import TableMixin
+from trackstab_exact.progress import resolve as _resolve_progress
+from trackstab_exact.results import StabilityVerdict, TableMixin
 
 __all__ = [
     "InstabilityPoint",
@@ -1045,8 +1046,13 @@ def _stability_argument(params, alpha: Fraction, eta_M: float, *, grid_factor=GR
     return int(-2 * m)
 
 
-def stability(params, alpha, eta_M, *, method="argument", grid_factor=GRID_FACTOR) -> int:
+def stability(params, alpha, eta_M, *, method="argument", grid_factor=GRID_FACTOR) -> StabilityVerdict:
     """Number of mass-induced frequencies q_M with Im q_M < 0 (0: stable), Secs. 3.1–3.2.
+
+    Returns a :class:`~trackstab_exact.results.StabilityVerdict`: an ``int`` (N; ``== 0``,
+    ``int(...)`` work as for a bare count) that prints N, the verdict and, after
+    ``.locate_roots()``, the unstable roots; ``.crossings`` lists the branch crossings below ηM
+    (method "branches").
 
     Parameters
     ----------
@@ -1071,11 +1077,15 @@ def stability(params, alpha, eta_M, *, method="argument", grid_factor=GRID_FACTO
     """
     params = _check_params(params)
     a = _check_alpha(alpha)
-    e = float(real_arg(eta_M, "eta_M", positive=True))
+    e_ex = real_arg(eta_M, "eta_M", positive=True)
+    e = float(e_ex)
+    info = dict(params=params, alpha=a, eta_M=e_ex, method=method)
     if method == "argument":
-        return _stability_argument(params, a, e, grid_factor=float(grid_factor))
+        return StabilityVerdict(_stability_argument(params, a, e, grid_factor=float(grid_factor)), **info)
     if method == "branches":
-        return instability_points(params, a, grid_factor=grid_factor).unstable_count(e)
+        pts = instability_points(params, a, grid_factor=grid_factor)
+        return StabilityVerdict(pts.unstable_count(e), crossings=[p for p in pts if 0 < float(p.eta_M) < e],
+                                **info)
     raise ValueError(f"method must be 'argument' or 'branches', got {method!r}")
 
 
@@ -1940,7 +1950,7 @@ def _offset_alphas(centres, step, lo, hi, have):
     return out
 
 
-def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=None, progress=True,
+def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=None, progress=None,
                       slice_step="0.005", grid_factor=GRID_FACTOR, eta_cap_factor=100):
     """The branches of the instability lines in the window α ∈ alpha_range, 0 < ηM ≤ eta_M_max.
 
@@ -1959,8 +1969,9 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
         None → a local process pool; a dask.distributed ``Client.get_executor()`` works the same
         way (only ``submit`` and ``concurrent.futures.as_completed`` are used).  Use processes,
         not threads: python-flint's working precision is process-global.
-    progress : bool
-        tqdm progress bar over the slices.
+    progress : bool or None
+        tqdm progress bar over the slices (None: the session default, off in library calls;
+        see :mod:`trackstab_exact.progress`).
     slice_step : number
         Spacing of the seeding slices (default 0.005); slices are added where a closed branch
         may be born between them (near-miss test of the scans).
@@ -1981,6 +1992,7 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
     point is used once and a branch that returns to its seed is closed.
     """
     params = _check_params(params)
+    progress = _resolve_progress(progress)
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
     emax = float(real_arg(eta_M_max, "eta_M_max", positive=True))
     step = real_arg(slice_step, "slice_step", positive=True)
@@ -2377,7 +2389,7 @@ def _events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=
 
 
 def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15, executor=None,
-                       progress=True, slice_step="0.005") -> UnstableIntervals:
+                       progress=None, slice_step="0.005") -> UnstableIntervals:
     """Every α-interval of instability of a mass ηM in ``alpha_range`` (Secs. 3.2, 5.3–5.4).
 
     The instability lines are traced in the window ηM_k ≤ ηM; their crossings of the level ηM
@@ -2388,6 +2400,7 @@ def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digit
     continuation, which follows folds of width ≪ 1e-6 in α).
     """
     params = _check_params(params)
+    progress = _resolve_progress(progress)
     e = real_arg(eta_M, "eta_M", positive=True)
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
     digits = _check_digits(digits)
@@ -2441,13 +2454,13 @@ class MassCriticalVelocity(TableMixin):
     table_title = "critical velocity of the moving mass"
 
     def to_records(self):
-        return [{"eta_M": str(self.eta_M), "alpha": mpmath.nstr(self.alpha, self.digits),
+        return [{"eta_M": self.eta_M, "alpha": mpmath.nstr(self.alpha, self.digits),
                  "q": mpmath.nstr(self.q, self.digits), "N_above": self.unstable_components,
                  "digits": self.digits}]
 
 
 def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15,
-                           executor="serial", progress=False, slice_step="0.01",
+                           executor="serial", progress=None, slice_step="0.01",
                            chunk="0.1") -> MassCriticalVelocity:
     """The lowest α at which a mass ηM moving on the track becomes unstable (Sec. 3.2).
 
@@ -2462,6 +2475,7 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
         When the motion is stable in the whole range (or unstable at its lower end).
     """
     params = _check_params(params)
+    progress = _resolve_progress(progress)
     e = real_arg(eta_M, "eta_M", positive=True)
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
     digits = _check_digits(digits)

@@ -1,72 +1,558 @@
-"""Shared behaviour of result objects: print as an aligned table, convert to records/CSV/pandas.
+"""Shared behaviour of result objects: print, convert (records, pandas, CSV), give physical units.
 
 A result class (a frozen dataclass) mixes in :class:`TableMixin` and implements
-``to_records() -> list[dict]`` (one dict per row, plain str/int/float/mpf values).
+``to_records() -> list[dict]`` (one dict per row, plain str/int/float/Fraction/mpf values).
+The mixin gives
+
+* ``print(result)`` — an aligned table; long results print like pandas (the first and last
+  rows and a count), so a series of 200,000 steps prints in a dozen lines;
+* ``to_frame()`` — a pandas DataFrame with **numeric** columns: float64 (int64, bool, complex128
+  where the values are such) and, where a value carries more digits than a float64 holds (a
+  30-digit critical velocity), the exact decimal as an extra string column ``<name>_exact``;
+* ``to_csv(path)`` — CSV with decimals (``0.6``), never fractions (``3/5``), floats at full
+  round-trip precision, exact values with all their digits;
+* ``to_physical(v_ref)`` — a :class:`PhysicalView` whose rows add the velocities
+  v = α v_ref in m/s and km/h next to every α column (``alpha``, ``alpha_lo``, ``alpha_hi``, …).
+
+Results that are arrays (``flexibility`` on arrays, ``sam_time_series``) are numpy arrays with
+the same methods (:class:`ArrayResult`); ``stability`` returns an ``int`` with the details
+(:class:`StabilityVerdict`); a precision-mode flexibility is an Arb ball that prints the digits
+it certifies (:class:`CertifiedBall`).  The bare values stay what they were: arithmetic,
+comparisons, indexing and ``isinstance`` checks behave as before.
 """
 
 from __future__ import annotations
 
 import csv
 import io
+import math
+import numbers
+import re
+from dataclasses import dataclass
+from fractions import Fraction
 from pathlib import Path
 
-__all__ = ["TableMixin", "format_table"]
+import flint
+import mpmath
+import numpy as np
+
+__all__ = ["TableMixin", "format_table", "PhysicalView", "ArrayResult", "StabilityVerdict", "CertifiedBall"]
+
+#: Results with more rows than this print their head and tail only (like pandas).
+MAX_ROWS = 60
+HEAD_ROWS = 5
+
+_LOG10_2 = math.log10(2)
+_NUM_RE = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
+
+
+# ------------------------------------------------------------------------------ cells
+def _fraction_text(f: Fraction, sig: int = 20) -> str:
+    from trackstab_exact.params import _fmt, _terminating
+
+    if f.denominator == 1 or _terminating(f):
+        return _fmt(f)
+    with mpmath.workdps(sig + 5):
+        return mpmath.nstr(mpmath.mpf(f.numerator) / f.denominator, sig)
+
+
+def _mpf_text(x) -> str:
+    dps = max(15, int(x.context.prec * _LOG10_2)) if hasattr(x, "context") else 15
+    return mpmath.nstr(x, max(15, int(mpmath.mp.prec * _LOG10_2), dps))
 
 
 def _cell(v) -> str:
-    if isinstance(v, float):
-        return f"{v:.10g}"
+    """Display text of one value (tables)."""
+    if isinstance(v, (bool, np.bool_)):
+        return str(bool(v))
+    if isinstance(v, (float, np.floating)):
+        return f"{float(v):.10g}"
+    if isinstance(v, Fraction):
+        return _fraction_text(v)
     return str(v)
 
 
-def format_table(rows: list[dict], title: str | None = None) -> str:
-    """Aligned plain-text table of a list of dicts (columns from the first row)."""
+def _csv_cell(v) -> str:
+    """CSV text of one value: decimals, every digit the value holds."""
+    if isinstance(v, (bool, np.bool_)):
+        return str(bool(v))
+    if isinstance(v, (float, np.floating)):
+        return repr(float(v))
+    if isinstance(v, Fraction):
+        return _fraction_text(v, 30)
+    if isinstance(v, mpmath.mpf):
+        return mpmath.nstr(v, max(15, int(v.context.prec * _LOG10_2)), strip_zeros=False)
+    if isinstance(v, flint.arb):
+        return v.mid().str(max(15, int(flint.ctx.prec * _LOG10_2)), radius=False)
+    if isinstance(v, (complex, np.complexfloating)):
+        c = complex(v)
+        return f"{c.real!r}{c.imag:+}j"
+    return str(v)
+
+
+def format_table(rows: list[dict], title: str | None = None, *, footer: str | None = None) -> str:
+    """Aligned plain-text table of a list of dicts (columns from the first row).
+
+    A row may be ``None``: it prints as a line of ``...`` (the elided middle of a long table).
+    """
     out = []
     if title:
         out.append(title)
     if not rows:
         out.append("(empty)")
         return "\n".join(out)
-    cols = list(rows[0])
-    cells = [[_cell(r.get(c, "")) for c in cols] for r in rows]
+    first = next(r for r in rows if r is not None)
+    cols = list(first)
+    cells = [["..." for _ in cols] if r is None else [_cell(r.get(c, "")) for c in cols] for r in rows]
     widths = [max(len(c), *(len(row[i]) for row in cells)) for i, c in enumerate(cols)]
     out.append("  ".join(c.ljust(w) for c, w in zip(cols, widths)).rstrip())
     out.append("  ".join("-" * w for w in widths))
     for row in cells:
         out.append("  ".join(v.ljust(w) for v, w in zip(row, widths)).rstrip())
+    if footer:
+        out.append(footer)
     return "\n".join(out)
 
 
+# ------------------------------------------------------------------------------ frames
+def _numeric(v):
+    """(kind, float value, exact text or None) of one cell; kind in {"bool", "int", "real",
+    "complex", "missing", None (not numeric)}."""
+    if v is None or (isinstance(v, str) and v.strip() in ("", "-")):
+        return "missing", math.nan, None
+    if isinstance(v, (bool, np.bool_)):
+        return "bool", bool(v), None
+    if isinstance(v, (int, np.integer)):
+        return "int", int(v), None
+    if isinstance(v, (float, np.floating)):
+        return "real", float(v), None
+    if isinstance(v, Fraction):
+        x = float(v)
+        return "real", x, None if Fraction(x) == v else _fraction_text(v, 30)
+    if isinstance(v, mpmath.mpf):
+        x = float(v)
+        return "real", x, None if v.context.prec <= 53 else _csv_cell(v)
+    if isinstance(v, flint.arb):
+        return "real", float(v.mid()), _csv_cell(v)
+    if isinstance(v, (complex, np.complexfloating, mpmath.mpc)):
+        return "complex", complex(v), None
+    if isinstance(v, str) and _NUM_RE.match(v):
+        x = float(v)
+        digits = len(re.sub(r"[^0-9]", "", re.sub(r"[eE].*$", "", v)).lstrip("0"))
+        return "real", x, v.strip() if digits > 15 else None
+    if isinstance(v, numbers.Real):
+        return "real", float(v), None
+    return None, None, None
+
+
+def records_to_frame(rows: list[dict]):
+    """A pandas DataFrame of records with numeric columns (see the module docstring)."""
+    try:
+        import pandas as pd
+    except ImportError as e:  # pragma: no cover
+        raise ImportError("to_frame() needs pandas: pip install 'trackstab_exact[frames]'; "
+                          "to_records() gives the same rows without it") from e
+    if not rows:
+        return pd.DataFrame()
+    cols = list(rows[0])
+    data = {}
+    for c in cols:
+        vals = [r.get(c) for r in rows]
+        parsed = [_numeric(v) for v in vals]
+        kinds = {k for k, _, _ in parsed} - {"missing"}
+        if None in kinds or not kinds:
+            data[c] = pd.Series(vals, dtype=object)
+            continue
+        nums = [x for _, x, _ in parsed]
+        if kinds == {"bool"} and len(kinds) == 1 and all(k != "missing" for k, _, _ in parsed):
+            data[c] = pd.Series(nums, dtype=bool)
+        elif kinds == {"int"} and all(k != "missing" for k, _, _ in parsed):
+            data[c] = pd.Series(nums, dtype="int64")
+        elif "complex" in kinds:
+            data[c] = pd.Series([complex(x) for x in nums], dtype="complex128")
+        else:
+            data[c] = pd.Series([float(x) for x in nums], dtype="float64")
+        exact = [e for _, _, e in parsed]
+        if any(e is not None for e in exact):
+            data[f"{c}_exact"] = pd.Series([e if e is not None else (_csv_cell(v) if v is not None else "")
+                                            for e, v in zip(exact, vals)], dtype=object)
+    return pd.DataFrame(data)
+
+
+# ------------------------------------------------------------------------------ the mixin
 class TableMixin:
-    """Adds ``__str__`` (table), ``to_frame()`` (pandas, optional) and ``to_csv(path)``."""
+    """Adds ``__str__`` (table), ``to_frame()``, ``to_csv(path)`` and ``to_physical(v_ref)``."""
 
     table_title: str | None = None
 
     def to_records(self) -> list[dict]:  # pragma: no cover - implemented by subclasses
         raise NotImplementedError
 
+    # long results override these two to print without building every record
+    def _n_records(self) -> int:
+        return len(self.to_records())
+
+    def _records_at(self, idx) -> list[dict]:
+        recs = self.to_records()
+        return [recs[i] for i in idx]
+
+    def _table_text(self, title) -> str:
+        n = self._n_records()
+        if n <= MAX_ROWS:
+            return format_table(self._records_at(range(n)), title)
+        idx = list(range(HEAD_ROWS)) + list(range(n - HEAD_ROWS, n))
+        rows = self._records_at(idx)
+        rows = rows[:HEAD_ROWS] + [None] + rows[HEAD_ROWS:]
+        ncol = len(rows[0])
+        return format_table(rows, title, footer=f"[{n} rows x {ncol} columns] (to_frame() or to_csv() for all)")
+
     def __str__(self) -> str:
-        return format_table(self.to_records(), self.table_title)
+        return self._table_text(self.table_title)
 
     def to_frame(self):
-        """A pandas DataFrame of :meth:`to_records` (needs the optional ``pandas``)."""
-        try:
-            import pandas as pd
-        except ImportError as e:  # pragma: no cover
-            raise ImportError("to_frame() needs pandas: pip install 'trackstab_exact[frames]'; "
-                              "to_records() gives the same rows without it") from e
-        return pd.DataFrame(self.to_records())
+        """A pandas DataFrame of :meth:`to_records` with numeric (float64/int64/bool) columns and
+        ``<name>_exact`` string columns for values with more digits than a float64 (needs pandas)."""
+        return records_to_frame(self.to_records())
 
     def to_csv(self, path=None) -> str:
-        """Write the rows as CSV to ``path`` (if given) and return the CSV text."""
+        """Write the rows as CSV to ``path`` (if given) and return the CSV text (decimals only)."""
         rows = self.to_records()
         buf = io.StringIO()
         if rows:
-            w = csv.DictWriter(buf, fieldnames=list(rows[0]))
+            w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
             w.writeheader()
             for r in rows:
-                w.writerow({k: _cell(v) for k, v in r.items()})
+                w.writerow({k: _csv_cell(v) for k, v in r.items()})
         text = buf.getvalue()
         if path is not None:
             Path(path).write_text(text)
         return text
+
+    def to_physical(self, v_ref) -> "PhysicalView":
+        """The same rows with v = α v_ref in m/s and km/h next to every α column.
+
+        ``v_ref`` is a :class:`~trackstab_exact.params.PhysicalScaling` (from
+        :meth:`TrackParams.from_physical`) or the reference speed in m/s (Eq. 10).
+        """
+        return PhysicalView(self, _v_ref_of(v_ref))
+
+
+# ------------------------------------------------------------------------------ physical units
+_ALPHA_COLUMNS = ("alpha", "alpha_lo", "alpha_hi", "alpha_min", "alpha_max", "start_alpha", "end_alpha",
+                  "alpha_limit", "alpha_cr", "alpha_active")
+
+
+def _v_ref_of(v_ref):
+    from trackstab_exact.params import PhysicalScaling
+
+    if isinstance(v_ref, PhysicalScaling):
+        return v_ref.v_ref
+    from trackstab_exact._numbers import to_fraction
+
+    f = to_fraction(v_ref, "v_ref")
+    if f <= 0:
+        raise ValueError(f"v_ref must be > 0 m/s, got {float(f)}")
+    with mpmath.workdps(40):
+        return mpmath.mpf(f.numerator) / f.denominator
+
+
+def _sig_digits(v) -> int:
+    """Significant digits a displayed α carries (for the velocity printed next to it)."""
+    if isinstance(v, str):
+        m = re.sub(r"[eE].*$", "", v.strip())
+        return max(1, min(15, len(re.sub(r"[^0-9]", "", m).lstrip("0")) or 1))
+    if isinstance(v, mpmath.mpf):
+        return min(15, max(1, int(v.context.prec * _LOG10_2)))
+    return 10
+
+
+def _velocity_cells(alpha, v_ref):
+    kind, x, exact = _numeric(alpha)
+    if kind not in ("real", "int"):
+        return "", ""
+    d = _sig_digits(alpha)
+    with mpmath.workdps(max(30, d + 10)):
+        a = mpmath.mpf(exact) if exact is not None else mpmath.mpf(alpha) if isinstance(alpha, (str, mpmath.mpf)) \
+            else mpmath.mpf(float(x))
+        if not mpmath.isfinite(a):
+            return "", ""
+        v = a * v_ref
+        return mpmath.nstr(v, d), mpmath.nstr(v * mpmath.mpf("3.6"), d)
+
+
+@dataclass(frozen=True)
+class PhysicalView(TableMixin):
+    """A result seen in physical units: its rows with v [m/s] and v [km/h] after each α column.
+
+    Attribute access falls through to the result (``view.intervals``, ``view.alpha`` …);
+    :meth:`mps` and :meth:`kmh` convert any α.
+    """
+
+    result: object
+    v_ref: object  # mpmath.mpf, m/s
+
+    @property
+    def table_title(self) -> str:  # type: ignore[override]
+        base = getattr(self.result, "table_title", None) or type(self.result).__name__
+        return f"{base} (v = α·v_ref, v_ref = {mpmath.nstr(self.v_ref, 8)} m/s)"
+
+    def __getattr__(self, name):
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return getattr(self.result, name)
+
+    def mps(self, alpha) -> mpmath.mpf:
+        """v = α v_ref in m/s."""
+        from trackstab_exact._numbers import to_fraction
+
+        a = to_fraction(alpha, "alpha")
+        with mpmath.workdps(30):
+            return mpmath.mpf(a.numerator) / a.denominator * self.v_ref
+
+    def kmh(self, alpha) -> mpmath.mpf:
+        """v = 3.6 α v_ref in km/h."""
+        with mpmath.workdps(30):
+            return self.mps(alpha) * mpmath.mpf("3.6")
+
+    @property
+    def velocity(self) -> mpmath.mpf:
+        """v [m/s] of a result holding one α (``result.alpha``)."""
+        a = getattr(self.result, "alpha", None)
+        if a is None or np.ndim(a) != 0:
+            raise AttributeError(f"{type(self.result).__name__} holds no single α; use mps(alpha)")
+        return self.mps(a)
+
+    @property
+    def velocity_kmh(self) -> mpmath.mpf:
+        with mpmath.workdps(30):
+            return self.velocity * mpmath.mpf("3.6")
+
+    def _add_units(self, rows):
+        out = []
+        for r in rows:
+            if r is None:
+                out.append(None)
+                continue
+            row = {}
+            for k, v in r.items():
+                row[k] = v
+                if k in _ALPHA_COLUMNS:
+                    suffix = "" if k == "alpha" else "_" + k.replace("alpha_", "").replace("_alpha", "")
+                    vm, vk = _velocity_cells(v, self.v_ref)
+                    row[f"v{suffix} [m/s]"] = vm
+                    row[f"v{suffix} [km/h]"] = vk
+            out.append(row)
+        if rows and not any(k in _ALPHA_COLUMNS for r in rows if r is not None for k in r):
+            raise ValueError(f"{type(self.result).__name__} holds no velocity ratio α to convert")
+        return out
+
+    def to_records(self) -> list[dict]:
+        return self._add_units(self.result.to_records())
+
+    def _n_records(self) -> int:
+        return self.result._n_records()
+
+    def _records_at(self, idx) -> list[dict]:
+        return self._add_units(self.result._records_at(idx))
+
+
+# ------------------------------------------------------------------------------ arrays
+class ArrayResult(np.ndarray):
+    """A numpy array that also prints as a table, converts to frames/CSV and plots.
+
+    Subclasses set ``_meta`` (a dict of the inputs) and implement ``to_records``.  Anything
+    computed from it (``a + 1``, ``a[2:]``, ``a.max()``) is a plain ndarray or scalar; the
+    array itself is :attr:`values`.
+    """
+
+    _meta: dict
+
+    def __new__(cls, values, **meta):
+        obj = np.asarray(values).view(cls)
+        obj._meta = meta
+        return obj
+
+    def __array_finalize__(self, obj):
+        # a view keeps the description only if it is the same array (not .real of a complex
+        # array, not a reshaped one); otherwise it prints as a plain ndarray
+        same = isinstance(obj, np.ndarray) and obj.shape == self.shape and obj.dtype == self.dtype
+        self._meta = getattr(obj, "_meta", {}) if same else {}
+
+    def __array_wrap__(self, arr, context=None, return_scalar=False):
+        plain = np.asarray(arr).view(np.ndarray)
+        return plain[()] if return_scalar else plain
+
+    def __getitem__(self, key):
+        r = super().__getitem__(key)
+        return r.view(np.ndarray) if isinstance(r, np.ndarray) else r
+
+    def __reduce__(self):
+        base = self.values.copy()
+        return (_rebuild_array_result, (type(self), base, dict(self._meta)))
+
+    def __getattr__(self, name):
+        meta = self.__dict__.get("_meta") or {}
+        if name in meta:
+            return meta[name]
+        raise AttributeError(f"{type(self).__name__} has no attribute {name!r}")
+
+    @property
+    def values(self) -> np.ndarray:
+        """The bare numpy array."""
+        return self.view(np.ndarray)
+
+    def __str__(self) -> str:
+        if not self._meta:
+            return str(self.values)
+        return TableMixin.__str__(self)
+
+    def __repr__(self) -> str:
+        if not self._meta:
+            return repr(self.values)
+        return str(self)
+
+
+def _rebuild_array_result(cls, values, meta):
+    return cls(values, **meta)
+
+
+# ------------------------------------------------------------------------------ stability
+class StabilityVerdict(int):
+    """Result of :func:`trackstab_exact.stability`: the count N of unstable mass-induced
+    frequencies (Im q_M < 0), **as an int** (``N == 0``, ``int(N)``, ``N > 0`` work as before),
+    with the inputs and the verdict.
+
+    Attributes
+    ----------
+    N : int
+    stable : bool
+    verdict : str  ("stable" or "unstable")
+    params, alpha, eta_M, method : the inputs
+    crossings : tuple of InstabilityPoint
+        method="branches": the instability points at α with 0 < ηM_k < ηM (where roots crossed
+        the real q-axis on the way up from ηM = 0); () for the argument principle.
+    roots : tuple of complex
+        Unstable roots q_M located by :meth:`locate_roots` (Green's route, float); () until then.
+    """
+
+    def __new__(cls, N, *, params=None, alpha=None, eta_M=None, method="argument", crossings=(), roots=()):
+        obj = super().__new__(cls, int(N))
+        d = obj.__dict__
+        d.update(params=params, alpha=alpha, eta_M=eta_M, method=method, crossings=tuple(crossings),
+                 roots=tuple(roots))
+        return obj
+
+    def __setattr__(self, name, value):
+        raise AttributeError("StabilityVerdict is immutable")
+
+    def __getnewargs_ex__(self):
+        d = self.__dict__
+        return (int(self),), {k: d[k] for k in ("params", "alpha", "eta_M", "method", "crossings", "roots")}
+
+    def __getstate__(self):
+        return None
+
+    @property
+    def N(self) -> int:
+        return int(self)
+
+    @property
+    def stable(self) -> bool:
+        return int(self) == 0
+
+    @property
+    def verdict(self) -> str:
+        return "stable" if self.stable else "unstable"
+
+    table_title = "stability of the moving mass (N = number of q_M with Im q_M < 0)"
+
+    def to_records(self) -> list[dict]:
+        row = {"alpha": self.alpha, "eta_M": self.eta_M, "N": int(self), "verdict": self.verdict,
+               "method": self.method}
+        if self.crossings:
+            row["crossings_q"] = " ".join(f"{float(p.q):.6g}" for p in self.crossings)
+        if self.roots:
+            row["unstable_roots"] = " ".join(f"{r.real:.6g}{r.imag:+.3g}j" for r in self.roots)
+        return [row]
+
+    # the TableMixin methods, without making the int a dataclass
+    _n_records = TableMixin._n_records
+    _records_at = TableMixin._records_at
+    _table_text = TableMixin._table_text
+    to_frame = TableMixin.to_frame
+    to_csv = TableMixin.to_csv
+    to_physical = TableMixin.to_physical
+
+    def __str__(self) -> str:
+        return self._table_text(self.table_title)
+
+    def __repr__(self) -> str:
+        a = "?" if self.alpha is None else _cell(self.alpha)
+        e = "?" if self.eta_M is None else _cell(self.eta_M)
+        return f"StabilityVerdict(N={int(self)}, {self.verdict}, alpha={a}, eta_M={e}, method={self.method!r})"
+
+    def __format__(self, spec: str) -> str:
+        return format(int(self), spec)  # f"{N}" is the number, as before
+
+    def locate_roots(self) -> "StabilityVerdict":
+        """A copy with the unstable roots q_M (Im q_M < 0) located by the Green's route.
+
+        Secant iterations (:func:`trackstab_exact.characteristic_root`) from the closest approach
+        of the D-decomposition curve to (1, 0) and from every crossing of the real axis; the
+        distinct roots with Im q_M < 0 are kept.  Float accuracy; ``len(roots)`` may be below N
+        when a root is not reached from these starts (the count N stays the certified answer).
+        """
+        if self.stable:
+            return self
+        from trackstab_exact.green import characteristic_root, d_decomposition
+        from trackstab_exact.instability import instability_points
+
+        seeds = [d_decomposition(self.params, self.alpha, self.eta_M).closest_q]
+        crossings = self.crossings or tuple(p for p in instability_points(self.params, self.alpha)
+                                            if 0 < float(p.eta_M) < float(self.eta_M))
+        seeds += [complex(float(p.q), -1e-3 * float(p.q)) for p in crossings]
+        found = []
+        for s in seeds:
+            try:
+                r = characteristic_root(self.params, self.alpha, self.eta_M, s)
+            except ValueError:
+                continue
+            if r.imag < 0 and r.real > 0 and all(abs(r - f) > 1e-8 * max(1.0, abs(r)) for f in found):
+                found.append(r)
+        found.sort(key=lambda z: z.real)
+        return StabilityVerdict(int(self), params=self.params, alpha=self.alpha, eta_M=self.eta_M,
+                                method=self.method, crossings=self.crossings, roots=found)
+
+    def plot(self, ax=None, **kw):
+        """The curve f(q) = π − 2ηM q² K(0, q) for real q ≥ 0 and its mirror (its winding about 0
+        is the count; see :func:`trackstab_exact.plotting.plot_stability`)."""
+        from trackstab_exact.plotting import plot_stability
+
+        return plot_stability(self, ax=ax, **kw)
+
+
+# ------------------------------------------------------------------------------ balls
+class CertifiedBall(flint.acb):
+    """An Arb complex ball (python-flint ``acb``) that prints the digits it certifies.
+
+    Everything else is the ``acb``: arithmetic, ``.real``, ``.mid()``, ``.rad()``, ``.overlaps``
+    (results of arithmetic are plain ``acb``).  ``digits`` is the number of significant digits
+    its radius guarantees (what ``print`` shows).
+    """
+
+    def __init__(self, value, digits: int | None = None):
+        super().__init__(value)  # an exact copy of the ball (midpoint and radius)
+        bits = self.rel_accuracy_bits()
+        have = max(1, int(bits * _LOG10_2)) if bits > 0 else 1
+        self.digits = have if digits is None else max(1, min(int(digits), have))
+
+    def __str__(self) -> str:
+        return self.str(self.digits, radius=True)
+
+    def __repr__(self) -> str:
+        return self.str(self.digits, radius=True)
+
+
+def certified(ball, digits: int | None = None) -> CertifiedBall:
+    """``ball`` as a :class:`CertifiedBall` printing ``min(digits, certified digits)`` digits."""
+    return CertifiedBall(ball, digits)

@@ -82,6 +82,7 @@ from trackstab_exact._numbers import GaussianRational, real_arg, real_range, to_
 from trackstab_exact.flexibility import residue_integral
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
+from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import TableMixin
 
 __all__ = [
@@ -655,7 +656,7 @@ class SteadySweep(TableMixin):
         return {"max": self.w_max, "min": self.w_min, "active": self.w_active}[name]
 
 
-def parametric_sweep(params: TrackParams, alphas, *, layer: str = "beam", progress: bool = True,
+def parametric_sweep(params: TrackParams, alphas, *, layer: str = "beam", progress=None,
                      verify: bool = True, max_points: int = 400_000, chunk: int = 64) -> SteadySweep:
     """Global max/min of the steady deflection over the beam and at the active point, per α.
 
@@ -667,8 +668,8 @@ def parametric_sweep(params: TrackParams, alphas, *, layer: str = "beam", progre
     alphas : array_like
         Velocity ratios α > 0.
     layer : {"beam", "sleeper", "ballast"}
-    progress : bool
-        tqdm progress bar.
+    progress : bool or None
+        tqdm progress bar (None: the session default, see :mod:`trackstab_exact.progress`).
     verify : bool
         Recompute w̃(0) and each extreme at finite ξ with ``residue_integral`` (through
         :func:`steady_deflection`) and check the exponential-sum representation against it.
@@ -687,7 +688,7 @@ def parametric_sweep(params: TrackParams, alphas, *, layer: str = "beam", progre
     out = np.zeros((6, n))
     from tqdm.auto import tqdm
 
-    bar = tqdm(total=n, desc="steady sweep", unit="α", disable=not progress)
+    bar = tqdm(total=n, desc="steady sweep", unit="α", disable=not _resolve_progress(progress))
     try:
         for s in range(0, n, chunk):
             a = al[s:s + chunk]
@@ -1075,7 +1076,7 @@ def _refine_alpha(P, layer, a0, da, curve, kind, levels=2):
 
 def pseudocritical_velocities(params: TrackParams, *, damping=None, alpha_range=None,
                               step=1e-3, refine=1e-4, layer: str = "beam",
-                              progress: bool = False) -> PseudocriticalAnalysis:
+                              progress=None) -> PseudocriticalAnalysis:
     """Critical, false critical and pseudocritical velocities from the steady-state sweep.
 
     A coarse :func:`parametric_sweep` over ``alpha_range`` (step ``step``) finds the local

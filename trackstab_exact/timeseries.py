@@ -22,7 +22,19 @@ analytic integrand is exponentially accurate in the step: its error is the perio
 e^{−aτ}w̃(τ) with period 2π/dq, i.e. a relative error ≈ e^{−2πa/dq} (the paper's a = 1e-4,
 dq = 5e-5 give e^{−12.6}); the same integrand resolves a near-real pole at distance ≥ a from the
 contour when dq ≲ a.  Truncation at q_max leaves the tail of W̃ ~ 2i/(ηM q³) (purely oscillatory
-at τ = 0), of order 1/(ηM q_max²).  Every τ is independent: the K values are computed once
+at τ = 0), of order 1/(ηM q_max²).
+
+Accuracy checks (:func:`sam_time_series` warns with :class:`~trackstab_exact.AccuracyWarning`
+and the value it needs, and records the estimates in the result).  By Poisson's summation the
+trapezoidal sum is exactly Σ_m e^{−2πma/dq} w̃(τ + 2πm/dq): the terms m < 0 vanish only while
+τ < 2π/dq (causality), so **dq < 2π/τ_max** is required, and the first alias m = 1 is below
+``rtol`` (relative, for a bounded motion) when **dq ≤ 2πa/ln(1/rtol)**.  The truncated tail
+contributes at most 1/(π ηM q_max²) (|∫_Q^∞ sin(qτ)/q³ dq| ≤ 1/(2Q²)), compared with the size
+of the response (max |w̃|, or the static deflection 4ηC K(0, 0)/π): **q_max ≥ (π ηM rtol
+w_scale)^(−1/2)**.  For an unstable motion the abscissa a must also exceed the growth rate.
+
+The undamped track is refused, as by the Green's-function route (:func:`trackstab_exact.green_kernel`):
+both methods are defined here as the limit of vanishing damping (``params.with_damping(small)``).  Every τ is independent: the K values are computed once
 (vectorized float path of :func:`trackstab_exact.flexibility.flexibility`, with its automatic
 precision fallback) and reused.
 """
@@ -30,16 +42,27 @@ precision fallback) and reused.
 from __future__ import annotations
 
 import math
+import warnings
 from dataclasses import dataclass, field
 from fractions import Fraction
 
 import numpy as np
 
 from trackstab_exact._numbers import to_fraction
-from trackstab_exact.params import TrackParams
-from trackstab_exact.results import TableMixin
+from trackstab_exact.guards import AccuracyWarning, require_damped, require_static_stability
+from trackstab_exact.params import TrackParams, _short
+from trackstab_exact.results import ArrayResult, TableMixin
 
-__all__ = ["sam_time_series", "sam_transform", "SamConvergence", "sam_convergence"]
+__all__ = ["sam_time_series", "sam_transform", "SamConvergence", "sam_convergence", "SamTimeSeries"]
+
+#: The CLI's (and the paper's Fig. 21b) quadrature settings: a, q_max, dq.
+DEFAULT_A, DEFAULT_Q_MAX, DEFAULT_DQ = "1e-4", "2.5", "5e-5"
+
+
+def _check_params(params) -> TrackParams:
+    if not isinstance(params, TrackParams):
+        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
+    return require_static_stability(params)
 
 
 def _positive(x, name) -> Fraction:
@@ -71,8 +94,7 @@ def sam_transform(params, alpha, eta_M, q, *, eta_C=1, method: str = "residue") 
     semi-analytical method); ``"green"``: K from the Green's route
     (:func:`trackstab_exact.green.green_flexibility`) — an independent check.
     """
-    if not isinstance(params, TrackParams):
-        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
+    params = _check_params(params)
     eM = float(_positive(eta_M, "eta_M"))
     eC = float(_positive(eta_C, "eta_C"))
     a = to_fraction(alpha, "alpha")
@@ -91,26 +113,110 @@ def sam_transform(params, alpha, eta_M, q, *, eta_C=1, method: str = "residue") 
     return 4 * eC * K / (1j * q * (np.pi - 2 * eM * q * q * K))
 
 
-def sam_time_series(params, alpha, eta_M, taus, a, q_max, dq, *, eta_C=1, method: str = "residue",
-                    chunk: int = 2_000_000) -> np.ndarray:
+class SamTimeSeries(ArrayResult, TableMixin):
+    """w̃(0, τ) by the semi-analytical method (result of :func:`sam_time_series`).
+
+    A float numpy array of the shape of ``taus`` (arithmetic, indexing and numpy functions
+    work as on the bare array, which is :attr:`values`) that prints τ and w̃ (head and tail of
+    long series), converts (``to_frame()``, ``to_csv()``) and plots (:meth:`plot`).  The
+    inputs and the accuracy estimates are attributes: ``tau``, ``a``, ``q_max``, ``dq``,
+    ``rtol``, ``error_alias`` (first alias e^{−2πa/dq}, or inf when τ_max ≥ 2π/dq),
+    ``error_truncation`` (tail bound relative to ``w_scale``), ``ok`` (both ≤ rtol).
+    """
+
+    def _n_records(self) -> int:
+        return int(self.size)
+
+    def _records_at(self, idx) -> list[dict]:
+        t = np.broadcast_to(self._meta["tau"], self.shape).ravel()
+        w = self.values.ravel()
+        return [{"tau": float(t[i]), "w": float(w[i])} for i in idx]
+
+    def to_records(self) -> list[dict]:
+        return self._records_at(range(self.size))
+
+    @property
+    def table_title(self) -> str:  # type: ignore[override]
+        m = self._meta
+        flag = "" if m["ok"] else "  [accuracy warning: see error_alias, error_truncation]"
+        return (f"semi-analytical w̃(0, τ) (Eq. 120) at α = {_short(m['alpha'])}, ηM = {_short(m['eta_M'])}; "
+                f"a = {m['a']:g}, q_max = {m['q_max']:g}, dq = {m['dq']:g}{flag}")
+
+    def plot(self, ax=None, **kw):
+        """w̃(0, τ) against τ."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            fig, ax = plt.subplots(figsize=(9, 3.8), layout="constrained")
+        t = np.broadcast_to(self._meta["tau"], self.shape).ravel()
+        o = np.argsort(t, kind="stable")
+        ax.plot(t[o], self.values.ravel()[o], **({"lw": 0.8, "label": "SAM (Eq. 120)"} | kw))
+        ax.set_xlabel("τ")
+        ax.set_ylabel("w̃(0, τ)")
+        ax.set_title(self.table_title, fontsize=8)
+        ax.legend(fontsize=7)
+        return ax.figure
+
+
+def sam_accuracy(params, alpha, eta_M, tau_max: float, a: float, q_max: float, dq: float, rtol: float,
+                 w_scale: float) -> dict:
+    """The a-priori error estimates of :func:`sam_time_series` (module docstring) and the settings
+    they call for: a dict with ``error_alias``, ``error_truncation``, ``dq_needed``,
+    ``q_max_needed`` and ``messages`` (one per violated condition)."""
+    eM = float(to_fraction(eta_M, "eta_M"))
+    period = 2 * math.pi / dq
+    lnr = math.log(1 / rtol)
+    dq_alias = 2 * math.pi * a / lnr
+    dq_past = 2 * math.pi / tau_max if tau_max > 0 else math.inf
+    dq_needed = min(dq_alias, 0.99 * dq_past)
+    err_alias = math.inf if tau_max >= period else math.exp(-2 * math.pi * a / dq)
+    scale = max(w_scale, 1e-300)
+    err_trunc = 1 / (math.pi * eM * q_max * q_max) / scale
+    q_needed = math.sqrt(1 / (math.pi * eM * rtol * scale))
+    msgs = []
+    if tau_max >= period:
+        msgs.append(f"dq = {dq:g} is too coarse for τ up to {tau_max:g}: the trapezoidal rule repeats "
+                    f"the response with period 2π/dq = {period:.4g} < τ_max, so earlier times alias in; "
+                    f"use dq ≤ {dq_needed:.3g}")
+    elif err_alias > rtol:
+        msgs.append(f"dq = {dq:g} is too coarse for rtol = {rtol:g}: the first alias e^(-2πa/dq) = "
+                    f"{err_alias:.2g} (a = {a:g}); use dq ≤ {dq_needed:.3g} (or a larger a)")
+    if err_trunc > rtol:
+        msgs.append(f"q_max = {q_max:g} is too small for rtol = {rtol:g}: the truncated tail of "
+                    f"W ~ 2i/(ηM q³) may contribute {err_trunc:.2g} of the response; use q_max ≥ {q_needed:.3g}")
+    return dict(error_alias=err_alias, error_truncation=err_trunc, dq_needed=dq_needed,
+                q_max_needed=q_needed, messages=msgs)
+
+
+def sam_time_series(params, alpha, eta_M, taus, a=DEFAULT_A, q_max=DEFAULT_Q_MAX, dq=DEFAULT_DQ, *, eta_C=1,
+                    method: str = "residue", chunk: int = 2_000_000, rtol: float = 1e-3) -> SamTimeSeries:
     """w̃(0, τ) by the semi-analytical method (Eq. 120) at every τ in ``taus``.
 
     Parameters
     ----------
-    params : TrackParams;  alpha : α > 0;  eta_M : ηM > 0
+    params : TrackParams (damped);  alpha : α > 0;  eta_M : ηM > 0
     taus : array of τ ≥ 0 (any order; each value is computed independently)
     a : the Bromwich abscissa (contour q = −ia + q_r), > 0 and above the growth rate of an
-        unstable motion
-    q_max, dq : trapezoidal rule on q_r ∈ [0, q_max] with step dq (the paper's Fig. 21b:
-        a = 1e-4, q_max = 2.5, dq = 5e-5, i.e. 50,000 values)
+        unstable motion (default 1e-4)
+    q_max, dq : trapezoidal rule on q_r ∈ [0, q_max] with step dq (defaults 2.5 and 5e-5, the
+        paper's Fig. 21b and the CLI's: 50,000 values)
     eta_C : force ratio ηC;  method : "residue" (flexibility) or "green" (see sam_transform)
     chunk : number of (τ, q_r) pairs evaluated at once (memory)
+    rtol : requested relative accuracy: a dq or q_max too coarse for it (module docstring) gives
+        an :class:`~trackstab_exact.AccuracyWarning` naming the value needed
 
     Returns
     -------
-    numpy array of w̃(0, τ), the shape of ``taus``.
+    SamTimeSeries
+        A numpy array of w̃(0, τ), the shape of ``taus``, with the settings and the error
+        estimates as attributes.
     """
+    params = _check_params(params)
+    require_damped(params, "sam_time_series")
     a_, qr, wts = _grid(a, q_max, dq)
+    rtol = float(rtol)
+    if not 0 < rtol < 1:
+        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
     t = np.asarray(taus, dtype=float)
     if not np.all(np.isfinite(t)) or np.any(t < 0):
         raise ValueError("taus must be finite and >= 0")
@@ -125,7 +231,25 @@ def sam_time_series(params, alpha, eta_M, taus, a, q_max, dq, *, eta_C=1, method
         ph = np.outer(tt, qr)
         out[s:s + step] = np.cos(ph) @ Wr - np.sin(ph) @ Wi
     out *= np.exp(a_ * flat) / np.pi
-    return out.reshape(t.shape)
+    # the size of the response: the series itself, or the static deflection 4 ηC K(0, 0)/π
+    K0 = complex(_k00(params, alpha))
+    w_scale = max(float(np.max(np.abs(out))) if out.size else 0.0,
+                  abs(4 * float(to_fraction(eta_C, "eta_C")) * K0.real / math.pi))
+    acc = sam_accuracy(params, alpha, eta_M, float(flat.max()) if flat.size else 0.0, a_, float(qr[-1]),
+                       float(qr[1] - qr[0]), rtol, w_scale)
+    for msg in acc["messages"]:
+        warnings.warn(f"sam_time_series: {msg}", AccuracyWarning, stacklevel=2)
+    return SamTimeSeries(out.reshape(t.shape), params=params, alpha=to_fraction(alpha, "alpha"),
+                         eta_M=to_fraction(eta_M, "eta_M"), tau=t.copy(), a=a_, q_max=float(qr[-1]),
+                         dq=float(qr[1] - qr[0]), eta_C=to_fraction(eta_C, "eta_C"), rtol=rtol,
+                         error_alias=acc["error_alias"], error_truncation=acc["error_truncation"],
+                         dq_needed=acc["dq_needed"], q_max_needed=acc["q_max_needed"], w_scale=w_scale,
+                         ok=not acc["messages"])
+
+
+def _k00(params, alpha):
+    from trackstab_exact.flexibility import flexibility
+    return flexibility(params, float(to_fraction(alpha, "alpha")), 0.0)
 
 
 @dataclass(frozen=True)
@@ -150,7 +274,6 @@ def sam_convergence(params, alpha, eta_M, taus, settings, *, reference=0, eta_C=
 
     ``final_value`` is 4 ηC K(0, 0)/π, the long-time value of a stable motion.
     """
-    from trackstab_exact.flexibility import flexibility
     t = np.asarray(taus, dtype=float).ravel()
     if not settings:
         raise ValueError("settings must list at least one (a, q_max, dq)")
@@ -159,7 +282,7 @@ def sam_convergence(params, alpha, eta_M, taus, settings, *, reference=0, eta_C=
               for a, qm, d in settings]
     ref = series[reference][1:]
     rms_ref = float(np.sqrt(np.mean(ref ** 2)))
-    K0 = complex(flexibility(params, float(to_fraction(alpha, "alpha")), 0.0))
+    K0 = complex(_k00(params, alpha))
     fv = 4 * float(to_fraction(eta_C, "eta_C")) * K0.real / math.pi
     rows = []
     for (a, qm, d), s in zip(settings, series):

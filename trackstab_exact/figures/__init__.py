@@ -56,12 +56,14 @@ def reproduce_figure(fig, outdir=".", *, fast: bool = False) -> list[Path]:
     return mod.make(outdir, fast)
 
 
-def reproduce_all(outdir=".", *, fast: bool = False, progress: bool = True) -> list[Path]:
+def reproduce_all(outdir=".", *, fast: bool = False, progress=None) -> list[Path]:
     """Every reproduced figure into ``outdir`` (each module once)."""
     from tqdm import tqdm
 
+    from trackstab_exact.progress import resolve
+
     mods = list(_modules())
     written = []
-    for mod in tqdm(mods, desc="figures", unit="module", disable=not progress):
+    for mod in tqdm(mods, desc="figures", unit="module", disable=not resolve(progress)):
         written += mod.make(Path(outdir), fast)
     return written
