@@ -125,6 +125,18 @@ class GaussianRational:
         return f"GaussianRational({self.re}, {self.im})"
 
 
+def shown(x) -> str:
+    """How an input value is named in an error message: numpy scalars and ``np.str_`` as the plain
+    Python value (``'abc'``, ``-1.0``), not ``np.str_('abc')``."""
+    import numpy as np
+
+    if isinstance(x, np.generic):
+        x = x.item()
+    if isinstance(x, str):
+        x = str(x)
+    return repr(x)
+
+
 def imag_unit(*args):
     """The imaginary unit in the number type that ``args`` compute in.
 
@@ -178,11 +190,11 @@ def to_fraction(x, name: str = "value") -> Fraction:
         try:
             f = Fraction(s)
         except (ValueError, ZeroDivisionError):
-            raise ValueError(f"{name}: cannot read {x!r} as a real number") from None
+            raise ValueError(f"{name}: cannot read {shown(x)} as a real number") from None
         return f
     if isinstance(x, float):
         if not math.isfinite(x):
-            raise ValueError(f"{name} must be finite, got {x!r}")
+            raise ValueError(f"{name} must be finite, got {shown(x)}")
         return Fraction(repr(float(x)))  # float(): numpy scalars print as np.float64(...)
     if isinstance(x, mpmath.mpf):
         if not mpmath.isfinite(x):
@@ -245,9 +257,9 @@ def real_arg(x, name: str, *, positive: bool = False, nonnegative: bool = False)
     """
     f = to_fraction(x, name)
     if positive and f <= 0:
-        raise ValueError(f"{name} must be > 0, got {x!r}")
+        raise ValueError(f"{name} must be > 0, got {shown(x)}")
     if nonnegative and f < 0:
-        raise ValueError(f"{name} must be >= 0, got {x!r}")
+        raise ValueError(f"{name} must be >= 0, got {shown(x)}")
     return f
 
 

@@ -91,7 +91,7 @@ import numpy as np
 from flint import acb, acb_poly, arb, fmpq
 
 from trackstab_exact import polynomials as gen
-from trackstab_exact._numbers import GaussianRational, to_complex_fraction, to_fraction
+from trackstab_exact._numbers import GaussianRational, shown, to_complex_fraction, to_fraction
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams, _short
 from trackstab_exact.progress import resolve as _resolve_progress
@@ -751,12 +751,12 @@ def _check_digits(digits):
 def _exact_real(x, name, *, nonnegative=False, binary_float=False):
     if binary_float and isinstance(x, (float, np.floating)):
         if not math.isfinite(x):
-            raise ValueError(f"{name} must be finite, got {x!r}")
+            raise ValueError(f"{name} must be finite, got {shown(x)}")
         f = Fraction(float(x))
     else:
         f = to_fraction(x, name)
     if nonnegative and f < 0:
-        raise ValueError(f"{name} must be >= 0, got {x!r}")
+        raise ValueError(f"{name} must be >= 0, got {shown(x)}")
     return f
 
 
@@ -770,7 +770,7 @@ def _exact_complex(x, name, *, binary_float=False):
     if binary_float and isinstance(x, (float, complex, np.floating, np.complexfloating)):
         c = complex(x)
         if not (math.isfinite(c.real) and math.isfinite(c.imag)):
-            raise ValueError(f"{name} must be finite, got {x!r}")
+            raise ValueError(f"{name} must be finite, got {shown(x)}")
         return GaussianRational(Fraction(c.real), Fraction(c.imag))
     if isinstance(x, (flint.acb,)) and not x.is_finite():
         raise ValueError(f"{name} must be finite, got {x}")

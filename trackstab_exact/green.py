@@ -77,7 +77,7 @@ import flint
 import numpy as np
 
 from trackstab_exact import polynomials as gen
-from trackstab_exact._numbers import GaussianRational, to_acb, to_arb, to_complex_fraction, to_fraction
+from trackstab_exact._numbers import GaussianRational, shown, to_acb, to_arb, to_complex_fraction, to_fraction
 from trackstab_exact.flexibility import working_precision  # a utility only: Z is computed from h_j, r_j, not from K
 from trackstab_exact.guards import AccuracyWarning, require_damped, require_static_stability
 from trackstab_exact.params import TrackParams, _short
@@ -93,6 +93,7 @@ __all__ = [
     "characteristic_root",
     "contact_growth_rates",
     "green_stability_limit",
+    "StabilityLimit",
     "GrowthRateTable",
     "green_kernel",
     "GreenKernel",
@@ -117,14 +118,14 @@ _check_damped = require_damped
 def _alpha_exact(alpha) -> Fraction:
     a = to_fraction(alpha, "alpha")
     if a <= 0:
-        raise ValueError(f"alpha must be > 0 (a moving mass), got {alpha!r}")
+        raise ValueError(f"alpha must be > 0 (a moving mass), got {shown(alpha)}")
     return a
 
 
 def _positive(x, name) -> Fraction:
     f = to_fraction(x, name)
     if f <= 0:
-        raise ValueError(f"{name} must be > 0, got {x!r}")
+        raise ValueError(f"{name} must be > 0, got {shown(x)}")
     return f
 
 
@@ -934,7 +935,52 @@ def characteristic_root(params, alpha, eta_M, q0, *, kappa_c=None, tol: float = 
     raise ValueError(f"characteristic_root: no convergence from q0 = {q0} (last |f| = {abs(f1):.3g})")
 
 
-def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, tol: float = 1e-15) -> tuple[float, complex]:
+@dataclass(frozen=True)
+class StabilityLimit(TableMixin):
+    """Result of :func:`green_stability_limit`; unpacks as ``alpha, q_M = ...`` (floats).
+
+    Attributes
+    ----------
+    alpha : float
+        The limit (Im q_M(α) = 0), as the float the secant iteration ends on.
+    q_M : complex
+        The critical root there.
+    alpha_err : float
+        Estimated |error| of ``alpha``: the last secant step plus the noise of Im q_M (two
+        root solves from different starts, plus a few ulps of q_M) over the slope
+        dIm q_M/dα.  An estimate (float Green's route), not a certified bound.
+    digits : int
+        Significant digits of ``alpha`` that this estimate supports (what it prints).
+    """
+
+    alpha: float
+    q_M: complex
+    alpha_err: float
+    digits: int
+    eta_M: Fraction
+
+    table_title = "stability limit (Im q_M = 0), Green's route (float; digits estimated)"
+
+    def __iter__(self):
+        return iter((self.alpha, self.q_M))
+
+    def __len__(self):
+        return 2
+
+    def __getitem__(self, i):
+        return (self.alpha, self.q_M)[i]
+
+    @property
+    def alpha_text(self) -> str:
+        """α rounded to the digits it has earned."""
+        return f"{self.alpha:.{max(1, self.digits)}g}"
+
+    def to_records(self) -> list[dict]:
+        return [{"eta_M": self.eta_M, "alpha_limit": self.alpha_text, "alpha_err": f"{self.alpha_err:.1e}",
+                 "digits": self.digits, "Re q_M": self.q_M.real, "Im q_M": self.q_M.imag}]
+
+
+def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, tol: float = 1e-15) -> StabilityLimit:
     """The velocity ratio α in [alpha_lo, alpha_hi] where the critical root crosses the real axis.
 
     Secant iteration on Im q_M(α) = 0, q_M from :func:`characteristic_root` started at the
@@ -943,7 +989,8 @@ def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, tol: float = 1e-
     route only: a stability limit independent of the instability lines of
     :mod:`trackstab_exact.instability`.  ``alpha_lo``/``alpha_hi`` must bracket the limit
     (e.g. a stable and an unstable verdict of :func:`d_decomposition`).
-    Returns (α_limit, q_M) as floats.
+    Returns a :class:`StabilityLimit`, which unpacks as (α_limit, q_M) (floats) and says how
+    many digits of α_limit are earned (``alpha_err``, ``digits``; printed rounded to them).
     """
     params = _check_params(params)
     a0 = float(_alpha_exact(alpha_lo))
@@ -951,21 +998,36 @@ def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, tol: float = 1e-
     if not a0 < a1:
         raise ValueError(f"need alpha_lo < alpha_hi, got {alpha_lo!r}, {alpha_hi!r}")
 
+    seeds = {}
+
     def root(a):
-        return characteristic_root(params, a, eta_M, d_decomposition(params, a, eta_M).closest_q)
+        seeds[a] = d_decomposition(params, a, eta_M).closest_q
+        return characteristic_root(params, a, eta_M, seeds[a])
 
     r0, r1 = root(a0), root(a1)
     f0, f1 = r0.imag, r1.imag
     if f0 * f1 > 0:
         raise ValueError(f"Im q_M has the same sign at both ends ({f0:.3g}, {f1:.3g}): not a bracket")
+    slope = abs((f1 - f0) / (a1 - a0))  # dIm q_M/dα across the bracket (for the error estimate)
     for _ in range(60):
         a2 = a1 - f1 * (a1 - a0) / (f1 - f0)
         r2 = root(a2)
         a0, f0 = a1, f1
         a1, f1, r1 = a2, r2.imag, r2
         if abs(a1 - a0) <= tol * abs(a1) or f1 == 0:
-            return float(a1), complex(r1)
+            return _limit_result(params, eta_M, a0, a1, slope, r1, seeds[a1])
     raise ValueError("green_stability_limit: no convergence")
+
+
+def _limit_result(params, eta_M, a0, a1, slope, r1, seed) -> StabilityLimit:
+    """The limit with its earned digits: noise of Im q_M over the slope, plus the last step."""
+    r2 = characteristic_root(params, a1, eta_M, complex(seed) * (1 + 1e-6) + 1e-9j)
+    noise = abs(r2.imag - r1.imag) + 4 * 2.2e-16 * abs(r1)  # two solves, plus a few ulps of q_M
+    err = abs(a1 - a0) + (noise / slope if slope > 0 else math.inf)
+    err = max(err, 2.2e-16 * abs(a1))
+    digits = 0 if not math.isfinite(err) else max(0, min(16, int(math.floor(-math.log10(err / abs(a1))))))
+    return StabilityLimit(alpha=float(a1), q_M=complex(r1), alpha_err=float(err), digits=digits,
+                          eta_M=_positive(eta_M, "eta_M"))
 
 
 @dataclass(frozen=True)

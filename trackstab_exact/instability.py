@@ -2320,8 +2320,8 @@ class UnstableIntervals(TableMixin):
 
     def to_records(self):
         d = self.digits
-        return [{"alpha_lo": mpmath.nstr(iv.alpha_lo, d) if not isinstance(iv.alpha_lo, float) else iv.alpha_lo,
-                 "alpha_hi": mpmath.nstr(iv.alpha_hi, d) if not isinstance(iv.alpha_hi, float) else iv.alpha_hi,
+        return [{"alpha_lo": mpmath.nstr(iv.alpha_lo, d) if isinstance(iv.alpha_lo, mpmath.mpf) else iv.alpha_lo,
+                 "alpha_hi": mpmath.nstr(iv.alpha_hi, d) if isinstance(iv.alpha_hi, mpmath.mpf) else iv.alpha_hi,
                  "N": iv.N} for iv in self.intervals]
 
 

@@ -232,9 +232,12 @@ class TableMixin:
         """The same rows with v = α v_ref in m/s and km/h next to every α column.
 
         ``v_ref`` is a :class:`~trackstab_exact.params.PhysicalScaling` (from
-        :meth:`TrackParams.from_physical`) or the reference speed in m/s (Eq. 10).
+        :meth:`TrackParams.from_physical`) or the reference speed in m/s (Eq. 10).  A result
+        without any α column raises ``ValueError``.
         """
-        return PhysicalView(self, _v_ref_of(v_ref))
+        view = PhysicalView(self, _v_ref_of(v_ref))
+        view._records_at(range(min(1, self._n_records())))  # refuses a result without α
+        return view
 
 
 # ------------------------------------------------------------------------------ physical units
@@ -256,28 +259,62 @@ def _v_ref_of(v_ref):
         return mpmath.mpf(f.numerator) / f.denominator
 
 
-def _sig_digits(v) -> int:
-    """Significant digits a displayed α carries (for the velocity printed next to it)."""
-    if isinstance(v, str):
-        m = re.sub(r"[eE].*$", "", v.strip())
-        return max(1, min(15, len(re.sub(r"[^0-9]", "", m).lstrip("0")) or 1))
-    if isinstance(v, mpmath.mpf):
-        return min(15, max(1, int(v.context.prec * _LOG10_2)))
-    return 10
+def _text_digits(v: str) -> int:
+    m = re.sub(r"[eE].*$", "", v.strip())
+    return max(1, min(15, len(re.sub(r"[^0-9]", "", m).lstrip("0")) or 1))
 
 
-def _velocity_cells(alpha, v_ref):
+def _velocity_cells(alpha, v_ref, value=None):
+    """(v [m/s], v [km/h]) texts for a displayed α.
+
+    Digits of v: a computed α shown rounded (a decimal string of d digits) gives v to d − 1
+    digits (the rounding of α must not show in v), or to d digits when ``value``, the α behind
+    the text, is known; an exact or float α (Fraction, int, float) gives 10 digits.
+    """
     kind, x, exact = _numeric(alpha)
     if kind not in ("real", "int"):
         return "", ""
-    d = _sig_digits(alpha)
+    if isinstance(alpha, str):
+        d = _text_digits(alpha) if value is not None else max(1, _text_digits(alpha) - 1)
+    elif isinstance(alpha, mpmath.mpf):
+        d = min(15, max(1, int(alpha.context.prec * _LOG10_2)))
+    else:
+        d = 10
     with mpmath.workdps(max(30, d + 10)):
-        a = mpmath.mpf(exact) if exact is not None else mpmath.mpf(alpha) if isinstance(alpha, (str, mpmath.mpf)) \
-            else mpmath.mpf(float(x))
+        src = alpha if value is None else value
+        if isinstance(src, Fraction):
+            a = mpmath.mpf(src.numerator) / src.denominator
+        elif isinstance(src, (str, mpmath.mpf)):
+            a = mpmath.mpf(src)
+        else:
+            a = mpmath.mpf(float(src))
         if not mpmath.isfinite(a):
             return "", ""
         v = a * v_ref
         return mpmath.nstr(v, d), mpmath.nstr(v * mpmath.mpf("3.6"), d)
+
+
+def add_velocity_columns(rows: list, v_ref, exact: dict | None = None) -> list:
+    """Records with ``v [m/s]`` and ``v [km/h]`` after every α column (``alpha``, ``alpha_lo``, …;
+    ``v_ref``: a PhysicalScaling or m/s).  ``exact`` maps a column to the exact α behind its
+    rounded text (one value for every row).  ``None`` rows (elisions) pass through."""
+    v_ref = _v_ref_of(v_ref) if not isinstance(v_ref, mpmath.mpf) else v_ref
+    exact = exact or {}
+    out = []
+    for r in rows:
+        if r is None:
+            out.append(None)
+            continue
+        row = {}
+        for k, v in r.items():
+            row[k] = v
+            if k in _ALPHA_COLUMNS:
+                suffix = "" if k == "alpha" else "_" + k.replace("alpha_", "").replace("_alpha", "")
+                vm, vk = _velocity_cells(v, v_ref, exact.get(k))
+                row[f"v{suffix} [m/s]"] = vm
+                row[f"v{suffix} [km/h]"] = vk
+        out.append(row)
+    return out
 
 
 @dataclass(frozen=True)
@@ -328,23 +365,14 @@ class PhysicalView(TableMixin):
             return self.velocity * mpmath.mpf("3.6")
 
     def _add_units(self, rows):
-        out = []
-        for r in rows:
-            if r is None:
-                out.append(None)
-                continue
-            row = {}
-            for k, v in r.items():
-                row[k] = v
-                if k in _ALPHA_COLUMNS:
-                    suffix = "" if k == "alpha" else "_" + k.replace("alpha_", "").replace("_alpha", "")
-                    vm, vk = _velocity_cells(v, self.v_ref)
-                    row[f"v{suffix} [m/s]"] = vm
-                    row[f"v{suffix} [km/h]"] = vk
-            out.append(row)
         if rows and not any(k in _ALPHA_COLUMNS for r in rows if r is not None for k in r):
             raise ValueError(f"{type(self.result).__name__} holds no velocity ratio α to convert")
-        return out
+        exact = {}
+        for k in _ALPHA_COLUMNS:
+            val = getattr(self.result, k, None) if not isinstance(self.result, np.ndarray) else None
+            if isinstance(val, (Fraction, mpmath.mpf, float, int)) and not isinstance(val, bool):
+                exact[k] = val
+        return add_velocity_columns(rows, self.v_ref, exact)
 
     def to_records(self) -> list[dict]:
         return self._add_units(self.result.to_records())

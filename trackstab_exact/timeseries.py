@@ -48,7 +48,7 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact._numbers import to_fraction
+from trackstab_exact._numbers import shown, to_fraction
 from trackstab_exact.guards import AccuracyWarning, require_damped, require_static_stability
 from trackstab_exact.params import TrackParams, _short
 from trackstab_exact.results import ArrayResult, TableMixin
@@ -68,7 +68,7 @@ def _check_params(params) -> TrackParams:
 def _positive(x, name) -> Fraction:
     f = to_fraction(x, name)
     if f <= 0:
-        raise ValueError(f"{name} must be > 0, got {x!r}")
+        raise ValueError(f"{name} must be > 0, got {shown(x)}")
     return f
 
 
@@ -99,7 +99,7 @@ def sam_transform(params, alpha, eta_M, q, *, eta_C=1, method: str = "residue") 
     eC = float(_positive(eta_C, "eta_C"))
     a = to_fraction(alpha, "alpha")
     if a <= 0:
-        raise ValueError(f"alpha must be > 0, got {alpha!r}")
+        raise ValueError(f"alpha must be > 0, got {shown(alpha)}")
     q = np.asarray(q, dtype=complex)
     if method == "residue":
         from trackstab_exact.flexibility import flexibility

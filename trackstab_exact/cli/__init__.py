@@ -10,6 +10,9 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
+import warnings
+
+from trackstab_exact.cli.common import Parser, check_output_paths, cli_message
 
 # subcommand modules, in the order shown by --help
 SUBCOMMAND_MODULES = [
@@ -24,7 +27,7 @@ SUBCOMMAND_MODULES = [
 
 
 def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(
+    ap = Parser(
         prog="trackstab",
         description="Stability of a mass moving on a beam on a three-layer viscoelastic foundation "
                     "(Dimitrovová & Mazilu, Materials 2024).",
@@ -32,7 +35,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Examples:\n  trackstab resonances --preset case1 --digits 30\n"
                "  trackstab resonances --mu-s 3.8 --mu-b 16 --kappa-p 0.8 --kappa-b 1.8 --eta-s 0.7\n",
     )
-    sub = ap.add_subparsers(dest="command", metavar="COMMAND")
+    sub = ap.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     for name in SUBCOMMAND_MODULES:
         importlib.import_module(f"trackstab_exact.cli.{name}").register(sub)
     return ap
@@ -44,10 +47,28 @@ def main(argv=None) -> int:
     if not getattr(args, "func", None):
         ap.print_help()
         return 2
+    from trackstab_exact.progress import progress_default
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        print(f"trackstab {args.command}: warning: {cli_message(str(message))}", file=sys.stderr)
+
     try:
-        return int(args.func(args) or 0)
+        check_output_paths(args)
+        with warnings.catch_warnings(), progress_default(True):
+            warnings.showwarning = show
+            return int(args.func(args) or 0)
     except ValueError as e:
-        print(f"trackstab {args.command}: error: {e}", file=sys.stderr)
+        print(f"trackstab {args.command}: error: {cli_message(str(e), getattr(args, '_scaling', None))}",
+              file=sys.stderr)
+        return 2
+    except BrokenPipeError:  # the reader (e.g. `| head`) stopped reading: stop quietly
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 1
+    except OSError as e:
+        where = f": {e.filename}" if getattr(e, "filename", None) else ""
+        print(f"trackstab {args.command}: error: {e.strerror or e}{where}", file=sys.stderr)
         return 2
 
 

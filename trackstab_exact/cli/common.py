@@ -1,15 +1,41 @@
-"""Options shared by the subcommands: the parameter set (preset, dimensionless or physical)."""
+"""Options shared by the subcommands: the parameter set (preset, dimensionless or physical), the
+moving mass (ηM or kg), output files, velocities in physical units, and error messages in the
+command line's own words."""
 
 from __future__ import annotations
 
 import argparse
+import os
+import re
+from fractions import Fraction
+
+import mpmath
 
 from trackstab_exact import TrackParams
+from trackstab_exact.params import _short
 
 _DIMLESS = [("mu-s", "mu_s", "μs"), ("mu-b", "mu_b", "μb"), ("kappa-p", "kappa_p", "κp"),
             ("kappa-b", "kappa_b", "κb"), ("eta-s", "eta_s", "ηs"), ("eta-N", "eta_N", "ηN (compression +)"),
             ("eta-p", "eta_p", "ηp"), ("eta-b", "eta_b", "ηb"), ("eta-f", "eta_f", "ηf")]
 _PHYS = ["EI", "m", "m_s", "m_b", "k_p", "k_b", "k_f", "k_s", "c_p", "c_b", "c_f", "N"]
+_PHYS_HELP = {"EI": "bending stiffness of the rail [N m²]", "m": "rail mass per length [kg/m]",
+              "m_s": "sleeper mass per length [kg/m]", "m_b": "ballast mass per length [kg/m]",
+              "k_p": "pad stiffness per length [N/m²]", "k_b": "ballast stiffness per length [N/m²]",
+              "k_f": "foundation stiffness per length [N/m²]", "k_s": "ballast shear stiffness [N]",
+              "c_p": "pad damping per length [N s/m²]", "c_b": "ballast damping per length [N s/m²]",
+              "c_f": "foundation damping per length [N s/m²]", "N": "axial force, compression + [N]"}
+_REQUIRED_PHYS = ("EI", "m", "m_s", "m_b", "k_p", "k_b", "k_f")
+
+#: numbers argparse must not take for options: -1, -.5, -1e-3, -2.5E+4, -1/3
+NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-\d+/\d+$")
+
+
+class Parser(argparse.ArgumentParser):
+    """ArgumentParser that reads ``-1e-3`` (and -1/3) as a value, not as an option."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = NEGATIVE_NUMBER
 
 
 def add_params_options(ap: argparse.ArgumentParser) -> None:
@@ -18,22 +44,44 @@ def add_params_options(ap: argparse.ArgumentParser) -> None:
     for opt, dest, sym in _DIMLESS:
         g.add_argument(f"--{opt}", dest=dest, help=f"{sym} (overrides the preset)")
     g.add_argument("--damping", help="set ηp = ηb = ηf to this value")
-    ph = ap.add_argument_group("physical units (SI; all of EI, m, m_s, m_b, k_p, k_b, k_f needed)")
+    ph = ap.add_argument_group("physical units (SI; EI, m, m_s, m_b, k_p, k_b, k_f all needed; "
+                               "velocities are then also printed in m/s and km/h)")
     for name in _PHYS:
-        ph.add_argument(f"--{name}", dest=f"phys_{name}", help=f"{name} [SI]")
+        ph.add_argument(f"--{name}", dest=f"phys_{name}", help=_PHYS_HELP[name])
+
+
+def add_mass_options(ap: argparse.ArgumentParser, *, required: bool = True) -> None:
+    """``--eta-M`` or, with physical units, ``--mass`` in kg (converted by ηM = Mχ/m)."""
+    g = ap.add_mutually_exclusive_group(required=required)
+    g.add_argument("--eta-M", dest="eta_M", help="moving-mass ratio ηM = Mχ/m (Eq. 14)")
+    g.add_argument("--mass", dest="mass_kg", metavar="KG",
+                   help="the moving mass in kg instead of --eta-M (needs physical units)")
 
 
 def params_from_args(args) -> tuple[TrackParams, object]:
     """(params, scaling) where scaling is a PhysicalScaling when physical units were given."""
     phys = {n: getattr(args, f"phys_{n}") for n in _PHYS if getattr(args, f"phys_{n}", None) is not None}
     scaling = None
+    changes = {d: getattr(args, d) for _, d, _ in _DIMLESS if getattr(args, d, None) is not None}
     if phys:
-        missing = [n for n in ("EI", "m", "m_s", "m_b", "k_p", "k_b", "k_f") if n not in phys]
+        if getattr(args, "preset", None):
+            raise ValueError(f"--preset {args.preset} and physical units (--{', --'.join(phys)}) exclude "
+                             "each other: give one parameter set")
+        clash = [d for d in changes if d not in ("eta_p", "eta_b", "eta_f")]
+        if clash:
+            raise ValueError(f"--{', --'.join(d.replace('_', '-') for d in clash)} and physical units exclude "
+                             "each other: the ratios follow from EI, m, m_s, m_b, k_p, k_b, k_f, k_s, N "
+                             "(give --N for an axial force, --k_s for ballast shear)")
+        damp_phys = [n for n in ("c_p", "c_b", "c_f") if n in phys]
+        if damp_phys and (changes or getattr(args, "damping", None) is not None):
+            raise ValueError(f"--{', --'.join(damp_phys)} and dimensionless damping (--damping, --eta-p/b/f) "
+                             "exclude each other: give the damping one way")
+        missing = [n for n in _REQUIRED_PHYS if n not in phys]
         if missing:
-            raise ValueError(f"physical units need {', '.join(missing)} as well")
+            raise ValueError(f"physical units need --{', --'.join(missing)} as well")
         scaling = TrackParams.from_physical(**phys)
         P = scaling.params
-    elif args.preset:
+    elif getattr(args, "preset", None):
         P = TrackParams.preset(args.preset)
     else:
         needed = [d for _, d, _ in _DIMLESS[:4] if getattr(args, d) is None]
@@ -42,9 +90,104 @@ def params_from_args(args) -> tuple[TrackParams, object]:
                              f"(missing: {', '.join('--' + n.replace('_', '-') for n in needed)}), "
                              "or physical units")
         P = TrackParams(**{d: getattr(args, d) for _, d, _ in _DIMLESS[:4]})
-    changes = {d: getattr(args, d) for _, d, _ in _DIMLESS if getattr(args, d, None) is not None}
     if changes:
         P = P.with_(**changes)
     if getattr(args, "damping", None) is not None:
         P = P.with_damping(args.damping)
+    args._scaling = scaling  # for error messages in physical units (cli.main)
     return P, scaling
+
+
+def eta_M_from_args(args, scaling) -> str:
+    """ηM from ``--eta-M`` or from ``--mass`` (printing the conversion)."""
+    if getattr(args, "mass_kg", None) is None:
+        return args.eta_M
+    if scaling is None:
+        raise ValueError("--mass KG needs physical units (--EI --m ... --k_f): ηM = Mχ/m uses the rail mass "
+                         "m and χ = (k_f/4EI)^(1/4); with dimensionless parameters give --eta-M")
+    eta = scaling.eta_M_of_mass(args.mass_kg)
+    text = mpmath.nstr(eta, 15)
+    m = dict(scaling.inputs)["m"]
+    print(f"moving mass M = {args.mass_kg} kg → ηM = M·χ/m = {args.mass_kg} × {mpmath.nstr(scaling.chi, 10)} 1/m "
+          f"/ {_short(m)} kg/m = {mpmath.nstr(eta, 10)}")
+    return text
+
+
+def velocity_text(alpha, scaling, digits: int = 10) -> str:
+    """``"v = … m/s = … km/h"`` for a velocity ratio (empty without physical units)."""
+    if scaling is None:
+        return ""
+    if isinstance(alpha, str) and alpha.strip().lower() in ("inf", "nan"):
+        return ""
+    a = Fraction(str(alpha)) if not isinstance(alpha, (Fraction, mpmath.mpf)) else alpha
+    with mpmath.workdps(30):
+        am = mpmath.mpf(a.numerator) / a.denominator if isinstance(a, Fraction) else a
+        v = am * scaling.v_ref
+        return f"v = {mpmath.nstr(v, digits)} m/s = {mpmath.nstr(v * mpmath.mpf('3.6'), digits)} km/h"
+
+
+def with_units(result, scaling):
+    """The result itself, or its physical view (v in m/s and km/h next to α) with physical units."""
+    if scaling is None:
+        return result
+    try:
+        return result.to_physical(scaling)
+    except ValueError:  # no α column in this result
+        return result
+
+
+def print_scaling(scaling) -> None:
+    if scaling is not None:
+        print(f"physical units: v_ref = {mpmath.nstr(scaling.v_ref, 12)} m/s "
+              f"({mpmath.nstr(scaling.v_ref * mpmath.mpf('3.6'), 12)} km/h), "
+              f"chi = {mpmath.nstr(scaling.chi, 12)} 1/m; v = α·v_ref")
+
+
+# ------------------------------------------------------------------------------ output files
+def check_output_paths(args) -> None:
+    """Refuse at once (before a long computation) an output file that cannot be written."""
+    for opt in ("csv", "plot"):
+        path = getattr(args, opt, None)
+        if not path:
+            continue
+        folder = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(folder):
+            raise ValueError(f"--{opt} {path}: the folder {folder} does not exist")
+        if os.path.isdir(path):
+            raise ValueError(f"--{opt} {path}: is a folder, not a file name")
+        if (os.path.exists(path) and not os.access(path, os.W_OK)) or not os.access(folder, os.W_OK):
+            raise ValueError(f"--{opt} {path}: not writable")
+
+
+# ------------------------------------------------------------------------------ messages
+_CLI_WORDS = [
+    (r"params\.with_damping\(small\)", "--damping SMALL (e.g. --damping 1e-6)"),
+    (r"params\.with_damping\(eta\)", "--damping ETA"),
+    (r"params\.with_damping\([^)]*\)", "--damping ETA"),
+    (r"with_damping\([^)]*\)", "--damping ETA"),
+    (r"params\.undamped_copy\(\)", "no damping options"),
+    (r"radiation=True", "--radiation"),
+    (r"\bor give damping\b", "or give --damping ETA"),
+    (r"\braise maxprec\b", "raise --maxprec"),
+    (r"\buse eta_N <", "use --eta-N <"),
+]
+_CLI_NAMES = {"eta_M": "--eta-M", "eta_N": "--eta-N", "eta_s": "--eta-s", "eta_p": "--eta-p", "eta_b": "--eta-b",
+              "eta_f": "--eta-f", "mu_s": "--mu-s", "mu_b": "--mu-b", "kappa_p": "--kappa-p",
+              "kappa_b": "--kappa-b", "kappa_c": "--kappa-c", "tau_max": "--tau-max", "q_max": "--q-max",
+              "dtau": "--dtau", "eta_max": "--eta-max", "eta_M_max": "--eta-max", "alpha_range": "--alpha",
+              "alpha": "--alpha", "xi": "--xi", "dq": "--dq"}
+
+
+def cli_message(text: str, scaling=None) -> str:
+    """An API error message in the command line's words (options instead of argument names)."""
+    for pat, rep in _CLI_WORDS:
+        text = re.sub(pat, rep, text)
+    # "eta_M: cannot read 'abc' as a real number" → "--eta-M: cannot read …" (the option named)
+    names = "|".join(sorted(map(re.escape, _CLI_NAMES), key=len, reverse=True))
+    text = re.sub(rf"(?<![\w\-]){'(' + names + ')'}(?=(\[\d\])?:)", lambda m: _CLI_NAMES[m.group(1)], text)
+    if scaling is not None and "ηN,cr = " in text:
+        m = re.search(r"ηN,cr = ([0-9.eE+-]+)", text)
+        if m:
+            ncr = scaling.axial_force_of(m.group(1))
+            text += f" (in physical units: N < {mpmath.nstr(ncr, 6)} N)"
+    return text

@@ -7,7 +7,8 @@ import argparse
 import numpy as np
 
 import trackstab_exact as ts
-from trackstab_exact.cli.common import add_params_options, params_from_args
+from trackstab_exact._numbers import to_complex_fraction, to_fraction
+from trackstab_exact.cli.common import add_params_options, params_from_args, print_scaling, velocity_text
 from trackstab_exact.results import format_table
 
 HELP = "equivalent flexibility K(xi, q) by residues (float or certified precision)"
@@ -30,59 +31,85 @@ def register(subparsers) -> None:
     ap.add_argument("--digits", type=int, help="precision mode: certified significant digits")
     ap.add_argument("--radiation", action="store_true",
                     help="undamped: limit of vanishing positive damping for poles on the real axis")
+    ap.add_argument("--maxprec", type=int, default=None, help="cap of the working precision in bits (precision mode)")
     ap.add_argument("--csv", metavar="FILE", help="write q, Re K, Im K as CSV")
     ap.add_argument("--plot", metavar="FILE", help="plot Re K, Im K against q")
     ap.set_defaults(func=run)
 
 
+def _one_q(s: str):
+    """A --q value: exact real (0.05, 1/20, 1e-3) or complex (0.1-0.01j), named in errors."""
+    s = s.strip()
+    if "j" in s.lower():
+        try:
+            c = complex(s.replace(" ", ""))
+        except ValueError:
+            raise ValueError(f"--q: cannot read {s!r} as a complex number (write e.g. 0.1-0.01j)") from None
+        return to_complex_fraction(c, "--q")
+    to_fraction(s, "--q")  # validates with the option's name
+    return s
+
+
 def _qvalues(args):
     if args.q_range:
-        lo, hi, n = float(args.q_range[0]), float(args.q_range[1]), int(args.q_range[2])
-        if not (np.isfinite(lo) and np.isfinite(hi)) or hi <= lo or n < 2:
+        lo, hi = (float(to_fraction(x, "--q-range")) for x in args.q_range[:2])
+        try:
+            n = int(args.q_range[2])
+        except ValueError:
+            raise ValueError(f"--q-range: N must be an integer, got {args.q_range[2]!r}") from None
+        if hi <= lo or n < 2:
             raise ValueError("--q-range needs LO < HI and N >= 2")
         return np.linspace(lo, hi, n)
-    out = []
-    for s in args.q:
-        s = s.strip()
-        out.append(complex(s) if ("j" in s) else s)
-    return out
+    return [_one_q(s) for s in args.q]
 
 
 def run(args) -> int:
-    params, _ = params_from_args(args)
+    params, scaling = params_from_args(args)
+    print_scaling(scaling)
+    alpha = to_fraction(args.alpha, "--alpha")
+    to_fraction(args.xi, "--xi")
     qs = _qvalues(args)
     rows = []
+    extra = {} if args.maxprec is None else {"maxprec": args.maxprec}
     if args.digits is None:
-        qa = np.asarray([complex(x) if not isinstance(x, str) else complex(float(x)) for x in qs])
-        K = ts.flexibility(params, float(args.alpha), qa if qa.size > 1 else qa[0], float(args.xi),
-                           radiation=args.radiation)
-        K = np.atleast_1d(K)
+        qa = np.asarray([complex(x) if not isinstance(x, str) else float(to_fraction(x, "--q")) for x in qs],
+                        dtype=complex)
+        K = ts.flexibility(params, float(alpha), qa if qa.size > 1 else qa[0], float(to_fraction(args.xi, "--xi")),
+                           radiation=args.radiation, **extra)
+        K = np.atleast_1d(np.asarray(K))
         for qv, kv in zip(qa, K):
-            rows.append({"q": qv.real if qv.imag == 0 else qv, "Re K": kv.real, "Im K": kv.imag})
+            rows.append({"q": qv.real if qv.imag == 0 else qv, "Re K": float(kv.real), "Im K": float(kv.imag)})
     else:
         for qv in qs:
-            k = ts.flexibility(params, args.alpha, qv, args.xi, digits=args.digits, radiation=args.radiation)
-            rows.append({"q": qv, "Re K": k.real.str(args.digits, radius=False),
+            k = ts.flexibility(params, args.alpha, qv, args.xi, digits=args.digits, radiation=args.radiation,
+                               **extra)
+            qshow = qv if isinstance(qv, str) else complex(qv)
+            rows.append({"q": qshow, "Re K": k.real.str(args.digits, radius=False),
                          "Im K": k.imag.str(args.digits, radius=False),
                          "radius": f"{max(float(k.real.rad()), float(k.imag.rad())):.2e}"})
+    v = velocity_text(alpha, scaling)
+    at = f"α = {args.alpha}" + (f" ({v})" if v else "")
     if len(rows) <= 50:
-        print(format_table(rows, f"K(ξ={args.xi}, q) for {params} at α = {args.alpha}"))
+        print(format_table(rows, f"K(ξ={args.xi}, q) for {params} at {at}"))
     else:
-        print(f"{len(rows)} values of K(ξ={args.xi}, q) at α = {args.alpha} (use --csv to save them)")
+        print(f"{len(rows)} values of K(ξ={args.xi}, q) at {at} (use --csv to save them)")
     if args.csv:
         import csv
 
+        from trackstab_exact.results import _csv_cell
+
         with open(args.csv, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=list(rows[0]))
+            w = csv.DictWriter(fh, fieldnames=list(rows[0]), lineterminator="\n")
             w.writeheader()
-            w.writerows(rows)
+            for r in rows:
+                w.writerow({k: _csv_cell(x) for k, x in r.items()})
         print(f"wrote {args.csv}")
     if args.plot:
         from trackstab_exact import plotting
 
         q = np.array([complex(r["q"]).real for r in rows])
         K = np.array([complex(float(r["Re K"]), float(r["Im K"])) for r in rows])
-        fig = plotting.plot_flexibility(q, K, title=f"K(0, q), α = {args.alpha}")
+        fig = plotting.plot_flexibility(q, K, title=f"K(0, q), {at}")
         fig.savefig(args.plot, dpi=150)
         print(f"wrote {args.plot}")
     return 0

@@ -1,12 +1,13 @@
 """``trackstab instability``: instability lines of a moving mass in the α–ηM plane (Secs. 3.2,
-5.2–5.4; Figs. 6, 7, 13–19): a CSV of the branches and a plot with the CV/FCV lines."""
+5.2–5.4; Figs. 6, 7, 13–19): a CSV of the branches and a plot with the CV/FCV lines.
+With physical units the α columns are also given as velocities in m/s and km/h."""
 
 from __future__ import annotations
 
 import argparse
 
 import trackstab_exact as ts
-from trackstab_exact.cli.common import add_params_options, params_from_args
+from trackstab_exact.cli.common import add_params_options, params_from_args, print_scaling, velocity_text, with_units
 
 HELP = "instability lines (branches in the α–ηM plane) of a moving mass, Figs. 6–7, 13–19"
 
@@ -34,22 +35,31 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    params, _scaling = params_from_args(args)
+    params, scaling = params_from_args(args)
+    print_scaling(scaling)
     lines = ts.instability_lines(params, tuple(args.alpha), args.eta_max, digits=args.digits,
                                  executor="serial" if args.serial else None, progress=not args.quiet,
                                  slice_step=args.slice_step)
-    print(lines)
-    print(f"{lines.n_branches} branches ({lines.n_closed} closed) in α ∈ [{args.alpha[0]}, {args.alpha[1]}], "
+    print(with_units(lines, scaling))
+    window = f"α ∈ [{args.alpha[0]}, {args.alpha[1]}]"
+    if scaling is not None:
+        window += f" ({velocity_text(args.alpha[0], scaling, 6)} … {velocity_text(args.alpha[1], scaling, 6)[4:]})"
+    print(f"{lines.n_branches} branches ({lines.n_closed} closed) in {window}, "
           f"0 < ηM ≤ {args.eta_max}; {len(lines.slices)} slices, {lines.unmatched} unmatched crossings")
     if args.csv:
         import csv
 
+        from trackstab_exact.results import _csv_cell, add_velocity_columns
+
         rows = lines.sample_records()
+        if scaling is not None:
+            rows = add_velocity_columns(rows, scaling)
         with open(args.csv, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=["branch", "alpha", "q", "eta_M", "sign_dImK_dq"])
+            fields = list(rows[0]) if rows else ["branch", "alpha", "q", "eta_M", "sign_dImK_dq"]
+            w = csv.DictWriter(fh, fieldnames=fields, lineterminator="\n")
             w.writeheader()
             for r in rows:
-                w.writerow({k: (f"{v:.15g}" if isinstance(v, float) else v) for k, v in r.items()})
+                w.writerow({k: _csv_cell(v) for k, v in r.items()})
         print(f"wrote {args.csv}")
     if args.plot:
         from trackstab_exact import plotting

@@ -3,7 +3,8 @@
 Counts the roots of Z(α, q̄) = 1 with Re q̄ > 0 (Eq. 98; Im q < 0, growth e^{iqτ}) from the
 winding of the curve Z(α, ±iq) around (1, 0), optionally with a contact spring κc; draws the
 D-decomposition diagram (like Figs. 3, 4, 20), finds the stability limit between two α, or
-tabulates the growth rate of the critical root against κc.
+tabulates the growth rate of the critical root against κc.  With physical units the
+velocities are also given in m/s and km/h, and the mass may be given in kg (``--mass``).
 """
 
 from __future__ import annotations
@@ -11,8 +12,8 @@ from __future__ import annotations
 import argparse
 
 import trackstab_exact as ts
-from trackstab_exact.cli.common import add_params_options, params_from_args
-from trackstab_exact.results import format_table
+from trackstab_exact.cli.common import (add_mass_options, add_params_options, eta_M_from_args, params_from_args,
+                                        print_scaling, velocity_text, with_units)
 
 HELP = "stability verdict at (alpha, eta_M) by D-decomposition (Green's function method)"
 
@@ -29,7 +30,7 @@ def register(subparsers) -> None:
                "--growth 94.25049 9425.049\n")
     add_params_options(ap)
     ap.add_argument("--alpha", required=True, help="velocity ratio α")
-    ap.add_argument("--eta-M", dest="eta_M", required=True, help="moving-mass ratio ηM = Mχ/m")
+    add_mass_options(ap)
     ap.add_argument("--kappa-c", dest="kappa_c", help="contact-spring stiffness κc (default: rigid contact)")
     ap.add_argument("--plot", metavar="FILE", help="draw the D-decomposition diagram (whole curve + zoom at (1, 0))")
     ap.add_argument("--csv", metavar="FILE", help="write the sampled curve q, Re Z, Im Z")
@@ -41,17 +42,23 @@ def register(subparsers) -> None:
 
 
 def run(args) -> int:
-    params, _ = params_from_args(args)
+    params, scaling = params_from_args(args)
+    print_scaling(scaling)
+    args.eta_M = eta_M_from_args(args, scaling)
     res = ts.d_decomposition(params, args.alpha, args.eta_M, kappa_c=args.kappa_c)
     print(f"{params}")
-    print(res)
-    print("verdict:", "STABLE" if res.stable else f"UNSTABLE ({res.unstable_roots} roots with Im q < 0)")
+    print(with_units(res, scaling))
+    v = velocity_text(args.alpha, scaling)
+    print("verdict:", ("STABLE" if res.stable else f"UNSTABLE ({res.unstable_roots} roots with Im q < 0)")
+          + (f" at α = {args.alpha} ({v})" if v else ""))
     if args.limit:
-        a, qm = ts.green_stability_limit(params, args.eta_M, args.alpha, args.limit)
-        print(format_table([{"alpha_limit": repr(a), "Re q_M": qm.real, "Im q_M": qm.imag}],
-                           "stability limit (Im q_M = 0)"))
+        lim = ts.green_stability_limit(params, args.eta_M, args.alpha, args.limit)
+        print(with_units(lim, scaling))
+        print(f"alpha_limit = {lim.alpha_text}  ({lim.digits} digits earned: estimated error {lim.alpha_err:.1e})"
+              + (f"; {velocity_text(lim.alpha_text, scaling, max(1, lim.digits))}" if scaling is not None else ""))
     if args.growth:
-        print(ts.contact_growth_rates(params, args.alpha, args.eta_M, args.growth, q0=res.closest_q))
+        print(with_units(ts.contact_growth_rates(params, args.alpha, args.eta_M, args.growth, q0=res.closest_q),
+                         scaling))
     if args.csv:
         import csv
 

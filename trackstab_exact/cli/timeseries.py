@@ -2,7 +2,10 @@
 
 Green's-function method with a contact spring (Sec. 4.2, Eqs. 99–117; one series per --green
 κc) and/or the semi-analytical series (Eq. 120, --sam), on the grid τ = 0, --step, …, --tau-max,
-with the RMS difference between each Green's series and the semi-analytical one.
+with the RMS difference between each Green's series and the semi-analytical one.  A time step
+--dtau or a quadrature step --dq too coarse for --rtol gives a warning with the value needed.
+With physical units the velocity is also given in m/s and km/h, and the mass may be given in kg
+(``--mass``).
 """
 
 from __future__ import annotations
@@ -13,8 +16,10 @@ import math
 import numpy as np
 
 import trackstab_exact as ts
-from trackstab_exact.cli.common import add_params_options, params_from_args
+from trackstab_exact.cli.common import (add_mass_options, add_params_options, eta_M_from_args, params_from_args,
+                                        print_scaling, velocity_text)
 from trackstab_exact.results import format_table
+from trackstab_exact.timeseries import DEFAULT_A, DEFAULT_DQ, DEFAULT_Q_MAX
 
 HELP = "time series w(0, tau): Green's function with a contact spring and/or semi-analytical"
 
@@ -30,9 +35,12 @@ def register(subparsers) -> None:
                "--tau-max 2000 --green 375 --step 1\n")
     add_params_options(ap)
     ap.add_argument("--alpha", required=True, help="velocity ratio α")
-    ap.add_argument("--eta-M", dest="eta_M", required=True, help="moving-mass ratio ηM")
+    add_mass_options(ap)
     ap.add_argument("--tau-max", dest="tau_max", type=float, required=True, help="final time τ")
     ap.add_argument("--step", type=float, default=5.0, help="output grid step (default 5, as the paper)")
+    ap.add_argument("--rtol", type=float, default=1e-3,
+                    help="requested relative accuracy of every series: coarser --dtau/--dq/--q-max warn "
+                         "(default 1e-3)")
     g = ap.add_argument_group("Green's-function method")
     g.add_argument("--green", nargs="+", metavar="KC", help="contact stiffnesses κc ('rigid' for a rigid contact)")
     g.add_argument("--dtau", default="0.0258", help="time step Δτ (default 0.0258, as the paper)")
@@ -41,39 +49,42 @@ def register(subparsers) -> None:
     g.add_argument("--bilateral", action="store_true", help="linear spring (no loss of contact)")
     s = ap.add_argument_group("semi-analytical method (Eq. 120)")
     s.add_argument("--sam", action="store_true", help="compute the semi-analytical series")
-    s.add_argument("--a", default="1e-4", help="Bromwich abscissa a (default 1e-4)")
-    s.add_argument("--q-max", dest="q_max", default="2.5", help="upper q_r limit (default 2.5)")
-    s.add_argument("--dq", default="5e-5", help="q_r step (default 5e-5)")
+    s.add_argument("--a", default=DEFAULT_A, help=f"Bromwich abscissa a (default {DEFAULT_A})")
+    s.add_argument("--q-max", dest="q_max", default=DEFAULT_Q_MAX, help=f"upper q_r limit (default {DEFAULT_Q_MAX})")
+    s.add_argument("--dq", default=DEFAULT_DQ, help=f"q_r step (default {DEFAULT_DQ})")
     ap.add_argument("--csv", metavar="FILE", help="write τ and every series on the output grid")
     ap.add_argument("--plot", metavar="FILE", help="plot the series")
     ap.set_defaults(func=run)
 
 
 def run(args) -> int:
-    params, _ = params_from_args(args)
+    params, scaling = params_from_args(args)
     if not args.green and not args.sam:
         raise ValueError("give --green KC ... and/or --sam")
     if not (math.isfinite(args.tau_max) and args.tau_max > 0 and args.step > 0):
         raise ValueError("--tau-max and --step must be > 0")
+    print_scaling(scaling)
+    args.eta_M = eta_M_from_args(args, scaling)
     taus = np.arange(0.0, args.tau_max * (1 + 1e-12), args.step)
     cols = {"tau": taus}
     series = []
     sam = None
     if args.sam:
-        sam = ts.sam_time_series(params, args.alpha, args.eta_M, taus, args.a, args.q_max, args.dq)
-        cols["SAM"] = sam
+        sam = ts.sam_time_series(params, args.alpha, args.eta_M, taus, args.a, args.q_max, args.dq, rtol=args.rtol)
+        cols["SAM"] = sam.values
     kernel = None
     for kc in args.green or []:
         kcv = None if kc.lower() == "rigid" else kc
         r = ts.green_time_series(params, args.alpha, args.eta_M, kcv, args.tau_max, args.dtau, weights=args.weights,
-                                 unilateral=not args.bilateral, kernel=kernel)
+                                 unilateral=not args.bilateral, kernel=kernel, rtol=args.rtol)
         kernel = r.kernel
         series.append(r)
         cols[f"GFM_kc_{kc}"] = r.at(taus)
     rows = []
     for r, kc in zip(series, args.green or []):
         row = {"kappa_c": kc, "steps": r.tau.size - 1, "contact_lost_steps": int((~r.contact[1:]).sum()),
-               "w(last)": float(r.w[-1]), "static": r.static_deflection}
+               "w(last)": float(r.w[-1]), "static": r.static_deflection,
+               "step_error": "" if r.dtau_error is None else f"{r.dtau_error:.1e}"}
         if sam is not None:
             row["rms_diff_vs_SAM_%"] = 100 * float(np.sqrt(np.mean((cols[f"GFM_kc_{kc}"] - sam) ** 2))
                                                  / np.sqrt(np.mean(sam ** 2)))
@@ -81,9 +92,11 @@ def run(args) -> int:
     if sam is not None:
         rows.append({"kappa_c": "SAM (rigid)", "steps": taus.size, "contact_lost_steps": "",
                      "w(last)": float(sam[-1]), "static": "",
+                     **({"step_error": f"{max(sam.error_alias, sam.error_truncation):.1e}"} if series else {}),
                      **({"rms_diff_vs_SAM_%": 0.0} if series else {})})
-    print(format_table(rows, f"w(0, tau) up to tau = {args.tau_max} for {params} at α = {args.alpha}, "
-                             f"ηM = {args.eta_M}"))
+    v = velocity_text(args.alpha, scaling)
+    print(format_table(rows, f"w(0, tau) up to tau = {args.tau_max:g} for {params} at α = {args.alpha}"
+                             + (f" ({v})" if v else "") + f", ηM = {args.eta_M}"))
     if args.csv:
         import csv
 
