@@ -1521,10 +1521,12 @@ class GreenTimeSeries(TableMixin):
         return self._records_at(range(self.tau.size))
 
     def plot(self, ax=None, **kw):
-        """w̃(0, τ) and z̃(τ) against τ (:func:`trackstab_exact.plotting.plot_green_series`)."""
+        """w̃(0, τ) against τ (:func:`trackstab_exact.plotting.plot_green_series`); returns the figure."""
         from trackstab_exact.plotting import plot_green_series
 
-        return plot_green_series([self], ax, **kw)
+        kw.setdefault("every", max(1, self.tau.size // 20000))
+        kw.setdefault("title", self.table_title)
+        return plot_green_series([self], ax, **kw).figure
 
 
 _COARSE_KERNELS: dict = {}

@@ -168,7 +168,7 @@ def sam_accuracy(params, alpha, eta_M, tau_max: float, a: float, q_max: float, d
     lnr = math.log(1 / rtol)
     dq_alias = 2 * math.pi * a / lnr
     dq_past = 2 * math.pi / tau_max if tau_max > 0 else math.inf
-    dq_needed = min(dq_alias, 0.99 * dq_past)
+    dq_needed = 0.99 * min(dq_alias, dq_past)
     err_alias = math.inf if tau_max >= period else math.exp(-2 * math.pi * a / dq)
     scale = max(w_scale, 1e-300)
     err_trunc = 1 / (math.pi * eM * q_max * q_max) / scale

@@ -170,6 +170,10 @@ _CLI_WORDS = [
     (r"\bor give damping\b", "or give --damping ETA"),
     (r"\braise maxprec\b", "raise --maxprec"),
     (r"\buse eta_N <", "use --eta-N <"),
+    (r"\buse dtau ≤", "use --dtau ≤"),
+    (r"\buse dq ≤", "use --dq ≤"),
+    (r"\buse q_max ≥", "use --q-max ≥"),
+    (r"\(or a larger a\)", "(or a larger --a)"),
 ]
 _CLI_NAMES = {"eta_M": "--eta-M", "eta_N": "--eta-N", "eta_s": "--eta-s", "eta_p": "--eta-p", "eta_b": "--eta-b",
               "eta_f": "--eta-f", "mu_s": "--mu-s", "mu_b": "--mu-b", "kappa_p": "--kappa-p",

@@ -16,6 +16,8 @@ from trackstab_exact.plotting.green import plot_d_decomposition, plot_green_kern
 __all__ += ["plot_d_decomposition", "plot_green_series", "plot_green_kernel"]
 from trackstab_exact.plotting.instability import plot_instability_lines, plot_qm  # noqa: E402,I001
 __all__ += ["plot_instability_lines", "plot_qm"]
+from trackstab_exact.plotting.stability import plot_stability  # noqa: E402,I001
+__all__ += ["plot_stability"]
 from trackstab_exact.plotting.steady import (plot_finite_beam_growth, plot_finite_beam_response,  # noqa: E402,I001
                                              plot_parametric, plot_parametric_family)
 __all__ += ["plot_parametric", "plot_parametric_family", "plot_finite_beam_response", "plot_finite_beam_growth"]
