@@ -27,7 +27,7 @@ def main(argv=None) -> int:
     out = Path(a.out)
     if a.figs:
         written = []
-        for f in tqdm(a.figs, desc="figures", unit="fig"):
+        for f in tqdm(a.figs, desc="figures", unit="fig", disable=not ts.progress.resolve(True)):
             written += ts.reproduce_figure(f, out, fast=a.fast)
     else:
         written = ts.reproduce_all(out, fast=a.fast)

@@ -211,8 +211,6 @@ class FlexibilityValues(ArrayResult, TableMixin):
     functions give plain arrays, as before.
     """
 
-    table_title = "equivalent flexibility K(ξ, q) (Eq. 37)"
-
     def _columns(self):
         m = self._meta
         K = self.values.ravel()

@@ -497,6 +497,7 @@ def singular_frequencies(params, alpha) -> np.ndarray:
     """
     if not isinstance(params, TrackParams):
         raise ValueError("params must be a TrackParams")
+    require_static_stability(params)
     a = _check_alpha(alpha)
     P0f = _float_params(params.undamped_copy())
     out = []

@@ -56,11 +56,6 @@ def _fraction_text(f: Fraction, sig: int = 20) -> str:
         return mpmath.nstr(mpmath.mpf(f.numerator) / f.denominator, sig)
 
 
-def _mpf_text(x) -> str:
-    dps = max(15, int(x.context.prec * _LOG10_2)) if hasattr(x, "context") else 15
-    return mpmath.nstr(x, max(15, int(mpmath.mp.prec * _LOG10_2), dps))
-
-
 def _cell(v) -> str:
     """Display text of one value (tables)."""
     if isinstance(v, (bool, np.bool_)):
@@ -331,7 +326,16 @@ class PhysicalView(TableMixin):
     @property
     def table_title(self) -> str:  # type: ignore[override]
         base = getattr(self.result, "table_title", None) or type(self.result).__name__
-        return f"{base} (v = α·v_ref, v_ref = {mpmath.nstr(self.v_ref, 8)} m/s)"
+        a = self._scalar_alpha()
+        at = "" if a is None else (f"; α = {_cell(a)}: v = {mpmath.nstr(self.velocity, 10)} m/s = "
+                                   f"{mpmath.nstr(self.velocity_kmh, 10)} km/h")
+        return f"{base} (v = α·v_ref, v_ref = {mpmath.nstr(self.v_ref, 8)} m/s{at})"
+
+    def _scalar_alpha(self):
+        a = getattr(self.result, "alpha", None) if not isinstance(self.result, int) else self.result.alpha
+        if isinstance(a, np.ndarray):
+            return None
+        return a if isinstance(a, (Fraction, mpmath.mpf, float, int)) and not isinstance(a, bool) else None
 
     def __getattr__(self, name):
         if name.startswith("__"):
@@ -354,8 +358,8 @@ class PhysicalView(TableMixin):
     @property
     def velocity(self) -> mpmath.mpf:
         """v [m/s] of a result holding one α (``result.alpha``)."""
-        a = getattr(self.result, "alpha", None)
-        if a is None or np.ndim(a) != 0:
+        a = self._scalar_alpha()
+        if a is None:
             raise AttributeError(f"{type(self.result).__name__} holds no single α; use mps(alpha)")
         return self.mps(a)
 
@@ -365,7 +369,8 @@ class PhysicalView(TableMixin):
             return self.velocity * mpmath.mpf("3.6")
 
     def _add_units(self, rows):
-        if rows and not any(k in _ALPHA_COLUMNS for r in rows if r is not None for k in r):
+        if rows and not any(k in _ALPHA_COLUMNS for r in rows if r is not None for k in r) \
+                and self._scalar_alpha() is None:
             raise ValueError(f"{type(self.result).__name__} holds no velocity ratio α to convert")
         exact = {}
         for k in _ALPHA_COLUMNS:

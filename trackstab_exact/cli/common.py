@@ -47,7 +47,7 @@ def add_params_options(ap: argparse.ArgumentParser) -> None:
     ph = ap.add_argument_group("physical units (SI; EI, m, m_s, m_b, k_p, k_b, k_f all needed; "
                                "velocities are then also printed in m/s and km/h)")
     for name in _PHYS:
-        ph.add_argument(f"--{name}", dest=f"phys_{name}", help=_PHYS_HELP[name])
+        ph.add_argument(f"--{name}", dest=f"phys_{name}", metavar=name.upper(), help=_PHYS_HELP[name])
 
 
 def add_mass_options(ap: argparse.ArgumentParser, *, required: bool = True) -> None:
