@@ -26,8 +26,9 @@ _PHYS_HELP = {"EI": "bending stiffness of the rail [N m²]", "m": "rail mass per
               "c_f": "foundation damping per length [N s/m²]", "N": "axial force, compression + [N]"}
 _REQUIRED_PHYS = ("EI", "m", "m_s", "m_b", "k_p", "k_b", "k_f")
 
-#: numbers argparse must not take for options: -1, -.5, -1e-3, -2.5E+4, -1/3
-NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-\d+/\d+$")
+#: numbers argparse must not take for options: -1, -.5, -1e-3, -2.5E+4, -1/3, -0.1-0.01j
+_REAL = r"(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?"
+NEGATIVE_NUMBER = re.compile(rf"^-{_REAL}([-+]{_REAL}j)?$|^-{_REAL}j$|^-\d+/\d+$")
 
 
 class Parser(argparse.ArgumentParser):
