@@ -4,6 +4,7 @@ public function with one message, errors in the caller's words, time-series step
 from __future__ import annotations
 
 import math
+import re
 import warnings
 from fractions import Fraction
 
@@ -148,7 +149,7 @@ def test_coarse_green_step_warns_with_the_step_needed():
         r = ts.green_time_series(CASE3, "0.46369", 60, 94, 1000, 5)
     assert r.dtau_error > r.rtol and 0 < r.dtau_needed < 1
     assert "Δτ error" in str(r)
-    need = float(str(w[0].message).rsplit("≤", 1)[1])
+    need = float(re.search(r"use dtau ≤ ([0-9.e-]+)", str(w[0].message)).group(1))
     assert need == pytest.approx(r.dtau_needed, rel=1e-2)
 
 

@@ -1641,7 +1641,9 @@ def green_time_series(params, alpha, eta_M, kappa_c, tau_max, dtau, *, eta_C=1, 
         if need is not None:
             what = ("the check at 2Δτ diverged" if math.isnan(err) else
                     f"its estimated error is {err:.2g} of max |w| (rtol = {rtol:g})")
-            warnings.warn(f"green_time_series: Δτ = {dt:g} is too coarse: {what}; use dtau ≤ {need:.3g}",
+            first = ("" if math.isnan(err) or err < 0.05 else
+                     " (far from converged, so a first estimate: the check repeats at the new step)")
+            warnings.warn(f"green_time_series: Δτ = {dt:g} is too coarse: {what}; use dtau ≤ {need:.3g}{first}",
                           AccuracyWarning, stacklevel=2)
     tau = np.arange(n + 1) * dt
     return GreenTimeSeries(params=params, alpha=a_ex, eta_M=eM, kappa_c=kc, eta_C=eC, unilateral=bool(unilateral),
