@@ -8,9 +8,11 @@ parameters (:mod:`~trackstab_exact.params`) → generated polynomials
 from trackstab_exact import _generated as polynomials
 from trackstab_exact._numbers import GaussianRational
 from trackstab_exact.cache import cached_call
+from trackstab_exact.progress import progress_default, set_progress_default
 from trackstab_exact.figures import available_figures, reproduce_all, reproduce_figure
 from trackstab_exact.results import format_table
 from trackstab_exact.params import PRESETS, TABLE2_RANGES, PhysicalScaling, TrackParams
+from trackstab_exact.guards import AccuracyWarning, BucklingError, buckling_load
 from trackstab_exact.flexibility import (FlexibilityPoint, PoleOnRealAxisError, flexibility, flexibility_box,
                                          flexibility_point,
                                          residue_integral)
@@ -37,6 +39,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "cached_call",
+    "set_progress_default",
+    "progress_default",
     "available_figures",
     "reproduce_all",
     "reproduce_figure",
@@ -47,6 +51,9 @@ __all__ = [
     "PhysicalScaling",
     "TABLE2_RANGES",
     "TrackParams",
+    "BucklingError",
+    "buckling_load",
+    "AccuracyWarning",
     "flexibility",
     "flexibility_point",
     "flexibility_box",

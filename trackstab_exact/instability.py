@@ -91,8 +91,10 @@ from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import real_arg, real_range, to_fraction
 from trackstab_exact.flexibility import flexibility, flexibility_point
 from trackstab_exact.level_crossing import CrossingNotCertified, certify_level_crossing, level_newton_float
+from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
-from trackstab_exact.results import TableMixin
+from trackstab_exact.progress import resolve as _resolve_progress
+from trackstab_exact.results import StabilityVerdict, TableMixin
 
 __all__ = [
     "InstabilityPoint",
@@ -148,7 +150,7 @@ def _check_params(params) -> TrackParams:
                 f"{name} = {float(d):.3g} is outside the supported damping range [{float(lo):g}, "
                 f"{float(hi):g}] of the instability analysis (below it the singular structure of K "
                 "is finer than the bounded-time search resolves) — use params.with_damping(eta)")
-    return params
+    return require_static_stability(params)
 
 
 def _check_alpha(alpha, name="alpha") -> Fraction:
@@ -450,6 +452,7 @@ def singular_frequencies(params, alpha) -> np.ndarray:
     """
     if not isinstance(params, TrackParams):
         raise ValueError("params must be a TrackParams")
+    require_static_stability(params)
     a = _check_alpha(alpha)
     P0f = _float_params(params.undamped_copy())
     out = []
@@ -973,8 +976,13 @@ def _stability_argument(params, alpha: Fraction, eta_M: float, *, grid_factor=GR
     return int(-2 * m)
 
 
-def stability(params, alpha, eta_M, *, method="argument", grid_factor=GRID_FACTOR) -> int:
+def stability(params, alpha, eta_M, *, method="argument", grid_factor=GRID_FACTOR) -> StabilityVerdict:
     """Number of mass-induced frequencies q_M with Im q_M < 0 (0: stable), Secs. 3.1–3.2.
+
+    Returns a :class:`~trackstab_exact.results.StabilityVerdict`: an ``int`` (N; ``== 0``,
+    ``int(...)`` work as for a bare count) that prints N, the verdict and, after
+    ``.locate_roots()``, the unstable roots; ``.crossings`` lists the branch crossings below ηM
+    (method "branches").
 
     Parameters
     ----------
@@ -999,11 +1007,15 @@ def stability(params, alpha, eta_M, *, method="argument", grid_factor=GRID_FACTO
     """
     params = _check_params(params)
     a = _check_alpha(alpha)
-    e = float(real_arg(eta_M, "eta_M", positive=True))
+    e_ex = real_arg(eta_M, "eta_M", positive=True)
+    e = float(e_ex)
+    info = dict(params=params, alpha=a, eta_M=e_ex, method=method)
     if method == "argument":
-        return _stability_argument(params, a, e, grid_factor=float(grid_factor))
+        return StabilityVerdict(_stability_argument(params, a, e, grid_factor=float(grid_factor)), **info)
     if method == "branches":
-        return instability_points(params, a, grid_factor=grid_factor).unstable_count(e)
+        pts = instability_points(params, a, grid_factor=grid_factor)
+        return StabilityVerdict(pts.unstable_count(e), crossings=[p for p in pts if 0 < float(p.eta_M) < e],
+                                **info)
     raise ValueError(f"method must be 'argument' or 'branches', got {method!r}")
 
 
@@ -1984,7 +1996,7 @@ def _ladder_alphas(specials, step, lo, hi, have):
     return sorted(a for a in set(res) if a not in have)
 
 
-def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=None, progress=True,
+def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=None, progress=None,
                       slice_step="0.005", grid_factor=GRID_FACTOR, eta_cap_factor=100):
     """The branches of the instability lines in the window α ∈ alpha_range, 0 < ηM ≤ eta_M_max.
 
@@ -2003,8 +2015,9 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
         None → a local process pool; a dask.distributed ``Client.get_executor()`` works the same
         way (only ``submit`` and ``concurrent.futures.as_completed`` are used).  Use processes,
         not threads: python-flint's working precision is process-global.
-    progress : bool
-        tqdm progress bar over the slices.
+    progress : bool or None
+        tqdm progress bar over the slices (None: the session default, off in library calls;
+        see :mod:`trackstab_exact.progress`).
     slice_step : number
         Spacing of the seeding slices (default 0.005); slices are added where a closed branch
         may be born between them (near-miss test of the scans).
@@ -2025,6 +2038,7 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
     point is used once and a branch that returns to its seed is closed.
     """
     params = _check_params(params)
+    progress = _resolve_progress(progress)
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
     _check_alpha_range(lo, hi)
     emax = float(real_arg(eta_M_max, "eta_M_max", positive=True))
@@ -2265,7 +2279,7 @@ class UnstableIntervals(TableMixin):
         d = self.digits
 
         def fmt(x):
-            return x if isinstance(x, float) else mpmath.nstr(x, d)
+            return mpmath.nstr(x, d) if isinstance(x, mpmath.mpf) else x
 
         return [{"alpha_lo": fmt(iv.alpha_lo), "lo_err": iv.lo_err, "alpha_hi": fmt(iv.alpha_hi),
                  "hi_err": iv.hi_err, "N": iv.N} for iv in self.intervals]
@@ -2441,7 +2455,7 @@ _GUARANTEE_INTERVALS = (
 
 
 def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15, executor=None,
-                       progress=False, slice_step="0.005", strict=False) -> UnstableIntervals:
+                       progress=None, slice_step="0.005", strict=False) -> UnstableIntervals:
     """Every α-interval of instability of a mass ηM in ``alpha_range`` (Secs. 3.2, 5.3–5.4).
 
     The instability lines are traced in the window ηM_k ≤ ηM; their crossings of the level ηM
@@ -2456,6 +2470,7 @@ def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digit
     the counts disagree; otherwise the result says so (``complete`` / ``checked``).
     """
     params = _check_params(params)
+    progress = _resolve_progress(progress)
     e = real_arg(eta_M, "eta_M", positive=True)
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
     _check_alpha_range(lo, hi)
@@ -2539,14 +2554,14 @@ class MassCriticalVelocity(TableMixin):
     table_title = "critical velocity of the moving mass"
 
     def to_records(self):
-        return [{"eta_M": str(self.eta_M), "alpha": mpmath.nstr(self.alpha, self.digits),
-                 "alpha_err": f"{self.alpha_err:.2g}", "q": mpmath.nstr(self.q, self.digits),
+        return [{"eta_M": self.eta_M, "alpha": mpmath.nstr(self.alpha, self.digits),
+                 "alpha_err": self.alpha_err, "q": mpmath.nstr(self.q, self.digits),
                  "N_above": self.unstable_components, "digits": self.digits,
                  "complete": self.complete}]
 
 
 def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15,
-                           executor="serial", progress=False, slice_step="0.01",
+                           executor="serial", progress=None, slice_step="0.01",
                            chunk="0.1", strict=True) -> MassCriticalVelocity:
     """The lowest α at which a mass ηM moving on the track becomes unstable (Sec. 3.2).
 
@@ -2569,6 +2584,7 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
         See ``strict``.
     """
     params = _check_params(params)
+    progress = _resolve_progress(progress)
     e = real_arg(eta_M, "eta_M", positive=True)
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
     _check_alpha_range(lo, hi)
