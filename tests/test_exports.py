@@ -44,7 +44,7 @@ def test_mass_critical_velocity_frame_and_csv():
     text = r.to_csv()
     assert "3/5" not in text and text.splitlines()[1].startswith("0.6,")
     back = pd.read_csv(io.StringIO(text))
-    assert all(back[c].dtype.kind in "fi" for c in back.columns)
+    assert all(back[c].dtype.kind in "fib" for c in back.columns)  # numbers and the `complete` flag
 
 
 def test_csv_never_writes_fractions(tmp_path):
@@ -54,7 +54,8 @@ def test_csv_never_writes_fractions(tmp_path):
     f = tmp_path / "iv.csv"
     text = iv.to_csv(f)
     assert f.read_text() == text and "/" not in text
-    assert text.splitlines()[1] == "0.4517,5,2"
+    assert text.splitlines()[0] == "alpha_lo,lo_err,alpha_hi,hi_err,N"
+    assert text.splitlines()[1] == "0.4517,0.0,5,0.0,2"
     assert _mass_cv(Fraction(1, 3)).to_csv().splitlines()[1].startswith("0.333333333333333333333333333333,")
     P = TrackParams.from_physical(EI="6.4e6", m=60, m_s=228, m_b=960, k_p="48e6", k_b="108e6", k_f="60e6",
                                   c_p=50000).params
