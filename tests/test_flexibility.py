@@ -8,10 +8,11 @@ import flint
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from strategies import track_params
+import trackstab_exact as ts
 from trackstab_exact import GaussianRational, TrackParams
 from trackstab_exact import polynomials as gen
 from trackstab_exact.flexibility import (
@@ -486,3 +487,62 @@ def test_float_info_diagnostics():
     (Kt,), it = flexibility(Pt, np.array([float(a0)]), np.array([0.0]), return_info=True)
     assert it.tier[0] == 3 and it.fallback[0] and not it.rel_error_float64[0] <= 1e-10
     assert FLEXIBILITY_STATS.fallback_points == 1 and FLEXIBILITY_STATS.precision_calls >= 1
+
+
+# ----------------------------------------------------------------------------- single point and boxes
+@given(track_params(damping=(1e-10, 1e-1), allow_buckled=False),
+       st.floats(0.05, 5), st.floats(1e-4, 5), st.sampled_from([1e-6, 1e-10, 1e-12]))
+@settings(max_examples=40, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+def test_point_path_matches_ball_path(P, alpha, q, rtol):
+    """The single-point path (flexibility_point: float64 → longdouble → balls) and the ball path
+    of flexibility(digits=…) agree to the error bound the point path states, for K and both
+    derivatives, whichever tier answered; seeding with the poles of the answer changes nothing."""
+    v = ts.flexibility_point(P, alpha, q, rtol=rtol)
+    assert v.tier in (1, 2, 3) and v.rel_error <= rtol
+    ref = ts.flexibility(P, Fraction(alpha), Fraction(q), digits=20, derivative="both")
+    for x, b in zip((v.K, v.Kq, v.Ka), ref):
+        exact = complex(b.mid())
+        assert abs(x - exact) <= 2 * v.rel_error * abs(exact) + 1e-300
+    if v.tier < 3:
+        w = ts.flexibility_point(P, alpha, q, rtol=rtol, seeds=v.poles)
+        assert abs(w.K - v.K) <= 2 * max(v.rel_error, w.rel_error) * abs(v.K)
+
+
+def test_point_path_tiers_and_min_tier():
+    """Next to a singular frequency at damping 1e-10 the float64 bound is too weak for 1e-10
+    and the point path escalates; min_tier=3 goes straight to balls (certified)."""
+    P = ts.TrackParams.preset("case1").with_damping("1e-10")
+    loose = ts.flexibility_point(P, 0.1546, 0.005968679, rtol=1e-6)
+    tight = ts.flexibility_point(P, 0.1546, 0.005968679, rtol=1e-10)
+    balls = ts.flexibility_point(P, 0.1546, 0.005968679, min_tier=3, rtol=1e-12)
+    assert loose.tier == 1 and tight.tier >= 2 and balls.tier == 3
+    assert balls.guarantee == "certified ball" and loose.guarantee == "a-posteriori estimate"
+    assert abs(loose.K - balls.K) <= 2 * loose.rel_error * abs(balls.K)
+    assert abs(tight.K - balls.K) <= 2 * tight.rel_error * abs(balls.K)
+    with pytest.raises(ValueError, match="min_tier"):
+        ts.flexibility_point(P, 0.1546, 0.1, min_tier=4)
+    with pytest.raises(ValueError, match="rtol"):
+        ts.flexibility_point(P, 0.1546, 0.1, rtol=0)
+
+
+@pytest.mark.parametrize("prec", [64, 128, 256])
+def test_box_encloses_every_point_and_tightens(prec):
+    """flexibility_box covers K, ∂K/∂q, ∂K/∂α at points drawn inside the box (the Jacobian of the
+    Krawczyk test), and its width shrinks with the box (first order) at every precision."""
+    P = ts.TrackParams.preset("case4").with_damping("1e-6")
+    rng = np.random.default_rng(prec)
+    widths = []
+    for r in (1e-12, 1e-15):
+        box = ts.flexibility_box(P, flint.arb("0.4517", r), flint.acb(flint.arb("0.05", r)), prec=prec)
+        assert box is not None
+        for _ in range(3):
+            a = Fraction(0.4517 + r * rng.uniform(-0.9, 0.9))
+            q = Fraction(0.05 + r * rng.uniform(-0.9, 0.9))
+            ex = ts.flexibility(P, a, q, digits=15, derivative="both")
+            assert all(b.contains(e) for b, e in zip(box, ex))
+        widths.append(float(box[0].rad()))
+    assert widths[1] < 1e-2 * widths[0]
+    # a box across a pole collision is refused, not enclosed by nonsense
+    Pc = ts.TrackParams.preset("case1").with_damping("1e-10")
+    assert ts.flexibility_box(Pc, flint.arb("0.1535", 1e-3), flint.acb(flint.arb("0.0041715", 1e-6)),
+                              prec=prec) is None
