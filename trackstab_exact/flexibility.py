@@ -491,8 +491,21 @@ def _polys_to_array(polys, dtype):
 
 
 @functools.lru_cache(maxsize=64)
-def _model(params: TrackParams) -> _Model:
+def _model_of(params: TrackParams) -> _Model:
     return _Model(params)
+
+
+_LAST_MODEL = [None, None]
+
+
+def _model(params: TrackParams) -> _Model:
+    """The exact tables of ``params`` (cached; the last one by identity, which spares hashing
+    nine Fractions on every single-point call of a continuation)."""
+    if _LAST_MODEL[0] is params:
+        return _LAST_MODEL[1]
+    m = _model_of(params)
+    _LAST_MODEL[0], _LAST_MODEL[1] = params, m
+    return m
 
 
 # ----------------------------------------------------------------------------- exact helpers

@@ -115,10 +115,21 @@ def _check_params(params) -> TrackParams:
 _check_damped = require_damped
 
 
-def _alpha_exact(alpha) -> Fraction:
+#: largest α of the D-decomposition: its adaptive sampling of Z(α, iq) grows steeply with α
+#: (0.7 s at α = 5, 1.5 s at 10, 46 s at 14 for Case 4 at damping 1e-6), so beyond it the
+#: function refuses rather than run unbounded; stability(...) (argument principle on K) covers
+#: the instability analysis up to its own limit.
+D_DECOMPOSITION_ALPHA_MAX = 10
+
+
+def _alpha_exact(alpha, limit=None) -> Fraction:
     a = to_fraction(alpha, "alpha")
     if a <= 0:
         raise ValueError(f"alpha must be > 0 (a moving mass), got {shown(alpha)}")
+    if limit is not None and a > limit:
+        raise ValueError(f"alpha = {float(a):g} is above α ≤ {limit}, the range in which the "
+                         "D-decomposition answers in bounded time; use stability(params, alpha, "
+                         "eta_M) (argument principle on K) for the verdict")
     return a
 
 
@@ -757,7 +768,7 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
     """
     params = _check_params(params)
     _check_damped(params, "d_decomposition")
-    a_ex = _alpha_exact(alpha)
+    a_ex = _alpha_exact(alpha, D_DECOMPOSITION_ALPHA_MAX)
     eM = _positive(eta_M, "eta_M")
     kc = _kappa_c(kappa_c)
     model = _model(params, a_ex)

@@ -215,12 +215,17 @@ def _undamped_d3_mpoly(params: TrackParams):
     return d
 
 
+@functools.lru_cache(maxsize=64)
+def _undamped_disc_mpoly(params: TrackParams):
+    """Disc_p of the undamped d3 as an exact polynomial in (q, a) (once per parameter set)."""
+    return _undamped_d3_mpoly(params).discriminant("p")
+
+
 @functools.lru_cache(maxsize=2048)
 def _undamped_disc_roots(params: TrackParams, alpha: Fraction) -> tuple:
     """All complex zeros q of the discriminant in p of the undamped d3(p; q, α) (an exact
     polynomial in q; its zeros isolated by python-flint)."""
-    d = _undamped_d3_mpoly(params).subs({"a": _fmpq(alpha)})
-    disc = d.discriminant("p")
+    disc = _undamped_disc_mpoly(params).subs({"a": _fmpq(alpha)})
     terms = disc.to_dict()
     if not terms:
         return ()
