@@ -125,6 +125,8 @@ SCAN_RTOL = 1e-6
 #: slice crossings are re-solved at MATCH_RTOL
 TRACE_RTOL = 1e-6
 MATCH_RTOL = 1e-10
+#: error level of K in the Newton refinement of the zeros found by a scan
+ROOT_RTOL = 1e-12
 #: (rtol, min_tier) of K when a trace stalls: float tiers to a tighter bound, then balls only
 _ESCALATION = ((TRACE_RTOL, 1), (1e-10, 1), (1e-13, 3))
 _HERMITE_EPS = 4e-3
@@ -706,8 +708,13 @@ def _scan(params, alpha: Fraction, *, grid_factor=GRID_FACTOR, rtol=SCAN_RTOL, m
     return _Scan(alpha, s, sg, bps, q_hi, brackets, near)
 
 
-def _refine_roots(params, af, scan: _Scan, rtol=SCAN_RTOL, iters=80):
-    """Safeguarded Newton on g in every bracket at once; returns root q values (float)."""
+def _refine_roots(params, af, scan: _Scan, rtol=ROOT_RTOL, iters=80):
+    """Safeguarded Newton on g in every bracket at once; returns root q values (float).
+
+    Values of K are accurate to ``rtol`` (escalating to longdouble / balls where the float64
+    bound is weaker); an iterate whose |Im K| is below that bound is as close to the root as
+    the values can tell and ends the iteration; an iteration that runs out of steps returns
+    the middle of its (always valid) bracket."""
     s, sg = scan.samples, scan.signs
     if not scan.brackets:
         return np.zeros(0)
@@ -715,7 +722,6 @@ def _refine_roots(params, af, scan: _Scan, rtol=SCAN_RTOL, iters=80):
     hi = np.array([s.q[b] for a, b in scan.brackets])
     slo = np.array([sg[a] for a, b in scan.brackets], dtype=float)
     exact = lo == hi
-    x = lo.copy()
     # start from the secant of the bracket
     ga = np.array([s.g[a] for a, b in scan.brackets])
     gb = np.array([s.g[b] for a, b in scan.brackets])
@@ -729,19 +735,22 @@ def _refine_roots(params, af, scan: _Scan, rtol=SCAN_RTOL, iters=80):
             break
         t = _evaluate(params, af, x[ia], rtol)
         g, gp = t.g, t.gp
+        noise = np.abs(g) <= 4 * t.rel * np.abs(t.K) / x[ia]
         sgn = np.sign(g)
         # update brackets
         left = sgn == slo[ia]
-        lo[ia] = np.where(left, x[ia], lo[ia])
-        hi[ia] = np.where(~left, x[ia], hi[ia])
+        lo[ia] = np.where(left & ~noise, x[ia], lo[ia])
+        hi[ia] = np.where(~left & ~noise, x[ia], hi[ia])
         with np.errstate(all="ignore"):
             xn = x[ia] - g / gp
         inside = np.isfinite(xn) & (xn > lo[ia]) & (xn < hi[ia])
         xn = np.where(inside, xn, 0.5 * (lo[ia] + hi[ia]))
         step = np.abs(xn - x[ia])
-        x[ia] = xn
-        done = (sgn == 0) | (step <= 2e-16 * x[ia]) | ((hi[ia] - lo[ia]) <= 4e-16 * x[ia])
+        done = noise | (sgn == 0) | (step <= 2e-16 * x[ia]) | ((hi[ia] - lo[ia]) <= 4e-16 * x[ia])
+        x[ia] = np.where(noise, x[ia], xn)
         act[ia[done]] = False
+    left_over = np.nonzero(act)[0]
+    x[left_over] = 0.5 * (lo[left_over] + hi[left_over])
     return x
 
 
@@ -1745,6 +1754,7 @@ class InstabilityLines(TableMixin):
     digits: int | None = None
     unresolved: tuple = ()
     evaluation_tiers: tuple = ()
+    unmatched_at: tuple = ()  # (slice α, crossing q, nearest scanned q) of each unmatched crossing
 
     @property
     def complete(self) -> bool:
@@ -1787,6 +1797,26 @@ class InstabilityLines(TableMixin):
                 rows.append({"branch": i, "alpha": float(a), "q": float(q), "eta_M": float(e),
                              "sign_dImK_dq": int(s)})
         return rows
+
+    def level_crossings(self, eta_M) -> tuple:
+        """The points (α, q) where the traced branches cross the level ηM (0 < ηM ≤ eta_M_max),
+        sorted by α: each bracketed by two traced samples, solved along their chord and by
+        Newton on π − 2ηM q² K(0, q; α) = 0 (floats, ~1e-15 relative; certify one with
+        :func:`trackstab_exact.level_crossing.certify_level_crossing`)."""
+        e = float(real_arg(eta_M, "eta_M", positive=True))
+        if e > self.eta_M_max:
+            raise ValueError(f"eta_M = {e:g} is above the window top eta_M_max = {self.eta_M_max:g}")
+        found = []
+        for b in self.branches:
+            E = np.asarray(b.eta_M, dtype=float)
+            for i in np.nonzero((E[:-1] - e) * (E[1:] - e) < 0)[0]:
+                inside, outside = (i, i + 1) if E[i] < e else (i + 1, i)
+                start = _level_on_chord(self.params, e, (float(b.alpha[inside]), float(b.q[inside])),
+                                        (float(b.alpha[outside]), float(b.q[outside])))
+                r = level_newton_float(self.params, e, *(start or (b.alpha[i], b.q[i])))
+                if r is not None:
+                    found.append(_Event(*r))
+        return tuple(_dedupe_events(found))
 
     def unstable_count(self, alpha, eta_M) -> int:
         """N = 2 Σ −sign over the branch points at α with 0 < ηM_k < ηM (from the traced lines;
@@ -2075,6 +2105,7 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
     slices = np.array([float(d.alpha) for d in data])
     tracer = _Tracer(params, lo, hi, cap * emax)
     unmatched = [0]
+    unmatched_at = []
     gaps = np.diff(slices) if slices.size > 1 else np.array([0.0])
 
     def is_seed(j, k):
@@ -2119,6 +2150,8 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
                 if best is None:
                     if 0 < s.eta_M <= emax:
                         unmatched[0] += 1
+                        near = min(dd.q, key=lambda x: abs(x - s.q)) if dd.q else math.nan
+                        unmatched_at.append((float(dd.alpha), float(s.q), float(near)))
                     return False
                 key = (jj, best)
                 if key == seed:
@@ -2208,7 +2241,7 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
     branches.sort(key=lambda b: (b.alpha_min, b.eta_M_min))
     return InstabilityLines(params, (lo, hi), emax, tuple(branches), tuple(d.alpha for d in data),
                             unmatched[0], tracer.n_eval, digits, tuple(unresolved),
-                            tuple(tracer.tiers[1:]))
+                            tuple(tracer.tiers[1:]), tuple(unmatched_at))
 
 
 def _polish_samples(params, S, digits):
@@ -2292,7 +2325,7 @@ class UnstableIntervals(TableMixin):
 
 @dataclass(frozen=True)
 class _Event:
-    """A crossing of the level ηM by a traced branch (float position, certified on demand)."""
+    """A crossing of the level ηM by a traced branch: (α, q) as floats (certified on demand)."""
 
     alpha: float
     q: float
@@ -2314,7 +2347,11 @@ def _level_events(params, e: float, lo, hi, lines) -> list:
             r = level_newton_float(params, e, *start)
             if r is not None and float(lo) < r[0] < float(hi):
                 found.append(_Event(*r))
-    found.sort(key=lambda ev: ev.alpha)
+    return _dedupe_events(found)
+
+
+def _dedupe_events(found):
+    found = sorted(found, key=lambda ev: ev.alpha)
     out = []
     for ev in found:
         if any(abs(ev.alpha - o.alpha) <= 1e-13 * ev.alpha and abs(ev.q - o.q) <= 1e-9 * ev.q
