@@ -21,7 +21,7 @@ import numpy as np
 
 from trackstab_exact import TrackParams
 from trackstab_exact import polynomials as gen
-from trackstab_exact.flexibility import FLEXIBILITY_STATS, flexibility
+from trackstab_exact.flexibility import FLEXIBILITY_STATS, flexibility, flexibility_point
 
 CASES = {"case1": Fraction("0.5"), "case2": Fraction("0.3"), "case3": Fraction("0.46369"),
          "case4": Fraction("0.4517")}
@@ -59,6 +59,32 @@ def naive_K(params, alpha, q, dps=30):
             if mpmath.im(p) > 0:
                 s += mpmath.polyval(c2[::-1], p) / mpmath.polyval(d3p[::-1], p)
         return 2j * mpmath.pi * s
+
+
+def bench_point():
+    """The single-point path (flexibility_point) as a continuation uses it: a walk along q at a
+    new α every step, seeded with the previous poles; tiers as they come, rtol 1e-6 / 1e-10."""
+    rows = []
+    n = 300 if QUICK else 2000
+    for case, alpha in CASES.items():
+        for eta in DAMPINGS:
+            P = TrackParams.preset(case).with_damping(eta)
+            for rtol in (1e-6, 1e-10):
+                tiers = [0, 0, 0, 0]
+                a0 = float(alpha)
+
+                def walk():
+                    v = None
+                    for k in range(n):
+                        v = flexibility_point(P, a0 * (1 + 1e-7 * k), 0.05 + 1e-4 * k, rtol=rtol,
+                                              seeds=None if v is None else v.poles)
+                        tiers[v.tier] += 1
+
+                _, w, c = _timed(walk)
+                rows.append({"case": case, "damping": eta, "rtol": f"{rtol:g}", "N": n,
+                             "K/s wall": f"{n / w:,.0f}", "K/s cpu": f"{n / c:,.0f}", "float64": tiers[1],
+                             "longdouble": tiers[2], "balls": tiers[3]})
+    return rows
 
 
 def run():
@@ -108,7 +134,8 @@ def run():
     note = f"load average before: {load0}, after: {_load()} (2 cores, shared)"
     return [(f"flexibility float mode, q = linspace(-5, 5, N) [{note}]", rows_f),
             ("flexibility precision mode (scalar calls, exact q in [-2.5, 2.5])", rows_p),
-            ("naive route: mpmath.polyroots (dps 30) + residues", rows_n)]
+            ("naive route: mpmath.polyroots (dps 30) + residues", rows_n),
+            ("flexibility_point: one (α, q) per call, seeded walk (the continuation's use)", bench_point())]
 
 
 if __name__ == "__main__":

@@ -1,11 +1,13 @@
-"""Benchmark of trackstab_exact.instability (issue 5).
+"""Benchmark of the instability analysis at low damping.
 
-1. ``mass_critical_velocity`` from scratch (whole α range 0.05–5, no hints) for Case 4,
-   η = 1e-6, ηM = 60, to 15 digits (target < 5 s), serial and with a 2-process pool.
-2. Instability lines of Case 4 at three damping levels (1e-4, 1e-6, 1e-10), α ∈ [0.25, 0.8],
-   ηM ≤ 1e4 (target < 60 s for the three), with branch counts.
-3. Scaling with the α-window (0.05, 0.1, 0.3 wide around the CVs; damping: see 2 and 4).
-4. One slice scan (``instability_points``) per damping level.
+1. ``mass_critical_velocity`` from scratch (α ∈ [0.05, 5], no hints, 15 digits): Case 4 at
+   damping 1e-6, ηM = 60 (target < 1.5 s), and every Table 3 case at damping 1e-10 (target
+   < 15 s each), with the certified error bound and whether the search is complete.
+2. Instability lines: Case 1 at 1e-10 over α ∈ [0.14, 0.63], ηM ≤ 1e5 (target < 3 min); Case 4
+   at 1e-4, 1e-6, 1e-10 over [0.25, 0.8], ηM ≤ 1e4 (target < 10 s together), with branch counts,
+   unresolved pieces and what the continuation's values of K cost per tier (float64,
+   longdouble, ball arithmetic).
+3. One complete slice scan (``instability_points``) per damping level.
 
 Run alone with ``.venv/bin/python bench/run.py instability``.  Wall-clock numbers on whatever
 else the machine is doing: the load average is printed with them.
@@ -19,8 +21,7 @@ import time
 import mpmath
 
 import trackstab_exact as ts
-
-CASE4 = ts.TrackParams.preset("case4")
+from trackstab_exact.flexibility import FLEXIBILITY_STATS
 
 
 def _load():
@@ -38,45 +39,46 @@ def _t(fn):
 
 def bench_critical():
     rows = []
-    P = CASE4.with_damping("1e-6")
-    for ex, label in (("serial", "serial"), (None, "process pool")):
-        dt, r = _t(lambda: ts.mass_critical_velocity(P, 60, digits=15, executor=ex))
-        rows.append({"case": "case4 η=1e-6 ηM=60", "executor": label, "alpha_cr": mpmath.nstr(r.alpha, 15),
-                     "N_above": r.unstable_components, "seconds": f"{dt:.1f}", "load": _load()})
+    runs = [("case4", "1e-6", 60)] + [(c, "1e-10", 60) for c in ("case1", "case2", "case3", "case4")]
+    for case, eta, eM in runs:
+        P = ts.TrackParams.preset(case).with_damping(eta)
+        FLEXIBILITY_STATS.reset()
+        dt, r = _t(lambda: ts.mass_critical_velocity(P, eM, digits=15, strict=False))
+        rows.append({"case": case, "damping": eta, "eta_M": eM, "alpha_cr": mpmath.nstr(r.alpha, 15),
+                     "alpha_err": f"{r.alpha_err:.1e}", "complete": r.complete,
+                     "ball K calls": FLEXIBILITY_STATS.precision_calls, "seconds": f"{dt:.1f}",
+                     "load": _load()})
     return rows
+
+
+def _lines_row(case, eta, window, emax):
+    P = ts.TrackParams.preset(case).with_damping(eta)
+    dt, L = _t(lambda: ts.instability_lines(P, window, emax, executor="serial"))
+    t1, t2, t3 = (L.evaluation_tiers + (0, 0, 0))[:3]
+    return dt, {"case": case, "damping": eta, "window": f"[{window[0]}, {window[1]}]", "eta_M_max": f"{emax:g}",
+                "branches": L.n_branches, "closed": L.n_closed, "unresolved": len(L.unresolved),
+                "unmatched": L.unmatched, "slices": len(L.slices), "K float64": t1, "K longdouble": t2,
+                "K balls (13 digits)": t3, "seconds": f"{dt:.1f}", "load": _load()}
 
 
 def bench_lines():
     rows = []
+    dt, row = _lines_row("case1", "1e-10", ("0.14", "0.63"), 1e5)
+    rows.append(row)
     total = 0.0
     for eta in ("1e-4", "1e-6", "1e-10"):
-        P = CASE4.with_damping(eta)
-        dt, L = _t(lambda: ts.instability_lines(P, ("0.25", "0.8"), 1e4, progress=False))
+        dt, row = _lines_row("case4", eta, ("0.25", "0.8"), 1e4)
         total += dt
-        stalled = sum(1 for b in L for e in b.ends if e == "stalled")
-        rows.append({"case": "case4", "damping": eta, "branches": L.n_branches, "closed": L.n_closed,
-                     "slices": len(L.slices), "K evals (tracing)": L.n_evaluations,
-                     "stalled ends": stalled, "seconds": f"{dt:.1f}", "load": _load()})
+        rows.append(row)
     rows.append({"case": "case4", "damping": "all three", "seconds": f"{total:.1f}"})
-    return rows
-
-
-def bench_scaling():
-    rows = []
-    for eta in ("1e-6",):
-        P = CASE4.with_damping(eta)
-        for lo, hi in (("0.43", "0.48"), ("0.40", "0.50"), ("0.30", "0.60")):
-            dt, L = _t(lambda: ts.instability_lines(P, (lo, hi), 1e4, executor="serial", progress=False))
-            rows.append({"damping": eta, "window": f"[{lo}, {hi}]", "branches": L.n_branches,
-                         "slices": len(L.slices), "seconds (serial)": f"{dt:.1f}",
-                         "s per 0.01 of α": f"{dt / ((float(hi) - float(lo)) / 0.01):.2f}"})
     return rows
 
 
 def bench_slice():
     rows = []
+    P4 = ts.TrackParams.preset("case4")
     for eta in ("1e-2", "1e-4", "1e-6", "1e-10"):
-        P = CASE4.with_damping(eta)
+        P = P4.with_damping(eta)
         ts.instability_points(P, "0.4517")
         dt, pts = _t(lambda: [ts.instability_points(P, f"0.4{k:03d}") for k in range(500, 520)])
         rows.append({"damping": eta, "slices": 20, "ms per slice": f"{1000 * dt / 20:.0f}",
@@ -86,11 +88,9 @@ def bench_slice():
 
 def run():
     return [
-        ("mass_critical_velocity, Case 4 η=1e-6 ηM=60, 15 digits, α ∈ [0.05, 5] from scratch (target < 5 s)",
-         bench_critical()),
-        ("instability lines, Case 4, α ∈ [0.25, 0.8], ηM ≤ 1e4, three damping levels (target < 60 s)",
-         bench_lines()),
-        ("scaling with the α-window (serial)", bench_scaling()),
+        ("mass_critical_velocity from scratch, α ∈ [0.05, 5], 15 digits (targets: Case 4 1e-6 < 1.5 s, "
+         "1e-10 < 15 s)", bench_critical()),
+        ("instability lines (targets: Case 1 1e-10 < 3 min; Case 4 three levels < 10 s)", bench_lines()),
         ("one complete slice scan (instability_points) by damping", bench_slice()),
     ]
 

@@ -127,6 +127,9 @@ TRACE_RTOL = 1e-6
 MATCH_RTOL = 1e-10
 #: error level of K in the Newton refinement of the zeros found by a scan
 ROOT_RTOL = 1e-12
+#: error levels of K, in turn, where the argument principle meets a value of f close to 0
+#: (float tiers, then ball arithmetic)
+ARGUMENT_RTOL = (1e-13, 1e-25)
 #: (rtol, min_tier) of K when a trace stalls: float tiers to a tighter bound, then balls only
 _ESCALATION = ((TRACE_RTOL, 1), (1e-10, 1), (1e-13, 3))
 _HERMITE_EPS = 4e-3
@@ -557,7 +560,7 @@ def _evaluate(params, alpha_f, q, rtol=SCAN_RTOL):
     K = np.atleast_1d(np.asarray(K, dtype=complex))
     Kq = np.atleast_1d(np.asarray(Kq, dtype=complex))
     rel = np.atleast_1d(np.asarray(info.rel_error, dtype=float))
-    rel = np.where(np.asarray(info.fallback).ravel(), 1e-13, np.minimum(rel, rtol))
+    rel = np.minimum(rel, rtol)  # the float tiers' estimate, or 10^-digits of the ball fallback
     return _Samples(np.atleast_1d(q), K, Kq, rel)
 
 
@@ -597,6 +600,22 @@ def _hermite_min(qa, qb, ga, gb, ma, mb, nt=24):
     mb = np.where(np.isfinite(mb), mb, (gb - ga) / (qb - qa))
     H = (ga[:, None] * h00 + h * ma[:, None] * h10 + gb[:, None] * h01 + h * mb[:, None] * h11)
     return H, t
+
+
+def _carry(q_old, values, q_new):
+    """Per-sample integers of the points q_old carried over to the refined grid q_new (0 at
+    the new points)."""
+    out = np.zeros(q_new.size, dtype=values.dtype)
+    out[np.searchsorted(q_new, q_old)] = values
+    return out
+
+
+def _replace(s: _Samples, t: _Samples) -> _Samples:
+    """s with the values at t's points (a subset of s.q) replaced by t's."""
+    idx = np.searchsorted(s.q, t.q)
+    K, Kq, rel = s.K.copy(), s.Kq.copy(), s.rel.copy()
+    K[idx], Kq[idx], rel[idx] = t.K, t.Kq, t.rel
+    return _Samples(s.q, K, Kq, rel)
 
 
 def _merge(s: _Samples, t: _Samples) -> _Samples:
@@ -956,16 +975,28 @@ def _stability_argument(params, alpha: Fraction, eta_M: float, *, grid_factor=GR
     bps = scan.bps
     two = 2.0 * eta_M
 
+    tightened = np.zeros(s.q.size, int)  # how many times each value was re-evaluated tighter
     for _ in range(max_rounds):
         q = s.q
         f = np.pi - two * q * q * s.K
         fp = -two * (2 * q * s.K + q * q * s.Kq)
         af_ = np.abs(f)
-        if np.any(af_ <= 1e-12 * np.pi):
+        # f must be known much better than its size (the refinement compares neighbours to
+        # 50 %): values within 1000 error bounds of 0 are re-evaluated to 1e-13, and a point
+        # still within 8 bounds of 0 is on the boundary as far as K can tell
+        errf = two * q * q * np.abs(s.K) * s.rel
+        weak = af_ <= 8 * errf
+        redo = np.nonzero((af_ <= 1000 * errf) & (tightened < len(ARGUMENT_RTOL)))[0]
+        if redo.size:
+            level = int(tightened[redo].max())
+            s = _replace(s, _evaluate(params, af, q[redo], ARGUMENT_RTOL[level]))
+            tightened[redo] = level + 1
+            continue
+        if np.any(weak | (af_ <= 1e-12 * np.pi)):
             i = int(np.argmin(af_))
             raise OnStabilityBoundary(
-                f"π − 2ηM q² K(0, q) vanishes at q ≈ {q[i]:.15g} (α = {af}, ηM = {eta_M}): "
-                "the point is on an instability line")
+                f"π − 2ηM q² K(0, q) vanishes at q ≈ {q[i]:.15g} (α = {af}, ηM = {eta_M}) to within "
+                "the accuracy of K: the point is on (or within rounding of) an instability line")
         rho = _rho(q, bps)
         rho = np.where(np.isfinite(rho), rho, np.maximum(q, 1.0))
         Mf = np.abs(f - np.pi) + rho * np.abs(fp)
@@ -975,11 +1006,31 @@ def _stability_argument(params, alpha: Fraction, eta_M: float, *, grid_factor=GR
         bound = _HERMITE_EPS * ratio ** 4 * np.maximum(Mf[:-1], Mf[1:])
         fmin = np.minimum(af_[:-1], af_[1:])
         rel = np.abs(f[1:] - f[:-1]) / fmin
-        sus = ((rel > 0.5) | (bound > 0.25 * fmin)) & (h > 1e-14 * q[1:])
+        # next to a root just off the axis f is a straight line in q over many samples: there
+        # the chord is exact up to the curvature, and it decides the winding however fast |f|
+        # changes, as long as it passes 0 at a distance well above the curvature and the noise
+        df = f[1:] - f[:-1]
+        with np.errstate(all="ignore"):
+            t = np.clip(-(f[:-1] * np.conj(df)).real / np.abs(df) ** 2, 0, 1)
+        dchord = np.abs(f[:-1] + t * df)
+        curv = np.maximum(np.abs(df - fp[:-1] * h), np.abs(df - fp[1:] * h))
+        linear = (curv <= 0.1 * dchord) & (dchord >= 8 * np.maximum(errf[:-1], errf[1:]))
+        open_ = ((rel > 0.5) | (bound > 0.25 * fmin)) & ~linear
+        sus = open_ & (h > 1e-14 * q[1:])
         if not sus.any():
+            if open_.any():  # unresolved at the float resolution of q
+                i = int(np.nonzero(open_)[0][0])
+                raise OnStabilityBoundary(
+                    f"the argument of π − 2ηM q² K(0, q) is not resolved near q ≈ {q[i]:.15g} at the "
+                    f"resolution of q (α = {af}, ηM = {eta_M}): the point is within rounding of an "
+                    "instability line")
             break
         j = np.nonzero(sus)[0]
         s = _merge(s, _evaluate(params, af, 0.5 * (q[j] + q[j + 1]), rtol))
+        tightened = _carry(q, tightened, s.q)
+    else:
+        raise OnStabilityBoundary(f"the argument of π − 2ηM q² K(0, q) is not resolved in {max_rounds} "
+                                  f"refinement rounds (α = {af}, ηM = {eta_M})")
     q = s.q
     f = np.pi - two * q * q * s.K
     dtheta = np.angle(f[1:] / f[:-1])
@@ -2416,36 +2467,48 @@ def _level_on_chord(params, e: float, inside, outside, iters=40):
     return r[0], r[1]
 
 
+def _argument_count(params, alpha: float, e: float):
+    """N by the argument principle at α (None where it cannot be decided)."""
+    try:
+        return _stability_argument(params, Fraction(alpha), e)
+    except (OnStabilityBoundary, RuntimeError):  # pragma: no cover
+        return None
+
+
 def _interval_counts(params, e: float, cuts, lines, check: bool):
     """N on each interval between consecutive cuts: the branch count, confirmed by the
-    argument principle at the midpoint (``check``); returns (counts, agreed)."""
-    counts, ok = [], True
+    argument principle at the midpoint (``check``), and at both ends of the range (just inside
+    them: a level crossing missed in the first or last interval would show there).  Returns
+    (counts, first_bad): the lowest α from which a count disagrees (inf if none)."""
+    counts, bad = [], math.inf
     for a0, a1 in zip(cuts[:-1], cuts[1:]):
         mid = 0.5 * (a0 + a1)
         N = lines.unstable_count(mid, e)
         if check and a1 - a0 > 1e-15 * a1:
-            try:
-                Na = _stability_argument(params, Fraction(mid), e)
-            except (OnStabilityBoundary, RuntimeError):  # pragma: no cover
-                ok = False
-            else:
-                if Na != N:
-                    ok = False
-                    N = Na
+            Na = _argument_count(params, mid, e)
+            if Na != N:
+                bad = min(bad, a0)
+                N = Na if Na is not None else N
         counts.append(N)
-    return counts, ok
+    if check:
+        if _argument_count(params, cuts[0] + 1e-9 * (cuts[1] - cuts[0]), e) != counts[0]:
+            bad = min(bad, cuts[0])
+        if _argument_count(params, cuts[-1] - 1e-9 * (cuts[-1] - cuts[-2]), e) != counts[-1]:
+            bad = min(bad, cuts[-2])
+    return counts, bad
 
 
 def _events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=True):
     """Level crossings ηM_k(α) = ηM on the traced branches → intervals of constant N.
 
     Every crossing that bounds an interval is certified (Krawczyk, :func:`certify_level_crossing`)
-    and its direction (±2) must equal the jump of N there.  Returns (intervals, agreed, events,
-    crossings)."""
+    and its direction (±2) must equal the jump of N there.  Returns (intervals, first_bad,
+    events, crossings): ``first_bad`` is the lowest α from which the counts or the crossing
+    directions disagree (inf when everything agrees)."""
     e = float(eta_M)
     events = _level_events(params, e, lo, hi, lines)
     cuts = [float(lo)] + [ev.alpha for ev in events] + [float(hi)]
-    counts, ok = _interval_counts(params, e, cuts, lines, check)
+    counts, bad = _interval_counts(params, e, cuts, lines, check)
     crossings = {}
 
     def crossing(i):  # the event between intervals i-1 and i
@@ -2472,7 +2535,7 @@ def _events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=
         if jump != 0 or counts[i] > 0 or counts[i - 1] > 0:
             c = crossing(i)
             if c is None or c.dN != jump:
-                ok = False
+                bad = min(bad, cuts[i])
     intervals = []
     i = 0
     while i < len(counts):
@@ -2485,7 +2548,7 @@ def _events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=
         (a0, e0), (a1, e1) = end(i), end(j + 1)
         intervals.append(UnstableInterval(a0, a1, int(counts[i]), e0, e1))
         i = j + 1
-    return intervals, ok, events, crossings
+    return intervals, bad, events, crossings
 
 
 _GUARANTEE_INTERVALS = (
@@ -2519,7 +2582,8 @@ def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digit
     digits = _check_digits(digits)
     lines = instability_lines(params, (lo, hi), e, executor=executor, progress=progress,
                               slice_step=slice_step)
-    ivs, ok, _ev, _cr = _events_and_intervals(params, e, lo, hi, lines, digits)
+    ivs, bad, _ev, _cr = _events_and_intervals(params, e, lo, hi, lines, digits)
+    ok = bad == math.inf
     res = UnstableIntervals(params, e, (lo, hi), tuple(ivs), digits, ok, lines, lines.complete,
                             lines.unresolved, _GUARANTEE_INTERVALS)
     if strict and not (ok and lines.complete):
@@ -2652,19 +2716,27 @@ def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, 
         b = min(hi, a + width)
         lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
                                   slice_step=slice_step)
-        ivs, ok, _ev, crossings = _events_and_intervals(params, e, a, b, lines, digits)
+        ivs, bad, _ev, crossings = _events_and_intervals(params, e, a, b, lines, digits)
         stats["slices"] += len(lines.slices)
-        stats["unmatched"] += lines.unmatched
-        stats["agreed"] &= ok
         if ivs:
             first = ivs[0]
             if first.alpha_lo == a and a == lo:
                 raise ValueError(f"the motion is already unstable at the lower end α = {float(lo)} "
                                  "of alpha_range; lower it")
             onset = float(first.alpha_lo)
+            # only what lies at or below the onset matters for it (and the count just above)
+            stats["agreed"] &= bad > onset
+            stats["unmatched"] += sum(1 for u in lines.unmatched_at if u[0] <= onset)
             stats["unresolved"] += [u for u in lines.unresolved if u.alpha <= onset]
-            c = next(c for c in crossings.values() if c is not None and c.alpha == first.alpha_lo)
+            c = next((c for c in crossings.values() if c is not None and c.alpha == first.alpha_lo), None)
+            if c is None:
+                raise IncompleteResultError(
+                    f"the instability of ηM = {float(e)} starts at α ≈ {onset:.15g} (chunk [{float(a):g}, "
+                    f"{float(b):g}]), but that onset is not a certified level crossing (the chunk starts "
+                    "unstable, or the Krawczyk test failed there)")
             return _mass_result(params, e, c, first.N, digits, (lo, hi), stats, strict)
+        stats["agreed"] &= bad == math.inf
+        stats["unmatched"] += lines.unmatched
         stats["unresolved"] += list(lines.unresolved)
         a = b
     if stats["unresolved"] or stats["unmatched"] or not stats["agreed"]:

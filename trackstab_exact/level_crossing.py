@@ -98,15 +98,20 @@ def _F_and_J(eta2, qa, K, Kq, Ka):
     return F, Fq, Fa
 
 
-def level_newton_float(params, eta_M, alpha, q, *, iters=40, rtol=1e-10):
+def level_newton_float(params, eta_M, alpha, q, *, iters=40, rtol=1e-12):
     """Newton on F(α, q) = π − 2ηM q² K(0, q; α) = 0 in the real unknowns (α, q), with
     single-point values of K whose relative error is below ``rtol``.
 
-    Returns (α, q) as floats, or None if Newton leaves α > 0, q > 0 or does not converge.
+    Stops at the resolution of the float coordinates, or where the steps stop shrinking (the
+    noise level of K) once they are below 1e-9 relative: a start for the ball Newton of
+    :func:`certify_level_crossing`, which proves the digits.  Returns (α, q) as floats, or None
+    if Newton leaves α > 0, q > 0 or does not settle.
     """
     e = float(eta_M)
     a, q = float(alpha), float(q)
     seeds = None
+    prev = math.inf
+    rel = math.inf
     for _ in range(iters):
         v = flexibility_point(params, a, q, rtol=rtol, seeds=seeds)
         seeds = v.poles
@@ -118,12 +123,16 @@ def level_newton_float(params, eta_M, alpha, q, *, iters=40, rtol=1e-10):
             return None
         da = (-F.real * Fq.imag + Fq.real * F.imag) / det
         dq = (-Fa.real * F.imag + Fa.imag * F.real) / det
+        rel = max(abs(da) / a, abs(dq) / q)
+        if rel > 0.5 * prev and prev <= 1e-9:  # stagnation at the noise level of K
+            return a, q
         a, q = a + da, q + dq
         if not (a > 0 and q > 0):
             return None
         if abs(da) <= 4 * math.ulp(a) and abs(dq) <= 4 * math.ulp(q):
             return a, q
-    return (a, q) if abs(da) <= 1e-12 * a and abs(dq) <= 1e-12 * q else None
+        prev = rel
+    return (a, q) if rel <= 1e-9 else None
 
 
 def _ball_newton(params, eta_M: Fraction, a: Fraction, q: Fraction, wd: int):
