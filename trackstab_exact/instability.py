@@ -125,8 +125,10 @@ SCAN_RTOL = 1e-6
 #: slice crossings are re-solved at MATCH_RTOL
 TRACE_RTOL = 1e-6
 MATCH_RTOL = 1e-10
-#: error level of K in the Newton refinement of the zeros found by a scan
-ROOT_RTOL = 1e-12
+#: error levels of K in the Newton refinement of the zeros found by a scan: the iteration runs
+#: with the first, and finishes with the second once it reaches the first's noise level
+ROOT_RTOL = 1e-9
+ROOT_RTOL_FINAL = 1e-11
 #: error levels of K, in turn, where the argument principle meets a value of f close to 0
 #: (float tiers, then ball arithmetic)
 ARGUMENT_RTOL = (1e-13, 1e-25)
@@ -727,50 +729,53 @@ def _scan(params, alpha: Fraction, *, grid_factor=GRID_FACTOR, rtol=SCAN_RTOL, m
     return _Scan(alpha, s, sg, bps, q_hi, brackets, near)
 
 
-def _refine_roots(params, af, scan: _Scan, rtol=ROOT_RTOL, iters=80):
-    """Safeguarded Newton on g in every bracket at once; returns root q values (float).
+def _refine_roots(params, af, scan: _Scan, iters=60):
+    """Safeguarded Newton on g = Im K/q in every bracket of the scan; returns root q values.
 
-    Values of K are accurate to ``rtol`` (escalating to longdouble / balls where the float64
-    bound is weaker); an iterate whose |Im K| is below that bound is as close to the root as
-    the values can tell and ends the iteration; an iteration that runs out of steps returns
-    the middle of its (always valid) bracket."""
+    Single-point values of K (:func:`flexibility_point`): accurate to ROOT_RTOL while the
+    iteration moves, to ROOT_RTOL_FINAL once it reaches that noise level (a few last steps).
+    An exact zero is kept (it is a bracket end then); an iteration that runs out of steps
+    returns the middle of its (always valid) bracket."""
     s, sg = scan.samples, scan.signs
-    if not scan.brackets:
-        return np.zeros(0)
-    lo = np.array([s.q[a] for a, b in scan.brackets])
-    hi = np.array([s.q[b] for a, b in scan.brackets])
-    slo = np.array([sg[a] for a, b in scan.brackets], dtype=float)
-    exact = lo == hi
-    # start from the secant of the bracket
-    ga = np.array([s.g[a] for a, b in scan.brackets])
-    gb = np.array([s.g[b] for a, b in scan.brackets])
-    with np.errstate(all="ignore"):
-        x = np.where(exact, lo, lo - ga * (hi - lo) / (gb - ga))
-    x = np.where(np.isfinite(x) & (x > lo) & (x < hi), x, 0.5 * (lo + hi))
-    act = ~exact
-    for _ in range(iters):
-        ia = np.nonzero(act)[0]
-        if ia.size == 0:
-            break
-        t = _evaluate(params, af, x[ia], rtol)
-        g, gp = t.g, t.gp
-        noise = np.abs(g) <= 4 * t.rel * np.abs(t.K) / x[ia]
-        sgn = np.sign(g)
-        # update brackets
-        left = sgn == slo[ia]
-        lo[ia] = np.where(left & ~noise, x[ia], lo[ia])
-        hi[ia] = np.where(~left & ~noise, x[ia], hi[ia])
-        with np.errstate(all="ignore"):
-            xn = x[ia] - g / gp
-        inside = np.isfinite(xn) & (xn > lo[ia]) & (xn < hi[ia])
-        xn = np.where(inside, xn, 0.5 * (lo[ia] + hi[ia]))
-        step = np.abs(xn - x[ia])
-        done = noise | (sgn == 0) | (step <= 2e-16 * x[ia]) | ((hi[ia] - lo[ia]) <= 4e-16 * x[ia])
-        x[ia] = np.where(noise, x[ia], xn)
-        act[ia[done]] = False
-    left_over = np.nonzero(act)[0]
-    x[left_over] = 0.5 * (lo[left_over] + hi[left_over])
-    return x
+    out = []
+    for a, b in scan.brackets:
+        lo, hi = float(s.q[a]), float(s.q[b])
+        if lo == hi:
+            out.append(lo)
+            continue
+        slo = sg[a]
+        ga, gb = float(s.g[a]), float(s.g[b])
+        x = lo - ga * (hi - lo) / (gb - ga) if gb != ga else 0.5 * (lo + hi)
+        if not (lo < x < hi):
+            x = 0.5 * (lo + hi)
+        rtol, seeds = ROOT_RTOL, None
+        for _ in range(iters):
+            v = flexibility_point(params, af, x, rtol=rtol, seeds=seeds)
+            seeds = v.poles
+            g = v.K.imag / x
+            gp = (x * v.Kq.imag - v.K.imag) / (x * x)
+            if abs(v.K.imag) <= 4 * v.rel_error * abs(v.K):  # at the noise level of K
+                if rtol == ROOT_RTOL_FINAL:
+                    break
+                rtol = ROOT_RTOL_FINAL
+                continue
+            if g == 0:
+                break
+            if (g > 0) == (slo > 0):
+                lo = x
+            else:
+                hi = x
+            xn = x - g / gp if gp != 0 else math.nan
+            if not (lo < xn < hi):
+                xn = 0.5 * (lo + hi)
+            done = abs(xn - x) <= 2e-16 * x or hi - lo <= 4e-16 * x
+            x = xn
+            if done:
+                break
+        else:
+            x = 0.5 * (lo + hi)
+        out.append(x)
+    return np.array(out, dtype=float)
 
 
 # ============================================================================ public: points
@@ -2062,7 +2067,7 @@ def _special_points(params, data, lo, hi):
     return out
 
 
-_LADDER_RATIO = 8.0
+_LADDER_RATIO = 32.0
 
 
 def _ladder_alphas(specials, step, lo, hi, have):
