@@ -143,15 +143,15 @@ def test_unresolved_trace_is_reported_not_bridged(monkeypatch):
 
 def test_unresolved_trace_below_the_onset_is_an_error(monkeypatch):
     _stall_traces(monkeypatch, lambda a: a > 0.4465)
+    L = ts.instability_lines(CASE4_6, WINDOW, 60, executor="serial", slice_step="0.005")
+    assert [u.reason for u in L.unresolved] == ["stalled"] and L.unresolved[0].alpha < 0.447
     with pytest.raises(inst.IncompleteResultError) as err:
-        ts.mass_critical_velocity(CASE4_6, 60, WINDOW)
+        ts.mass_critical_velocity(CASE4_6, 60, WINDOW, slice_step="0.005")
     partial = err.value.partial
-    assert partial is None or not partial.complete
-    try:
-        r = ts.mass_critical_velocity(CASE4_6, 60, WINDOW, strict=False)
-    except inst.IncompleteResultError:
-        return  # nothing certified to return at all: also never silently complete
-    assert not r.complete
+    assert partial is not None and not partial.complete
+    assert mpmath.nstr(partial.alpha, 15) == "0.447082277833485"
+    r = ts.mass_critical_velocity(CASE4_6, 60, WINDOW, slice_step="0.005", strict=False)
+    assert not r.complete and "1 unresolved" in r.completeness
 
 
 def test_argument_principle_decides_next_to_a_crossing_or_refuses():
