@@ -54,16 +54,38 @@ come from complete slice scans on an α grid; every slice point must lie on a tr
 near-misses (an extremum of g in q close to zero compared with |∂g/∂α|·Δα) add slices, so closed
 branches born between slices are found.
 
-Limits of the continuation
---------------------------
-Where two singular frequencies cross (and near a CV, where one reaches q = 0) the zero set of
-Im K has structure on the scale of the damping in both α and q; down to η ≈ 1e-6 the tracer
-resolves it (folds of width ≪ 1e-6 in α are followed; the metric scale λ of the step is set
-by how fast other branch points move past the point).  At η ≈ 1e-10 the float values of K in
-those cores are not accurate enough for the corrector: the trace then *stalls*, and is
-bridged to the point of the next slice it is heading for (secant prediction, 5 % in q, a factor
-3 in ηM).  Such ends are reported as "stalled" (never hidden), and branch counts at 1e-10
-should be read with that in mind; the slice scans themselves stay complete.
+Low damping: cores of crossings, error-bounded values, no bridging
+-----------------------------------------------------------------
+Where two singular frequencies cross (and where one reaches q = 0, a CV) the zero set of Im K
+has structure on the scale of the damping in both α and q: at η = 1e-10 the instability line
+of Case 1 folds twice within 1e-12 of the crossing at α ≈ 0.151650023 and dips to ηM ≈ 16
+there — an interval of instability 1.5e-8 wide for ηM = 60.  Three things resolve it:
+
+1. *Ladders of slices.*  Every such crossing is predicted from the branch points of the seeding
+   slices and refined by Newton on the tracked branch points (:func:`_special_points`); its core
+   width w = |Im q_b| / |Re(q_b1' − q_b2')| sets extra complete slices at α_c ± w·32^k, from the
+   core out to the seeding step, so a complete scan meets the structure on every scale.
+2. *Error-bounded values of K.*  The continuation evaluates K, ∂K/∂q, ∂K/∂α with
+   :func:`~trackstab_exact.flexibility.flexibility_point` (float64 with a real a-posteriori bound,
+   else longdouble, else ball arithmetic); the corrector's tolerances follow that bound and the
+   resolution of the float coordinates (next to a core K changes by ~1e-6 per ulp of α).  A
+   trace that stalls is retried with tighter bounds, then with ball arithmetic only
+   (``_ESCALATION``).
+3. *No bridging.*  A trace that still cannot continue ends "stalled"; the end is reported in
+   :attr:`InstabilityLines.unresolved` and the lines are not ``complete``.  Results built on
+   them say so (``complete`` / ``checked``) or, when asked to be strict, raise
+   :class:`IncompleteResultError`.
+
+The ends of intervals of instability are proved by :mod:`trackstab_exact.level_crossing`
+(Krawczyk in (α, q) with ball values of K and its Jacobian over the box); the count N on each
+interval is the branch formula, checked by the argument principle and by the certified
+direction of each crossing.  What is *not* proved is the absence of a component of Im K = 0
+that meets no slice: between slices completeness rests on the continuation, the ladders and the
+near-miss slices, and is tested by refinement (half the slice step and half the grid factor
+give the same answer).
+
+Supported range (bounded time): damping ratios in [1e-12, 1] (``DAMPING_RANGE``) and α ≤ 20
+(``ALPHA_MAX``); outside it every public function of this module refuses at once.
 
 Sign convention of the branch count
 -----------------------------------
@@ -2017,6 +2039,21 @@ def _special_candidates(data, lo, hi):
                 if (a - 0.5 * gap_l) <= c <= (a + 0.5 * gap_r) and float(lo) < c < float(hi):
                     pk = (ps[k], qs[k] + dqs[k] * da) if k is not None else (None, None)
                     out.append((c, ps[i], qs[i] + dqs[i] * da, pk[0], pk[1]))
+        # pairs seen on different slices: a branch point born between two slices (e.g. the
+        # mirror of one that went through q = 0) can cross one that was there before
+        if j + 1 < len(data):
+            nxt = data[j + 1]
+            b = al[j + 1]
+            ps2 = list(nxt.bp_p) if nxt.bp_p else [complex(np.nan)] * len(nxt.bp_q)
+            for i in range(len(qs)):
+                for k in range(len(nxt.bp_q)):
+                    qk, dqk = nxt.bp_q[k], nxt.bp_dq[k]
+                    dd = (dqs[i] - dqk).real
+                    if dd == 0:
+                        continue
+                    c = (qk.real - qs[i].real + dqs[i].real * a - dqk.real * b) / dd
+                    if a < c < b and float(lo) < c < float(hi):
+                        out.append((c, ps[i], qs[i] + dqs[i] * (c - a), ps2[k], qk + dqk * (c - b)))
     return out
 
 
