@@ -32,6 +32,15 @@ def main() -> int:
     print(iv)
     print()
 
+    P1 = ts.TrackParams.preset("case1").with_damping("1e-10")
+    print("Critical velocity of a moving mass, Case 1, ηp = ηb = ηf = 1e-10, ηM = 60 (15 digits):")
+    cv1 = ts.cached_call(ts.mass_critical_velocity, P1, 60, digits=15)
+    print(cv1)
+    print(f"  certified: {cv1.certificate}")
+    print(f"  below it: {cv1.completeness}")
+    print(ts.cached_call(ts.unstable_intervals, P1, 60, ("0.15", "0.16"), progress=False))
+    print()
+
     out = ROOT / "figures"
     print(f"Reproducing Fig. 19 into {out}/ …")
     written = ts.reproduce_figure(19, out, fast=False)

@@ -156,6 +156,8 @@ ROOT_RTOL_FINAL = 1e-11
 ARGUMENT_RTOL = (1e-13, 1e-25)
 #: (rtol, min_tier) of K when a trace stalls: float tiers to a tighter bound, then balls only
 _ESCALATION = ((TRACE_RTOL, 1), (1e-10, 1), (1e-13, 3))
+#: accepted steps at a raised accuracy after which the trace steps back down one level
+_DEESCALATE_AFTER = 25
 _HERMITE_EPS = 4e-3
 #: damping ratios ηp, ηb, ηf supported by the instability analysis (bounded time; refused outside)
 DAMPING_RANGE = (Fraction(1, 10 ** 12), Fraction(1))
@@ -1533,6 +1535,7 @@ class _Tracer:
         samples = [self.sample(e)]
         h = 0.05
         restarts = 0
+        accepted_at_level = 0
         for _ in range(self.MAX_STEPS):
             xp = (e["A"] + h * t[0], e["v"] + h * t[1])
             en, its = self.corrector(xp, t, e["ref"], lam)
@@ -1565,6 +1568,7 @@ class _Tracer:
                         if not self._set_level(self.level + 1):
                             return samples, "stalled", e["af"]
                         restarts = 0
+                        accepted_at_level = 0
                     # restart from the last point: fresh reference, metric and tangent
                     restarts += 1
                     self.track = _BPTrack(self.params)
@@ -1628,8 +1632,13 @@ class _Tracer:
                 return samples, kind, a_end
             e, t = en, tn
             samples.append(sn)
+            # back to cheaper values of K once the trace has gone on well at a raised accuracy
+            accepted_at_level += 1
+            if self.level > 0 and accepted_at_level >= _DEESCALATE_AFTER:
+                self._set_level(self.level - 1)
+                accepted_at_level = 0
             # crawling (steps accepted but no progress, e.g. at the noise floor of K inside a
-            # crossing core at very low damping): give up, the caller bridges to the next slice
+            # crossing core at very low damping): raise the accuracy, or give up (stalled)
             if len(samples) > 400 and len(samples) % 100 == 0:
                 s_old = samples[-400]
                 if (abs(sn.alpha - s_old.alpha) < 1e-9 * sn.alpha
@@ -2095,16 +2104,20 @@ def _special_points(params, data, lo, hi):
         sp = _refine_special(T, c, p1, q1, p2, q2)
         if sp is not None and float(lo) < sp.alpha < float(hi):
             found.append(sp)
-    found.sort(key=lambda s: s.alpha)
+    # a core wider than the seeding step needs no ladder (and a "crossing" of a branch point
+    # with itself, seen on two slices, comes out with a huge width)
+    found = sorted((sp for sp in found if sp.width < _MAX_CORE_WIDTH), key=lambda s: s.alpha)
     out = []
     for sp in found:
-        if out and abs(sp.alpha - out[-1].alpha) <= 10 * max(sp.width, out[-1].width) + 1e-15:
+        if out and abs(sp.alpha - out[-1].alpha) <= 10 * min(sp.width, out[-1].width) + 1e-15:
             continue
         out.append(sp)
     return out
 
 
 _LADDER_RATIO = 32.0
+#: cores wider than this (in α) are not special: the seeding slices resolve them
+_MAX_CORE_WIDTH = 1e-2
 
 
 def _ladder_alphas(specials, step, lo, hi, have):
@@ -2238,7 +2251,9 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
                 for kk, qk in enumerate(dd.q):
                     tol = max(1e-5 * dd.rho[kk], 1e-10 * qk) if not loose else 1e-3 * qk
                     dist = abs(s.q - qk)
-                    if dist <= tol and dist < bd:
+                    # the two arms of a fold lie close together but cross a slice with opposite
+                    # signs of d Im K/dq: a match must agree in sign as well as in q
+                    if dist <= tol and dist < bd and (loose or dd.sign[kk] == s.sign):
                         best, bd = kk, dist
                 if best is None:
                     if 0 < s.eta_M <= emax:
