@@ -111,7 +111,7 @@ import numpy as np
 
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import real_arg, real_range, to_fraction
-from trackstab_exact.flexibility import flexibility, flexibility_point
+from trackstab_exact.flexibility import PoleOnRealAxisError, flexibility, flexibility_point
 from trackstab_exact.level_crossing import CrossingNotCertified, certify_level_crossing, level_newton_float
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
@@ -1226,6 +1226,7 @@ class _Sample:
     sign: int
     K: complex
     bracket: tuple = None  # a window-edge point: the traced samples (inside, outside) around it
+    q_tol: float = math.nan  # an interpolated slice crossing: how far from q the root may lie
 
 
 def _ref_at(ref, af):
@@ -1258,6 +1259,7 @@ class _Tracer:
         self._seeds = None
         self.level = 0
         self.escalations = [0] * len(_ESCALATION)
+        self.q_cap = math.inf
 
     def _reject(self, why):
         self.rejects[why] = self.rejects.get(why, 0) + 1
@@ -1284,9 +1286,12 @@ class _Tracer:
         if not w > 0:
             return None
         q = qb.real + w * math.sinh(v)
-        if not (q > 0 and math.isfinite(q)):
-            return None
-        K, Kq, Ka = self.K3(af, q, rtol)
+        if not (0 < q <= self.q_cap and math.isfinite(q)):
+            return None  # (a diverging Newton step: beyond the tail every scan proved crossing-free)
+        try:
+            K, Kq, Ka = self.K3(af, q, rtol)
+        except (PoleOnRealAxisError, ValueError):
+            return None  # K undecidable here within the precision cap: not a point of the trace
         g = K.imag / q
         gq = (q * Kq.imag - K.imag) / (q * q)
         ga = Ka.imag / q
@@ -1299,12 +1304,14 @@ class _Tracer:
         G = g / scale
         GA = (ga * _S_ALPHA + gq * dq_dA) / scale
         Gv = gq * dq_dv / scale
-        # noise level of G: the error bound of K, plus what the float coordinates can resolve
-        # (next to the cores of crossings at damping 1e-10, K changes by ~1e-6 per ulp of α)
-        floor = (abs(Gv) * max(math.ulp(v), math.ulp(q) / dq_dv)
-                 + abs(GA) * max(math.ulp(A), math.ulp(af) / _S_ALPHA))
-        tol = max(1e-10, 4 * self.last_err) + 2 * floor
-        return dict(A=A, v=v, af=af, q=q, K=K, Kq=Kq, Ka=Ka, G=G, GA=GA, Gv=Gv, ref=ref, tol=tol)
+        # noise level of G: the error bound of K, plus what the float coordinate being solved
+        # for can resolve (next to the cores of crossings at damping 1e-10, K changes by ~1e-6
+        # per ulp of α): "tol_v" when v is solved for at fixed α, "tol_A" when α is
+        noise = max(1e-10, 4 * self.last_err)
+        fv = abs(Gv) * max(math.ulp(v), math.ulp(q) / dq_dv)
+        fa = abs(GA) * max(math.ulp(A), math.ulp(af) / _S_ALPHA)
+        return dict(A=A, v=v, af=af, q=q, K=K, Kq=Kq, Ka=Ka, G=G, GA=GA, Gv=Gv, ref=ref,
+                    tol_v=noise + 2 * fv, tol_A=noise + 2 * fa, tol=noise + fv + fa)
 
     @staticmethod
     def coords(q, ref, af=None):
@@ -1349,12 +1356,12 @@ class _Tracer:
             dv = -e["G"] / e["Gv"]
             if not math.isfinite(dv):
                 return None
-            if abs(e["G"]) < e["tol"] and abs(dv) > 0.5 * d_prev:
+            if abs(e["G"]) < e["tol_v"] and abs(dv) > 0.5 * d_prev:
                 return e
             v += dv
             if abs(dv) < 1e-11 * max(1.0, abs(v)):
                 e = self.ev(A, v, ref, rtol)
-                return e if (e is not None and abs(e["G"]) < 10 * e["tol"]) else None
+                return e if (e is not None and abs(e["G"]) < 10 * e["tol_v"]) else None
             d_prev = abs(dv)
         return None
 
@@ -1377,7 +1384,8 @@ class _Tracer:
             if not math.isfinite(d) or abs(d) * (1.0 if fix_A else lam) > 2.0:
                 return None, it
             small = abs(d) < 1e-10 * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
-            stagnant = abs(e["G"]) < e["tol"] and abs(d) > 0.5 * d_prev
+            tol = e["tol_v"] if fix_A else e["tol_A"]
+            stagnant = abs(e["G"]) < tol and abs(d) > 0.5 * d_prev
             if stagnant:
                 return e, it
             if fix_A:
@@ -1386,7 +1394,7 @@ class _Tracer:
                 A += d
             if small:
                 e = self.ev(A, v, ref)
-                if e is None or not abs(e["G"]) < 10 * e["tol"]:
+                if e is None or not abs(e["G"]) < 10 * (e["tol_v"] if fix_A else e["tol_A"]):
                     return None, it
                 return e, it
             d_prev = abs(d)
@@ -1601,10 +1609,15 @@ class _Tracer:
                 fr = (aj - a_old) / (a_new - a_old)
                 v_lin = e["v"] + fr * (en["v"] - e["v"])
                 ec = self.correct_fixed_alpha(aj / _S_ALPHA, v_lin, e["ref"], rtol=MATCH_RTOL)
+                if ec is None and t[0] * tn[0] < 0:
+                    # the curve turns in α inside this segment (a fold): the chord may cross a
+                    # slice the curve never reaches — nothing to match there
+                    continue
                 if ec is None:
                     # interpolated point (matched with a looser tolerance)
                     q_lin = e["q"] + fr * (en["q"] - e["q"])
-                    sc = _Sample(aj, q_lin, math.nan, e["Kq"].imag > 0 and 1 or -1, 0j)
+                    sc = _Sample(aj, q_lin, math.nan, e["Kq"].imag > 0 and 1 or -1, 0j,
+                                 q_tol=max(1e-3 * q_lin, 1.5 * abs(en["q"] - e["q"])))
                 else:
                     sc = self.sample(ec)
                 res = on_cross(int(j), sc, len(samples))
@@ -1690,6 +1703,7 @@ class _SliceData:
     bp_q: tuple = ()   # singular branch points near the positive real axis
     bp_dq: tuple = ()  # their dq_b/dα
     bp_p: tuple = ()   # the double root p_b of each
+    q_max: float = math.inf  # above it the scan proved K free-beam-like (no crossing)
 
 
 def _slice_job(args) -> _SliceData:
@@ -1717,7 +1731,7 @@ def _slice_job(args) -> _SliceData:
                       tuple(p.sign for p in pts), tuple(p.dq_dalpha for p in pts),
                       tuple(p.deta_M_dalpha for p in pts), rho, tuple(near), len(scan.samples.q),
                       tuple(complex(z) for z in bq), tuple(complex(z) for z in bdq),
-                      tuple(complex(z) for z in bp))
+                      tuple(complex(z) for z in bp), float(scan.q_max))
 
 
 def _run_jobs(fn, items, executor, progress, desc):
@@ -1842,6 +1856,7 @@ class InstabilityLines(TableMixin):
     unresolved: tuple = ()
     evaluation_tiers: tuple = ()
     unmatched_at: tuple = ()  # (slice α, crossing q, nearest scanned q) of each unmatched crossing
+    added_at: tuple = ()  # (slice α, q): verified zeros a trace found on a slice its scan missed
 
     @property
     def complete(self) -> bool:
@@ -2210,8 +2225,10 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
 def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=False):
     slices = np.array([float(d.alpha) for d in data])
     tracer = _Tracer(params, lo, hi, cap * emax)
+    tracer.q_cap = 4 * max((d.q_max for d in data), default=math.inf)
     unmatched = [0]
     unmatched_at = []
+    added_at = []
     gaps = np.diff(slices) if slices.size > 1 else np.array([0.0])
 
     def is_seed(j, k):
@@ -2249,17 +2266,24 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
                 best, bd = None, math.inf
                 loose = not math.isfinite(s.eta_M)
                 for kk, qk in enumerate(dd.q):
-                    tol = max(1e-5 * dd.rho[kk], 1e-10 * qk) if not loose else 1e-3 * qk
+                    # an interpolated crossing is known to within the q-extent of its segment
+                    tol = max(1e-5 * dd.rho[kk], 1e-10 * qk) if not loose else s.q_tol
                     dist = abs(s.q - qk)
                     # the two arms of a fold lie close together but cross a slice with opposite
                     # signs of d Im K/dq: a match must agree in sign as well as in q
                     if dist <= tol and dist < bd and (loose or dd.sign[kk] == s.sign):
                         best, bd = kk, dist
                 if best is None:
-                    if 0 < s.eta_M <= emax:
+                    if loose:
+                        if any(abs(s.q - qk) <= 10 * s.q_tol for qk in dd.q):
+                            return False  # an interpolated crossing near the slice's points
                         unmatched[0] += 1
-                        near = min(dd.q, key=lambda x: abs(x - s.q)) if dd.q else math.nan
-                        unmatched_at.append((float(dd.alpha), float(s.q), float(near)))
+                        unmatched_at.append((float(dd.alpha), float(s.q), math.nan))
+                    elif 0 < s.eta_M <= emax:
+                        # a converged crossing is a verified zero of Im K on the slice that the
+                        # scan missed (two roots at the tip of a fold can lie closer than its
+                        # grid resolves): the trace is the better record there, kept as "added"
+                        added_at.append((float(dd.alpha), float(s.q)))
                     return False
                 key = (jj, best)
                 if key == seed:
@@ -2349,7 +2373,7 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
     branches.sort(key=lambda b: (b.alpha_min, b.eta_M_min))
     return InstabilityLines(params, (lo, hi), emax, tuple(branches), tuple(d.alpha for d in data),
                             unmatched[0], tracer.n_eval, digits, tuple(unresolved),
-                            tuple(tracer.tiers[1:]), tuple(unmatched_at))
+                            tuple(tracer.tiers[1:]), tuple(unmatched_at), tuple(added_at))
 
 
 def _polish_samples(params, S, digits):
