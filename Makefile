@@ -8,7 +8,7 @@ STAMP  := $(VENV)/.installed-stamp
 
 $(STAMP): pyproject.toml derivations/requirements.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
-	$(PY) -m pip install -q --disable-pip-version-check -e '.[dev,notebooks]' -r derivations/requirements.txt
+	$(PY) -m pip install -q --disable-pip-version-check -e '.[dev,notebooks,atlas]' -r derivations/requirements.txt
 	touch $(STAMP)
 
 venv: $(STAMP)

@@ -30,6 +30,8 @@ from trackstab_exact.steady import (PseudocriticalAnalysis, PseudocriticalCandid
                                     winkler_steady_deflection)
 from trackstab_exact.finite_beam import (FiniteBeamModes, FiniteBeamResponse, finite_beam_field, finite_beam_modes,
                                          finite_beam_response)
+from trackstab_exact.atlas import (AtlasIncompleteError, AtlasStoreError, atlas, linear_axis, log_axis, open_atlas,
+                                   table2_axis)
 
 __version__ = "0.1.0"
 
@@ -109,4 +111,11 @@ __all__ = [
     "finite_beam_response",
     "FiniteBeamResponse",
     "finite_beam_field",
+    "atlas",
+    "linear_axis",
+    "log_axis",
+    "table2_axis",
+    "open_atlas",
+    "AtlasStoreError",
+    "AtlasIncompleteError",
 ]

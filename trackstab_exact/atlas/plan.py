@@ -1,0 +1,203 @@
+"""The plan of an atlas: the grid, its chunks (the tasks), their order, and the worker's task.
+
+A :class:`AtlasPlan` is a small picklable value: the base parameters, the validated axes, the
+ηM values, the quantities, the digits, the searched α-range and the chunk shape.  A task is
+one chunk (a hyper-rectangular block of neighbouring grid points, aligned with the Zarr chunks
+of the store), computed by :func:`compute_chunk` — a pure function of ``(plan, chunk id)``.
+
+Order.  Chunks are submitted, and the points of a chunk computed, along a snake
+(boustrophedon) path, so consecutive points are grid neighbours and, at one point, every ηM
+is computed in a row on the same parameters: the package's per-parameter caches (undamped
+discriminant roots and branch points of the α-slices, keyed by the parameter set) are then
+reused across the ηM values of a point, which makes the second and later ηM markedly cheaper.
+Warm starts of the α-search from a neighbour's answer are deliberately not used: the mass CV
+is the *lowest* unstable α, so the range below a neighbour's answer must be shown stable
+anyway, and that search is the whole cost; a neighbour's α could only be trusted, not used to
+skip work, and nothing in the atlas is trusted.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import socket
+import threading
+import time
+from dataclasses import dataclass
+
+import numpy as np
+
+from trackstab_exact.atlas.axes import point_params
+from trackstab_exact.atlas.layout import STR, variables_for
+from trackstab_exact.atlas.point import compute_point
+from trackstab_exact.params import TrackParams, _fmt
+
+__all__ = ["AtlasPlan", "ChunkResult", "compute_chunk", "auto_chunks", "snake"]
+
+# rough cost of one answer (s) on one core, for the automatic chunk shape only
+_COST = {"force_cv": 0.003, "mass_cv": 3.0, "intervals": 60.0}
+_TARGET_CHUNK_SECONDS = 20.0
+_MAX_CHUNK_POINTS = 4096
+_MIN_CHUNKS = 16
+
+# python-flint's working precision is process-global: one chunk at a time per process, even on
+# a worker that was started with several threads
+_PROCESS_LOCK = threading.Lock()
+
+
+def snake(shape: tuple) -> list:
+    """Every index of an array of ``shape`` once, consecutive ones differing by 1 in one place.
+
+    >>> snake((2, 3))
+    [(0, 0), (0, 1), (0, 2), (1, 2), (1, 1), (1, 0)]
+    """
+    if not shape:
+        return [()]
+    inner = snake(shape[1:])
+    out = []
+    for i in range(shape[0]):
+        out.extend((i,) + t for t in (inner if i % 2 == 0 else reversed(inner)))
+    return out
+
+
+def auto_chunks(shape: tuple, quantities: tuple, n_eta: int) -> tuple:
+    """A chunk shape for ``shape``: about 20 s of work per chunk, at least 16 chunks if the grid
+    has that many points, blocks as square as the grid allows.  Depends only on the grid and the
+    quantities (not on the cluster), so a rerun finds the same chunks."""
+    cost = sum(_COST[q] * (n_eta if q != "force_cv" else 1) for q in quantities)
+    n_points = math.prod(shape)
+    target = max(1, min(_MAX_CHUNK_POINTS, int(_TARGET_CHUNK_SECONDS / cost),
+                        math.ceil(n_points / _MIN_CHUNKS)))
+    c = list(shape)
+    while math.prod(c) > target:
+        i = max(range(len(c)), key=lambda k: c[k])
+        c[i] = math.ceil(c[i] / 2)
+    return tuple(c)
+
+
+@dataclass(frozen=True)
+class AtlasPlan:
+    """Everything a worker needs to compute any chunk (small and picklable)."""
+
+    base: TrackParams
+    axes: tuple
+    eta_M: tuple
+    quantities: tuple
+    digits: int
+    alpha_range: tuple
+    chunk_shape: tuple
+    v_ref: float | None = None
+
+    # ---------------------------------------------------------------- geometry
+    @property
+    def dims(self) -> tuple:
+        return tuple(a.name for a in self.axes)
+
+    @property
+    def shape(self) -> tuple:
+        return tuple(len(a.values) for a in self.axes)
+
+    @property
+    def n_points(self) -> int:
+        return math.prod(self.shape)
+
+    @property
+    def chunk_grid(self) -> tuple:
+        return tuple(math.ceil(n / c) for n, c in zip(self.shape, self.chunk_shape))
+
+    @property
+    def n_chunks(self) -> int:
+        return math.prod(self.chunk_grid)
+
+    def chunk_ids(self) -> list:
+        """The chunk ids (index tuples in the chunk grid) in submission order (a snake)."""
+        return snake(self.chunk_grid)
+
+    def region(self, cid: tuple) -> tuple:
+        """The grid slices of chunk ``cid``."""
+        return tuple(slice(i * c, min((i + 1) * c, n)) for i, c, n in zip(cid, self.chunk_shape, self.shape))
+
+    def region_shape(self, cid: tuple) -> tuple:
+        return tuple(s.stop - s.start for s in self.region(cid))
+
+    def params_at(self, index: tuple) -> TrackParams:
+        vals = tuple(a.values[i] for a, i in zip(self.axes, index))
+        return point_params(self.base, self.dims, vals)
+
+    @property
+    def variables(self) -> tuple:
+        return variables_for(self.quantities, self.v_ref is not None)
+
+    # ---------------------------------------------------------------- settings
+    def settings(self) -> dict:
+        """The inputs that determine every stored number (JSON-able; exact values as strings)."""
+        return {
+            "base": repr(self.base),
+            "axes": {a.name: a.exact_strings() for a in self.axes},
+            "eta_M": [_fmt(e) for e in self.eta_M],
+            "quantities": list(self.quantities),
+            "digits": self.digits,
+            "alpha_range": [_fmt(x) for x in self.alpha_range],
+            "chunks": list(self.chunk_shape),
+            "v_ref_mps": None if self.v_ref is None else repr(self.v_ref),
+        }
+
+
+@dataclass(frozen=True)
+class ChunkResult:
+    """One computed chunk: an array per data variable (region shape [+ nηM])."""
+
+    cid: tuple
+    arrays: dict
+    seconds: float
+    worker: str
+
+
+def _empty(plan: AtlasPlan, shape: tuple) -> dict:
+    n_eta = len(plan.eta_M)
+    out = {}
+    for v in plan.variables:
+        s = shape + ((n_eta,) if v.per_eta else ())
+        out[v.name] = np.full(s, v.fill, dtype=object if v.dtype is STR else v.dtype)
+    return out
+
+
+def _store_point(arr: dict, j: tuple, r, v_ref) -> None:
+    arr["status"][j] = r.status
+    arr["error"][j] = r.error
+    arr["compute_seconds"][j] = r.seconds
+    f = r.force
+    if f is not None:
+        arr["force_cv"][j], arr["force_cv_err"][j], arr["force_cv_p"][j] = f.alpha, f.alpha_err, f.p
+        arr["force_cv_branch"][j], arr["force_cv_label"][j] = f.branch, f.label
+        arr["force_resonances"][j], arr["force_cv_status"][j] = f.n_resonances, f.status
+        if v_ref is not None:
+            arr["force_cv_mps"][j] = f.alpha * v_ref
+            arr["force_cv_kmh"][j] = f.alpha * v_ref * 3.6
+    for k, m in enumerate(r.mass):
+        jk = j + (k,)
+        arr["mass_cv"][jk], arr["mass_cv_err"][jk], arr["mass_cv_q"][jk] = m.alpha, m.alpha_err, m.q
+        arr["mass_cv_N"][jk], arr["mass_cv_guarantee"][jk], arr["mass_cv_status"][jk] = m.N, m.guarantee, m.status
+        if v_ref is not None:
+            arr["mass_cv_mps"][jk] = m.alpha * v_ref
+            arr["mass_cv_kmh"][jk] = m.alpha * v_ref * 3.6
+    for k, c in enumerate(r.intervals):
+        jk = j + (k,)
+        arr["n_intervals"][jk], arr["n_intervals_checked"][jk], arr["intervals_status"][jk] = c.n, c.checked, c.status
+
+
+def compute_chunk(plan: AtlasPlan, cid: tuple) -> ChunkResult:
+    """Compute every point of chunk ``cid`` (the task a worker runs)."""
+    cid = tuple(int(i) for i in cid)
+    region = plan.region(cid)
+    shape = plan.region_shape(cid)
+    arr = _empty(plan, shape)
+    t0 = time.perf_counter()
+    with _PROCESS_LOCK:
+        for j in snake(shape):
+            index = tuple(s.start + i for s, i in zip(region, j))
+            r = compute_point(plan.params_at(index), plan.quantities, plan.eta_M, plan.alpha_range,
+                              plan.digits)
+            _store_point(arr, j, r, plan.v_ref)
+    return ChunkResult(cid, arr, time.perf_counter() - t0, f"{socket.gethostname()}:{os.getpid()}")
+

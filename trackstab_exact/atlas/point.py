@@ -1,0 +1,190 @@
+"""What the atlas computes at one grid point, and the status of each answer.
+
+Each quantity calls the package's public function for it and turns its answer — or its
+refusal — into a small frozen record; a failure is recorded with the error text and never
+stops the atlas.  Nothing here is computed by another route than the public one.
+
+* force CV: :func:`~trackstab_exact.resonance.critical_velocities` (exact resultant route, every
+  α certified to ``digits`` by an Arb enclosure); the lowest pair is a CV by construction
+  (the kinds alternate CV, FCV, CV, … in α), stored with its branch (the paper's CV1/2/3).
+* mass CV: :func:`~trackstab_exact.instability.mass_critical_velocity` for each ηM.
+* intervals: :func:`~trackstab_exact.instability.unstable_intervals`, the number of α-intervals
+  of instability in the searched range (by default up to α = 5).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from fractions import Fraction
+
+from trackstab_exact.instability import mass_critical_velocity, unstable_intervals
+from trackstab_exact.params import TrackParams, _fmt
+from trackstab_exact.resonance import critical_velocities, static_stability_limit_ok
+
+__all__ = ["STATUS_NAMES", "OK", "NO_INSTABILITY", "UNSTABLE_AT_START", "PAST_BUCKLING", "FAILED",
+           "NOT_COMPUTED", "QUANTITIES", "ForceCV", "MassCV", "IntervalCount", "PointResult",
+           "compute_point"]
+
+#: Status codes (CF ``flag_values`` 0…5, ``flag_meanings`` these names).  A point's overall
+#: status is the largest code of its answers, so the order is also one of severity.
+STATUS_NAMES = ("not_computed", "ok", "no_instability_in_range", "unstable_at_range_start",
+                "past_static_buckling", "failed")
+NOT_COMPUTED, OK, NO_INSTABILITY, UNSTABLE_AT_START, PAST_BUCKLING, FAILED = range(6)
+
+#: The quantities an atlas can compute.
+QUANTITIES = ("force_cv", "mass_cv", "intervals")
+
+# the public functions' refusals that are answers, not failures (matched on their messages;
+# a changed message degrades to "failed" with the text, never to a wrong status)
+_NO_INSTABILITY_TEXT = "no instability"
+_UNSTABLE_AT_START_TEXT = "already unstable at the lower end"
+
+
+def _error_text(e: BaseException) -> str:
+    return f"{type(e).__name__}: {e}"
+
+
+def _f(x) -> float:
+    return float(x) if x is not None else math.nan
+
+
+@dataclass(frozen=True)
+class ForceCV:
+    """Lowest moving-force critical velocity at a point (``alpha`` NaN unless status is OK)."""
+
+    status: int
+    alpha: float = math.nan
+    alpha_err: float = math.nan
+    p: float = math.nan
+    branch: int = 0
+    label: str = ""
+    n_resonances: int = 0
+    error: str = ""
+
+
+@dataclass(frozen=True)
+class MassCV:
+    """Mass critical velocity at a point for one ηM."""
+
+    status: int
+    alpha: float = math.nan
+    alpha_err: float = math.nan
+    q: float = math.nan
+    N: int = -1
+    guarantee: str = ""
+    error: str = ""
+
+
+@dataclass(frozen=True)
+class IntervalCount:
+    """Number of unstable α-intervals in the searched range for one ηM."""
+
+    status: int
+    n: int = -1
+    checked: bool = False
+    error: str = ""
+
+
+@dataclass(frozen=True)
+class PointResult:
+    """Every answer at one grid point (``mass`` and ``intervals``: one entry per ηM)."""
+
+    force: ForceCV | None
+    mass: tuple
+    intervals: tuple
+    seconds: float
+
+    @property
+    def status(self) -> int:
+        codes = [r.status for r in self._answers()]
+        return max(codes) if codes else OK
+
+    @property
+    def error(self) -> str:
+        return " | ".join(msg for msg in self._messages() if msg)
+
+    def _answers(self):
+        return ([self.force] if self.force is not None else []) + list(self.mass) + list(self.intervals)
+
+    def _messages(self):
+        if self.force is not None and self.force.error:
+            yield f"force_cv: {self.force.error}"
+        for r in self.mass:
+            if r.error:
+                yield f"mass_cv: {r.error}"
+        for r in self.intervals:
+            if r.error:
+                yield f"intervals: {r.error}"
+
+
+def force_cv_at(params: TrackParams, digits: int) -> ForceCV:
+    try:
+        table = critical_velocities(params, digits=digits)
+    except Exception as e:  # a failed point never stops the atlas
+        return ForceCV(FAILED, error=_error_text(e))
+    r = table[0]
+    return ForceCV(OK, _f(r.alpha), _f(r.alpha_err), _f(r.p), int(r.branch), r.label, len(table))
+
+
+def _guarantee(result) -> str:
+    """What the result says it certified, where the installed version states it (else "")."""
+    for name in ("guarantee", "certificate", "certified"):
+        g = getattr(result, name, None)
+        if g is not None:
+            return str(g)
+    return ""
+
+
+def mass_cv_at(params: TrackParams, eta_M: Fraction, alpha_range: tuple, digits: int) -> MassCV:
+    tag = f"eta_M={_fmt(eta_M)}"
+    try:
+        m = mass_critical_velocity(params, eta_M, alpha_range, digits=digits, executor="serial",
+                                   progress=False)
+    except ValueError as e:
+        text = str(e)
+        if text.startswith(_NO_INSTABILITY_TEXT):
+            return MassCV(NO_INSTABILITY)
+        if _UNSTABLE_AT_START_TEXT in text:
+            return MassCV(UNSTABLE_AT_START)
+        return MassCV(FAILED, error=f"[{tag}] {_error_text(e)}")
+    except Exception as e:
+        return MassCV(FAILED, error=f"[{tag}] {_error_text(e)}")
+    return MassCV(OK, _f(m.alpha), _f(getattr(m, "alpha_err", None)), _f(m.q), int(m.unstable_components),
+                  _guarantee(m))
+
+
+def intervals_at(params: TrackParams, eta_M: Fraction, alpha_range: tuple, digits: int) -> IntervalCount:
+    try:
+        iv = unstable_intervals(params, eta_M, alpha_range, digits=digits, executor="serial", progress=False)
+    except Exception as e:
+        return IntervalCount(FAILED, error=f"[eta_M={_fmt(eta_M)}] {_error_text(e)}")
+    return IntervalCount(OK, len(iv), bool(iv.checked))
+
+
+def compute_point(params: TrackParams, quantities: tuple, eta_M: tuple, alpha_range: tuple,
+                  digits: int) -> PointResult:
+    """Every requested quantity at one parameter set; never raises for a bad point.
+
+    Past the static buckling limit (ηN too large: :func:`static_stability_limit_ok` is False)
+    neither a moving force nor a moving mass has a steady state to lose stability from, and
+    every answer gets the status ``past_static_buckling`` without further work.
+    """
+    t0 = time.perf_counter()
+    try:
+        stable = static_stability_limit_ok(params)
+    except Exception as e:
+        stable, why = None, _error_text(e)
+    if stable is not True:
+        status = PAST_BUCKLING if stable is False else FAILED
+        err = "" if stable is False else why
+        force = ForceCV(status, error=err) if "force_cv" in quantities else None
+        mass = tuple(MassCV(status, error=err) for _ in eta_M) if "mass_cv" in quantities else ()
+        ivs = tuple(IntervalCount(status, error=err) for _ in eta_M) if "intervals" in quantities else ()
+        return PointResult(force, mass, ivs, time.perf_counter() - t0)
+    force = force_cv_at(params, digits) if "force_cv" in quantities else None
+    mass = tuple(mass_cv_at(params, e, alpha_range, digits) for e in eta_M) if "mass_cv" in quantities else ()
+    ivs = tuple(intervals_at(params, e, alpha_range, digits) for e in eta_M) if "intervals" in quantities else ()
+    return PointResult(force, mass, ivs, time.perf_counter() - t0)
+

@@ -1,0 +1,395 @@
+"""``atlas(...)``: the critical-velocity atlas on dask.distributed, stored as an xarray Dataset in Zarr."""
+
+from __future__ import annotations
+
+import datetime as _dt
+import json
+import math
+import os
+import sys
+import time
+from fractions import Fraction
+
+from trackstab_exact._numbers import real_arg, real_range, to_fraction
+from trackstab_exact.atlas.axes import check_axes
+from trackstab_exact.atlas.plan import AtlasPlan, auto_chunks, compute_chunk
+from trackstab_exact.atlas.point import QUANTITIES, STATUS_NAMES
+from trackstab_exact.atlas.store import (SETTINGS_ATTR, check_settings, create_store, done_chunks,
+                                         open_atlas, read_settings, store_label, update_attrs, write_chunk)
+from trackstab_exact.params import PhysicalScaling, TrackParams, _fmt
+
+__all__ = ["atlas", "AtlasIncompleteError"]
+
+_METHOD = {
+    "force_cv": "force_cv: critical_velocities, exact resultant route, every α certified by an Arb "
+                "enclosure to `digits` digits (Sec. 3.3); lowest pair, its branch from the modal cubic",
+    "mass_cv": "mass_cv: mass_critical_velocity for each eta_M, lowest unstable α in alpha_range, "
+               "Newton in ball arithmetic at digits + 15 (Sec. 3.2)",
+    "intervals": "intervals: unstable_intervals for each eta_M, maximal α-intervals of N > 0 in "
+                 "alpha_range, counts confirmed by the argument principle (Secs. 3.2, 5.3)",
+}
+
+
+class AtlasIncompleteError(RuntimeError):
+    """Some chunks could not be computed (their workers kept dying); the rest is in the store.
+
+    Rerunning the same call on the same store computes only the missing chunks.
+    """
+
+
+def _require_extra():
+    try:
+        import dask  # noqa: F401
+        import distributed  # noqa: F401
+        import xarray  # noqa: F401
+        import zarr  # noqa: F401
+    except ImportError as e:  # pragma: no cover - the extra is installed by make
+        raise ImportError(f"atlas needs dask.distributed, xarray and zarr ({e}); install them with "
+                          "pip install 'trackstab_exact[atlas]'") from e
+
+
+def _now() -> str:
+    return _dt.datetime.now(_dt.timezone.utc).isoformat(timespec="seconds")
+
+
+def _base(base):
+    if isinstance(base, PhysicalScaling):
+        return base.params, float(base.v_ref)
+    if isinstance(base, TrackParams):
+        return base, None
+    raise ValueError(f"base must be a TrackParams (a preset or TrackParams.from_physical(...).params) or the "
+                     f"PhysicalScaling from TrackParams.from_physical, got {type(base).__name__}")
+
+
+def _quantities(quantities) -> tuple:
+    if isinstance(quantities, str):
+        quantities = (quantities,)
+    q = tuple(quantities)
+    if not q:
+        raise ValueError(f"quantities is empty: choose from {', '.join(QUANTITIES)}")
+    bad = [x for x in q if x not in QUANTITIES]
+    if bad:
+        raise ValueError(f"unknown quantity {bad[0]!r}; choose from {', '.join(QUANTITIES)}")
+    if len(set(q)) != len(q):
+        raise ValueError(f"quantities has a repeated entry: {list(q)}")
+    return tuple(x for x in QUANTITIES if x in q)  # canonical order
+
+
+def _eta_M(eta_M, quantities) -> tuple:
+    if not any(q in quantities for q in ("mass_cv", "intervals")):
+        return ()
+    if isinstance(eta_M, (str, int, float, Fraction)) or not hasattr(eta_M, "__len__"):
+        eta_M = (eta_M,)
+    if len(eta_M) == 0:
+        need = [q for q in quantities if q != "force_cv"]
+        raise ValueError(f"quantities {need} need the mass ratio: give eta_M=(60,) (one or more values), or "
+                         "quantities=('force_cv',)")
+    vals = tuple(real_arg(e, "eta_M", positive=True) for e in eta_M)
+    if any(not a < b for a, b in zip(vals, vals[1:])):
+        raise ValueError(f"eta_M values must be strictly increasing, got {[_fmt(v) for v in vals]}")
+    return vals
+
+
+def _check_damped(base: TrackParams, axes: tuple, quantities: tuple) -> None:
+    if not any(q in quantities for q in ("mass_cv", "intervals")):
+        return
+    ax = {a.name: a for a in axes}
+    if "damping" in ax:
+        if ax["damping"].values[0] <= 0:
+            raise ValueError("the mass CV and the intervals need damping > 0: the damping axis starts at 0")
+    elif not all(e > 0 for e in base.damping):
+        raise ValueError(f"the mass CV and the intervals need damping > 0 (ηp, ηb, ηf), got "
+                         f"{tuple(_fmt(e) for e in base.damping)}: pass damping=1e-4 (say) or a damping axis")
+
+
+def _digits(digits) -> int:
+    if isinstance(digits, bool) or not isinstance(digits, int) or not 1 <= digits <= 100:
+        raise ValueError(f"digits must be an integer from 1 to 100, got {digits!r}")
+    return digits
+
+
+def _chunks(chunks, dims: tuple, shape: tuple, quantities, n_eta) -> tuple:
+    if chunks is None:
+        return auto_chunks(shape, quantities, n_eta)
+    if isinstance(chunks, bool):
+        raise ValueError(f"chunks must be None, an int, a mapping or a sequence, got {chunks!r}")
+    if isinstance(chunks, int):
+        c = (chunks,) * len(dims)
+    elif hasattr(chunks, "items"):
+        bad = set(chunks) - set(dims)
+        if bad:
+            raise ValueError(f"chunks names unknown axes {sorted(bad)}; the axes are {list(dims)}")
+        c = tuple(chunks.get(d, n) for d, n in zip(dims, shape))
+    else:
+        c = tuple(chunks)
+        if len(c) != len(dims):
+            raise ValueError(f"chunks has {len(c)} entries for {len(dims)} axes {list(dims)}")
+    if any(isinstance(x, bool) or not isinstance(x, int) or x < 1 for x in c):
+        raise ValueError(f"chunk sizes must be integers >= 1, got {list(c)}")
+    return tuple(min(x, n) for x, n in zip(c, shape))
+
+
+def _call_text(base, axes, damping, eta_M, quantities, digits, chunks, alpha_range) -> str:
+    ax = ", ".join(f"{a.name!r}: [{', '.join(a.exact_strings())}]" for a in axes)
+    return (f"trackstab_exact.atlas({base!r}, {{{ax}}}, damping={damping!r}, eta_M={[_fmt(e) for e in eta_M]}, "
+            f"quantities={quantities}, digits={digits}, chunks={chunks!r}, "
+            f"alpha_range=({_fmt(alpha_range[0])}, {_fmt(alpha_range[1])}))")
+
+
+def _cpu_count() -> int:
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        return os.cpu_count() or 1
+
+
+def _connect(client, workers):
+    """(client, own_cluster, own_client): start a LocalCluster when ``client`` is None."""
+    from distributed import Client, LocalCluster
+
+    if client is None:
+        n = workers if workers is not None else _cpu_count()
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                               silence_logs=40)
+        return Client(cluster), cluster, True
+    if workers is not None:
+        raise ValueError("workers= only sizes the LocalCluster started when client is None; an existing "
+                         "cluster keeps its own workers")
+    if isinstance(client, str):
+        return Client(client, timeout="60s"), None, True
+    if not isinstance(client, Client):
+        raise ValueError(f"client must be None, a scheduler address ('tcp://host:8786') or a "
+                         f"distributed.Client, got {type(client).__name__}")
+    return client, None, False
+
+
+def _check_threads(client) -> None:
+    many = {w: n for w, n in client.nthreads().items() if n != 1}
+    if many:
+        w, n = next(iter(many.items()))
+        raise ValueError(f"worker {w} runs {n} threads: the atlas needs one thread per worker process "
+                         "(python-flint's working precision is process-global); start workers with "
+                         "--nthreads 1 (dask worker ADDR --nthreads 1 --nworkers N)")
+
+
+def atlas(base, axes, *, damping, eta_M=(), quantities=("force_cv", "mass_cv"), store=None, client=None,
+          digits=12, chunks=None, progress=True, alpha_range=(Fraction(1, 20), 5), workers=None,
+          _on_chunk=None, _command=None):
+    """The critical-velocity atlas over a grid of track parameters, on dask.distributed, in Zarr.
+
+    Parameters
+    ----------
+    base : TrackParams or PhysicalScaling
+        The parameters the axes start from (a preset, or physical data through
+        :meth:`TrackParams.from_physical`; its PhysicalScaling adds speeds in m/s and km/h).
+    axes : mapping
+        Parameter name (``mu_s``, ``mu_b``, ``kappa_p``, ``kappa_b``, ``eta_s``, ``eta_N``,
+        ``damping``) → strictly increasing 1-D sequence of values; any number of axes.  See
+        :func:`linear_axis`, :func:`log_axis` and :func:`table2_axis` (Table 2's ranges).
+    damping : number or None
+        ηp = ηb = ηf of every point (a ``damping`` axis overrides it); None keeps the base's.
+    eta_M : number or sequence
+        Mass ratios ηM for the mass CV and the interval count.
+    quantities : sequence of str
+        ``"force_cv"`` (lowest moving-force CV, exact route, its kind and branch), ``"mass_cv"``
+        (mass CV for each ηM), ``"intervals"`` (number of unstable α-intervals in
+        ``alpha_range`` for each ηM — traces the whole range, about 20× a mass CV).
+    store : path, URL or Zarr store, optional
+        Where the Dataset is written, chunk by chunk; rerunning the same call on it computes
+        only the missing chunks.  A store made with other settings is refused.  None: in memory.
+    client : distributed.Client or str, optional
+        An existing cluster (a Client or its scheduler address).  None starts a LocalCluster of
+        ``workers`` processes (default: the machine's cores), one thread each.
+    digits : int
+        Correct digits of every critical velocity.
+    chunks : int, mapping or sequence, optional
+        Points per task along each axis (default: about 20 s of work per chunk, see
+        :func:`~trackstab_exact.atlas.plan.auto_chunks`; on a rerun the store's).
+    progress : bool
+        A progress bar (points) and a line saying how many chunks were already in the store.
+    alpha_range : (lo, hi)
+        α-range searched by the mass CV and the interval count (default 0.05 … 5).
+    workers : int, optional
+        Size of the LocalCluster started when ``client`` is None.
+
+    Returns
+    -------
+    xarray.Dataset
+        Dimensions: the axes (and ``eta_M``); data variables listed by
+        :func:`~trackstab_exact.atlas.layout.describe_variables` (``force_cv``, ``mass_cv``,
+        ``status``, ``error`` …); provenance in ``attrs``.  Read from the store (values on
+        access) or, with ``store=None``, in memory.
+
+    Raises
+    ------
+    ValueError
+        Bad input (unknown axis, empty axis, a value outside the physical domain, …) or a store
+        made with other settings (:class:`~trackstab_exact.atlas.store.AtlasStoreError`);
+        nothing is written then.
+    AtlasIncompleteError
+        Some chunks were lost (their workers died repeatedly); the others are stored.
+
+    Notes
+    -----
+    A point that fails (any exception of the computation) gets the status ``failed`` and its
+    error text; it never stops the atlas.  Killing a worker loses nothing: the scheduler
+    reruns its chunks elsewhere.  Killing the caller loses at most the chunks in flight.
+
+    Examples
+    --------
+    >>> import trackstab_exact as ts
+    >>> ds = ts.atlas(ts.TrackParams.preset("case3"), {"kappa_b": [2, 3]}, damping=0,
+    ...               quantities=("force_cv",), workers=1, progress=False)  # doctest: +SKIP
+    >>> ds.force_cv.values  # doctest: +SKIP
+    array([0.41..., 0.44...])
+    """
+    _require_extra()
+    t_start = _now()
+    params, v_ref = _base(base)
+    if damping is not None:
+        params = params.with_damping(real_arg(damping, "damping", nonnegative=True))
+    quantities = _quantities(quantities)
+    etas = _eta_M(eta_M, quantities)
+    digits = _digits(digits)
+    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    ax = check_axes(params, axes)
+    _check_damped(params, ax, quantities)
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    dims, shape = tuple(a.name for a in ax), tuple(len(a.values) for a in ax)
+    chunk_shape = _chunks(chunks, dims, shape, quantities, len(etas))
+    plan = AtlasPlan(params, ax, etas, quantities, digits, (lo, hi), chunk_shape, v_ref)
+    settings = {"trackstab_exact_version": _version(), **plan.settings()}
+
+    in_memory = store is None
+    if in_memory:
+        import zarr
+
+        store = zarr.storage.MemoryStore()
+    stored = read_settings(store)
+    if stored is not None:
+        settings = check_settings(store, stored, settings, chunks_given=chunks is not None)
+        plan = AtlasPlan(params, ax, etas, quantities, digits, (lo, hi), tuple(settings["chunks"]), v_ref)
+    command = _command or _call_text(base if isinstance(base, TrackParams) else params, ax, damping, etas,
+                                     quantities, digits, chunks, (lo, hi))
+    if stored is None:
+        create_store(store, plan, _attrs(plan, settings, damping, command, t_start))
+        done = set()
+    else:
+        done = done_chunks(store, plan)
+    todo = [cid for cid in plan.chunk_ids() if cid not in done]
+    say = _say if progress else (lambda msg: None)
+    if done:
+        say(f"atlas: {len(done)} of {plan.n_chunks} chunks already in {store_label(store)} (skipped); "
+            f"computing {len(todo)}")
+    run = {"start": t_start, "command": command, "chunks_skipped": len(done), "chunks_computed": 0,
+           "chunks_lost": 0, "scheduler": None, "workers": None}
+    lost = []
+    try:
+        if todo:
+            _run_chunks(plan, store, todo, done, client, workers, progress, run, lost, _on_chunk)
+    finally:
+        run["end"] = _now()
+        _record_run(store, plan, run)
+    if lost:
+        cid, e = lost[0]
+        raise AtlasIncompleteError(f"{len(lost)} of {plan.n_chunks} chunks could not be computed (first: chunk "
+                                   f"{cid}: {type(e).__name__}: {e}); the others are in "
+                                   f"{store_label(store)} — rerun the same call to compute the missing ones")
+    ds = open_atlas(store)
+    return ds.load() if in_memory else ds
+
+
+def _version() -> str:
+    from trackstab_exact import __version__
+
+    return __version__
+
+
+def _say(msg: str) -> None:
+    print(msg, file=sys.stderr, flush=True)
+
+
+def _attrs(plan: AtlasPlan, settings: dict, damping, command: str, t_start: str) -> dict:
+    import dask
+    import xarray
+    import zarr
+
+    return {
+        "title": "trackstab_exact critical-velocity atlas",
+        "trackstab_exact_version": _version(),
+        "digits": plan.digits,
+        "damping": "base" if damping is None else _fmt(to_fraction(damping)),
+        "base_params": repr(plan.base),
+        "eta_M": json.dumps(settings["eta_M"]),
+        "alpha_range": json.dumps(settings["alpha_range"]),
+        "quantities": json.dumps(list(plan.quantities)),
+        "method": "; ".join(_METHOD[q] for q in plan.quantities) +
+                  "; executor: dask.distributed, chunks of grid points, one thread per worker process",
+        "v_ref_mps": math.nan if plan.v_ref is None else plan.v_ref,
+        "status_meanings": " ".join(STATUS_NAMES),
+        "start_time": t_start,
+        "end_time": "",
+        "command": command,
+        "complete": False,
+        "runs": "[]",
+        "software": f"dask {dask.__version__}, xarray {xarray.__version__}, zarr {zarr.__version__}",
+        SETTINGS_ATTR: json.dumps(settings),
+    }
+
+
+def _record_run(store, plan: AtlasPlan, run: dict) -> None:
+    import zarr
+
+    g = zarr.open_group(store, mode="r")
+    runs = json.loads(g.attrs.get("runs", "[]")) + [run]
+    complete = len(done_chunks(store, plan)) == plan.n_chunks
+    update_attrs(store, {"runs": json.dumps(runs), "end_time": run["end"], "complete": complete,
+                         "last_run_chunks_computed": run["chunks_computed"],
+                         "last_run_chunks_skipped": run["chunks_skipped"]})
+
+
+def _run_chunks(plan, store, todo, done, client, workers, progress, run, lost, on_chunk) -> None:
+    from distributed import as_completed
+    from tqdm.auto import tqdm
+
+    client, cluster, own = _connect(client, workers)
+    futures = []
+    bar = None
+    try:
+        _check_threads(client)
+        run["scheduler"] = client.scheduler.address
+        run["workers"] = len(client.nthreads())
+        plan_f = client.scatter(plan, broadcast=True, hash=False)
+        token = f"{time.time_ns():x}"
+        for order, cid in enumerate(todo):
+            futures.append(client.submit(compute_chunk, plan_f, cid, key=f"atlas-{token}-{'-'.join(map(str, cid))}",
+                                         priority=-order, pure=False))
+        done_pts = sum(math.prod(plan.region_shape(c)) for c in done)
+        bar = tqdm(total=plan.n_points, initial=done_pts, unit="pt", desc="atlas", disable=not progress,
+                   dynamic_ncols=True)
+        cid_of = {f.key: cid for f, cid in zip(futures, todo)}
+        for fut in as_completed(futures):
+            cid = cid_of[fut.key]
+            try:
+                res = fut.result()
+            except Exception as e:  # the chunk's workers kept dying (KilledWorker) or the task broke
+                lost.append((cid, e))
+                run["chunks_lost"] += 1
+                continue
+            finally:
+                fut.release()
+            write_chunk(store, plan, res)
+            run["chunks_computed"] += 1
+            bar.update(math.prod(plan.region_shape(cid)))
+            if on_chunk is not None:
+                on_chunk(cid, client)
+    finally:
+        if bar is not None:
+            bar.close()
+        for f in futures:
+            f.cancel()
+        if own:
+            client.close()
+        if cluster is not None:
+            cluster.close()

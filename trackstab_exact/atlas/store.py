@@ -1,0 +1,182 @@
+"""The atlas on disk: an xarray Dataset in a Zarr store, written one chunk at a time.
+
+Layout.  Zarr format 2 with consolidated metadata (read by every Zarr implementation and by a
+plain ``xarray.open_zarr(path)``); one Zarr chunk per atlas chunk (task), so every region write
+covers whole Zarr chunks.  Coordinates: one per axis (float64, the exact values as strings in
+the attribute ``exact_values``) and ``eta_M``.  The settings that determine every number are
+kept as JSON in the attribute ``trackstab_atlas_settings``.
+
+Lossless resumption.  The template (metadata only, no chunk data) is written first.  A finished
+chunk is written by two region writes: every data variable except ``status``, then ``status``.
+A chunk counts as done when its ``status`` has no 0 (``not_computed``), so a writer killed
+between the two writes leaves the chunk to be recomputed, never half-counted.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from pathlib import Path
+
+import numpy as np
+
+from trackstab_exact.atlas.axes import SYMBOLS
+from trackstab_exact.atlas.layout import STR
+from trackstab_exact.atlas.plan import AtlasPlan, ChunkResult
+from trackstab_exact.atlas.point import NOT_COMPUTED
+
+__all__ = ["AtlasStoreError", "SETTINGS_ATTR", "read_settings", "check_settings", "create_store",
+           "done_chunks", "write_chunk", "update_attrs", "open_atlas", "store_label"]
+
+SETTINGS_ATTR = "trackstab_atlas_settings"
+ZARR_FORMAT = 2
+
+
+class AtlasStoreError(ValueError):
+    """The store exists but was made with other settings, or is not an atlas store."""
+
+
+def store_label(store) -> str:
+    return str(store) if isinstance(store, (str, os.PathLike)) else type(store).__name__
+
+
+def _local_path(store):
+    return Path(store) if isinstance(store, (str, os.PathLike)) and "://" not in str(store) else None
+
+
+def read_settings(store) -> dict | None:
+    """The stored settings, or None when there is no store there yet.
+
+    Raises :class:`AtlasStoreError` when something that is not an atlas store is there.
+    """
+    import zarr
+
+    path = _local_path(store)
+    if path is not None and not path.exists():
+        return None
+    try:
+        g = zarr.open_group(store, mode="r")
+    except (FileNotFoundError, zarr.errors.GroupNotFoundError, zarr.errors.NodeTypeValidationError,
+            zarr.errors.ContainsArrayError):
+        if path is not None and (path.is_file() or any(path.iterdir())):
+            raise AtlasStoreError(f"{store_label(store)} exists and is not a Zarr group; choose another "
+                                  "store path") from None
+        return None
+    text = g.attrs.get(SETTINGS_ATTR)
+    if text is None:
+        if path is not None and not any(p.name not in (".zgroup", ".zattrs", "zarr.json", ".zmetadata")
+                                        for p in path.iterdir()):
+            return None  # an empty group (a creation that stopped before the template)
+        raise AtlasStoreError(f"{store_label(store)} is a Zarr store but not an atlas store (no "
+                              f"{SETTINGS_ATTR} attribute); choose another store path")
+    return json.loads(text)
+
+
+def check_settings(store, stored: dict, wanted: dict, *, chunks_given: bool) -> dict:
+    """Refuse a store made with other settings; returns the settings to use (``chunks`` of the
+    store when the call did not give any)."""
+    wanted = dict(wanted)
+    if not chunks_given and "chunks" in stored:
+        wanted["chunks"] = stored["chunks"]
+    diff = [k for k in sorted(set(stored) | set(wanted)) if stored.get(k) != wanted.get(k)]
+    if diff:
+        def short(v):
+            s = json.dumps(v)
+            return s if len(s) <= 60 else s[:57] + "..."
+        what = "; ".join(f"{k}: {short(stored.get(k))} in the store, {short(wanted.get(k))} now" for k in diff)
+        raise AtlasStoreError(f"{store_label(store)} was made with other settings ({what}); use another "
+                              "store, or delete it to start afresh")
+    return wanted
+
+
+def _coords(plan: AtlasPlan) -> dict:
+    coords = {}
+    for a in plan.axes:
+        coords[a.name] = (a.name, np.array([float(v) for v in a.values]),
+                          {"long_name": SYMBOLS[a.name], "exact_values": a.exact_strings(),
+                           "spacing": a.spacing, "units": "1"})
+    if plan.eta_M:
+        coords["eta_M"] = ("eta_M", np.array([float(e) for e in plan.eta_M]),
+                           {"long_name": "mass ratio ηM = Mχ/m", "units": "1",
+                            "exact_values": plan.settings()["eta_M"]})
+    return coords
+
+
+def create_store(store, plan: AtlasPlan, attrs: dict) -> None:
+    """Write the template: coordinates, empty (lazy) data variables, attributes."""
+    import dask.array as da
+    import xarray as xr
+
+    dims = plan.dims
+    data = {}
+    encoding = {}
+    for v in plan.variables:
+        shape = plan.shape + ((len(plan.eta_M),) if v.per_eta else ())
+        chunks = plan.chunk_shape + ((len(plan.eta_M),) if v.per_eta else ())
+        arr = da.full(shape, v.fill, dtype=v.dtype, chunks=chunks)
+        data[v.name] = (dims + (("eta_M",) if v.per_eta else ()), arr, v.attrs())
+        encoding[v.name] = {"chunks": chunks}
+    ds = xr.Dataset(data, coords=_coords(plan), attrs=attrs)
+    ds.to_zarr(store, mode="w", compute=False, zarr_format=ZARR_FORMAT, consolidated=True,
+               encoding=encoding)
+
+
+def done_chunks(store, plan: AtlasPlan) -> set:
+    """The chunk ids whose every point has a status (written completely)."""
+    import zarr
+
+    status = np.asarray(zarr.open_group(store, mode="r")["status"][...])
+    done = set()
+    for cid in plan.chunk_ids():
+        if np.all(status[plan.region(cid)] != NOT_COMPUTED):
+            done.add(cid)
+    return done
+
+
+def write_chunk(store, plan: AtlasPlan, result: ChunkResult) -> None:
+    """Region-write one chunk: the data variables, then its status (the commit mark)."""
+    import xarray as xr
+
+    dims = plan.dims
+    region = dict(zip(dims, plan.region(result.cid)))
+    if plan.eta_M:
+        region["eta_M"] = slice(0, len(plan.eta_M))
+    kinds = {v.name: v for v in plan.variables}
+
+    def dataset(names):
+        out = {}
+        for n in names:
+            v = kinds[n]
+            a = result.arrays[n]
+            if v.dtype is STR:
+                a = a.astype(STR)
+            out[n] = (dims + (("eta_M",) if v.per_eta else ()), a)
+        return xr.Dataset(out)
+
+    def write(ds):
+        used = {d for n in ds.data_vars for d in ds[n].dims}
+        ds.to_zarr(store, region={d: s for d, s in region.items() if d in used}, consolidated=False,
+                   zarr_format=ZARR_FORMAT)
+
+    write(dataset([n for n in kinds if n != "status"]))
+    write(dataset(["status"]))
+
+
+def update_attrs(store, changes: dict) -> None:
+    """Set attributes of the store's root group and re-consolidate its metadata."""
+    import zarr
+
+    g = zarr.open_group(store, mode="r+", zarr_format=ZARR_FORMAT, use_consolidated=False)
+    g.attrs.update(changes)
+    zarr.consolidate_metadata(store, zarr_format=ZARR_FORMAT)
+
+
+def open_atlas(store):
+    """Open an atlas store as an :class:`xarray.Dataset` (values read on access, no dask).
+
+    The same as ``xarray.open_zarr(store, chunks=None)``; ``xarray.open_zarr(store)`` works too
+    (dask-backed arrays).
+    """
+    import xarray as xr
+
+    return xr.open_zarr(store, chunks=None)
