@@ -20,6 +20,7 @@ SUBCOMMAND_MODULES = [
     "instability",
     "critical",
     "reproduce",
+    "atlas",
 ]
 
 

@@ -19,4 +19,6 @@ __all__ += ["plot_instability_lines", "plot_qm"]
 from trackstab_exact.plotting.steady import (plot_finite_beam_growth, plot_finite_beam_response,  # noqa: E402,I001
                                              plot_parametric, plot_parametric_family)
 __all__ += ["plot_parametric", "plot_parametric_family", "plot_finite_beam_response", "plot_finite_beam_growth"]
+from trackstab_exact.plotting.atlas import plot_atlas  # noqa: E402,I001
+__all__ += ["plot_atlas"]
 # --- end re-exports ---

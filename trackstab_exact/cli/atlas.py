@@ -1,0 +1,185 @@
+"""``trackstab atlas``: the critical-velocity atlas over a grid of track parameters.
+
+``atlas run`` computes it on dask.distributed (a LocalCluster of --workers processes, or an
+existing cluster at --scheduler) into a Zarr store, chunk by chunk: rerun the same command to
+resume.  ``atlas plot`` draws a heat map over two axes (force-CV contours, the paper's cases
+marked) or lines over one axis.
+"""
+
+from __future__ import annotations
+
+import argparse
+import shlex
+import sys
+import time
+from collections import Counter
+
+import trackstab_exact as ts
+from trackstab_exact.atlas import AXIS_NAMES, STATUS_NAMES, linear_axis, log_axis, table2_axis
+from trackstab_exact.cli.common import _DIMLESS, _PHYS, add_params_options, params_from_args
+
+HELP = "critical-velocity atlas over a parameter grid (dask.distributed → Zarr): run | plot"
+
+_AXIS_HELP = ("NAME SPACING ...: 'NAME log LO HI N', 'NAME lin LO HI N', 'NAME values V1,V2,...' or "
+              "'NAME table2 N' (Table 2's range); NAME in " + ", ".join(AXIS_NAMES))
+
+
+def register(subparsers) -> None:
+    ap = subparsers.add_parser("atlas", help=HELP, description=__doc__,
+                               formatter_class=argparse.RawDescriptionHelpFormatter)
+    sub = ap.add_subparsers(dest="atlas_command", metavar="ACTION")
+    r = sub.add_parser(
+        "run", help="compute (or resume) an atlas into a Zarr store", description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        epilog="Examples:\n  trackstab atlas run --preset case3 --axis kappa_p log 100 10000 24 "
+               "--axis kappa_b log 1 100 24 --damping 1e-4 --eta-M 60 --store atlas.zarr\n"
+               "  trackstab atlas run --preset case4 --axis kappa_b table2 40 --quantities force_cv "
+               "--store fcv.zarr --scheduler tcp://head:8786\n")
+    add_params_options(r)
+    r.add_argument("--axis", nargs="+", action="append", required=True, metavar="ARG", help=_AXIS_HELP)
+    r.add_argument("--eta-M", dest="eta_M_values", nargs="+", default=[], metavar="ETA_M",
+                   help="mass ratios ηM for the mass CV / interval count")
+    r.add_argument("--quantities", default=None,
+                   help="comma list of force_cv, mass_cv, intervals (default: force_cv,mass_cv with "
+                        "--eta-M, force_cv without)")
+    r.add_argument("--store", required=True, help="Zarr store (a directory path or URL)")
+    r.add_argument("--digits", type=int, default=12, help="correct digits of every CV (default 12)")
+    r.add_argument("--alpha", nargs=2, metavar=("LO", "HI"), default=["0.05", "5"],
+                   help="α-range of the mass-CV search and interval count (default 0.05 5)")
+    r.add_argument("--chunks", default=None,
+                   help="points per task: N (every axis) or NAME=N,NAME=N (default: automatic)")
+    r.add_argument("--scheduler", default=None, metavar="ADDR",
+                   help="an existing dask scheduler, e.g. tcp://host:8786 (default: a LocalCluster)")
+    r.add_argument("--workers", type=int, default=None, help="LocalCluster size (default: the cores)")
+    r.add_argument("--quiet", action="store_true", help="no progress bar")
+    r.set_defaults(func=run)
+
+    p = sub.add_parser("plot", help="heat map / line plot of an atlas store",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       epilog="Examples:\n  trackstab atlas plot atlas.zarr --x kappa_p --y kappa_b --var mass_cv\n"
+                              "  trackstab atlas plot atlas.zarr --x kappa_p --var force_cv --sel kappa_b=3\n")
+    p.add_argument("store", help="the atlas' Zarr store")
+    p.add_argument("--x", required=True, help="axis along x")
+    p.add_argument("--y", default=None, help="axis along y (heat map); without it: lines over x")
+    p.add_argument("--var", default="mass_cv", help="data variable (default mass_cv)")
+    p.add_argument("--sel", nargs="+", default=[], metavar="NAME=VALUE",
+                   help="values (nearest) of the other dimensions, e.g. eta_M=60")
+    p.add_argument("--out", default=None, help="image file (default: STORE_VAR.png beside the store)")
+    p.add_argument("--no-contours", action="store_true", help="no force-CV contours")
+    p.set_defaults(func=plot)
+    ap.set_defaults(func=lambda args: (ap.print_help(), 2)[1])
+
+
+def parse_axis(tokens: list) -> tuple:
+    """(name, values) from one --axis occurrence."""
+    if len(tokens) < 2:
+        raise ValueError(f"--axis {' '.join(tokens)}: give NAME and a spacing ({_AXIS_HELP})")
+    name, kind, rest = tokens[0], tokens[1].lower(), tokens[2:]
+    if kind in ("log", "lin", "linear"):
+        if len(rest) != 3:
+            raise ValueError(f"--axis {' '.join(tokens)}: '{kind}' needs LO HI N")
+        try:
+            n = int(rest[2])
+        except ValueError:
+            raise ValueError(f"--axis {' '.join(tokens)}: N must be an integer, got {rest[2]!r}") from None
+        f = log_axis if kind == "log" else linear_axis
+        return name, f(rest[0], rest[1], n)
+    if kind == "values":
+        vals = [v for t in rest for v in t.split(",") if v]
+        return name, vals
+    if kind == "table2":
+        if len(rest) != 1:
+            raise ValueError(f"--axis {' '.join(tokens)}: 'table2' needs N")
+        return name, table2_axis(name, int(rest[0]))
+    raise ValueError(f"--axis {' '.join(tokens)}: unknown spacing {tokens[1]!r} ({_AXIS_HELP})")
+
+
+def _chunks(text):
+    if text is None:
+        return None
+    if "=" not in text:
+        return int(text)
+    out = {}
+    for part in text.split(","):
+        k, _, v = part.partition("=")
+        out[k.strip()] = int(v)
+    return out
+
+
+def _command(args) -> str:
+    """The command line that reproduces this run (recorded in the store's attributes)."""
+    words = ["trackstab", "atlas", "run"]
+    if args.preset:
+        words += ["--preset", args.preset]
+    for opt, dest, _ in _DIMLESS:
+        if getattr(args, dest, None) is not None:
+            words += [f"--{opt}", getattr(args, dest)]
+    if args.damping is not None:
+        words += ["--damping", args.damping]
+    for n in _PHYS:
+        if getattr(args, f"phys_{n}", None) is not None:
+            words += [f"--{n}", getattr(args, f"phys_{n}")]
+    for a in args.axis:
+        words += ["--axis", *a]
+    if args.eta_M_values:
+        words += ["--eta-M", *args.eta_M_values]
+    for opt, val in (("--quantities", args.quantities), ("--chunks", args.chunks), ("--scheduler", args.scheduler)):
+        if val is not None:
+            words += [opt, val]
+    words += ["--digits", str(args.digits), "--alpha", *args.alpha, "--store", args.store]
+    if args.workers is not None:
+        words += ["--workers", str(args.workers)]
+    return " ".join(shlex.quote(str(w)) for w in words)
+
+
+def run(args) -> int:
+    params, scaling = params_from_args(args)
+    axes = {}
+    for tokens in args.axis:
+        name, vals = parse_axis(tokens)
+        if name in axes:
+            raise ValueError(f"--axis {name} given twice")
+        axes[name] = vals
+    if args.quantities is None:
+        quantities = ("force_cv", "mass_cv") if args.eta_M_values else ("force_cv",)
+    else:
+        quantities = tuple(q.strip() for q in args.quantities.split(",") if q.strip())
+    base = scaling if scaling is not None else params
+    t0 = time.perf_counter()
+    ds = ts.atlas(base, axes, damping=args.damping, eta_M=tuple(args.eta_M_values), quantities=quantities,
+                  store=args.store, client=args.scheduler, digits=args.digits, chunks=_chunks(args.chunks),
+                  progress=not args.quiet, alpha_range=tuple(args.alpha), workers=args.workers,
+                  _command=_command(args))
+    wall = time.perf_counter() - t0
+    counts = Counter(int(s) for s in ds["status"].values.ravel())
+    print(f"atlas: {int(ds['status'].size)} points ({' × '.join(f'{d} {n}' for d, n in ds['status'].sizes.items())}), "
+          f"{ds.attrs['last_run_chunks_computed']} chunks computed, {ds.attrs['last_run_chunks_skipped']} skipped, "
+          f"{wall:.1f} s")
+    print("status: " + ", ".join(f"{STATUS_NAMES[c]} {n}" for c, n in sorted(counts.items())))
+    failed = [e for e in ds["error"].values.ravel() if e]
+    if failed:
+        print(f"first error: {failed[0]}", file=sys.stderr)
+    print(f"wrote {args.store}  (open with xarray.open_zarr)")
+    return 0
+
+
+def plot(args) -> int:
+    import xarray as xr
+
+    from trackstab_exact import plotting
+
+    sel = {}
+    for s in args.sel:
+        k, eq, v = s.partition("=")
+        if not eq:
+            raise ValueError(f"--sel {s}: expected NAME=VALUE")
+        sel[k.strip()] = float(v)
+    try:
+        ds = xr.open_zarr(args.store, chunks=None)
+    except (FileNotFoundError, KeyError, ValueError) as e:
+        raise ValueError(f"cannot open the atlas store {args.store}: {e}") from None
+    fig = plotting.plot_atlas(ds, args.x, args.y, args.var, sel=sel, contours=not args.no_contours)
+    out = args.out or f"{str(args.store).rstrip('/').removesuffix('.zarr')}_{args.var}.png"
+    fig.savefig(out, dpi=150)
+    print(f"wrote {out}")
+    return 0
