@@ -149,7 +149,7 @@ def _connect(client, workers):
 
     if client is None:
         n = workers if workers is not None else _cpu_count()
-        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+        cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                silence_logs=40)
         return Client(cluster), cluster, True
     if workers is not None:

@@ -1,0 +1,353 @@
+"""The critical-velocity atlas (issue 13): dask.distributed, Zarr region writes, resumption,
+fault tolerance, refusals, the stored layout, the CLI.
+
+Clusters here have at most 2 worker processes and are always closed by the test that made
+them.  Mass-CV tests use damping 0.1 and a narrow α-range (cheap points).
+"""
+
+import doctest
+import json
+import math
+import os
+import signal
+from fractions import Fraction as F
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+pytest.importorskip("distributed")
+xr = pytest.importorskip("xarray")
+zarr = pytest.importorskip("zarr")
+
+from distributed import Client, LocalCluster  # noqa: E402
+
+import trackstab_exact as ts  # noqa: E402
+from trackstab_exact.atlas import (STATUS_NAMES, AtlasStoreError, linear_axis, log_axis,  # noqa: E402
+                                   table2_axis)
+from trackstab_exact.atlas import axes as axes_mod  # noqa: E402
+from trackstab_exact.atlas import plan as plan_mod  # noqa: E402
+from trackstab_exact.atlas import point as point_mod  # noqa: E402
+from trackstab_exact.atlas.layout import variables_for  # noqa: E402
+from trackstab_exact.atlas.plan import AtlasPlan, auto_chunks, snake  # noqa: E402
+from trackstab_exact.atlas.point import (FAILED, NO_INSTABILITY, OK, PAST_BUCKLING,  # noqa: E402
+                                         UNSTABLE_AT_START, compute_point)
+from trackstab_exact.cli import main  # noqa: E402
+
+CASE4 = ts.TrackParams.preset("case4")
+MASS_AXES = {"kappa_b": ["0.1", "0.12", "0.15"], "mu_s": [F(5, 2), 3, F(7, 2)]}
+MASS_RANGE = (F(3, 5), F(4, 5))  # every mass CV of MASS_AXES at ηM = 10, damping 0.1 lies in it
+
+
+def _cluster(n=2, processes=True):
+    return LocalCluster(n_workers=n, threads_per_worker=1, processes=processes, dashboard_address=":0",
+                        silence_logs=40)
+
+
+@pytest.fixture(scope="module")
+def client():
+    cluster = _cluster()
+    c = Client(cluster)
+    try:
+        yield c
+    finally:
+        c.close()
+        cluster.close()
+
+
+def _force_only(store, client, **kw):
+    axes = kw.pop("axes", {"kappa_p": log_axis("0.03", 30, 6), "kappa_b": linear_axis(1, 5, 5)})
+    return ts.atlas(ts.TrackParams.preset("case3"), axes, damping=0, quantities=("force_cv",), store=store,
+                    client=client, progress=False, **kw)
+
+
+def _same(a, b, names):
+    for n in names:
+        x, y = a[n].values, b[n].values
+        if x.dtype.kind == "f":
+            np.testing.assert_array_equal(x, y, err_msg=n)
+        else:
+            assert x.tolist() == y.tolist(), n
+
+
+# --------------------------------------------------------------------------- helpers, plan
+def test_module_doctests():
+    for mod in (axes_mod, plan_mod):
+        r = doctest.testmod(mod)
+        assert r.attempted > 0 and r.failed == 0, mod.__name__
+
+
+def test_axis_helpers():
+    assert linear_axis(0, 70, 3) == (0, 35, 70)
+    v = log_axis("0.03", 42000, 7)
+    assert v[0] == F(3, 100) and v[-1] == 42000 and all(isinstance(x, F) for x in v)
+    r = [math.log(float(b) / float(a)) for a, b in zip(v, v[1:])]
+    assert max(r) - min(r) < 1e-10
+    assert table2_axis("kappa_p", 5)[0] == ts.TABLE2_RANGES["kappa_p"][0]
+    assert table2_axis("eta_s", 3) == (0, 35, 70)  # starts at 0: linear
+    with pytest.raises(ValueError, match="lo, hi > 0"):
+        log_axis(0, 1, 3)
+    with pytest.raises(ValueError, match="no Table 2 range"):
+        table2_axis("damping", 3)
+
+
+@given(st.lists(st.integers(1, 5), min_size=1, max_size=4))
+def test_snake_visits_every_index_once_by_neighbour_steps(shape):
+    path = snake(tuple(shape))
+    assert len(path) == math.prod(shape) == len(set(path))
+    for a, b in zip(path, path[1:]):
+        assert sum(abs(i - j) for i, j in zip(a, b)) == 1
+
+
+@settings(max_examples=30)
+@given(st.lists(st.tuples(st.integers(1, 9), st.integers(1, 9)), min_size=1, max_size=3))
+def test_chunks_partition_the_grid(dims):
+    shape = tuple(n for n, _ in dims)
+    chunks = tuple(min(c, n) for n, c in dims)
+    names = ("mu_s", "mu_b", "kappa_p")[:len(shape)]
+    axes = tuple(axes_mod.Axis(nm, tuple(F(k + 1) for k in range(n))) for nm, n in zip(names, shape))
+    plan = AtlasPlan(CASE4, axes, (), ("force_cv",), 12, (F(1, 20), F(5)), chunks)
+    seen = np.zeros(shape, int)
+    for cid in plan.chunk_ids():
+        seen[plan.region(cid)] += 1
+    assert (seen == 1).all() and len(plan.chunk_ids()) == plan.n_chunks
+
+
+def test_auto_chunks_depend_only_on_the_grid():
+    c = auto_chunks((24, 24), ("force_cv",), 0)
+    assert math.prod(c) <= 576 / 16 and all(1 <= x <= 24 for x in c)
+    c = auto_chunks((24, 24), ("force_cv", "mass_cv"), 2)  # ~6 s a point: a few points per task
+    assert 1 <= math.prod(c) <= 4
+    assert auto_chunks((3,), ("force_cv",), 0) == (1,)
+
+
+# --------------------------------------------------------------------------- one point
+def test_point_statuses():
+    P = CASE4.with_damping("0.1")
+    r = compute_point(P.with_(eta_N=3), ("force_cv", "mass_cv"), (F(10),), MASS_RANGE, 12)
+    assert r.status == PAST_BUCKLING and r.force.status == PAST_BUCKLING and r.mass[0].status == PAST_BUCKLING
+    r = compute_point(P, ("mass_cv",), (F(10),), (F(1, 2), F(3, 5)), 12)  # the CV 0.6729 lies above
+    assert r.mass[0].status == NO_INSTABILITY and math.isnan(r.mass[0].alpha)
+    r = compute_point(P, ("mass_cv",), (F(10),), (F(7, 10), F(4, 5)), 12)  # unstable from 0.7 on
+    assert r.mass[0].status == UNSTABLE_AT_START
+    r = compute_point(P, ("force_cv",), (), MASS_RANGE, 12)
+    assert r.status == OK and r.force.label == "CV2" and r.error == ""
+
+
+def test_failure_is_recorded_not_raised(monkeypatch):
+    def boom(params, digits):
+        raise ArithmeticError("enclosure too wide (test)")
+    monkeypatch.setattr(point_mod, "critical_velocities", boom)
+    r = compute_point(CASE4, ("force_cv",), (), MASS_RANGE, 12)
+    assert r.status == FAILED and r.error == "force_cv: ArithmeticError: enclosure too wide (test)"
+
+
+def test_failed_point_does_not_stop_the_atlas(monkeypatch):
+    real = point_mod.critical_velocities
+
+    def flaky(params, digits):
+        if params.kappa_b == 2:
+            raise ArithmeticError("enclosure too wide (test)")
+        return real(params, digits=digits)
+    monkeypatch.setattr(point_mod, "critical_velocities", flaky)
+    cluster = _cluster(1, processes=False)  # in this process, so the patch reaches the worker
+    try:
+        with Client(cluster) as c:
+            ds = ts.atlas(CASE4, {"kappa_b": [1, 2, 3]}, damping=None, quantities=("force_cv",), client=c,
+                          chunks=1, progress=False)
+    finally:
+        cluster.close()
+    assert ds.status.values.tolist() == [OK, FAILED, OK]
+    assert ds.error.values[1] == "force_cv: ArithmeticError: enclosure too wide (test)"
+    assert math.isnan(ds.force_cv.values[1]) and ds.force_cv.values[2] > 0
+    assert ds.attrs["complete"]
+
+
+# --------------------------------------------------------------------------- the cluster
+def test_3x3_atlas_on_2_workers_equals_serial(client, tmp_path):
+    P = CASE4.with_damping("0.1")
+    ds = ts.atlas(CASE4, MASS_AXES, damping="0.1", eta_M=(10,), store=tmp_path / "a.zarr", client=client,
+                  chunks=(2, 2), alpha_range=MASS_RANGE, progress=False)
+    assert ds.status.shape == (3, 3) and (ds.status.values == OK).all()
+    for i, kb in enumerate(MASS_AXES["kappa_b"]):
+        for j, ms in enumerate(MASS_AXES["mu_s"]):
+            p = P.with_(kappa_b=kb, mu_s=ms)
+            r = ts.critical_velocities(p, digits=12)[0]
+            m = ts.mass_critical_velocity(p, 10, MASS_RANGE, digits=12)
+            pt = ds.isel(kappa_b=i, mu_s=j, eta_M=0)
+            assert float(pt.force_cv) == pytest.approx(float(r.alpha), rel=1e-12, abs=0)
+            assert (int(pt.force_cv_branch), str(pt.force_cv_label.values)) == (r.branch, r.label)
+            assert float(pt.mass_cv) == pytest.approx(float(m.alpha), rel=1e-12, abs=0)
+            assert float(pt.mass_cv_q) == pytest.approx(float(m.q), rel=1e-12, abs=0)
+            assert int(pt.mass_cv_N) == m.unstable_components
+
+
+class _Stop(Exception):
+    pass
+
+
+def test_resume_computes_only_the_missing_chunks(client, tmp_path):
+    full = _force_only(tmp_path / "full.zarr", client, chunks=(2, 2))
+    first = []
+
+    def stop_after_3(cid, _client):
+        first.append(cid)
+        if len(first) == 3:
+            raise _Stop
+    with pytest.raises(_Stop):
+        _force_only(tmp_path / "r.zarr", client, chunks=(2, 2), _on_chunk=stop_after_3)
+    part = xr.open_zarr(tmp_path / "r.zarr")
+    assert not part.attrs["complete"]
+    assert int((part.status.values != 0).sum()) == sum(np.prod([s.stop - s.start for s in _region(c)]) for c in first)
+    secs = part.compute_seconds.values.copy()
+    second = []
+    ds = _force_only(tmp_path / "r.zarr", client, chunks=(2, 2), _on_chunk=lambda cid, _c: second.append(cid))
+    n_chunks = 3 * 3
+    assert sorted(second) == sorted(set(snake((3, 3))) - set(first)) and len(second) == n_chunks - 3
+    assert ds.attrs["last_run_chunks_skipped"] == 3 and ds.attrs["last_run_chunks_computed"] == n_chunks - 3
+    assert ds.attrs["complete"]
+    done = ~np.isnan(secs)  # the first run's points keep their stored timings: not recomputed
+    np.testing.assert_array_equal(ds.compute_seconds.values[done], secs[done])
+    _same(ds, full, ["force_cv", "force_cv_err", "force_cv_p", "force_cv_branch", "force_cv_label", "status"])
+    assert len(json.loads(ds.attrs["runs"])) == 2
+
+
+def _region(cid, chunks=(2, 2), shape=(6, 5)):
+    return tuple(slice(i * c, min((i + 1) * c, n)) for i, c, n in zip(cid, chunks, shape))
+
+
+def test_chunk_without_status_is_recomputed(client, tmp_path):
+    """A writer killed between a chunk's data and its status leaves the chunk to be redone."""
+    store = tmp_path / "w.zarr"
+    full = _force_only(store, client, chunks=(2, 2))
+    status = zarr.open_group(store, mode="r+")["status"]
+    status[2:4, 2:4] = 0  # chunk (1, 1): data written, commit mark not
+    seen = []
+    ds = _force_only(store, client, chunks=(2, 2), _on_chunk=lambda cid, _c: seen.append(cid))
+    assert seen == [(1, 1)]
+    _same(ds, full, ["force_cv", "status"])
+
+
+def test_killed_worker_loses_nothing(tmp_path):
+    axes = {"kappa_p": log_axis("0.03", 30, 20), "kappa_b": linear_axis(1, 5, 30)}
+    killed = []
+
+    def kill_one(cid, client):
+        if killed:
+            return
+        busy = [w for w, keys in client.processing().items() if keys]
+        victim = busy[0]
+        pid = client.run(os.getpid, workers=[victim])[victim]
+        os.kill(pid, signal.SIGKILL)
+        killed.append(victim)
+    cluster = _cluster()
+    try:
+        with Client(cluster) as c:
+            ds = _force_only(tmp_path / "k.zarr", c, axes=axes, chunks=(10, 10), _on_chunk=kill_one)
+            assert killed and killed[0] not in c.nthreads()  # the victim really died
+    finally:
+        cluster.close()
+    assert ds.attrs["complete"] and (ds.status.values == OK).all()
+    base = ts.TrackParams.preset("case3")
+    for i, kp in enumerate(axes["kappa_p"]):
+        for j, kb in enumerate(axes["kappa_b"]):
+            a = ts.critical_velocities(base.with_(kappa_p=kp, kappa_b=kb), digits=12)[0].alpha
+            assert float(ds.force_cv.values[i, j]) == pytest.approx(float(a), rel=1e-12, abs=0)
+
+
+# --------------------------------------------------------------------------- refusals
+@pytest.mark.parametrize("axes, kw, message", [
+    ({"kappa_q": [1, 2]}, {}, "unknown axis name 'kappa_q'"),
+    ({"kappa_p": []}, {}, "axis kappa_p is empty"),
+    ({"kappa_p": [-1, 2]}, {}, "axis kappa_p: value -1 is outside the physical domain"),
+    ({"kappa_b": [3, 2]}, {}, "strictly increasing"),
+    ({"kappa_b": [2, 3]}, {"quantities": ("force_cv", "mass_cv")}, "need the mass ratio"),
+    ({"kappa_b": [2, 3]}, {"quantities": ("mass_cv",), "eta_M": 60, "damping": 0}, "need damping > 0"),
+    ({"kappa_b": [2, 3]}, {"quantities": ("speed",)}, "unknown quantity 'speed'"),
+    ({}, {}, "axes is empty"),
+])
+def test_bad_input_is_refused_in_one_line_and_nothing_written(tmp_path, axes, kw, message):
+    store = tmp_path / "bad.zarr"
+    kw = {"damping": "0.1", "quantities": ("force_cv",), **kw}
+    with pytest.raises(ValueError, match=message) as e:
+        ts.atlas(CASE4, axes, store=store, progress=False, workers=1, **kw)
+    assert "\n" not in str(e.value)
+    assert not store.exists()
+
+
+def test_store_made_with_other_settings_is_refused(client, tmp_path):
+    store = tmp_path / "s.zarr"
+    _force_only(store, client, chunks=(2, 2))
+    before = {p: p.stat().st_mtime_ns for p in store.rglob("*")}
+    for kw in ({"digits": 15}, {"axes": {"kappa_p": log_axis("0.03", 30, 7), "kappa_b": linear_axis(1, 5, 5)}},
+               {"chunks": (3, 3)}):
+        with pytest.raises(AtlasStoreError, match="was made with other settings") as e:
+            _force_only(store, client, **kw)
+        assert "\n" not in str(e.value)
+    assert {p: p.stat().st_mtime_ns for p in store.rglob("*")} == before  # nothing written
+    (tmp_path / "other").mkdir()
+    (tmp_path / "other" / "notes.txt").write_text("not a store")
+    with pytest.raises(AtlasStoreError, match="not a Zarr group"):
+        _force_only(tmp_path / "other", client)
+    ds = _force_only(store, client)  # no chunks given: the store's are used, nothing recomputed
+    assert ds.attrs["last_run_chunks_computed"] == 0
+
+
+def test_store_reopens_with_plain_open_zarr(client, tmp_path):
+    store = tmp_path / "o.zarr"
+    phys = ts.TrackParams.from_physical(EI="6.4e6", m=60, m_s=228, m_b=960, k_p="4.8e7", k_b="1.08e8",
+                                        k_f="6e7", c_p=0)
+    ts.atlas(phys, {"kappa_b": [1, 2, 3]}, damping=None, quantities=("force_cv",), store=store,
+             client=client, progress=False)
+    ds = xr.open_zarr(store)
+    expected = {v.name for v in variables_for(("force_cv",), physical=True)}
+    assert set(ds.data_vars) == expected
+    assert ds.kappa_b.attrs["exact_values"] == ["1", "2", "3"]
+    assert ds.status.attrs["flag_meanings"].split() == list(STATUS_NAMES)
+    for key in ("trackstab_exact_version", "digits", "damping", "method", "start_time", "end_time", "command"):
+        assert ds.attrs[key] != "", key
+    v_ref = float(phys.v_ref)
+    np.testing.assert_allclose(ds.force_cv_kmh.values, ds.force_cv.values * v_ref * 3.6, rtol=1e-15)
+    assert ds.attrs["v_ref_mps"] == pytest.approx(v_ref)
+
+
+def test_multi_threaded_workers_are_refused():
+    cluster = LocalCluster(n_workers=1, threads_per_worker=2, processes=False, dashboard_address=":0",
+                           silence_logs=40)
+    try:
+        with Client(cluster) as c:
+            with pytest.raises(ValueError, match="one thread per worker process"):
+                ts.atlas(CASE4, {"kappa_b": [1, 2]}, damping=0, quantities=("force_cv",), client=c,
+                         progress=False)
+    finally:
+        cluster.close()
+
+
+# --------------------------------------------------------------------------- CLI and plots
+def test_cli_run_resume_and_plot(tmp_path, capsys):
+    store = str(tmp_path / "cli.zarr")
+    argv = ["atlas", "run", "--preset", "case3", "--axis", "kappa_p", "log", "0.03", "3", "4",
+            "--axis", "kappa_b", "values", "1,3", "--store", store, "--workers", "1", "--quiet"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "8 points" in out and "ok 8" in out
+    assert main(argv) == 0
+    assert "0 chunks computed" in capsys.readouterr().out
+    ds = xr.open_zarr(store)
+    assert ds.attrs["command"].startswith("trackstab atlas run --preset case3 --axis kappa_p log 0.03 3 4")
+    assert main(["atlas", "plot", store, "--x", "kappa_p", "--y", "kappa_b", "--var", "force_cv",
+                 "--out", str(tmp_path / "h.png")]) == 0
+    assert main(["atlas", "plot", store, "--x", "kappa_p", "--var", "force_cv", "--sel", "kappa_b=3",
+                 "--out", str(tmp_path / "l.png")]) == 0
+    assert (tmp_path / "h.png").stat().st_size > 10_000 and (tmp_path / "l.png").stat().st_size > 10_000
+    assert main(["atlas", "plot", store, "--x", "kappa_p", "--var", "force_cv"]) == 2
+    assert "choose one with" in capsys.readouterr().err
+
+
+def test_cli_bad_axis_is_one_line(tmp_path, capsys):
+    store = tmp_path / "x.zarr"
+    assert main(["atlas", "run", "--preset", "case3", "--axis", "kappa_p", "cubic", "1", "2", "3",
+                 "--store", str(store)]) == 2
+    err = capsys.readouterr().err
+    assert "unknown spacing 'cubic'" in err and err.count("\n") == 1 and not store.exists()
