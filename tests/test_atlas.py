@@ -127,6 +127,7 @@ def test_point_statuses():
     P = CASE4.with_damping("0.1")
     r = compute_point(P.with_(eta_N=3), ("force_cv", "mass_cv"), (F(10),), MASS_RANGE, 12)
     assert r.status == PAST_BUCKLING and r.force.status == PAST_BUCKLING and r.mass[0].status == PAST_BUCKLING
+    assert compute_point(P.with_(eta_N=3), ("mass_cv",), (F(10),), MASS_RANGE, 12).status == PAST_BUCKLING
     r = compute_point(P, ("mass_cv",), (F(10),), (F(1, 2), F(3, 5)), 12)  # the CV 0.6729 lies above
     assert r.mass[0].status == NO_INSTABILITY and math.isnan(r.mass[0].alpha)
     r = compute_point(P, ("mass_cv",), (F(10),), (F(7, 10), F(4, 5)), 12)  # unstable from 0.7 on

@@ -169,22 +169,23 @@ def compute_point(params: TrackParams, quantities: tuple, eta_M: tuple, alpha_ra
 
     Past the static buckling limit (ηN too large: :func:`static_stability_limit_ok` is False)
     neither a moving force nor a moving mass has a steady state to lose stability from, and
-    every answer gets the status ``past_static_buckling`` without further work.
+    every answer gets the status ``past_static_buckling`` without further work.  (The exact
+    test is made first, or — when the force CV is asked for, which makes it itself — only when
+    the force CV failed, to tell buckling from a failure.)
     """
     t0 = time.perf_counter()
-    try:
-        stable = static_stability_limit_ok(params)
-    except Exception as e:
-        stable, why = None, _error_text(e)
-    if stable is not True:
-        status = PAST_BUCKLING if stable is False else FAILED
-        err = "" if stable is False else why
-        force = ForceCV(status, error=err) if "force_cv" in quantities else None
-        mass = tuple(MassCV(status, error=err) for _ in eta_M) if "mass_cv" in quantities else ()
-        ivs = tuple(IntervalCount(status, error=err) for _ in eta_M) if "intervals" in quantities else ()
-        return PointResult(force, mass, ivs, time.perf_counter() - t0)
     force = force_cv_at(params, digits) if "force_cv" in quantities else None
+    if force is None or force.status == FAILED:
+        try:
+            stable, why = static_stability_limit_ok(params), ""
+        except Exception as e:
+            stable, why = None, _error_text(e)
+        if stable is not True:
+            status = PAST_BUCKLING if stable is False else FAILED
+            force = ForceCV(status, error=why) if "force_cv" in quantities else None
+            mass = tuple(MassCV(status, error=why) for _ in eta_M) if "mass_cv" in quantities else ()
+            ivs = tuple(IntervalCount(status, error=why) for _ in eta_M) if "intervals" in quantities else ()
+            return PointResult(force, mass, ivs, time.perf_counter() - t0)
     mass = tuple(mass_cv_at(params, e, alpha_range, digits) for e in eta_M) if "mass_cv" in quantities else ()
     ivs = tuple(intervals_at(params, e, alpha_range, digits) for e in eta_M) if "intervals" in quantities else ()
     return PointResult(force, mass, ivs, time.perf_counter() - t0)
-
