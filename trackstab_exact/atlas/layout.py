@@ -50,6 +50,8 @@ VARIABLES = (
     Var("status", "always", False, np.int8, 0, "overall status of the point (largest code of its answers)"),
     Var("error", "always", False, STR, "", "error text of every failed answer at the point (empty if none)"),
     Var("compute_seconds", "always", False, np.float64, _NAN, "wall time spent on the point by its worker", "s"),
+    Var("cpu_seconds", "always", False, np.float64, _NAN,
+        "CPU time of the worker process on the point (below compute_seconds: the core was shared)", "s"),
     Var("force_cv", "force_cv", False, np.float64, _NAN,
         "lowest critical velocity ratio α = v/v_ref of a moving force (exact route, Sec. 3.3)", "1"),
     Var("force_cv_err", "force_cv", False, np.float64, _NAN, "certified bound on |true − force_cv|", "1"),

@@ -166,6 +166,7 @@ def _store_point(arr: dict, j: tuple, r, v_ref) -> None:
     arr["status"][j] = r.status
     arr["error"][j] = r.error
     arr["compute_seconds"][j] = r.seconds
+    arr["cpu_seconds"][j] = r.cpu_seconds
     f = r.force
     if f is not None:
         arr["force_cv"][j], arr["force_cv_err"][j], arr["force_cv_p"][j] = f.alpha, f.alpha_err, f.p

@@ -95,6 +95,7 @@ class PointResult:
     mass: tuple
     intervals: tuple
     seconds: float
+    cpu_seconds: float = math.nan
 
     @property
     def status(self) -> int:
@@ -173,7 +174,7 @@ def compute_point(params: TrackParams, quantities: tuple, eta_M: tuple, alpha_ra
     test is made first, or — when the force CV is asked for, which makes it itself — only when
     the force CV failed, to tell buckling from a failure.)
     """
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     force = force_cv_at(params, digits) if "force_cv" in quantities else None
     if force is None or force.status == FAILED:
         try:
@@ -185,7 +186,7 @@ def compute_point(params: TrackParams, quantities: tuple, eta_M: tuple, alpha_ra
             force = ForceCV(status, error=why) if "force_cv" in quantities else None
             mass = tuple(MassCV(status, error=why) for _ in eta_M) if "mass_cv" in quantities else ()
             ivs = tuple(IntervalCount(status, error=why) for _ in eta_M) if "intervals" in quantities else ()
-            return PointResult(force, mass, ivs, time.perf_counter() - t0)
+            return PointResult(force, mass, ivs, time.perf_counter() - t0, time.process_time() - c0)
     mass = tuple(mass_cv_at(params, e, alpha_range, digits) for e in eta_M) if "mass_cv" in quantities else ()
     ivs = tuple(intervals_at(params, e, alpha_range, digits) for e in eta_M) if "intervals" in quantities else ()
-    return PointResult(force, mass, ivs, time.perf_counter() - t0)
+    return PointResult(force, mass, ivs, time.perf_counter() - t0, time.process_time() - c0)

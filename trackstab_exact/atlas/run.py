@@ -14,8 +14,8 @@ from trackstab_exact._numbers import real_arg, real_range, to_fraction
 from trackstab_exact.atlas.axes import check_axes
 from trackstab_exact.atlas.plan import AtlasPlan, auto_chunks, compute_chunk
 from trackstab_exact.atlas.point import QUANTITIES, STATUS_NAMES
-from trackstab_exact.atlas.store import (SETTINGS_ATTR, check_settings, create_store, done_chunks,
-                                         open_atlas, read_settings, store_label, update_attrs, write_chunk)
+from trackstab_exact.atlas.store import (SETTINGS_ATTR, ChunkWriter, check_settings, create_store, done_chunks,
+                                         open_atlas, read_settings, store_label, update_attrs)
 from trackstab_exact.params import PhysicalScaling, TrackParams, _fmt
 
 __all__ = ["atlas", "AtlasIncompleteError"]
@@ -369,6 +369,7 @@ def _run_chunks(plan, store, todo, done, client, workers, progress, run, lost, o
         bar = tqdm(total=plan.n_points, initial=done_pts, unit="pt", desc="atlas", disable=not progress,
                    dynamic_ncols=True)
         cid_of = {f.key: cid for f, cid in zip(futures, todo)}
+        writer = ChunkWriter(store, plan)
         for fut in as_completed(futures):
             cid = cid_of[fut.key]
             try:
@@ -379,7 +380,7 @@ def _run_chunks(plan, store, todo, done, client, workers, progress, run, lost, o
                 continue
             finally:
                 fut.release()
-            write_chunk(store, plan, res)
+            writer.write(res)
             run["chunks_computed"] += 1
             bar.update(math.prod(plan.region_shape(cid)))
             if on_chunk is not None:

@@ -21,12 +21,11 @@ from pathlib import Path
 import numpy as np
 
 from trackstab_exact.atlas.axes import SYMBOLS
-from trackstab_exact.atlas.layout import STR
 from trackstab_exact.atlas.plan import AtlasPlan, ChunkResult
 from trackstab_exact.atlas.point import NOT_COMPUTED
 
 __all__ = ["AtlasStoreError", "SETTINGS_ATTR", "read_settings", "check_settings", "create_store",
-           "done_chunks", "write_chunk", "update_attrs", "open_atlas", "store_label"]
+           "done_chunks", "ChunkWriter", "write_chunk", "update_attrs", "open_atlas", "store_label"]
 
 SETTINGS_ATTR = "trackstab_atlas_settings"
 ZARR_FORMAT = 2
@@ -133,33 +132,32 @@ def done_chunks(store, plan: AtlasPlan) -> set:
     return done
 
 
+class ChunkWriter:
+    """Region writes of finished chunks into an open store (the arrays are opened once).
+
+    Each chunk is written as every data variable except ``status``, then ``status`` (the
+    commit mark).  The values are stored as xarray encodes them (floats with NaN as fill,
+    integers and booleans raw, text as vlen-utf8), so ``xarray.open_zarr`` reads them back.
+    """
+
+    def __init__(self, store, plan: AtlasPlan):
+        import zarr
+
+        g = zarr.open_group(store, mode="r+", zarr_format=ZARR_FORMAT, use_consolidated=False)
+        self.plan = plan
+        self.arrays = {v.name: g[v.name] for v in plan.variables}
+
+    def write(self, result: ChunkResult) -> None:
+        region = self.plan.region(result.cid)
+        for name, a in result.arrays.items():
+            if name != "status":
+                self.arrays[name][region] = a
+        self.arrays["status"][region] = result.arrays["status"]
+
+
 def write_chunk(store, plan: AtlasPlan, result: ChunkResult) -> None:
-    """Region-write one chunk: the data variables, then its status (the commit mark)."""
-    import xarray as xr
-
-    dims = plan.dims
-    region = dict(zip(dims, plan.region(result.cid)))
-    if plan.eta_M:
-        region["eta_M"] = slice(0, len(plan.eta_M))
-    kinds = {v.name: v for v in plan.variables}
-
-    def dataset(names):
-        out = {}
-        for n in names:
-            v = kinds[n]
-            a = result.arrays[n]
-            if v.dtype is STR:
-                a = a.astype(STR)
-            out[n] = (dims + (("eta_M",) if v.per_eta else ()), a)
-        return xr.Dataset(out)
-
-    def write(ds):
-        used = {d for n in ds.data_vars for d in ds[n].dims}
-        ds.to_zarr(store, region={d: s for d, s in region.items() if d in used}, consolidated=False,
-                   zarr_format=ZARR_FORMAT)
-
-    write(dataset([n for n in kinds if n != "status"]))
-    write(dataset(["status"]))
+    """Region-write one chunk (see :class:`ChunkWriter`)."""
+    ChunkWriter(store, plan).write(result)
 
 
 def update_attrs(store, changes: dict) -> None:

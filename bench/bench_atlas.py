@@ -1,0 +1,188 @@
+"""Benchmark of the critical-velocity atlas (trackstab_exact.atlas) on dask.distributed.
+
+* Force CV: points per second per worker (serial, in this process) and a 2,000-point atlas
+  over (κp, κb) — Table 2's whole ranges, base Case 3 — on a 2-worker LocalCluster.
+* Mass CV at damping 1e-4, ηM = 60 (base Case 3, κp and κb around it): the same 16 points
+  serially and on 2 workers (speed-up), then a 210-point atlas end to end.
+* The dask overhead per chunk (1-point force-CV chunks: wall × workers − compute, per chunk)
+  and the client's Zarr write per chunk.
+* The estimated time of a 10⁶-point 5-D atlas on 100 workers from the measured per-point costs.
+
+Run alone with ``.venv/bin/python bench/run.py atlas`` (about 10 minutes on 2 cores).  Numbers
+are wall-clock on whatever else the machine is doing: the load average is printed with them.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+import trackstab_exact as ts
+from trackstab_exact.atlas import log_axis
+from trackstab_exact.atlas.axes import check_axes
+from trackstab_exact.atlas.plan import AtlasPlan, auto_chunks, compute_chunk
+from trackstab_exact.atlas.store import ChunkWriter, create_store
+
+WORKERS = 2
+BASE = ts.TrackParams.preset("case3")
+FORCE_AXES = {"kappa_p": log_axis("0.03", 42000, 50), "kappa_b": log_axis("0.04", 6000, 40)}  # 2,000 points
+MASS_SPEEDUP_AXES = {"kappa_p": log_axis("0.02", "0.05", 4), "kappa_b": log_axis(2, 4, 4)}  # 16 points
+MASS_AXES = {"kappa_p": log_axis("0.01", "0.3", 15), "kappa_b": log_axis(1, 10, 14)}  # 210 points
+DAMPING, ETA_M = "1e-4", (60,)
+
+
+def _load() -> str:
+    try:
+        return "load average " + " ".join(f"{x:.2f}" for x in os.getloadavg())
+    except OSError:  # pragma: no cover
+        return "load average n/a"
+
+
+def _serial(axes, quantities, eta_M=(), damping=None) -> tuple[float, int]:
+    """(wall seconds, points) computing every point here, as one worker would."""
+    from fractions import Fraction
+
+    P = BASE.with_damping(damping) if damping is not None else BASE
+    ax = check_axes(P, axes)
+    shape = tuple(len(a.values) for a in ax)
+    plan = AtlasPlan(P, ax, tuple(Fraction(e) for e in eta_M), quantities, 12, (Fraction(1, 20), Fraction(5)), shape)
+    t0 = time.perf_counter()
+    compute_chunk(plan, (0,) * len(shape))
+    return time.perf_counter() - t0, plan.n_points
+
+
+def _timed_atlas(client, axes, quantities, store, **kw):
+    t0 = time.perf_counter()
+    ds = ts.atlas(BASE, axes, damping=kw.pop("damping", 0), quantities=quantities, store=store, client=client,
+                  progress=False, **kw)
+    wall = time.perf_counter() - t0
+    return wall, ds
+
+
+def _write_cost(tmp: Path) -> float:
+    """Client-side seconds per chunk write (two region writes), 1-point force-CV chunks."""
+    from fractions import Fraction
+
+    ax = check_axes(BASE, {"kappa_b": [Fraction(k, 10) for k in range(1, 41)]})
+    plan = AtlasPlan(BASE, ax, (), ("force_cv",), 12, (Fraction(1, 20), Fraction(5)), (1,))
+    store = tmp / "w.zarr"
+    create_store(store, plan, {"trackstab_atlas_settings": "{}"})
+    results = [compute_chunk(plan, cid) for cid in plan.chunk_ids()]
+    t0 = time.perf_counter()
+    writer = ChunkWriter(store, plan)
+    for r in results:
+        writer.write(r)
+    return (time.perf_counter() - t0) / len(results)
+
+
+def run():
+    from distributed import Client, LocalCluster
+
+    tmp = Path(tempfile.mkdtemp(prefix="bench_atlas_"))
+    rows_tp, rows_atlas, rows_over = [], [], []
+    load0 = _load()
+
+    # force CV, serial (one worker's throughput)
+    t_ser, n_ser = _serial({"kappa_p": log_axis("0.03", 42000, 20), "kappa_b": log_axis("0.04", 6000, 15)},
+                           ("force_cv",))
+    force_cost = t_ser / n_ser
+    rows_tp.append({"quantity": "force CV (12 digits)", "mode": "serial, 1 process", "points": n_ser,
+                    "wall [s]": f"{t_ser:.2f}", "points/s": f"{n_ser / t_ser:.0f}",
+                    "s/point": f"{force_cost * 1e3:.2f} ms"})
+
+    # mass CV, serial
+    t_mser, n_mser = _serial(MASS_SPEEDUP_AXES, ("mass_cv",), ETA_M, DAMPING)
+    rows_tp.append({"quantity": "mass CV (1e-4, ηM=60)", "mode": "serial, 1 process", "points": n_mser,
+                    "wall [s]": f"{t_mser:.1f}", "points/s": f"{n_mser / t_mser:.3f}",
+                    "s/point": f"{t_mser / n_mser:.2f}"})
+
+    t0 = time.perf_counter()
+    cluster = LocalCluster(n_workers=WORKERS, threads_per_worker=1, processes=True, dashboard_address=":0",
+                           silence_logs=40)
+    client = Client(cluster)
+    t_start = time.perf_counter() - t0
+    try:
+        # mass CV on 2 workers, same points
+        wall, ds = _timed_atlas(client, MASS_SPEEDUP_AXES, ("mass_cv",), tmp / "ms.zarr", damping=DAMPING,
+                                eta_M=ETA_M, chunks=1)
+        rows_tp.append({"quantity": "mass CV (1e-4, ηM=60)", "mode": f"atlas, {WORKERS} workers", "points": n_mser,
+                        "wall [s]": f"{wall:.1f}", "points/s": f"{n_mser / wall:.3f}",
+                        "s/point": f"{float(ds.compute_seconds.mean()):.2f} (per worker)",
+                        "speed-up": f"{t_mser / wall:.2f}"})
+
+        # 2,000-point force-CV atlas
+        wall, ds = _timed_atlas(client, FORCE_AXES, ("force_cv",), tmp / "f.zarr")
+        comp = float(ds.compute_seconds.sum())
+        n = int(ds.status.size)
+        rows_tp.append({"quantity": "force CV (12 digits)", "mode": f"atlas, {WORKERS} workers", "points": n,
+                        "wall [s]": f"{wall:.2f}", "points/s": f"{n / wall:.0f}",
+                        "s/point": f"{comp / n * 1e3:.2f} ms (per worker)",
+                        "speed-up": f"{n / wall * force_cost:.2f}"})
+        rows_atlas.append(_atlas_row("force CV over (κp, κb), Table 2 ranges", ds, wall, t_start))
+
+        # dask overhead per chunk: 1-point chunks
+        ax = {"kappa_b": [str(k / 10) for k in range(1, 201)]}
+        wall1, ds1 = _timed_atlas(client, ax, ("force_cv",), tmp / "o.zarr", chunks=1)
+        n1 = int(ds1.status.size)
+        comp1 = float(ds1.compute_seconds.sum())
+        over = (wall1 * WORKERS - comp1) / n1
+        write = _write_cost(tmp)
+        rows_over.append({"measure": "dask + store overhead per chunk (200 one-point chunks, 2 workers)",
+                          "value": f"{over * 1e3:.1f} ms of worker time"})
+        rows_over.append({"measure": "client-side Zarr write per chunk (data, then status)",
+                          "value": f"{write * 1e3:.1f} ms"})
+        rows_over.append({"measure": "LocalCluster start (2 workers)", "value": f"{t_start:.1f} s"})
+
+        # ≥ 200-point mass-CV atlas at damping 1e-4
+        wall, ds = _timed_atlas(client, MASS_AXES, ("force_cv", "mass_cv"), tmp / "m.zarr", damping=DAMPING,
+                                eta_M=ETA_M)
+        rows_atlas.append(_atlas_row("force + mass CV (1e-4, ηM=60) over (κp, κb) near Case 3", ds, wall, t_start))
+        mass_cost = float(ds.compute_seconds.sum()) / int(ds.status.size)
+    finally:
+        client.close()
+        cluster.close()
+
+    est = []
+    N, W = 10**6, 100
+    for label, c, q in (("force CV", force_cost, ("force_cv",)),
+                        ("force + mass CV, one ηM", mass_cost, ("force_cv", "mass_cv"))):
+        per_chunk = math.prod(auto_chunks((16,) * 5, q, 1))
+        chunks = math.ceil(N / per_chunk)
+        compute = N * c / W
+        client_writes = chunks * write
+        est.append({"atlas": f"10⁶ points, 5-D (e.g. 16⁵), {label}", "workers": W,
+                    "cost/point (measured)": f"{c:.4f} s", "auto chunk": f"{per_chunk} points",
+                    "compute N·c/W": _hms(compute), "client writes (serial)": _hms(client_writes),
+                    "estimate": _hms(max(compute, client_writes) + chunks * over / W)})
+    return [
+        (f"Atlas throughput, serial vs {WORKERS} workers ({load0})", rows_tp),
+        (f"Atlases end to end on a {WORKERS}-worker LocalCluster ({_load()})", rows_atlas),
+        ("Atlas overheads", rows_over),
+        ("Estimated time of a 10⁶-point atlas on 100 workers (from the measured per-point costs)", est),
+    ]
+
+
+def _atlas_row(what, ds, wall, t_start) -> dict:
+    st = np.asarray(ds.status.values).ravel()
+    from trackstab_exact.atlas import STATUS_NAMES
+
+    counts = ", ".join(f"{STATUS_NAMES[c]} {int((st == c).sum())}" for c in sorted(set(st.tolist())))
+    n = st.size
+    comp = float(ds.compute_seconds.sum())
+    return {"atlas": what, "points": n, "chunks": ds.attrs["last_run_chunks_computed"],
+            "wall [s]": f"{wall:.1f}", "+ cluster start [s]": f"{t_start:.1f}",
+            "Σ compute [s]": f"{comp:.1f}", "parallel efficiency": f"{comp / (wall * WORKERS):.2f}",
+            "statuses": counts}
+
+
+def _hms(s: float) -> str:
+    if s < 120:
+        return f"{s:.0f} s"
+    if s < 7200:
+        return f"{s / 60:.1f} min"
+    return f"{s / 3600:.1f} h"
