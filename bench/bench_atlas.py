@@ -8,6 +8,9 @@
   and the client's Zarr write per chunk.
 * The estimated time of a 10⁶-point 5-D atlas on 100 workers from the measured per-point costs.
 
+"CPU share" is CPU time / wall time of the computing processes: below 1 the cores were shared
+with other work on the machine, which lowers every speed-up measured here.
+
 Run alone with ``.venv/bin/python bench/run.py atlas`` (about 10 minutes on 2 cores).  Numbers
 are wall-clock on whatever else the machine is doing: the load average is printed with them.
 """
@@ -43,17 +46,23 @@ def _load() -> str:
         return "load average n/a"
 
 
-def _serial(axes, quantities, eta_M=(), damping=None) -> tuple[float, int]:
-    """(wall seconds, points) computing every point here, as one worker would."""
+def _serial(axes, quantities, eta_M=(), damping=None) -> tuple[float, int, float]:
+    """(wall seconds, points, CPU share) computing every point here, as one worker would."""
     from fractions import Fraction
 
     P = BASE.with_damping(damping) if damping is not None else BASE
     ax = check_axes(P, axes)
     shape = tuple(len(a.values) for a in ax)
     plan = AtlasPlan(P, ax, tuple(Fraction(e) for e in eta_M), quantities, 12, (Fraction(1, 20), Fraction(5)), shape)
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     compute_chunk(plan, (0,) * len(shape))
-    return time.perf_counter() - t0, plan.n_points
+    wall = time.perf_counter() - t0
+    return wall, plan.n_points, (time.process_time() - c0) / wall
+
+
+def _cpu_share(ds) -> str:
+    """CPU time / wall time of the workers on their points (1.00: each had a whole core)."""
+    return f"{float(ds.cpu_seconds.sum()) / float(ds.compute_seconds.sum()):.2f}"
 
 
 def _timed_atlas(client, axes, quantities, store, **kw):
@@ -88,18 +97,18 @@ def run():
     load0 = _load()
 
     # force CV, serial (one worker's throughput)
-    t_ser, n_ser = _serial({"kappa_p": log_axis("0.03", 42000, 20), "kappa_b": log_axis("0.04", 6000, 15)},
+    t_ser, n_ser, cpu_ser = _serial({"kappa_p": log_axis("0.03", 42000, 20), "kappa_b": log_axis("0.04", 6000, 15)},
                            ("force_cv",))
     force_cost = t_ser / n_ser
     rows_tp.append({"quantity": "force CV (12 digits)", "mode": "serial, 1 process", "points": n_ser,
                     "wall [s]": f"{t_ser:.2f}", "points/s": f"{n_ser / t_ser:.0f}",
-                    "s/point": f"{force_cost * 1e3:.2f} ms"})
+                    "s/point": f"{force_cost * 1e3:.2f} ms", "CPU share": f"{cpu_ser:.2f}"})
 
     # mass CV, serial
-    t_mser, n_mser = _serial(MASS_SPEEDUP_AXES, ("mass_cv",), ETA_M, DAMPING)
+    t_mser, n_mser, cpu_mser = _serial(MASS_SPEEDUP_AXES, ("mass_cv",), ETA_M, DAMPING)
     rows_tp.append({"quantity": "mass CV (1e-4, ηM=60)", "mode": "serial, 1 process", "points": n_mser,
                     "wall [s]": f"{t_mser:.1f}", "points/s": f"{n_mser / t_mser:.3f}",
-                    "s/point": f"{t_mser / n_mser:.2f}"})
+                    "s/point": f"{t_mser / n_mser:.2f}", "CPU share": f"{cpu_mser:.2f}"})
 
     t0 = time.perf_counter()
     cluster = LocalCluster(n_workers=WORKERS, threads_per_worker=1, processes=True, dashboard_address=":0",
@@ -113,16 +122,17 @@ def run():
         rows_tp.append({"quantity": "mass CV (1e-4, ηM=60)", "mode": f"atlas, {WORKERS} workers", "points": n_mser,
                         "wall [s]": f"{wall:.1f}", "points/s": f"{n_mser / wall:.3f}",
                         "s/point": f"{float(ds.compute_seconds.mean()):.2f} (per worker)",
-                        "speed-up": f"{t_mser / wall:.2f}"})
+                        "CPU share": _cpu_share(ds), "speed-up": f"{t_mser / wall:.2f}"})
 
         # 2,000-point force-CV atlas
         wall, ds = _timed_atlas(client, FORCE_AXES, ("force_cv",), tmp / "f.zarr")
+        ds_force = ds
         comp = float(ds.compute_seconds.sum())
         n = int(ds.status.size)
         rows_tp.append({"quantity": "force CV (12 digits)", "mode": f"atlas, {WORKERS} workers", "points": n,
                         "wall [s]": f"{wall:.2f}", "points/s": f"{n / wall:.0f}",
                         "s/point": f"{comp / n * 1e3:.2f} ms (per worker)",
-                        "speed-up": f"{n / wall * force_cost:.2f}"})
+                        "CPU share": _cpu_share(ds), "speed-up": f"{n / wall * force_cost:.2f}"})
         rows_atlas.append(_atlas_row("force CV over (κp, κb), Table 2 ranges", ds, wall, t_start))
 
         # dask overhead per chunk: 1-point chunks
@@ -143,22 +153,26 @@ def run():
                                 eta_M=ETA_M)
         rows_atlas.append(_atlas_row("force + mass CV (1e-4, ηM=60) over (κp, κb) near Case 3", ds, wall, t_start))
         mass_cost = float(ds.compute_seconds.sum()) / int(ds.status.size)
+        mass_cpu = float(ds.cpu_seconds.sum()) / int(ds.status.size)
+        force_cpu = float(ds_force.cpu_seconds.sum()) / int(ds_force.status.size)
+        force_wall = float(ds_force.compute_seconds.sum()) / int(ds_force.status.size)
     finally:
         client.close()
         cluster.close()
 
     est = []
     N, W = 10**6, 100
-    for label, c, q in (("force CV", force_cost, ("force_cv",)),
-                        ("force + mass CV, one ηM", mass_cost, ("force_cv", "mass_cv"))):
+    for label, c_wall, c_cpu, q in (("force CV", force_wall, force_cpu, ("force_cv",)),
+                                    ("force + mass CV, one ηM", mass_cost, mass_cpu, ("force_cv", "mass_cv"))):
         per_chunk = math.prod(auto_chunks((16,) * 5, q, 1))
         chunks = math.ceil(N / per_chunk)
-        compute = N * c / W
         client_writes = chunks * write
-        est.append({"atlas": f"10⁶ points, 5-D (e.g. 16⁵), {label}", "workers": W,
-                    "cost/point (measured)": f"{c:.4f} s", "auto chunk": f"{per_chunk} points",
-                    "compute N·c/W": _hms(compute), "client writes (serial)": _hms(client_writes),
-                    "estimate": _hms(max(compute, client_writes) + chunks * over / W)})
+        row = {"atlas": f"10⁶ points, 5-D (16⁵), {label}", "workers": W, "auto chunk": f"{per_chunk} points",
+               "s/point here (wall)": f"{c_wall:.4f}", "s/point (CPU)": f"{c_cpu:.4f}",
+               "client writes (serial)": _hms(client_writes)}
+        for tag, c in (("dedicated cores (CPU cost)", c_cpu), ("cores shared as here (wall cost)", c_wall)):
+            row[f"estimate, {tag}"] = _hms(max(N * c / W, client_writes) + chunks * over / W)
+        est.append(row)
     return [
         (f"Atlas throughput, serial vs {WORKERS} workers ({load0})", rows_tp),
         (f"Atlases end to end on a {WORKERS}-worker LocalCluster ({_load()})", rows_atlas),
@@ -177,6 +191,7 @@ def _atlas_row(what, ds, wall, t_start) -> dict:
     return {"atlas": what, "points": n, "chunks": ds.attrs["last_run_chunks_computed"],
             "wall [s]": f"{wall:.1f}", "+ cluster start [s]": f"{t_start:.1f}",
             "Σ compute [s]": f"{comp:.1f}", "parallel efficiency": f"{comp / (wall * WORKERS):.2f}",
+            "CPU share": _cpu_share(ds),
             "statuses": counts}
 
 
