@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: demo test test-slow derive derive-check bench figures readme-table clean venv
+.PHONY: demo test test-slow derive derive-check bench figures readme-table atlas-demo clean venv
 
 $(STAMP): pyproject.toml derivations/requirements.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -48,5 +48,14 @@ figures: $(STAMP)
 readme-table: $(STAMP)
 	$(PY) scripts/reference_table.py
 
+## A small critical-velocity atlas end to end (dask LocalCluster -> Zarr store -> heat map) in atlas_demo/.
+atlas-demo: $(STAMP)
+	$(VENV)/bin/trackstab atlas run --preset case3 --axis kappa_p log 0.01 0.3 5 --axis kappa_b log 1 10 5 \
+		--damping 0.1 --eta-M 60 --alpha 0.3 1.5 --store atlas_demo/atlas.zarr
+	$(VENV)/bin/trackstab atlas plot atlas_demo/atlas.zarr --x kappa_p --y kappa_b --var mass_cv \
+		--out atlas_demo/mass_cv.png
+	$(VENV)/bin/trackstab atlas plot atlas_demo/atlas.zarr --x kappa_p --var mass_cv --sel kappa_b=3 \
+		--out atlas_demo/mass_cv_kappa_p.png
+
 clean:
-	rm -rf $(VENV) .pytest_cache .hypothesis figures
+	rm -rf $(VENV) .pytest_cache .hypothesis figures atlas_demo

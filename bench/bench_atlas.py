@@ -3,7 +3,8 @@
 * Force CV: points per second per worker (serial, in this process) and a 2,000-point atlas
   over (κp, κb) — Table 2's whole ranges, base Case 3 — on a 2-worker LocalCluster.
 * Mass CV at damping 1e-4, ηM = 60 (base Case 3, κp and κb around it): the same 16 points
-  serially and on 2 workers (speed-up), then a 210-point atlas end to end.
+  serially, on a plain 2-process pool (no dask: what the machine allows) and on 2 dask workers
+  (speed-up), then a 210-point atlas end to end.
 * The dask overhead per chunk (1-point force-CV chunks: wall × workers − compute, per chunk)
   and the client's Zarr write per chunk.
 * The estimated time of a 10⁶-point 5-D atlas on 100 workers from the measured per-point costs.
@@ -11,7 +12,7 @@
 "CPU share" is CPU time / wall time of the computing processes: below 1 the cores were shared
 with other work on the machine, which lowers every speed-up measured here.
 
-Run alone with ``.venv/bin/python bench/run.py atlas`` (about 10 minutes on 2 cores).  Numbers
+Run alone with ``.venv/bin/python bench/run.py atlas`` (about 13 minutes on 2 cores).  Numbers
 are wall-clock on whatever else the machine is doing: the load average is printed with them.
 """
 
@@ -58,6 +59,22 @@ def _serial(axes, quantities, eta_M=(), damping=None) -> tuple[float, int, float
     compute_chunk(plan, (0,) * len(shape))
     wall = time.perf_counter() - t0
     return wall, plan.n_points, (time.process_time() - c0) / wall
+
+
+def _pool(axes, quantities, eta_M=(), damping=None) -> float:
+    """Wall seconds of the same points on a plain 2-process pool (no dask): the machine's ceiling."""
+    from concurrent.futures import ProcessPoolExecutor
+    from fractions import Fraction
+
+    P = BASE.with_damping(damping) if damping is not None else BASE
+    ax = check_axes(P, axes)
+    plan = AtlasPlan(P, ax, tuple(Fraction(e) for e in eta_M), quantities, 12, (Fraction(1, 20), Fraction(5)),
+                     (1,) * len(ax))
+    with ProcessPoolExecutor(WORKERS) as ex:
+        ex.submit(int, 0).result()  # workers started before the clock
+        t0 = time.perf_counter()
+        list(ex.map(compute_chunk, [plan] * plan.n_chunks, plan.chunk_ids()))
+        return time.perf_counter() - t0
 
 
 def _cpu_share(ds) -> str:
@@ -109,6 +126,11 @@ def run():
     rows_tp.append({"quantity": "mass CV (1e-4, ηM=60)", "mode": "serial, 1 process", "points": n_mser,
                     "wall [s]": f"{t_mser:.1f}", "points/s": f"{n_mser / t_mser:.3f}",
                     "s/point": f"{t_mser / n_mser:.2f}", "CPU share": f"{cpu_mser:.2f}"})
+
+    t_pool = _pool(MASS_SPEEDUP_AXES, ("mass_cv",), ETA_M, DAMPING)
+    rows_tp.append({"quantity": "mass CV (1e-4, ηM=60)", "mode": f"plain process pool, {WORKERS} (no dask)",
+                    "points": n_mser, "wall [s]": f"{t_pool:.1f}", "points/s": f"{n_mser / t_pool:.3f}",
+                    "s/point": "", "CPU share": "", "speed-up": f"{t_mser / t_pool:.2f}"})
 
     t0 = time.perf_counter()
     cluster = LocalCluster(n_workers=WORKERS, threads_per_worker=1, processes=True, dashboard_address=":0",
