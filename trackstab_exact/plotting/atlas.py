@@ -56,6 +56,16 @@ def select_slice(ds, var: str, keep: tuple, sel: dict | None = None):
     return da.transpose(*keep), st.transpose(*keep)
 
 
+def _edges(v: np.ndarray, log: bool) -> np.ndarray:
+    """Cell edges around the grid values: midpoints (geometric on a log axis)."""
+    if len(v) == 1:
+        return np.array([v[0] / 1.5, v[0] * 1.5]) if log else np.array([v[0] - 0.5, v[0] + 0.5])
+    w = np.log(v) if log else v
+    mid = (w[1:] + w[:-1]) / 2
+    e = np.concatenate([[w[0] - (mid[0] - w[0])], mid, [w[-1] + (w[-1] - mid[-1])]])
+    return np.exp(e) if log else e
+
+
 def _log(ds, dim) -> bool:
     return ds[dim].attrs.get("spacing") == "log"
 
@@ -169,7 +179,7 @@ def _heat(ds, fig, ax, x, y, var, sel, contours, mark_cases):
     da, st = select_slice(ds, var, (x, y), sel)
     Z = np.asarray(da.values, dtype=float)
     X, Y = np.asarray(ds[x].values, float), np.asarray(ds[y].values, float)
-    m = ax.pcolormesh(X, Y, Z.T, shading="nearest", cmap="viridis")
+    m = ax.pcolormesh(_edges(X, _log(ds, x)), _edges(Y, _log(ds, y)), Z.T, shading="flat", cmap="viridis")
     fig.colorbar(m, ax=ax, label=_label(ds, var))
     if _log(ds, x):
         ax.set_xscale("log")
