@@ -10,6 +10,9 @@ import json
 import math
 import os
 import signal
+import subprocess
+import sys
+import time
 from fractions import Fraction as F
 
 import numpy as np
@@ -255,6 +258,46 @@ def test_killed_worker_loses_nothing(tmp_path):
         for j, kb in enumerate(axes["kappa_b"]):
             a = ts.critical_velocities(base.with_(kappa_p=kp, kappa_b=kb), digits=12)[0].alpha
             assert float(ds.force_cv.values[i, j]) == pytest.approx(float(a), rel=1e-12, abs=0)
+
+
+def _stored_points(store) -> int:
+    try:
+        return int((zarr.open_group(store, mode="r")["status"][...] != 0).sum())
+    except Exception:  # not created yet, or a chunk being written right now
+        return -1
+
+
+def test_killed_client_process_resumes(tmp_path):
+    psutil = pytest.importorskip("psutil")
+    store = tmp_path / "kc.zarr"
+    args = ["atlas", "run", "--preset", "case3", "--axis", "kappa_p", "log", "0.03", "30", "40",
+            "--axis", "kappa_b", "lin", "1", "5", "40", "--chunks", "5", "--store", str(store),
+            "--workers", "1", "--quiet"]
+    proc = subprocess.Popen([sys.executable, "-m", "trackstab_exact.cli", *args], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    try:
+        t0 = time.monotonic()
+        while _stored_points(store) <= 0 and proc.poll() is None and time.monotonic() - t0 < 120:
+            time.sleep(0.1)
+        kids = psutil.Process(proc.pid).children(recursive=True)
+        proc.kill()  # SIGKILL: no clean-up in the client
+        proc.wait(30)
+    finally:
+        if proc.poll() is None:  # pragma: no cover
+            proc.kill()
+    _, alive = psutil.wait_procs(kids, timeout=60)  # its workers notice and exit
+    for k in alive:  # pragma: no cover - never seen; do not leave them running
+        k.kill()
+    done = _stored_points(store)
+    assert 0 < done < 1600
+    assert main(args) == 0
+    ds = xr.open_zarr(store)
+    assert ds.attrs["complete"] and ds.attrs["last_run_chunks_skipped"] * 25 == done
+    base = ts.TrackParams.preset("case3")
+    for i, j in ((0, 0), (17, 33), (39, 39)):
+        kp, kb = ds.kappa_p.attrs["exact_values"][i], ds.kappa_b.attrs["exact_values"][j]
+        a = ts.critical_velocities(base.with_(kappa_p=kp, kappa_b=kb), digits=12)[0].alpha
+        assert float(ds.force_cv.values[i, j]) == pytest.approx(float(a), rel=1e-12, abs=0)
 
 
 # --------------------------------------------------------------------------- refusals
