@@ -47,7 +47,14 @@ def _error_text(e: BaseException) -> str:
 
 
 def _f(x) -> float:
-    return float(x) if x is not None else math.nan
+    """A stored float: NaN for None or for a value that is not a real number (so that a new
+    kind of field in a result can never make a finished point fail)."""
+    if x is None:
+        return math.nan
+    try:
+        return float(x)
+    except (TypeError, ValueError, OverflowError):
+        return math.nan
 
 
 @dataclass(frozen=True)
