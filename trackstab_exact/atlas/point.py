@@ -47,8 +47,8 @@ def _error_text(e: BaseException) -> str:
 
 
 def _f(x) -> float:
-    """A stored float: NaN for None or for a value that is not a real number (so that a new
-    kind of field in a result can never make a finished point fail)."""
+    """An optional stored float (an error bound): NaN for None or for a value that is not a
+    real number, so that a new kind of field in a result never makes a finished point fail."""
     if x is None:
         return math.nan
     try:
@@ -133,7 +133,7 @@ def force_cv_at(params: TrackParams, digits: int) -> ForceCV:
     except Exception as e:  # a failed point never stops the atlas
         return ForceCV(FAILED, error=_error_text(e))
     r = table[0]
-    return ForceCV(OK, _f(r.alpha), _f(r.alpha_err), _f(r.p), int(r.branch), r.label, len(table))
+    return ForceCV(OK, float(r.alpha), _f(r.alpha_err), float(r.p), int(r.branch), r.label, len(table))
 
 
 def _guarantee(result) -> str:
@@ -159,8 +159,11 @@ def mass_cv_at(params: TrackParams, eta_M: Fraction, alpha_range: tuple, digits:
         return MassCV(FAILED, error=f"[{tag}] {_error_text(e)}")
     except Exception as e:
         return MassCV(FAILED, error=f"[{tag}] {_error_text(e)}")
-    return MassCV(OK, _f(m.alpha), _f(getattr(m, "alpha_err", None)), _f(m.q), int(m.unstable_components),
-                  _guarantee(m))
+    try:
+        alpha, q, n = float(m.alpha), float(m.q), int(m.unstable_components)
+    except (TypeError, ValueError, AttributeError) as e:  # a result this code cannot read
+        return MassCV(FAILED, error=f"[{tag}] unreadable result: {_error_text(e)}")
+    return MassCV(OK, alpha, _f(getattr(m, "alpha_err", None)), q, n, _guarantee(m))
 
 
 def intervals_at(params: TrackParams, eta_M: Fraction, alpha_range: tuple, digits: int) -> IntervalCount:
