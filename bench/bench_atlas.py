@@ -62,7 +62,11 @@ def _serial(axes, quantities, eta_M=(), damping=None) -> tuple[float, int, float
 
 
 def _pool(axes, quantities, eta_M=(), damping=None) -> float:
-    """Wall seconds of the same points on a plain 2-process pool (no dask): the machine's ceiling."""
+    """Wall seconds of the same points on a plain 2-process pool (no dask): the machine's ceiling.
+
+    The processes are spawned (not forked): a fork would inherit this process' caches, warm from
+    the serial run of the same points, and look faster than any fresh worker."""
+    import multiprocessing
     from concurrent.futures import ProcessPoolExecutor
     from fractions import Fraction
 
@@ -70,8 +74,8 @@ def _pool(axes, quantities, eta_M=(), damping=None) -> float:
     ax = check_axes(P, axes)
     plan = AtlasPlan(P, ax, tuple(Fraction(e) for e in eta_M), quantities, 12, (Fraction(1, 20), Fraction(5)),
                      (1,) * len(ax))
-    with ProcessPoolExecutor(WORKERS) as ex:
-        ex.submit(int, 0).result()  # workers started before the clock
+    with ProcessPoolExecutor(WORKERS, mp_context=multiprocessing.get_context("spawn")) as ex:
+        list(ex.map(abs, range(WORKERS)))  # workers started before the clock
         t0 = time.perf_counter()
         list(ex.map(compute_chunk, [plan] * plan.n_chunks, plan.chunk_ids()))
         return time.perf_counter() - t0
@@ -132,7 +136,12 @@ def run():
                     "points": n_mser, "wall [s]": f"{t_pool:.1f}", "points/s": f"{n_mser / t_pool:.3f}",
                     "s/point": "", "CPU share": "", "speed-up": f"{t_mser / t_pool:.2f}"})
 
+    import dask
+
+    from trackstab_exact.atlas.run import WORKER_CONFIG
+
     t0 = time.perf_counter()
+    config = dask.config.set(WORKER_CONFIG)  # as the atlas sets up its own LocalCluster
     cluster = LocalCluster(n_workers=WORKERS, threads_per_worker=1, processes=True, dashboard_address=":0",
                            silence_logs=40)
     client = Client(cluster)
@@ -181,6 +190,7 @@ def run():
     finally:
         client.close()
         cluster.close()
+        config.__exit__(None, None, None)
 
     est = []
     N, W = 10**6, 100

@@ -310,12 +310,14 @@ def test_killed_client_process_resumes(tmp_path):
     ({"kappa_b": [2, 3]}, {"quantities": ("mass_cv",), "eta_M": 60, "damping": 0}, "need damping > 0"),
     ({"kappa_b": [2, 3]}, {"quantities": ("speed",)}, "unknown quantity 'speed'"),
     ({}, {}, "axes is empty"),
+    ({"kappa_b": [2, 3]}, {"workers": 0}, "workers must be an integer >= 1"),
+    ({"kappa_b": [2, 3]}, {"workers": None, "client": 42}, "client must be None, a scheduler address"),
 ])
 def test_bad_input_is_refused_in_one_line_and_nothing_written(tmp_path, axes, kw, message):
     store = tmp_path / "bad.zarr"
-    kw = {"damping": "0.1", "quantities": ("force_cv",), **kw}
+    kw = {"damping": "0.1", "quantities": ("force_cv",), "workers": 1, **kw}
     with pytest.raises(ValueError, match=message) as e:
-        ts.atlas(CASE4, axes, store=store, progress=False, workers=1, **kw)
+        ts.atlas(CASE4, axes, store=store, progress=False, **kw)
     assert "\n" not in str(e.value)
     assert not store.exists()
 
@@ -366,6 +368,19 @@ def test_multi_threaded_workers_are_refused():
                          progress=False)
     finally:
         cluster.close()
+
+
+def test_own_cluster_workers_run_without_dask_malloc_trim_and_profiler():
+    seen = []
+
+    def look(cid, client):
+        if not seen:
+            seen.extend(client.run(lambda: (os.environ.get("MALLOC_TRIM_THRESHOLD_"),
+                                            __import__("dask").config.get("distributed.worker.profile.enabled")))
+                        .values())
+    ts.atlas(CASE4, {"kappa_b": [1, 2]}, damping=None, quantities=("force_cv",), workers=1, chunks=1,
+             progress=False, _on_chunk=look)
+    assert seen == [(None, False)]
 
 
 # --------------------------------------------------------------------------- CLI and plots

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import contextlib
 import datetime as _dt
 import json
 import math
@@ -143,23 +144,44 @@ def _cpu_count() -> int:
         return os.cpu_count() or 1
 
 
-def _connect(client, workers):
+#: dask settings of the LocalCluster the atlas starts (recommended for any atlas cluster; README,
+#: "Many machines"): the malloc trim threshold of 64 KiB that dask's nanny sets in its workers'
+#: environment costs this allocation-heavy arithmetic (python-flint, mpmath) about 12 % (measured:
+#: 16.6 s against 14.8 s for four mass-CV points), the workers' statistical profiler about 2 %.
+WORKER_CONFIG = {
+    "distributed.nanny.pre-spawn-environ": {"OMP_NUM_THREADS": 1, "MKL_NUM_THREADS": 1, "OPENBLAS_NUM_THREADS": 1},
+    "distributed.worker.profile.enabled": False,
+}
+
+
+def _check_client(client, workers) -> None:
+    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    if client is None:
+        return
+    if workers is not None:
+        raise ValueError("workers= only sizes the LocalCluster started when client is None; an existing "
+                         "cluster keeps its own workers")
+    from distributed import Client
+
+    if not isinstance(client, (str, Client)):
+        raise ValueError(f"client must be None, a scheduler address ('tcp://host:8786') or a "
+                         f"distributed.Client, got {type(client).__name__}")
+
+
+def _connect(client, workers, stack):
     """(client, own_cluster, own_client): start a LocalCluster when ``client`` is None."""
+    import dask
     from distributed import Client, LocalCluster
 
     if client is None:
+        stack.enter_context(dask.config.set(WORKER_CONFIG))  # for the workers' whole life (restarts too)
         n = workers if workers is not None else _cpu_count()
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                silence_logs=40)
         return Client(cluster), cluster, True
-    if workers is not None:
-        raise ValueError("workers= only sizes the LocalCluster started when client is None; an existing "
-                         "cluster keeps its own workers")
     if isinstance(client, str):
         return Client(client, timeout="60s"), None, True
-    if not isinstance(client, Client):
-        raise ValueError(f"client must be None, a scheduler address ('tcp://host:8786') or a "
-                         f"distributed.Client, got {type(client).__name__}")
     return client, None, False
 
 
@@ -254,8 +276,7 @@ def atlas(base, axes, *, damping, eta_M=(), quantities=("force_cv", "mass_cv"), 
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)
     ax = check_axes(params, axes)
     _check_damped(params, ax, quantities)
-    if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
-        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    _check_client(client, workers)
     dims, shape = tuple(a.name for a in ax), tuple(len(a.values) for a in ax)
     chunk_shape = _chunks(chunks, dims, shape, quantities, len(etas))
     plan = AtlasPlan(params, ax, etas, quantities, digits, (lo, hi), chunk_shape, v_ref)
@@ -350,10 +371,15 @@ def _record_run(store, plan: AtlasPlan, run: dict) -> None:
 
 
 def _run_chunks(plan, store, todo, done, client, workers, progress, run, lost, on_chunk) -> None:
+    with contextlib.ExitStack() as stack:
+        _run_on_cluster(plan, store, todo, done, client, workers, progress, run, lost, on_chunk, stack)
+
+
+def _run_on_cluster(plan, store, todo, done, client, workers, progress, run, lost, on_chunk, stack) -> None:
     from distributed import as_completed
     from tqdm.auto import tqdm
 
-    client, cluster, own = _connect(client, workers)
+    client, cluster, own = _connect(client, workers, stack)
     futures = []
     bar = None
     try:
