@@ -123,13 +123,13 @@ def run():
     force_cost = t_ser / n_ser
     rows_tp.append({"quantity": "force CV (12 digits)", "mode": "serial, 1 process", "points": n_ser,
                     "wall [s]": f"{t_ser:.2f}", "points/s": f"{n_ser / t_ser:.0f}",
-                    "s/point": f"{force_cost * 1e3:.2f} ms", "CPU share": f"{cpu_ser:.2f}"})
+                    "s/point": f"{force_cost * 1e3:.2f} ms", "CPU share": f"{cpu_ser:.2f}", "speed-up": "1"})
 
     # mass CV, serial
     t_mser, n_mser, cpu_mser = _serial(MASS_SPEEDUP_AXES, ("mass_cv",), ETA_M, DAMPING)
     rows_tp.append({"quantity": "mass CV (1e-4, ηM=60)", "mode": "serial, 1 process", "points": n_mser,
                     "wall [s]": f"{t_mser:.1f}", "points/s": f"{n_mser / t_mser:.3f}",
-                    "s/point": f"{t_mser / n_mser:.2f}", "CPU share": f"{cpu_mser:.2f}"})
+                    "s/point": f"{t_mser / n_mser:.2f}", "CPU share": f"{cpu_mser:.2f}", "speed-up": "1"})
 
     t_pool = _pool(MASS_SPEEDUP_AXES, ("mass_cv",), ETA_M, DAMPING)
     rows_tp.append({"quantity": "mass CV (1e-4, ηM=60)", "mode": f"plain process pool, {WORKERS} (no dask)",
