@@ -241,7 +241,7 @@ def test_killed_worker_loses_nothing(tmp_path):
         if killed:
             return
         busy = [w for w, keys in client.processing().items() if keys]
-        victim = busy[0]
+        victim = busy[0] if busy else next(iter(client.nthreads()))
         pid = client.run(os.getpid, workers=[victim])[victim]
         os.kill(pid, signal.SIGKILL)
         killed.append(victim)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import contextlib
+import dataclasses
 import datetime as _dt
 import json
 import math
@@ -154,6 +155,23 @@ WORKER_CONFIG = {
 }
 
 
+@contextlib.contextmanager
+def _unpoisoned_environ():
+    """While the atlas' own workers live: no MALLOC_TRIM_THRESHOLD_ = 65536 in this process'
+    environment.  dask's nanny writes its pre-spawn settings into the environment of the process
+    that starts it, for good, so an earlier default LocalCluster in the same process would hand
+    that value to every worker spawned later; a value set to anything else is left alone."""
+    key = "MALLOC_TRIM_THRESHOLD_"
+    old = os.environ.get(key)
+    if old == "65536":
+        del os.environ[key]
+    try:
+        yield
+    finally:
+        if old == "65536":
+            os.environ[key] = old
+
+
 def _check_client(client, workers) -> None:
     if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
         raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
@@ -176,6 +194,7 @@ def _connect(client, workers, stack):
 
     if client is None:
         stack.enter_context(dask.config.set(WORKER_CONFIG))  # for the workers' whole life (restarts too)
+        stack.enter_context(_unpoisoned_environ())
         n = workers if workers is not None else _cpu_count()
         cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=":0",
                                silence_logs=40)
@@ -267,42 +286,20 @@ def atlas(base, axes, *, damping, eta_M=(), quantities=("force_cv", "mass_cv"), 
     """
     _require_extra()
     t_start = _now()
-    params, v_ref = _base(base)
-    if damping is not None:
-        params = params.with_damping(real_arg(damping, "damping", nonnegative=True))
-    quantities = _quantities(quantities)
-    etas = _eta_M(eta_M, quantities)
-    digits = _digits(digits)
-    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
-    ax = check_axes(params, axes)
-    _check_damped(params, ax, quantities)
+    plan = _make_plan(base, axes, damping, eta_M, quantities, digits, chunks, alpha_range)
     _check_client(client, workers)
-    dims, shape = tuple(a.name for a in ax), tuple(len(a.values) for a in ax)
-    chunk_shape = _chunks(chunks, dims, shape, quantities, len(etas))
-    plan = AtlasPlan(params, ax, etas, quantities, digits, (lo, hi), chunk_shape, v_ref)
-    settings = {"trackstab_exact_version": _version(), **plan.settings()}
-
+    command = _command or _call_text(plan.base if not isinstance(base, TrackParams) else base, plan.axes,
+                                     damping, plan.eta_M, plan.quantities, plan.digits, chunks, plan.alpha_range)
     in_memory = store is None
     if in_memory:
         import zarr
 
         store = zarr.storage.MemoryStore()
-    stored = read_settings(store)
-    if stored is not None:
-        settings = check_settings(store, stored, settings, chunks_given=chunks is not None)
-        plan = AtlasPlan(params, ax, etas, quantities, digits, (lo, hi), tuple(settings["chunks"]), v_ref)
-    command = _command or _call_text(base if isinstance(base, TrackParams) else params, ax, damping, etas,
-                                     quantities, digits, chunks, (lo, hi))
-    if stored is None:
-        create_store(store, plan, _attrs(plan, settings, damping, command, t_start))
-        done = set()
-    else:
-        done = done_chunks(store, plan)
+    plan, done = _open_store(store, plan, chunks is not None, damping, command, t_start)
     todo = [cid for cid in plan.chunk_ids() if cid not in done]
-    say = _say if progress else (lambda msg: None)
-    if done:
-        say(f"atlas: {len(done)} of {plan.n_chunks} chunks already in {store_label(store)} (skipped); "
-            f"computing {len(todo)}")
+    if done and progress:
+        _say(f"atlas: {len(done)} of {plan.n_chunks} chunks already in {store_label(store)} (skipped); "
+             f"computing {len(todo)}")
     run = {"start": t_start, "command": command, "chunks_skipped": len(done), "chunks_computed": 0,
            "chunks_lost": 0, "scheduler": None, "workers": None}
     lost = []
@@ -319,6 +316,35 @@ def atlas(base, axes, *, damping, eta_M=(), quantities=("force_cv", "mass_cv"), 
                                    f"{store_label(store)} — rerun the same call to compute the missing ones")
     ds = open_atlas(store)
     return ds.load() if in_memory else ds
+
+
+def _make_plan(base, axes, damping, eta_M, quantities, digits, chunks, alpha_range) -> AtlasPlan:
+    """Every argument checked (one-line ValueErrors, before anything is written) → the plan."""
+    params, v_ref = _base(base)
+    if damping is not None:
+        params = params.with_damping(real_arg(damping, "damping", nonnegative=True))
+    quantities = _quantities(quantities)
+    etas = _eta_M(eta_M, quantities)
+    digits = _digits(digits)
+    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    ax = check_axes(params, axes)
+    _check_damped(params, ax, quantities)
+    shape = tuple(len(a.values) for a in ax)
+    chunk_shape = _chunks(chunks, tuple(a.name for a in ax), shape, quantities, len(etas))
+    return AtlasPlan(params, ax, etas, quantities, digits, (lo, hi), chunk_shape, v_ref)
+
+
+def _open_store(store, plan: AtlasPlan, chunks_given: bool, damping, command: str, t_start: str):
+    """(plan, done chunk ids): a new store gets its template; an existing one must have been made
+    with the same settings (its chunks are adopted when the call gave none)."""
+    settings = {"trackstab_exact_version": _version(), **plan.settings()}
+    stored = read_settings(store)
+    if stored is None:
+        create_store(store, plan, _attrs(plan, settings, damping, command, t_start))
+        return plan, set()
+    settings = check_settings(store, stored, settings, chunks_given=chunks_given)
+    plan = dataclasses.replace(plan, chunk_shape=tuple(settings["chunks"]))
+    return plan, done_chunks(store, plan)
 
 
 def _version() -> str:
