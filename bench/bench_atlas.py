@@ -12,7 +12,7 @@
 "CPU share" is CPU time / wall time of the computing processes: below 1 the cores were shared
 with other work on the machine, which lowers every speed-up measured here.
 
-Run alone with ``.venv/bin/python bench/run.py atlas`` (about 13 minutes on 2 cores).  Numbers
+Run alone with ``.venv/bin/python bench/run.py atlas`` (about 15 minutes on 2 cores).  Numbers
 are wall-clock on whatever else the machine is doing: the load average is printed with them.
 """
 
