@@ -23,10 +23,11 @@ def main(argv=None) -> int:
     ap.add_argument("--fast", action="store_true", help="reduced resolution")
     ap.add_argument("--out", default=str(ROOT / "figures"))
     a = ap.parse_args(argv)
+    ts.set_progress_default(True)  # bars on (on a terminal) for every call that leaves progress=None
     out = Path(a.out)
     if a.figs:
         written = []
-        for f in tqdm(a.figs, desc="figures", unit="fig"):
+        for f in tqdm(a.figs, desc="figures", unit="fig", disable=not ts.progress.resolve(True)):
             written += ts.reproduce_figure(f, out, fast=a.fast)
     else:
         written = ts.reproduce_all(out, fast=a.fast)

@@ -8,10 +8,14 @@ parameters (:mod:`~trackstab_exact.params`) → generated polynomials
 from trackstab_exact import _generated as polynomials
 from trackstab_exact._numbers import GaussianRational
 from trackstab_exact.cache import cached_call
+from trackstab_exact.progress import progress_default, set_progress_default
 from trackstab_exact.figures import available_figures, reproduce_all, reproduce_figure
 from trackstab_exact.results import format_table
 from trackstab_exact.params import PRESETS, TABLE2_RANGES, PhysicalScaling, TrackParams
-from trackstab_exact.flexibility import PoleOnRealAxisError, flexibility, residue_integral
+from trackstab_exact.guards import AccuracyWarning, BucklingError, buckling_load
+from trackstab_exact.flexibility import (FlexibilityPoint, PoleOnRealAxisError, flexibility, flexibility_box,
+                                         flexibility_point,
+                                         residue_integral)
 from trackstab_exact.resonance import (DegenerateResonanceError, Resonance, ResonanceCountError, ResonanceTable,
                                        alpha_branches, critical_velocities, dispersion_branches,
                                        modal_critical_velocities, resonance_agreement, static_stability_limit_ok)
@@ -37,6 +41,8 @@ __version__ = "0.1.0"
 
 __all__ = [
     "cached_call",
+    "set_progress_default",
+    "progress_default",
     "available_figures",
     "reproduce_all",
     "reproduce_figure",
@@ -47,7 +53,13 @@ __all__ = [
     "PhysicalScaling",
     "TABLE2_RANGES",
     "TrackParams",
+    "BucklingError",
+    "buckling_load",
+    "AccuracyWarning",
     "flexibility",
+    "flexibility_point",
+    "flexibility_box",
+    "FlexibilityPoint",
     "residue_integral",
     "PoleOnRealAxisError",
     "polynomials",
