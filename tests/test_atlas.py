@@ -34,8 +34,9 @@ from trackstab_exact.atlas import plan as plan_mod  # noqa: E402
 from trackstab_exact.atlas import point as point_mod  # noqa: E402
 from trackstab_exact.atlas.layout import variables_for  # noqa: E402
 from trackstab_exact.atlas.plan import AtlasPlan, auto_chunks, snake  # noqa: E402
-from trackstab_exact.atlas.point import (FAILED, NO_INSTABILITY, OK, PAST_BUCKLING,  # noqa: E402
+from trackstab_exact.atlas.point import (FAILED, INCOMPLETE, NO_INSTABILITY, OK, PAST_BUCKLING,  # noqa: E402
                                          UNSTABLE_AT_START, compute_point)
+from trackstab_exact.instability import IncompleteResultError  # noqa: E402
 from trackstab_exact.cli import main  # noqa: E402
 
 CASE4 = ts.TrackParams.preset("case4")
@@ -145,6 +146,27 @@ def test_failure_is_recorded_not_raised(monkeypatch):
     monkeypatch.setattr(point_mod, "critical_velocities", boom)
     r = compute_point(CASE4, ("force_cv",), (), MASS_RANGE, 12)
     assert r.status == FAILED and r.error == "force_cv: ArithmeticError: enclosure too wide (test)"
+
+
+def test_incomplete_answers_are_kept_and_marked(monkeypatch):
+    P = CASE4.with_damping("0.1")
+    whole = ts.mass_critical_velocity(P, 10, MASS_RANGE, digits=12)
+    r = compute_point(P, ("mass_cv", "intervals"), (F(10),), MASS_RANGE, 12)
+    assert r.status == OK and r.mass[0].guarantee.startswith("Krawczyk") and r.mass[0].completeness
+    assert 0 < r.mass[0].alpha_err < 1e-20 and r.intervals[0].n == 1
+
+    def stalled(*a, **k):
+        raise IncompleteResultError("the onset was found, but a trace stalled (test)", whole)
+    monkeypatch.setattr(point_mod, "mass_critical_velocity", stalled)
+    m = compute_point(P, ("mass_cv",), (F(10),), MASS_RANGE, 12).mass[0]
+    assert m.status == INCOMPLETE and m.alpha == float(whole.alpha) and "a trace stalled (test)" in m.error
+
+    def stalled_no_onset(*a, **k):
+        raise IncompleteResultError("no instability found, but a trace stalled (test)")
+    monkeypatch.setattr(point_mod, "mass_critical_velocity", stalled_no_onset)
+    r = compute_point(P, ("force_cv", "mass_cv"), (F(10),), MASS_RANGE, 12)
+    assert r.mass[0].status == INCOMPLETE and math.isnan(r.mass[0].alpha) and r.status == INCOMPLETE
+    assert r.force.status == OK
 
 
 def test_failed_point_does_not_stop_the_atlas(monkeypatch):

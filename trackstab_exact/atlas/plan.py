@@ -180,6 +180,7 @@ def _store_point(arr: dict, j: tuple, r, v_ref) -> None:
         jk = j + (k,)
         arr["mass_cv"][jk], arr["mass_cv_err"][jk], arr["mass_cv_q"][jk] = m.alpha, m.alpha_err, m.q
         arr["mass_cv_N"][jk], arr["mass_cv_guarantee"][jk], arr["mass_cv_status"][jk] = m.N, m.guarantee, m.status
+        arr["mass_cv_completeness"][jk] = m.completeness
         if v_ref is not None:
             arr["mass_cv_mps"][jk] = m.alpha * v_ref
             arr["mass_cv_kmh"][jk] = m.alpha * v_ref * 3.6

@@ -19,19 +19,22 @@ import time
 from dataclasses import dataclass
 from fractions import Fraction
 
-from trackstab_exact.instability import mass_critical_velocity, unstable_intervals
+from trackstab_exact.instability import IncompleteResultError, mass_critical_velocity, unstable_intervals
 from trackstab_exact.params import TrackParams, _fmt
 from trackstab_exact.resonance import critical_velocities, static_stability_limit_ok
 
-__all__ = ["STATUS_NAMES", "OK", "NO_INSTABILITY", "UNSTABLE_AT_START", "PAST_BUCKLING", "FAILED",
+__all__ = ["STATUS_NAMES", "OK", "NO_INSTABILITY", "UNSTABLE_AT_START", "PAST_BUCKLING", "INCOMPLETE", "FAILED",
            "NOT_COMPUTED", "QUANTITIES", "ForceCV", "MassCV", "IntervalCount", "PointResult",
            "compute_point"]
 
-#: Status codes (CF ``flag_values`` 0…5, ``flag_meanings`` these names).  A point's overall
+#: Status codes (CF ``flag_values`` 0…6, ``flag_meanings`` these names).  A point's overall
 #: status is the largest code of its answers, so the order is also one of severity.
+#: ``incomplete``: the function answered but says its answer rests on a piece it could not
+#: resolve (an unresolved trace below the mass CV, counts that disagree); the value is stored
+#: where there is one, and must not be read as complete.
 STATUS_NAMES = ("not_computed", "ok", "no_instability_in_range", "unstable_at_range_start",
-                "past_static_buckling", "failed")
-NOT_COMPUTED, OK, NO_INSTABILITY, UNSTABLE_AT_START, PAST_BUCKLING, FAILED = range(6)
+                "past_static_buckling", "incomplete", "failed")
+NOT_COMPUTED, OK, NO_INSTABILITY, UNSTABLE_AT_START, PAST_BUCKLING, INCOMPLETE, FAILED = range(7)
 
 #: The quantities an atlas can compute.
 QUANTITIES = ("force_cv", "mass_cv", "intervals")
@@ -81,6 +84,7 @@ class MassCV:
     q: float = math.nan
     N: int = -1
     guarantee: str = ""
+    completeness: str = ""
     error: str = ""
 
 
@@ -136,42 +140,61 @@ def force_cv_at(params: TrackParams, digits: int) -> ForceCV:
     return ForceCV(OK, float(r.alpha), _f(r.alpha_err), float(r.p), int(r.branch), r.label, len(table))
 
 
-def _guarantee(result) -> str:
-    """What the result says it certified, where the installed version states it (else "")."""
-    for name in ("guarantee", "certificate", "certified"):
+def _text(result, *names) -> str:
+    """The first of these text fields the result has (older versions have none: "")."""
+    for name in names:
         g = getattr(result, name, None)
         if g is not None:
             return str(g)
     return ""
 
 
+def _mass_record(status: int, m, error: str = "") -> MassCV:
+    try:
+        alpha, q, n = float(m.alpha), float(m.q), int(m.unstable_components)
+    except (TypeError, ValueError, AttributeError) as e:  # a result this code cannot read
+        return MassCV(FAILED, error=f"{error} unreadable result: {_error_text(e)}".strip())
+    return MassCV(status, alpha, _f(getattr(m, "alpha_err", None)), q, n,
+                  _text(m, "certificate", "guarantee"), _text(m, "completeness"), error)
+
+
 def mass_cv_at(params: TrackParams, eta_M: Fraction, alpha_range: tuple, digits: int) -> MassCV:
-    tag = f"eta_M={_fmt(eta_M)}"
+    tag = f"[eta_M={_fmt(eta_M)}]"
     try:
         m = mass_critical_velocity(params, eta_M, alpha_range, digits=digits, executor="serial",
                                    progress=False)
+    except IncompleteResultError as e:  # an answer that rests on an unresolved piece: kept, marked
+        text = f"{tag} {_error_text(e)}"
+        return _mass_record(INCOMPLETE, e.partial, text) if e.partial is not None else MassCV(INCOMPLETE, error=text)
     except ValueError as e:
         text = str(e)
         if text.startswith(_NO_INSTABILITY_TEXT):
             return MassCV(NO_INSTABILITY)
         if _UNSTABLE_AT_START_TEXT in text:
             return MassCV(UNSTABLE_AT_START)
-        return MassCV(FAILED, error=f"[{tag}] {_error_text(e)}")
+        return MassCV(FAILED, error=f"{tag} {_error_text(e)}")
     except Exception as e:
-        return MassCV(FAILED, error=f"[{tag}] {_error_text(e)}")
-    try:
-        alpha, q, n = float(m.alpha), float(m.q), int(m.unstable_components)
-    except (TypeError, ValueError, AttributeError) as e:  # a result this code cannot read
-        return MassCV(FAILED, error=f"[{tag}] unreadable result: {_error_text(e)}")
-    return MassCV(OK, alpha, _f(getattr(m, "alpha_err", None)), q, n, _guarantee(m))
+        return MassCV(FAILED, error=f"{tag} {_error_text(e)}")
+    if getattr(m, "complete", True) is False:
+        return _mass_record(INCOMPLETE, m, f"{tag} the result says it is not complete: {_text(m, 'completeness')}")
+    return _mass_record(OK, m)
 
 
 def intervals_at(params: TrackParams, eta_M: Fraction, alpha_range: tuple, digits: int) -> IntervalCount:
+    tag = f"[eta_M={_fmt(eta_M)}]"
     try:
         iv = unstable_intervals(params, eta_M, alpha_range, digits=digits, executor="serial", progress=False)
     except Exception as e:
-        return IntervalCount(FAILED, error=f"[eta_M={_fmt(eta_M)}] {_error_text(e)}")
-    return IntervalCount(OK, len(iv), bool(iv.checked))
+        return IntervalCount(FAILED, error=f"{tag} {_error_text(e)}")
+    complete = getattr(iv, "complete", True)
+    if iv.checked and complete:
+        return IntervalCount(OK, len(iv), True)
+    why = []
+    if not iv.checked:
+        why.append("the argument principle or the crossing directions disagree with the branch count")
+    if not complete:
+        why.append(f"{len(getattr(iv, 'unresolved', ()))} unresolved trace(s)")
+    return IntervalCount(INCOMPLETE, len(iv), bool(iv.checked), f"{tag} not complete: {'; '.join(why)}")
 
 
 def compute_point(params: TrackParams, quantities: tuple, eta_M: tuple, alpha_range: tuple,

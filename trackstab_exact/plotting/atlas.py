@@ -17,7 +17,8 @@ _STATUS_STYLE = {  # code: (label, marker, colour) for the points that are not "
     2: ("no instability in α-range", "o", "0.55"),
     3: ("unstable from the α-range start", "v", "tab:purple"),
     4: ("past static buckling", "s", "k"),
-    5: ("failed", "x", "tab:red"),
+    5: ("incomplete (value not proven)", "D", "tab:orange"),
+    6: ("failed", "x", "tab:red"),
 }
 
 
