@@ -325,8 +325,8 @@ def test_killed_client_process_resumes(tmp_path):
 # --------------------------------------------------------------------------- refusals
 @pytest.mark.parametrize("axes, kw, message", [
     ({"kappa_q": [1, 2]}, {}, "unknown axis name 'kappa_q'"),
-    ({"kappa_p": []}, {}, "axis kappa_p is empty"),
-    ({"kappa_p": [-1, 2]}, {}, "axis kappa_p: value -1 is outside the physical domain"),
+    ({"kappa_p": []}, {}, "axis 'kappa_p' is empty"),
+    ({"kappa_p": [-1, 2]}, {}, "axis 'kappa_p': value -1 is outside the physical domain"),
     ({"kappa_b": [3, 2]}, {}, "strictly increasing"),
     ({"kappa_b": [2, 3]}, {"quantities": ("force_cv", "mass_cv")}, "need the mass ratio"),
     ({"kappa_b": [2, 3]}, {"quantities": ("mass_cv",), "eta_M": 60, "damping": 0}, "need damping > 0"),
@@ -432,3 +432,6 @@ def test_cli_bad_axis_is_one_line(tmp_path, capsys):
                  "--store", str(store)]) == 2
     err = capsys.readouterr().err
     assert "unknown spacing 'cubic'" in err and err.count("\n") == 1 and not store.exists()
+    assert main(["atlas", "run", "--preset", "case3", "--axis", "kappa_p", "values", "-1,2", "--store", str(store)]) == 2
+    err = capsys.readouterr().err
+    assert "axis 'kappa_p': value -1 is outside the physical domain" in err and not store.exists()

@@ -148,22 +148,22 @@ def check_axes(base: TrackParams, axes) -> tuple:
         if name not in AXIS_NAMES:
             raise ValueError(f"unknown axis name {name!r}; known: {', '.join(AXIS_NAMES)}")
         if isinstance(seq, (str, bytes)) or not hasattr(seq, "__len__"):
-            raise ValueError(f"axis {name}: expected a 1-D sequence of numbers, got {seq!r}")
+            raise ValueError(f"axis {name!r}: expected a 1-D sequence of numbers, got {seq!r}")
         if len(seq) == 0:
-            raise ValueError(f"axis {name} is empty: give at least one value")
+            raise ValueError(f"axis {name!r} is empty: give at least one value")
         vals = []
         for v in seq:
             try:
-                f = to_fraction(v, f"axis {name}")
+                f = to_fraction(v, "value")
             except (ValueError, TypeError) as e:
-                raise ValueError(f"axis {name}: {e}") from None
+                raise ValueError(f"axis {name!r}: {e}") from None
             try:
                 point_params(base, (name,), (f,))
             except ValueError as e:
-                raise ValueError(f"axis {name}: value {_fmt(f)} is outside the physical domain: {e}") from None
+                raise ValueError(f"axis {name!r}: value {_fmt(f)} is outside the physical domain: {e}") from None
             vals.append(f)
         if any(not a < b for a, b in zip(vals, vals[1:])):
-            raise ValueError(f"axis {name}: values must be strictly increasing, got "
+            raise ValueError(f"axis {name!r}: values must be strictly increasing, got "
                              f"{[_fmt(v) for v in vals]}")
         out.append(Axis(name, tuple(vals)))
     return tuple(out)

@@ -101,7 +101,7 @@ def _check_damped(base: TrackParams, axes: tuple, quantities: tuple) -> None:
             raise ValueError("the mass CV and the intervals need damping > 0: the damping axis starts at 0")
     elif not all(e > 0 for e in base.damping):
         raise ValueError(f"the mass CV and the intervals need damping > 0 (ηp, ηb, ηf), got "
-                         f"{tuple(_fmt(e) for e in base.damping)}: pass damping=1e-4 (say) or a damping axis")
+                         f"{', '.join(_fmt(e) for e in base.damping)}: give a damping (e.g. 1e-4) or a damping axis")
 
 
 def _digits(digits) -> int:

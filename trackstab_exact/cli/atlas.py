@@ -9,6 +9,7 @@ marked) or lines over one axis.
 from __future__ import annotations
 
 import argparse
+import re
 import shlex
 import sys
 import time
@@ -16,7 +17,10 @@ from collections import Counter
 
 import trackstab_exact as ts
 from trackstab_exact.atlas import AXIS_NAMES, STATUS_NAMES, linear_axis, log_axis, table2_axis
-from trackstab_exact.cli.common import _DIMLESS, _PHYS, add_params_options, params_from_args
+from trackstab_exact.cli.common import _DIMLESS, _PHYS, NEGATIVE_NUMBER, add_params_options, params_from_args
+
+#: a negative number, or a comma list of numbers starting with one (not an option to argparse)
+_NUMBER_LIST = re.compile(rf"^({NEGATIVE_NUMBER.pattern})$|^-[0-9.eE+\-/]+(,[-+0-9.eE/]+)+$")
 
 HELP = "critical-velocity atlas over a parameter grid (dask.distributed → Zarr): run | plot"
 
@@ -36,6 +40,7 @@ def register(subparsers) -> None:
                "  trackstab atlas run --preset case4 --axis kappa_b table2 40 --quantities force_cv "
                "--store fcv.zarr --scheduler tcp://head:8786\n")
     add_params_options(r)
+    r._negative_number_matcher = _NUMBER_LIST  # --axis eta_N values -0.3,0,0.3
     r.add_argument("--axis", nargs="+", action="append", required=True, metavar="ARG", help=_AXIS_HELP)
     r.add_argument("--eta-M", dest="eta_M_values", nargs="+", default=[], metavar="ETA_M",
                    help="mass ratios ηM for the mass CV / interval count")
