@@ -25,7 +25,7 @@ from trackstab_exact.atlas.plan import AtlasPlan, ChunkResult
 from trackstab_exact.atlas.point import NOT_COMPUTED
 
 __all__ = ["AtlasStoreError", "SETTINGS_ATTR", "read_settings", "check_settings", "create_store",
-           "done_chunks", "ChunkWriter", "write_chunk", "update_attrs", "open_atlas", "store_label"]
+           "done_chunks", "ChunkWriter", "update_attrs", "open_atlas", "store_label"]
 
 SETTINGS_ATTR = "trackstab_atlas_settings"
 ZARR_FORMAT = 2
@@ -153,11 +153,6 @@ class ChunkWriter:
             if name != "status":
                 self.arrays[name][region] = a
         self.arrays["status"][region] = result.arrays["status"]
-
-
-def write_chunk(store, plan: AtlasPlan, result: ChunkResult) -> None:
-    """Region-write one chunk (see :class:`ChunkWriter`)."""
-    ChunkWriter(store, plan).write(result)
 
 
 def update_attrs(store, changes: dict) -> None:
