@@ -9,8 +9,8 @@ Order.  Chunks are submitted, and the points of a chunk computed, along a snake
 (boustrophedon) path, so consecutive points are grid neighbours and, at one point, every ηM
 is computed in a row on the same parameters: the package's per-parameter caches (undamped
 discriminant roots and branch points of the α-slices, keyed by the parameter set) are then
-reused across the ηM values of a point (measured, Case 3 at damping 1e-4: ηM = 10 takes 8.3 s
-alone and 6.3 s after ηM = 60; ηM = 60 takes 4.2 s alone and 2.6 s after ηM = 10).
+reused across the ηM values of a point (measured, Case 3 at damping 1e-4: ηM = 10 takes 3.6 s
+alone and 2.9 s after ηM = 60; ηM = 60 takes 2.6 s alone and 1.9 s after ηM = 10).
 Warm starts of the α-search from a neighbour's answer are deliberately not used: the mass CV
 is the *lowest* unstable α, so the range below a neighbour's answer must be shown stable
 anyway, and that search is the whole cost; a neighbour's α could only be trusted, not used to
