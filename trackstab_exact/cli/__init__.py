@@ -23,6 +23,7 @@ SUBCOMMAND_MODULES = [
     "instability",
     "critical",
     "reproduce",
+    "atlas",
 ]
 
 
