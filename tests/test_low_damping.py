@@ -237,3 +237,15 @@ def test_refinement_convergence_in_the_figure_windows(case, eta):
         a = [round(p.alpha, 10) for p in base.level_crossings(level)]
         b = [round(p.alpha, 10) for p in fine.level_crossings(level)]
         assert a == b, (level, a, b)
+
+
+def test_asymptote_through_an_undecidable_K_is_left_unclassified():
+    """Found by the atlas (Case 3 with κp = 0.3, κb = 2.0309176209, damping 1e-4): classifying
+    where a branch leaves the window took a Newton step to a point where K's poles cannot be
+    separated within the precision cap; that raised out of mass_critical_velocity.  Now the
+    asymptote is left unclassified and the answer is certified as usual."""
+    P = ts.TrackParams.preset("case3").with_(kappa_p="0.3", kappa_b="2.0309176209").with_damping("1e-4")
+    r = ts.mass_critical_velocity(P, 60)
+    assert r.complete and mpmath.nstr(r.alpha, 15) == "0.794549501319623" and r.alpha_err < 1e-20
+    a = Fraction(mpmath.nstr(r.alpha, 25))
+    assert _N(P, a - Fraction(1, 10 ** 10), 60) == 0 and _N(P, a + Fraction(1, 10 ** 10), 60) == 2

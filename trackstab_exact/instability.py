@@ -1437,6 +1437,13 @@ class _Tracer:
         """α* with Im ∂K/∂q(0, 0; α*) = 0 near ``af`` (a branch meets q = 0, ηM → ∞)."""
         def h(a):
             return self.K3(a, 0.0)[1].imag
+        try:
+            return self._secant_q0(h, af)
+        except (PoleOnRealAxisError, ValueError):
+            return None  # K undecidable on the way: the asymptote is left unclassified
+
+    @staticmethod
+    def _secant_q0(h, af):
         a0, a1 = af, af * (1 + 1e-6)
         h0, h1 = h(a0), h(a1)
         for _ in range(40):
@@ -1455,9 +1462,12 @@ class _Tracer:
         """(α0, q0) with K(0, q0; α0) = 0 near (af, q) (a branch through a zero of K, ηM → ±∞)."""
         a = af
         for _ in range(40):
-            if not (q > 0 and a > 0):
+            if not (0 < q <= self.q_cap and a > 0):
                 return None
-            K, Kq, Ka = self.K3(a, q)
+            try:
+                K, Kq, Ka = self.K3(a, q)
+            except (PoleOnRealAxisError, ValueError):
+                return None  # K undecidable on the way: the asymptote is left unclassified
             det = Ka.real * Kq.imag - Kq.real * Ka.imag
             if det == 0:
                 return None
