@@ -22,11 +22,12 @@ from trackstab_exact.resonance import (DegenerateResonanceError, Resonance, Reso
 from trackstab_exact.green import (DDecomposition, GreenKernel, GreenTimeSeries, GrowthRateTable, characteristic_root,
                                    contact_growth_rates, d_decomposition, green_flexibility, green_kernel,
                                    green_stability_limit, green_sum, green_time_series, z_function)
-from trackstab_exact.instability import (Classification, InstabilityBranch, InstabilityLines, InstabilityPoint,
-                                         InstabilityPoints, MassCriticalVelocity, OnStabilityBoundary,
-                                         UnstableInterval, UnstableIntervals, branch_points, classify,
-                                         instability_lines, instability_points, mass_critical_velocity,
-                                         singular_frequencies, stability, unstable_intervals)
+from trackstab_exact.instability import (Classification, IncompleteResultError, InstabilityBranch, InstabilityLines,
+                                         InstabilityPoint, InstabilityPoints, MassCriticalVelocity,
+                                         OnStabilityBoundary, UnresolvedPiece, UnstableInterval, UnstableIntervals,
+                                         branch_points, classify, instability_lines, instability_points,
+                                         mass_critical_velocity, singular_frequencies, stability, unstable_intervals)
+from trackstab_exact.level_crossing import CrossingNotCertified, LevelCrossing, certify_level_crossing
 from trackstab_exact.timeseries import SamConvergence, sam_convergence, sam_time_series, sam_transform
 from trackstab_exact.steady import (PseudocriticalAnalysis, PseudocriticalCandidate, PseudocriticalVelocity,
                                     SteadyShape, SteadySweep, parametric_sweep, pseudocritical_candidates,
@@ -102,6 +103,11 @@ __all__ = [
     "MassCriticalVelocity",
     "unstable_intervals",
     "UnstableIntervals",
+    "IncompleteResultError",
+    "UnresolvedPiece",
+    "certify_level_crossing",
+    "LevelCrossing",
+    "CrossingNotCertified",
     "UnstableInterval",
     "classify",
     "Classification",

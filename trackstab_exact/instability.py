@@ -1923,8 +1923,9 @@ class InstabilityLines(TableMixin):
             E = np.asarray(b.eta_M, dtype=float)
             for i in np.nonzero((E[:-1] - e) * (E[1:] - e) < 0)[0]:
                 inside, outside = (i, i + 1) if E[i] < e else (i + 1, i)
-                start = _level_on_chord(self.params, e, (float(b.alpha[inside]), float(b.q[inside])),
-                                        (float(b.alpha[outside]), float(b.q[outside])))
+                pair = ((float(b.alpha[inside]), float(b.q[inside])),
+                        (float(b.alpha[outside]), float(b.q[outside])))
+                start = _level_on_chord(self.params, e, *pair) or _level_on_slices(self.params, e, *pair)
                 r = level_newton_float(self.params, e, *(start or (b.alpha[i], b.q[i])))
                 if r is not None:
                     found.append(_Event(*r))
@@ -2485,7 +2486,8 @@ def _level_events(params, e: float, lo, hi, lines) -> list:
                 continue
             start = (float(b.alpha[idx]), float(b.q[idx]))
             if b.end_brackets[k] is not None:
-                start = _level_on_chord(params, e, *b.end_brackets[k]) or start
+                start = (_level_on_chord(params, e, *b.end_brackets[k])
+                         or _level_on_slices(params, e, *b.end_brackets[k]) or start)
             r = level_newton_float(params, e, *start)
             if r is not None and float(lo) < r[0] < float(hi):
                 found.append(_Event(*r))
@@ -2501,6 +2503,52 @@ def _dedupe_events(found):
             continue
         out.append(ev)
     return out
+
+
+def _level_on_slices(params, e: float, inside, outside, iters=60):
+    """As :func:`_level_on_chord`, where the branch bends too much between the two samples for
+    its chord: ηM − e is bracketed in α between them, each α solved for q at fixed α in the
+    coordinates the tracer uses (v = asinh((q − Re q_b)/|Im q_b|) around the nearest branch
+    point), from q interpolated geometrically.  None where that fails too (e.g. a fold between
+    the samples)."""
+    (a0, q0), (a1, q1) = inside, outside
+    tr = _Tracer(params, min(a0, a1), max(a0, a1), math.inf)
+    bid = tr.track.nearest(a0, q0)[0]
+
+    def ref_at(a):
+        got = tr.track.get(a, bid) if bid >= 0 else (1j * _VIRTUAL_W, 0j)
+        return None if got is None else (bid, got[0], got[1], a, 0j)
+
+    r0, r1 = ref_at(a0), ref_at(a1)
+    if r0 is None or r1 is None:
+        return None
+    v0, v1 = tr.coords(q0, r0), tr.coords(q1, r1)
+
+    def eta_at(t):
+        a = a0 + t * (a1 - a0)
+        ref = ref_at(a)
+        if ref is None:
+            return None
+        ev = tr.correct_fixed_alpha(a / _S_ALPHA, v0 + t * (v1 - v0), ref, rtol=1e-10)
+        if ev is None or ev["K"].real == 0:
+            return None
+        return ev["af"], ev["q"], math.pi / (2 * ev["q"] ** 2 * ev["K"].real) - e
+
+    lo_, hi_ = (0.0, eta_at(0.0)), (1.0, eta_at(1.0))
+    if lo_[1] is None or hi_[1] is None or not (lo_[1][2] < 0 < hi_[1][2]):
+        return None
+    for _ in range(iters):
+        t = 0.5 * (lo_[0] + hi_[0])
+        r = eta_at(t)
+        if r is None:
+            return None
+        if r[2] < 0:
+            lo_ = (t, r)
+        else:
+            hi_ = (t, r)
+        if hi_[0] - lo_[0] <= 1e-12:
+            break
+    return lo_[1][0], lo_[1][1]
 
 
 def _level_on_chord(params, e: float, inside, outside, iters=40):

@@ -216,10 +216,11 @@ class LowDampingStudy:
                 try:
                     cv = cached_call(ts.mass_critical_velocity, self.spec.damped(eta), eM, self.cv_range,
                                      digits=digits)
-                    row.update({"critical α": _fmt(cv.alpha, digits), "q_M": _fmt(cv.q, digits),
-                                "unstable roots above": cv.unstable_components, "note": ""})
-                except ValueError as err:  # stable in the whole range, or refused: say which
-                    row.update({"critical α": "none", "q_M": "", "unstable roots above": "",
+                    row.update({"critical α": _fmt(cv.alpha, digits), "proven error": f"{cv.alpha_err:.1e}",
+                                "q_M": _fmt(cv.q, digits), "unstable roots above": cv.unstable_components,
+                                "note": "" if cv.complete else "incomplete below (see completeness)"})
+                except (ValueError, ts.IncompleteResultError) as err:  # stable, refused or incomplete: say which
+                    row.update({"critical α": "none", "proven error": "", "q_M": "", "unstable roots above": "",
                                 "note": str(err)})
                 rows.append(row)
         lo, hi = self.cv_range
