@@ -1848,11 +1848,13 @@ class InstabilityLines(TableMixin):
     """Result of :func:`instability_lines`: the branches in the α–ηM window.
 
     ``slices`` are the α of the complete scans that seeded and checked the continuation;
-    ``unmatched`` counts slice crossings of a traced branch that matched no scanned point and
-    scanned points (inside the window) that no branch passed (both 0 for a consistent result);
-    ``unresolved`` lists the ends where a trace stalled (:class:`UnresolvedPiece`); the result is
-    ``complete`` only when both are empty.  ``evaluation_tiers`` counts the single-point values
-    of K the tracer used per tier (float64, longdouble, ball arithmetic).
+    ``unmatched`` counts slice crossings of a traced branch that could not be resolved there
+    and lie near no scanned point (``unmatched_at``: slice α, crossing q, nearest scanned q);
+    ``added_at`` lists verified zeros of Im K a trace found on a slice its scan had missed (a
+    pair of roots at the tip of a fold closer than the scan's grid); ``unresolved`` lists the
+    ends where a trace stalled (:class:`UnresolvedPiece`).  The result is ``complete`` only when
+    nothing is unmatched or unresolved.  ``evaluation_tiers`` counts the single-point values of
+    K the tracer used per tier (float64, longdouble, ball arithmetic).
     """
 
     params: TrackParams
