@@ -1671,20 +1671,21 @@ class _PointStack:
     nqa3: int          # nq + na of the d3 table (its evaluation error bound)
 
 
-def _point_stack(model) -> _PointStack:
-    st = model._dense.get("_point_stack")
+def _point_stack(model, dtype=complex) -> _PointStack:
+    key = ("_point_stack", np.dtype(dtype).str)
+    st = model._dense.get(key)
     if st is not None:
         return st
-    tabs = [model.dense(name) for name in _POLY_NAMES]
+    tabs = [model.dense(name, dtype) for name in _POLY_NAMES]
     NQ = max(t.shape[1] for t in tabs)
     NA = max(t.shape[2] for t in tabs)
     offs = np.cumsum([0] + [t.shape[0] for t in tabs])
-    T = np.zeros((offs[-1], NQ, NA), dtype=complex)
+    T = np.zeros((offs[-1], NQ, NA), dtype=dtype)
     for o, t in zip(offs, tabs):
         T[o:o + t.shape[0], :t.shape[1], :t.shape[2]] = t
     n = tabs[0].shape[0] - 1
     m = tabs[1].shape[0] - 1
-    A3 = np.zeros((n + 1, NQ, NA))
+    A3 = np.zeros((n + 1, NQ, NA), dtype=np.abs(tabs[0]).dtype)
     A3[:, :tabs[0].shape[1], :tabs[0].shape[2]] = np.abs(tabs[0])
     D = np.zeros((11, n + 1, offs[-1]))
 
@@ -1699,30 +1700,33 @@ def _point_stack(model) -> _PointStack:
     for col, (poly, der) in enumerate(((0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (2, 0), (2, 1),
                                        (3, 0), (4, 0), (4, 1), (5, 0))):
         put(col, poly, der)
-    st = _PointStack(T, A3, D.reshape(11 * (n + 1), -1), n, m, tabs[0].shape[1] + tabs[0].shape[2])
-    model._dense["_point_stack"] = st
+    st = _PointStack(T, A3, D.reshape(11 * (n + 1), -1).astype(np.abs(tabs[0]).dtype), n, m,
+                     tabs[0].shape[1] + tabs[0].shape[2])
+    model._dense[key] = st
     return st
 
 
-def _point_terms(model, af: float, q: complex, seeds=None):
-    """The float64 residue terms (as :func:`_float_terms`) of K, ∂K/∂q, ∂K/∂α at ONE point,
-    with a handful of array operations: power tables and matrix products instead of Horner
-    rows, the same root polish (one Newton step, up to three more while the residual exceeds
-    20nε·scale), the same error bounds (:func:`_root_error`, :func:`_residue_terms_float`).
-    None if the leading coefficient vanishes in floating point."""
-    st = _point_stack(model)
-    n, eps = st.n, _EPS
-    Vq = _powers(np.array([complex(q)]), st.T.shape[1] - 1)[0]
-    Va = _powers(np.array([complex(af)]), st.T.shape[2] - 1)[0]
+def _point_terms(model, af: float, q: complex, seeds=None, dtype=complex):
+    """The float residue terms (as :func:`_float_terms`) of K, ∂K/∂q, ∂K/∂α at ONE point, in
+    float64 or (``dtype=np.clongdouble``, seeded) longdouble, with a handful of array
+    operations: power tables and matrix products instead of Horner rows, the same root polish
+    (one Newton step, up to three more while the residual exceeds 20nε·scale), the same error
+    bounds (:func:`_root_error`, :func:`_residue_terms_float`).  None if the leading
+    coefficient vanishes in floating point."""
+    st = _point_stack(model, dtype)
+    n = st.n
+    eps = _EPS if np.dtype(dtype) == np.dtype(complex) else _EPS_LD
+    Vq = _powers(np.array([q], dtype=dtype), st.T.shape[1] - 1)[0]
+    Va = _powers(np.array([af], dtype=dtype), st.T.shape[2] - 1)[0]
     c = (st.T @ Va) @ Vq
     if c[n] == 0 or not np.all(np.isfinite(c)):
         return None
     Ca3 = np.abs(c[:n + 1]) + 4 * st.nqa3 * eps * ((st.A3 @ np.abs(Va)) @ np.abs(Vq))
     M = (st.D @ c).reshape(11, n + 1).T
     if seeds is not None and len(seeds) == n and np.all(np.isfinite(seeds)):
-        R = np.array(seeds, dtype=complex)
+        R = np.array(seeds, dtype=dtype)
     else:
-        R = _companion_roots(c[None, :n + 1])[0]
+        R = _companion_roots(c[None, :n + 1].astype(complex))[0].astype(dtype)
     for it in range(4):
         V = _powers(R, n)
         Y = V @ M[:, :2]
@@ -1831,11 +1835,17 @@ def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tie
                                         complex(sgn * ex[1][0]), float(rel[0]), 1, R[0])
             if not np.isfinite(R).all():
                 R = None
+            elif np.isfinite(rel[0]):
+                break  # a valid root set whose bound is just too weak: eigenvalues would not help
         if _HAVE_LD and R is not None and np.isfinite(R).all():
             FLEXIBILITY_STATS.longdouble_points += 1
-            S, rel, _m, _c, ex, _R2 = _group_eval(model, idx, None, q_arr, a_arr, xif, close_up,
-                                                  True, True, False, dtype=np.clongdouble, R0=R,
-                                                  rtol=rtol)
+            if xif == 0:
+                T = _point_terms(model, af, qc, R, dtype=np.clongdouble)
+                S, rel, _m, _c, ex = _float_sums(T, close_up) if T is not None else (None, [np.inf], 0, 0, 0)
+            else:
+                S, rel, _m, _c, ex, _R2 = _group_eval(model, idx, None, q_arr, a_arr, xif, close_up,
+                                                      True, True, False, dtype=np.clongdouble, R0=R,
+                                                      rtol=rtol)
             if rel[0] <= rtol:
                 return FlexibilityPoint(complex(sgn * S[0]), complex(sgn * ex[0][0]),
                                         complex(sgn * ex[1][0]), float(rel[0]), 2, R[0])

@@ -145,12 +145,12 @@ GRID_FACTOR = 0.15
 SCAN_RTOL = 1e-6
 #: error bound of K accepted while tracing (the corrector's tolerances follow the actual bound);
 #: slice crossings are re-solved at MATCH_RTOL
-TRACE_RTOL = 1e-6
+TRACE_RTOL = 1e-5
 MATCH_RTOL = 1e-10
 #: error levels of K in the Newton refinement of the zeros found by a scan: the iteration runs
 #: with the first, and finishes with the second once it reaches the first's noise level
 ROOT_RTOL = 1e-9
-ROOT_RTOL_FINAL = 1e-11
+ROOT_RTOL_FINAL = 1e-10
 #: error levels of K, in turn, where the argument principle meets a value of f close to 0
 #: (float tiers, then ball arithmetic)
 ARGUMENT_RTOL = (1e-13, 1e-25)
@@ -753,6 +753,29 @@ def _scan(params, alpha: Fraction, *, grid_factor=GRID_FACTOR, rtol=SCAN_RTOL, m
     return _Scan(alpha, s, sg, bps, q_hi, brackets, near)
 
 
+def _hermite_root(lo, hi, ga, gb, ma, mb, steps=30):
+    """A zero of the cubic Hermite interpolant of g on [lo, hi] (values ga, gb of opposite sign,
+    slopes ma, mb): a start for Newton that is good to the interpolant's accuracy."""
+    h = hi - lo
+    ma = ma if math.isfinite(ma) else (gb - ga) / h
+    mb = mb if math.isfinite(mb) else (gb - ga) / h
+
+    def H(t):
+        t2, t3 = t * t, t * t * t
+        return (ga * (2 * t3 - 3 * t2 + 1) + h * ma * (t3 - 2 * t2 + t) + gb * (-2 * t3 + 3 * t2)
+                + h * mb * (t3 - t2))
+
+    t0, t1, f0 = 0.0, 1.0, ga
+    for _ in range(steps):
+        tm = 0.5 * (t0 + t1)
+        fm = H(tm)
+        if (fm > 0) == (f0 > 0):
+            t0, f0 = tm, fm
+        else:
+            t1 = tm
+    return lo + 0.5 * (t0 + t1) * h
+
+
 def _refine_roots(params, af, scan: _Scan, iters=60):
     """Safeguarded Newton on g = Im K/q in every bracket of the scan; returns root q values.
 
@@ -768,10 +791,7 @@ def _refine_roots(params, af, scan: _Scan, iters=60):
             out.append(lo)
             continue
         slo = sg[a]
-        ga, gb = float(s.g[a]), float(s.g[b])
-        x = lo - ga * (hi - lo) / (gb - ga) if gb != ga else 0.5 * (lo + hi)
-        if not (lo < x < hi):
-            x = 0.5 * (lo + hi)
+        x = _hermite_root(lo, hi, float(s.g[a]), float(s.g[b]), float(s.gp[a]), float(s.gp[b]))
         rtol, seeds = ROOT_RTOL, None
         for _ in range(iters):
             v = flexibility_point(params, af, x, rtol=rtol, seeds=seeds)
