@@ -111,7 +111,7 @@ import numpy as np
 
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import real_arg, real_range, to_fraction
-from trackstab_exact.flexibility import PoleOnRealAxisError, flexibility, flexibility_point
+from trackstab_exact.flexibility import PoleOnRealAxisError, _companion_roots, flexibility, flexibility_point
 from trackstab_exact.level_crossing import CrossingNotCertified, certify_level_crossing, level_newton_float
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
@@ -284,12 +284,35 @@ def _undamped_disc_roots(params: TrackParams, alpha: Fraction) -> tuple:
     return tuple(roots)
 
 
-def _double_root_p(P0f, alpha_f, q0):
-    """The double root p of the undamped d3(·; q0) (the closest pair of roots, averaged)."""
-    c = np.array([complex(x) for x in gen.d3(complex(q0), alpha_f, *P0f, I=1j)])
-    while len(c) > 1 and c[-1] == 0:
-        c = c[:-1]
-    r = np.roots(c[::-1])
+def _row_roots(C):
+    """Roots of each row of C (N, n+1; ascending coefficients), trailing zero coefficients
+    dropped row by row: a list of arrays (batched companion eigenvalues where the degree is full,
+    :func:`trackstab_exact.flexibility._companion_roots`)."""
+    C = np.asarray(C, dtype=complex)
+    full = C[:, -1] != 0
+    out = [None] * C.shape[0]
+    if full.any():
+        idx = np.nonzero(full)[0]
+        R = _companion_roots(C[idx])
+        for i, r in zip(idx, R):
+            out[i] = r
+    for i in np.nonzero(~full)[0]:
+        c = C[i]
+        nz = np.nonzero(c)[0]
+        out[i] = _companion_roots(c[None, :nz[-1] + 1])[0] if nz.size > 1 else np.zeros(0, complex)
+    return out
+
+
+def _double_root_ps(params, alpha_f, q0):
+    """The double root p of the undamped d3(·; q0) for each q0 (the closest pair of roots,
+    averaged)."""
+    q0 = np.atleast_1d(np.asarray(q0, dtype=complex))
+    C = _table_eval(_d3_table(params.undamped_copy()), q0, alpha_f)[0].T
+    return np.array([_closest_pair_mean(r) for r in _row_roots(C)], dtype=complex).reshape(q0.shape)
+
+
+def _closest_pair_mean(r) -> complex:
+    """The mean of the two closest of the roots r (the root itself if there is one)."""
     if len(r) < 2:
         return complex(r[0]) if len(r) else 0j
     d = np.abs(r[:, None] - r[None, :]) + np.eye(len(r)) * 1e300
@@ -380,6 +403,9 @@ def _table_eval(T, q, a):
     return C, Cq, Ca
 
 
+_EPS64 = float(np.finfo(float).eps)
+
+
 def _bp_newton_table(T, alpha_f, p, q, iters=30, rtol=1e-12):
     """Newton on d3 = ∂d3/∂p = 0 in (p, q) using the dense table; also dq/dα at the solution."""
     p = np.array(p, dtype=complex).ravel()
@@ -401,7 +427,10 @@ def _bp_newton_table(T, alpha_f, p, q, iters=30, rtol=1e-12):
         bad = ~np.isfinite(dp) | ~np.isfinite(dq)
         p[act] = pa - np.where(bad, 0, dp)
         q[act] = qa - np.where(bad, 0, dq)
-        done = (np.abs(dq) <= rtol * np.maximum(np.abs(qa), 1e-300)) & ~bad
+        # converged: |dq| at rtol, or at the rounding floor of q (next to q = 0, where a branch
+        # point goes through the axis at a CV, rtol·|q| is below what float64 resolves)
+        floor = 16 * _EPS64 * (np.abs(qa) + abs(alpha_f) * np.abs(pa))
+        done = (np.abs(dq) <= np.maximum(rtol * np.abs(qa), floor)) & ~bad
         ok[act[done]] = True
         act = act[~done & ~bad]
     c, cq, ca = _table_eval(T, q, alpha_f)
@@ -413,19 +442,18 @@ def _bp_newton_table(T, alpha_f, p, q, iters=30, rtol=1e-12):
 @functools.lru_cache(maxsize=2048)
 def _branch_points_full(params: TrackParams, alpha: Fraction) -> tuple:
     """((q_b…), (p_b…), (singular…)): damped discriminant zeros (those near the positive axis
-    moved by Newton to the damped model and classified by :func:`_is_singular`)."""
+    moved by Newton to the damped model and classified by :func:`_singular_flags`)."""
     q0s = _undamped_disc_roots(params, alpha)
     if not q0s:
         return (), (), ()
     q0 = np.array(q0s, dtype=complex)
     af = float(alpha)
-    P0f = _float_params(params.undamped_copy())
     out = q0.copy()
     pout = np.full(q0.shape, np.nan + 0j)
     near = (q0.real > -0.05 * np.abs(q0) - 1e-9) & (np.abs(q0.imag) < 0.5 * np.abs(q0) + 1e-6)
     idx = np.nonzero(near)[0]
     if idx.size:
-        p0 = np.array([_double_root_p(P0f, af, q0[i]) for i in idx])
+        p0 = _double_root_ps(params, af, q0[idx])
         dmax = float(max(params.damping))
         steps = 1 if dmax <= 1e-3 else int(min(12, 2 + math.ceil(math.log10(dmax / 1e-3) * 4)))
         p, q = p0, q0[idx].copy()
@@ -442,30 +470,37 @@ def _branch_points_full(params: TrackParams, alpha: Fraction) -> tuple:
         pout[idx] = np.where(good, p, np.nan)
     # only the refined zeros near the positive axis are classified; the others stay "singular"
     # (conservative: they only make the grid finer where K is smooth anyway)
-    sing = tuple(bool(_is_singular(params, af, complex(qb), complex(pb))) if k in set(idx.tolist()) else True
-                 for k, (qb, pb) in enumerate(zip(out, pout)))
+    sing = np.ones(out.size, bool)
+    if idx.size:
+        sing[idx] = _singular_flags(params, af, out[idx], pout[idx])
+    sing = tuple(bool(x) for x in sing)
     return tuple(complex(z) for z in out), tuple(complex(z) for z in pout), sing
 
 
-def _is_singular(params, af, qb, pb) -> bool:
-    """Whether the collision at (p_b, q_b) is a branch point of K(0, ·) seen from the real axis:
+def _singular_flags(params, af, qb, pb) -> np.ndarray:
+    """Whether each collision (p_b, q_b) is a branch point of K(0, ·) seen from the real axis:
     at real q = Re q_b the two poles next to p_b lie on opposite sides of the real p-axis (a
-    collision of two poles on the same side leaves the residue sum analytic)."""
-    if not (np.isfinite(pb) and np.isfinite(qb)):
-        return True
-    c = np.array([complex(x) for x in gen.d3(qb.real, af, *_float_params(params), I=1j)])
-    while len(c) > 1 and c[-1] == 0:
-        c = c[:-1]
-    r = np.roots(c[::-1])
-    if len(r) < 2:
-        return True
-    i = np.argsort(np.abs(r - pb))[:2]
-    s = np.sign(r[i].imag)
-    return bool(s[0] != s[1] or s[0] == 0)
+    collision of two poles on the same side leaves the residue sum analytic).  One batched root
+    computation for all of them."""
+    qb = np.atleast_1d(np.asarray(qb, dtype=complex))
+    pb = np.atleast_1d(np.asarray(pb, dtype=complex))
+    out = np.ones(qb.size, bool)
+    fin = np.isfinite(pb) & np.isfinite(qb)
+    if not fin.any():
+        return out
+    idx = np.nonzero(fin)[0]
+    C = _table_eval(_d3_table(params), qb[idx].real.astype(complex), af)[0].T
+    for k, r in zip(idx, _row_roots(C)):
+        if len(r) < 2:
+            continue
+        i = np.argsort(np.abs(r - pb[k]))[:2]
+        s = np.sign(r[i].imag)
+        out[k] = bool(s[0] != s[1] or s[0] == 0)
+    return out
 
 
 def _branch_points_cached(params: TrackParams, alpha: Fraction) -> tuple:
-    """Branch points of K(0, ·) (singular collisions, see :func:`_is_singular`)."""
+    """Branch points of K(0, ·) (singular collisions, see :func:`_singular_flags`)."""
     qs, _ps, sing = _branch_points_full(params, alpha)
     return tuple(q for q, s in zip(qs, sing) if s)
 
@@ -490,14 +525,12 @@ def singular_frequencies(params, alpha) -> np.ndarray:
         raise ValueError("params must be a TrackParams")
     require_static_stability(params)
     a = _check_alpha(alpha)
-    P0f = _float_params(params.undamped_copy())
-    out = []
-    for z in _undamped_disc_roots(params, a):
-        if z.real > 0 and abs(z.imag) <= 1e-12 * abs(z):
-            p = _double_root_p(P0f, float(a), z.real)
-            if abs(p.imag) <= 1e-6 * max(1.0, abs(p)):
-                out.append(z.real)
-    return np.array(sorted(out))
+    z = np.array(_undamped_disc_roots(params, a), dtype=complex)
+    z = z[(z.real > 0) & (np.abs(z.imag) <= 1e-12 * np.abs(z))].real
+    if not z.size:
+        return np.zeros(0)
+    p = _double_root_ps(params, float(a), z)
+    return np.sort(z[np.abs(p.imag) <= 1e-6 * np.maximum(1.0, np.abs(p))])
 
 
 # ============================================================================ the q-grid
@@ -1171,10 +1204,10 @@ class _BPTrack:
         chk = (np.abs(q.imag) < im0 / 1.5) | (np.abs(q.imag) > 1.5 * im0)
         if chk.any():
             keep = np.ones(q.size, bool)
-            for k in np.nonzero(chk)[0]:
-                keep[k] = (_is_singular(self.params, af, complex(q[k]), complex(p[k]))
-                           and abs(q[k].imag) > 1e-13 * abs(q[k]))
-                im0[k] = abs(q[k].imag)
+            k = np.nonzero(chk)[0]
+            keep[k] = (_singular_flags(self.params, af, q[k], p[k])
+                       & (np.abs(q[k].imag) > 1e-13 * np.abs(q[k])))
+            im0[k] = np.abs(q[k].imag)
             p, q, dq, ids, im0 = p[keep], q[keep], dq[keep], ids[keep], im0[keep]
         self.alpha, self.p, self.q, self.dq, self.ids, self.im0 = af, p, q, dq, ids, im0
 
@@ -1366,9 +1399,9 @@ class _Tracer:
     # ---------------------------------------------------------------- pieces
     def correct_fixed_alpha(self, A, v0, ref, iters=14, rtol=None):
         """Newton in v at fixed A (used at seeds, slice crossings and window edges); converged
-        when the step is below 1e-11 or stagnates at the noise level of G."""
+        when |G| is below its noise level (a point of the curve as far as K resolves it), or
+        when the step is below 1e-11 and |G| at the new point is within 10× that level."""
         v = v0
-        d_prev = math.inf
         for _ in range(iters):
             e = self.ev(A, v, ref, rtol)
             if e is None or e["Gv"] == 0:
@@ -1376,23 +1409,22 @@ class _Tracer:
             dv = -e["G"] / e["Gv"]
             if not math.isfinite(dv):
                 return None
-            if abs(e["G"]) < e["tol_v"] and abs(dv) > 0.5 * d_prev:
-                return e
+            if abs(e["G"]) < e["tol_v"]:
+                return e  # on the curve to the noise level of G
             v += dv
             if abs(dv) < 1e-11 * max(1.0, abs(v)):
                 e = self.ev(A, v, ref, rtol)
                 return e if (e is not None and abs(e["G"]) < 10 * e["tol_v"]) else None
-            d_prev = abs(dv)
         return None
 
     def corrector(self, xp, t, ref, lam=1.0, max_it=8):
         """Local-parametrization corrector: Newton in v at the predicted A when the tangent is
         not steep in (A, v) (one α per step: K's per-α tables are reused), else Newton in A at
-        the predicted v (folds in α are passed this way).  Converged when the step is below
-        1e-10 or stagnates at the rounding level of K with a relative residual below 1e-8."""
+        the predicted v (folds in α are passed this way).  Converged when |G| is below its noise
+        level (error bound of K plus the resolution of the float coordinate solved for), or
+        when the step is below 1e-10 and |G| at the new point is within 10× that level."""
         A, v = xp
         fix_A = abs(lam * t[0]) >= 0.3
-        d_prev = math.inf
         for it in range(1, max_it + 1):
             e = self.ev(A, v, ref)
             if e is None:
@@ -1405,9 +1437,8 @@ class _Tracer:
                 return None, it
             small = abs(d) < 1e-10 * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
             tol = e["tol_v"] if fix_A else e["tol_A"]
-            stagnant = abs(e["G"]) < tol and abs(d) > 0.5 * d_prev
-            if stagnant:
-                return e, it
+            if abs(e["G"]) < tol:
+                return e, it  # on the curve to the noise level of G (or stagnating there)
             if fix_A:
                 v += d
             else:
@@ -1417,7 +1448,6 @@ class _Tracer:
                 if e is None or not abs(e["G"]) < 10 * (e["tol_v"] if fix_A else e["tol_A"]):
                     return None, it
                 return e, it
-            d_prev = abs(d)
         return None, max_it
 
     @staticmethod
@@ -2169,7 +2199,8 @@ _MAX_CORE_WIDTH = 1e-2
 
 
 def _ladder_alphas(specials, step, lo, hi, have):
-    """Slices at α_c ± w·8^k (k = 0, 1, …, up to the slice step) around every special point:
+    """Slices at α_c ± w·R^k (R = :data:`_LADDER_RATIO`, k = 0, 1, … up to the slice step) around
+    every special point:
     from the core of the crossing (w its width) out to the seeding slices, so that the
     continuation meets a complete scan on every scale of the structure."""
     res = []
