@@ -205,38 +205,35 @@ def test_flexibility_box_is_what_krawczyk_needs():
 _WINDOWS = {"case1": (("0.14", "0.63"), 1e5), "case3": (("0.25", "0.8"), 1e4), "case4": (("0.25", "0.8"), 1e4)}
 
 
-#: known limit: at the refined resolution the continuation cannot pass the tip of a hairpin whose
-#: two arms run 1e-11 apart along a branch point (|Im q_b| = 1e-10) at α ≈ 0.64736948 (Case 3,
-#: damping 1e-10); the refined lines report it as unresolved (two "max_steps" ends), which the
-#: test below checks instead of the equality
-_KNOWN_UNRESOLVED = {("case3", "1e-10"): (0.6473694, 0.6473696)}
-
-
 @pytest.mark.slow
 @pytest.mark.parametrize("case", ["case1", "case3", "case4"])
 @pytest.mark.parametrize("eta", ["1e-4", "1e-6", "1e-10"])
 def test_refinement_convergence_in_the_figure_windows(case, eta):
     """Issue 11, item 4: in the windows of Figs. 17–19, halving the slice spacing and the q-grid
     factor changes neither the branch count, the closed-branch count nor the crossings of
-    ηM = 10, 60, 600 (10 digits); both runs are complete (no unresolved piece) — except where a
-    piece is known to be unresolved at the refined resolution, and is then reported as such."""
+    ηM = 10, 60, 600 (10 digits); both runs are complete (no unresolved piece); the argument
+    principle sees N change across every crossing.  (Two crossings the traces used to miss were
+    found this way: Case 4 at 1e-10, ηM = 10, α = 0.4456058659, where a chord search returned
+    an unconverged point; Case 3 at 1e-10, α ≈ 0.63946 and 0.64440, where a branch ended at a
+    zero of Re K from a last sample below the level.)"""
     P = ts.TrackParams.preset(case).with_damping(eta)
     window, emax = _WINDOWS[case]
     base = ts.instability_lines(P, window, emax, executor="serial", slice_step="0.005")
     fine = ts.instability_lines(P, window, emax, executor="serial", slice_step="0.0025", grid_factor=0.075)
     assert base.complete, (base.unresolved, base.unmatched_at)
-    known = _KNOWN_UNRESOLVED.get((case, eta))
-    if known is not None:
-        # never silently wrong: the piece the refined run cannot resolve is reported, nowhere else
-        assert not fine.complete and fine.unresolved
-        assert all(known[0] < u.alpha < known[1] for u in fine.unresolved), fine.unresolved
-        return
     assert fine.complete, (fine.unresolved, fine.unmatched_at)
     assert (base.n_branches, base.n_closed) == (fine.n_branches, fine.n_closed)
     for level in (10, 60, 600):
-        a = [round(p.alpha, 10) for p in base.level_crossings(level)]
+        crossings = base.level_crossings(level)
+        a = [round(p.alpha, 10) for p in crossings]
         b = [round(p.alpha, 10) for p in fine.level_crossings(level)]
         assert a == b, (level, a, b)
+        # independent of both traces: N changes across every crossing (argument principle)
+        al = [Fraction(p.alpha) for p in crossings]
+        for k, c in enumerate(al):
+            gap = min([abs(c - o) for j, o in enumerate(al) if j != k] + [Fraction(1, 10 ** 8)])
+            d = max(gap / 3, Fraction(1, 10 ** 11))
+            assert _N(P, c - d, level) != _N(P, c + d, level), (level, float(c))
 
 
 def test_asymptote_through_an_undecidable_K_is_left_unclassified():
@@ -249,3 +246,43 @@ def test_asymptote_through_an_undecidable_K_is_left_unclassified():
     assert r.complete and mpmath.nstr(r.alpha, 15) == "0.794549501319623" and r.alpha_err < 1e-20
     a = Fraction(mpmath.nstr(r.alpha, 25))
     assert _N(P, a - Fraction(1, 10 ** 10), 60) == 0 and _N(P, a + Fraction(1, 10 ** 10), 60) == 2
+
+
+@pytest.mark.parametrize("case, eta, window", [
+    ("case4", "1e-6", ("0.42", "0.45")),
+    ("case3", "1e-6", ("0.43", "0.46")),
+])
+def test_every_resonance_in_the_window_gets_slices_down_to_its_core(case, eta, window):
+    """At a CV or FCV a branch point goes through q = 0 (K's structure there is ~η wide in α):
+    the lines must put complete slices next to its core.  The resonances come from the exact
+    route (:func:`critical_velocities`), the slices from the lines' own core prediction.  (A
+    branch-point Newton that asked for 1e-12 relative accuracy of q next to q = 0 used to fail at
+    random there, and the core of Case 4's CV2 0.43695 got no ladder.)"""
+    P = ts.TrackParams.preset(case).with_damping(eta)
+    L = ts.instability_lines(P, window, 60, executor="serial", slice_step="0.01")
+    lo, hi = (float(x) for x in window)
+    res = [float(r.alpha) for r in ts.critical_velocities(P.undamped_copy()) if lo < float(r.alpha) < hi]
+    assert res  # the window holds at least one resonance
+    slices = [float(a) for a in L.slices]
+    eta_f = float(eta)
+    for a in res:
+        # the ladder's innermost pair sits at the core width (a few η) from the crossing
+        assert min(abs(s - a) for s in slices) < 20 * eta_f, (a, sorted(slices))
+
+
+def test_a_branch_through_a_zero_of_re_k_crosses_every_level_on_its_way():
+    """Case 3 at 1e-10 next to α ≈ 0.6394 and 0.6444: two branches end where Re K → 0 (ηM → +∞).
+    The trace approaches that zero with shorter steps until ηM is above the window's cap, so the
+    crossings of every level are bracketed by samples (the old trace stopped at the first sample
+    past the zero, from ηM ≈ 9: level_crossings(10) missed both).  The argument principle
+    confirms that N changes across each."""
+    P = ts.TrackParams.preset("case3").with_damping("1e-10")
+    L = ts.instability_lines(P, ("0.638", "0.646"), 100, executor="serial", slice_step="0.005")
+    assert L.complete
+    assert "K->0" not in {e for b in L for e in b.ends}  # left through the top of the window
+    cr = [round(c.alpha, 10) for c in L.level_crossings(10)]
+    assert cr == [0.6394606897, 0.64440277]
+    for c in cr:
+        c = Fraction(str(c))
+        d = Fraction(1, 10 ** 9)
+        assert _N(P, c - d, 10) != _N(P, c + d, 10)

@@ -1291,6 +1291,17 @@ def _ref_at(ref, af):
     return qb0 + d * (dqb0 + 0.5 * d * d2), dqb0 + d * d2
 
 
+#: a corrector point with |G| = |Im K|/|K| below this (and below the noise level) is on the curve
+_RESIDUAL_OK = 1e-9
+
+
+def _converged(G, tol, d, d_prev) -> bool:
+    """Newton on G = Im K/|K| has converged: |G| is below its noise level ``tol`` and either
+    below :data:`_RESIDUAL_OK` (no further step needed) or no longer decreasing (the step ``d``
+    stagnates at the rounding level of K: as close as the arithmetic gets)."""
+    return abs(G) < tol and (abs(G) <= _RESIDUAL_OK or abs(d) > 0.5 * d_prev)
+
+
 class _Tracer:
     """Pseudo-arclength continuation of g(α, q) = Im K(0, q; α)/q = 0 in (A = α/S_α, v)."""
 
@@ -1399,9 +1410,10 @@ class _Tracer:
     # ---------------------------------------------------------------- pieces
     def correct_fixed_alpha(self, A, v0, ref, iters=14, rtol=None):
         """Newton in v at fixed A (used at seeds, slice crossings and window edges); converged
-        when |G| is below its noise level (a point of the curve as far as K resolves it), or
-        when the step is below 1e-11 and |G| at the new point is within 10× that level."""
+        as :func:`_converged` says, or when the step is below 1e-11 and |G| at the new point is
+        within 10× the noise level."""
         v = v0
+        d_prev = math.inf
         for _ in range(iters):
             e = self.ev(A, v, ref, rtol)
             if e is None or e["Gv"] == 0:
@@ -1409,8 +1421,9 @@ class _Tracer:
             dv = -e["G"] / e["Gv"]
             if not math.isfinite(dv):
                 return None
-            if abs(e["G"]) < e["tol_v"]:
-                return e  # on the curve to the noise level of G
+            if _converged(e["G"], e["tol_v"], dv, d_prev):
+                return e
+            d_prev = abs(dv)
             v += dv
             if abs(dv) < 1e-11 * max(1.0, abs(v)):
                 e = self.ev(A, v, ref, rtol)
@@ -1420,11 +1433,12 @@ class _Tracer:
     def corrector(self, xp, t, ref, lam=1.0, max_it=8):
         """Local-parametrization corrector: Newton in v at the predicted A when the tangent is
         not steep in (A, v) (one α per step: K's per-α tables are reused), else Newton in A at
-        the predicted v (folds in α are passed this way).  Converged when |G| is below its noise
-        level (error bound of K plus the resolution of the float coordinate solved for), or
-        when the step is below 1e-10 and |G| at the new point is within 10× that level."""
+        the predicted v (folds in α are passed this way).  Converged as :func:`_converged` says
+        (noise level: the error bound of K plus the resolution of the float coordinate solved
+        for), or when the step is below 1e-10 and |G| at the new point is within 10× that level."""
         A, v = xp
         fix_A = abs(lam * t[0]) >= 0.3
+        d_prev = math.inf
         for it in range(1, max_it + 1):
             e = self.ev(A, v, ref)
             if e is None:
@@ -1437,8 +1451,9 @@ class _Tracer:
                 return None, it
             small = abs(d) < 1e-10 * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
             tol = e["tol_v"] if fix_A else e["tol_A"]
-            if abs(e["G"]) < tol:
-                return e, it  # on the curve to the noise level of G (or stagnating there)
+            if _converged(e["G"], tol, d, d_prev):
+                return e, it
+            d_prev = abs(d)
             if fix_A:
                 v += d
             else:
@@ -1608,6 +1623,16 @@ class _Tracer:
             xp = (e["A"] + h * t[0], e["v"] + h * t[1])
             en, its = self.corrector(xp, t, e["ref"], lam)
             tn = None
+            if en is not None and not en["K"].real > 0:
+                # past a zero of Re K (ηM → +∞ there): approach it with shorter steps, so that the
+                # trace leaves through the top of the window (ηM > cap) and every level below is
+                # bracketed by two samples; at the smallest step the end is "K->0"
+                self._reject("K<=0")
+                if h * 0.3 < self.H_MIN:
+                    r = self.asymptote_K0(e["af"], e["q"])
+                    return samples, "K->0", (r[0] if r is not None else e["af"])
+                h *= 0.3
+                continue
             if en is not None:
                 tn = self.tangent(en, lam, t)
                 if tn is not None:
@@ -1696,7 +1721,7 @@ class _Tracer:
                     samples.append(self.sample(eb))
                 return samples, ("alpha_min" if ab == self.lo else "alpha_max"), ab
             sn = self.sample(en)
-            if sn.K.real <= 0 or not math.isfinite(sn.eta_M):
+            if not math.isfinite(sn.eta_M):  # pragma: no cover - Re K > 0 was checked above
                 r = self.asymptote_K0(e["af"], e["q"])
                 return samples, "K->0", (r[0] if r is not None else e["af"])
             if sn.eta_M > self.eta_cap:
@@ -1964,23 +1989,33 @@ class InstabilityLines(TableMixin):
 
     def level_crossings(self, eta_M) -> tuple:
         """The points (α, q) where the traced branches cross the level ηM (0 < ηM ≤ eta_M_max),
-        sorted by α: each bracketed by two traced samples, solved along their chord and by
-        Newton on π − 2ηM q² K(0, q; α) = 0 (floats, ~1e-15 relative; certify one with
-        :func:`trackstab_exact.level_crossing.certify_level_crossing`)."""
+        sorted by α: each bracketed by two traced samples, solved along their chord (or by
+        bisection on slices where the branch bends too much for it) and by Newton on
+        π − 2ηM q² K(0, q; α) = 0 (floats, ~1e-15 relative; certify one with
+        :func:`trackstab_exact.level_crossing.certify_level_crossing`).  Raises
+        :class:`IncompleteResultError` (``partial``: the crossings solved so far) where a
+        bracketed crossing cannot be solved: none is dropped."""
         e = float(real_arg(eta_M, "eta_M", positive=True))
         if e > self.eta_M_max:
             raise ValueError(f"eta_M = {e:g} is above the window top eta_M_max = {self.eta_M_max:g}")
         found = []
         for b in self.branches:
             E = np.asarray(b.eta_M, dtype=float)
+            for idx in _open_asymptotic_ends(b, e):
+                raise IncompleteResultError(
+                    f"a branch ends at an asymptote ηM → ∞ ({b.ends[idx]}) from ηM = {E[idx]:.6g} below "
+                    f"the level {e:g} at α = {b.alpha[idx]:.12g}: its crossing is not bracketed by samples",
+                    tuple(_dedupe_events(found)))
             for i in np.nonzero((E[:-1] - e) * (E[1:] - e) < 0)[0]:
                 inside, outside = (i, i + 1) if E[i] < e else (i + 1, i)
                 pair = ((float(b.alpha[inside]), float(b.q[inside])),
                         (float(b.alpha[outside]), float(b.q[outside])))
-                start = _level_on_chord(self.params, e, *pair) or _level_on_slices(self.params, e, *pair)
-                r = level_newton_float(self.params, e, *(start or (b.alpha[i], b.q[i])))
-                if r is not None:
-                    found.append(_Event(*r))
+                r = _solve_level_crossing(self.params, e, *pair)
+                if r is None:
+                    raise IncompleteResultError(
+                        f"the crossing of ηM = {e:g} between the traced samples α = {pair[0][0]:.12g} "
+                        f"and {pair[1][0]:.12g} could not be solved", tuple(_dedupe_events(found)))
+                found.append(_Event(*r))
         return tuple(_dedupe_events(found))
 
     def unstable_count(self, alpha, eta_M) -> int:
@@ -2530,21 +2565,56 @@ class _Event:
 def _level_events(params, e: float, lo, hi, lines) -> list:
     """The crossings of the level ηM (= the window top of ``lines``) by the traced branches:
     at every clipped end "eta_M_max" the crossing is bracketed by two traced samples (inside and
-    outside the window) and solved along that chord (:func:`_level_on_chord`), then by Newton
-    in (α, q); duplicates merged."""
-    found = []
+    outside the window) and solved (:func:`_solve_level_crossing`); duplicates merged.  Returns
+    (events, failed): the α of the ends whose crossing could not be solved."""
+    found, failed = [], []
     for b in lines.branches:
+        failed += [float(b.alpha[idx]) for idx in _open_asymptotic_ends(b, e)]
         for k, (end, idx) in enumerate(((b.ends[0], 0), (b.ends[1], -1))):
             if end != "eta_M_max":
                 continue
             start = (float(b.alpha[idx]), float(b.q[idx]))
             if b.end_brackets[k] is not None:
-                start = (_level_on_chord(params, e, *b.end_brackets[k])
-                         or _level_on_slices(params, e, *b.end_brackets[k]) or start)
-            r = level_newton_float(params, e, *start)
-            if r is not None and float(lo) < r[0] < float(hi):
+                r = _solve_level_crossing(params, e, *b.end_brackets[k])
+            else:
+                r = level_newton_float(params, e, *start)
+            if r is None:
+                failed.append(start[0])  # a crossing that could not be solved: never dropped
+            elif float(lo) < r[0] < float(hi):
                 found.append(_Event(*r))
-    return _dedupe_events(found)
+    return _dedupe_events(found), failed
+
+
+def _open_asymptotic_ends(b, e: float) -> list:
+    """Indices (0, -1) of the ends of branch ``b`` that go to ηM → ∞ (q → 0 or Re K → 0) from a
+    last sample below the level e: a crossing of e lies beyond the samples there.  (The tracer
+    approaches both asymptotes until ηM exceeds the window's cap, so this is empty unless a
+    trace gave up at its smallest step.)"""
+    return [idx for end, idx in ((b.ends[0], 0), (b.ends[1], -1))
+            if end in ("q->0", "K->0") and 0 < b.eta_M[idx] < e]
+
+
+def _solve_level_crossing(params, e: float, inside, outside):
+    """The crossing of the level ηM = e by a branch between two traced samples (α, q), inside
+    (ηM < e) and outside: Newton on π − 2e q²K = 0 (:func:`level_newton_float`) from the point
+    of the branch found along the chord (:func:`_level_on_chord`), else by bisection on slices
+    (:func:`_level_on_slices`), else from the chord's last iterate or the inside sample (seeds
+    only: what counts is Newton's converged solution).  A Newton result is kept only next to
+    the bracket (a step to another crossing is not this one).  None when no start converges."""
+    (a0, _q0), (a1, _q1) = inside, outside
+    reach = abs(a1 - a0) + 1e-12 * abs(a0)
+    starts = (lambda: _level_on_chord(params, e, inside, outside),
+              lambda: _level_on_slices(params, e, inside, outside),
+              lambda: _level_on_chord(params, e, inside, outside, seed_only=True),
+              lambda: inside)
+    for find in starts:
+        start = find()
+        if start is None:
+            continue
+        r = level_newton_float(params, e, *start)
+        if r is not None and min(a0, a1) - reach <= r[0] <= max(a0, a1) + reach:
+            return r
+    return None
 
 
 def _dedupe_events(found):
@@ -2604,7 +2674,7 @@ def _level_on_slices(params, e: float, inside, outside, iters=60):
     return lo_[1][0], lo_[1][1]
 
 
-def _level_on_chord(params, e: float, inside, outside, iters=40):
+def _level_on_chord(params, e: float, inside, outside, iters=40, seed_only=False):
     """The point of the branch where ηM = e between two traced samples (α, q) inside (ηM < e)
     and outside the window: points t of the chord are moved onto Im K = 0 along its normal (in
     coordinates scaled by the chord), and ηM − e is bracketed in t (Illinois regula falsi)."""
@@ -2656,7 +2726,8 @@ def _level_on_chord(params, e: float, inside, outside, iters=40):
             if side == 1:
                 lo_ = (t0, (r0[0], r0[1], r0[2] / 2))
             side = 1
-    return r[0], r[1]
+    # not converged: never an answer; the last iterate only as a seed for Newton (seed_only)
+    return (r[0], r[1]) if seed_only else None
 
 
 def _argument_count(params, alpha: float, e: float):
@@ -2698,9 +2769,10 @@ def _events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=
     events, crossings): ``first_bad`` is the lowest α from which the counts or the crossing
     directions disagree (inf when everything agrees)."""
     e = float(eta_M)
-    events = _level_events(params, e, lo, hi, lines)
+    events, failed = _level_events(params, e, lo, hi, lines)
     cuts = [float(lo)] + [ev.alpha for ev in events] + [float(hi)]
     counts, bad = _interval_counts(params, e, cuts, lines, check)
+    bad = min([bad] + failed)  # above an unsolved crossing nothing is known
     crossings = {}
 
     def crossing(i):  # the event between intervals i-1 and i
