@@ -1291,15 +1291,18 @@ def _ref_at(ref, af):
     return qb0 + d * (dqb0 + 0.5 * d * d2), dqb0 + d * d2
 
 
-#: a corrector point with |G| = |Im K|/|K| below this (and below the noise level) is on the curve
-_RESIDUAL_OK = 1e-9
+#: a Newton step below this (relative to the coordinate's scale) ends the corrector without one
+#: more evaluation: the point is then within 1e-8 ρ of the curve in q (ρ: distance to the
+#: reference branch point), far inside the 1e-5 ρ that slice matching allows
+_STEP_OK = 1e-8
 
 
-def _converged(G, tol, d, d_prev) -> bool:
-    """Newton on G = Im K/|K| has converged: |G| is below its noise level ``tol`` and either
-    below :data:`_RESIDUAL_OK` (no further step needed) or no longer decreasing (the step ``d``
-    stagnates at the rounding level of K: as close as the arithmetic gets)."""
-    return abs(G) < tol and (abs(G) <= _RESIDUAL_OK or abs(d) > 0.5 * d_prev)
+def _converged(G, tol, d, d_prev, d_ok) -> bool:
+    """Newton on G = Im K/|K| has converged: |G| is below its noise level ``tol`` and the next
+    step ``d`` is either below ``d_ok`` or no longer shrinking (it stagnates at the rounding
+    level of K: as close as the arithmetic gets).  A small |G| alone is not enough: next to
+    q = 0 at a CV, G changes by 1e-11 over a step of 1e-4 in v."""
+    return abs(G) < tol and (abs(d) <= d_ok or abs(d) > 0.5 * d_prev)
 
 
 class _Tracer:
@@ -1421,7 +1424,7 @@ class _Tracer:
             dv = -e["G"] / e["Gv"]
             if not math.isfinite(dv):
                 return None
-            if _converged(e["G"], e["tol_v"], dv, d_prev):
+            if _converged(e["G"], e["tol_v"], dv, d_prev, _STEP_OK * max(1.0, abs(v))):
                 return e
             d_prev = abs(dv)
             v += dv
@@ -1451,7 +1454,8 @@ class _Tracer:
                 return None, it
             small = abs(d) < 1e-10 * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
             tol = e["tol_v"] if fix_A else e["tol_A"]
-            if _converged(e["G"], tol, d, d_prev):
+            d_ok = _STEP_OK * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
+            if _converged(e["G"], tol, d, d_prev, d_ok):
                 return e, it
             d_prev = abs(d)
             if fix_A:
