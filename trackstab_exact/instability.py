@@ -2604,9 +2604,15 @@ def _solve_level_crossing(params, e: float, inside, outside):
     of the branch found along the chord (:func:`_level_on_chord`), else by bisection on slices
     (:func:`_level_on_slices`), else from the chord's last iterate or the inside sample (seeds
     only: what counts is Newton's converged solution).  A Newton result is kept only next to
-    the bracket (a step to another crossing is not this one).  None when no start converges."""
-    (a0, _q0), (a1, _q1) = inside, outside
-    reach = abs(a1 - a0) + 1e-12 * abs(a0)
+    the bracket — q within the samples' q-range widened by their q-distance, α within their
+    α-range widened by the same relative amount (the arc can bulge beyond both samples in α at a
+    fold between them) — as a step to another crossing is not this one.  None when no start
+    converges there."""
+    (a0, q0), (a1, q1) = inside, outside
+    # the arc between the samples may bulge beyond both in α (a fold between them): as far in α,
+    # relatively, as the samples are apart in q
+    dq = abs(q1 - q0)
+    reach = abs(a1 - a0) + dq * max(a0, a1) / min(q0, q1) + 1e-12 * abs(a0)
     starts = (lambda: _level_on_chord(params, e, inside, outside),
               lambda: _level_on_slices(params, e, inside, outside),
               lambda: _level_on_chord(params, e, inside, outside, seed_only=True),
@@ -2616,7 +2622,8 @@ def _solve_level_crossing(params, e: float, inside, outside):
         if start is None:
             continue
         r = level_newton_float(params, e, *start)
-        if r is not None and min(a0, a1) - reach <= r[0] <= max(a0, a1) + reach:
+        if (r is not None and min(a0, a1) - reach <= r[0] <= max(a0, a1) + reach
+                and min(q0, q1) - dq <= r[1] <= max(q0, q1) + dq):
             return r
     return None
 
