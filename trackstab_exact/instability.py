@@ -2005,10 +2005,12 @@ class InstabilityLines(TableMixin):
         found = []
         for b in self.branches:
             E = np.asarray(b.eta_M, dtype=float)
-            for idx in _open_asymptotic_ends(b, e):
+            open_ends = _open_asymptotic_ends(b, e)
+            if open_ends:
+                k = open_ends[0]
                 raise IncompleteResultError(
-                    f"a branch ends at an asymptote ηM → ∞ ({b.ends[idx]}) from ηM = {E[idx]:.6g} below "
-                    f"the level {e:g} at α = {b.alpha[idx]:.12g}: its crossing is not bracketed by samples",
+                    f"a branch ends at an asymptote ηM → ∞ ({b.ends[k]}) from ηM = {E[k]:.6g} below "
+                    f"the level {e:g} at α = {b.alpha[k]:.12g}: its crossing is not bracketed by samples",
                     tuple(_dedupe_events(found)))
             for i in np.nonzero((E[:-1] - e) * (E[1:] - e) < 0)[0]:
                 inside, outside = (i, i + 1) if E[i] < e else (i + 1, i)
@@ -2613,14 +2615,16 @@ def _solve_level_crossing(params, e: float, inside, outside):
     # relatively, as the samples are apart in q
     dq = abs(q1 - q0)
     reach = abs(a1 - a0) + dq * max(a0, a1) / min(q0, q1) + 1e-12 * abs(a0)
-    starts = (lambda: _level_on_chord(params, e, inside, outside),
-              lambda: _level_on_slices(params, e, inside, outside),
-              lambda: _level_on_chord(params, e, inside, outside, seed_only=True),
-              lambda: inside)
+    chord = _level_on_chord(params, e, inside, outside)
+    converged = chord if chord is not None and chord[2] else None
+    seed = chord if chord is not None and not chord[2] else None
+    starts = (lambda: converged, lambda: _level_on_slices(params, e, inside, outside),
+              lambda: seed, lambda: inside)
     for find in starts:
         start = find()
         if start is None:
             continue
+        start = start[:2]
         r = level_newton_float(params, e, *start)
         if (r is not None and min(a0, a1) - reach <= r[0] <= max(a0, a1) + reach
                 and min(q0, q1) - dq <= r[1] <= max(q0, q1) + dq):
@@ -2685,10 +2689,12 @@ def _level_on_slices(params, e: float, inside, outside, iters=60):
     return lo_[1][0], lo_[1][1]
 
 
-def _level_on_chord(params, e: float, inside, outside, iters=40, seed_only=False):
+def _level_on_chord(params, e: float, inside, outside, iters=40):
     """The point of the branch where ηM = e between two traced samples (α, q) inside (ηM < e)
     and outside the window: points t of the chord are moved onto Im K = 0 along its normal (in
-    coordinates scaled by the chord), and ηM − e is bracketed in t (Illinois regula falsi)."""
+    coordinates scaled by the chord), and ηM − e is bracketed in t (Illinois regula falsi).
+    Returns (α, q, converged) — the last iterate when the bracketing did not converge (a seed,
+    never an answer) — or None where a point of the chord cannot be moved onto the curve."""
     (a0, q0), (a1, q1) = inside, outside
     da, dq = a1 - a0, q1 - q0
     da = da if da != 0 else 1e-16 * a0
@@ -2726,7 +2732,7 @@ def _level_on_chord(params, e: float, inside, outside, iters=40, seed_only=False
         if r is None:
             return None
         if abs(r[2]) <= 1e-13 * e or abs(t1 - t0) <= 1e-15:
-            return r[0], r[1]
+            return r[0], r[1], True
         if (r[2] < 0) == (f0 < 0):
             lo_ = (t, r)
             if side == -1:
@@ -2737,8 +2743,7 @@ def _level_on_chord(params, e: float, inside, outside, iters=40, seed_only=False
             if side == 1:
                 lo_ = (t0, (r0[0], r0[1], r0[2] / 2))
             side = 1
-    # not converged: never an answer; the last iterate only as a seed for Newton (seed_only)
-    return (r[0], r[1]) if seed_only else None
+    return r[0], r[1], False  # not converged: never an answer, a seed for Newton at most
 
 
 def _argument_count(params, alpha: float, e: float):
