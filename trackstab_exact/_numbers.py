@@ -225,8 +225,26 @@ def to_complex_fraction(x, name: str = "value") -> GaussianRational:
     return GaussianRational(to_fraction(x, name), 0)
 
 
+def fraction_to_fmpq(f: Fraction):
+    """The exact python-flint rational of a Fraction."""
+    return flint.fmpq(f.numerator, f.denominator)
+
+
+def arb_mid_fraction(x) -> Fraction:
+    """The midpoint of an arb ball as an exact Fraction."""
+    m, e = x.mid().man_exp()
+    m, e = int(m), int(e)
+    return Fraction(m * 2 ** e) if e >= 0 else Fraction(m, 2 ** (-e))
+
+
+def bits_for_digits(digits: int) -> int:
+    """Working precision in bits for ``digits`` decimal digits with 16 guard bits (the rule of
+    the instability analysis and the level-crossing certificates)."""
+    return int(math.ceil(digits * math.log2(10))) + 16
+
+
 def _fraction_to_arb(f: Fraction):
-    return flint.arb(flint.fmpq(f.numerator, f.denominator))
+    return flint.arb(fraction_to_fmpq(f))
 
 
 def to_arb(x, name: str = "value"):

@@ -92,6 +92,7 @@ from flint import acb, acb_poly, arb, fmpq
 
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import GaussianRational, shown, to_complex_fraction, to_fraction
+from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams, _short
 from trackstab_exact.progress import resolve as _resolve_progress
@@ -251,10 +252,6 @@ class FlexibilityValues(ArrayResult, TableMixin):
 
 # ----------------------------------------------------------------------------- exact tables
 _POLY_NAMES = ("d3", "d2", "d3_dq", "d2_dq", "d3_dalpha", "d2_dalpha")
-
-
-def _fmpq(f: Fraction):
-    return fmpq(f.numerator, f.denominator)
 
 
 def _to_real_dtype(x, dtype):

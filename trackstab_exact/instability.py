@@ -110,6 +110,9 @@ import mpmath
 import numpy as np
 
 from trackstab_exact import polynomials as gen
+from trackstab_exact._numbers import arb_mid_fraction as _arb_to_fraction
+from trackstab_exact._numbers import bits_for_digits as _bits
+from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact._numbers import real_arg, real_range, to_fraction
 from trackstab_exact.flexibility import PoleOnRealAxisError, _companion_roots, flexibility, flexibility_point
 from trackstab_exact.level_crossing import CrossingNotCertified, certify_level_crossing, level_newton_float
@@ -196,16 +199,6 @@ def _check_alpha_range(lo, hi):
     if hi > ALPHA_MAX:
         raise ValueError(f"alpha_range ends at {float(hi):g}, above the supported α ≤ {ALPHA_MAX} of "
                          "the instability analysis")
-
-
-def _fmpq(f: Fraction):
-    return flint.fmpq(f.numerator, f.denominator)
-
-
-def _arb_to_fraction(x) -> Fraction:
-    m, e = x.mid().man_exp()
-    m, e = int(m), int(e)
-    return Fraction(m * 2 ** e) if e >= 0 else Fraction(m, 2 ** (-e))
 
 
 def _float_params(params: TrackParams):
@@ -863,10 +856,6 @@ def _mpf_from_arb(x):
 
 def _mpc_from_acb(z):
     return mpmath.mpc(_mpf_from_arb(z.real), _mpf_from_arb(z.imag))
-
-
-def _bits(digits: int) -> int:
-    return int(math.ceil(digits * math.log2(10))) + 16
 
 
 @dataclass(frozen=True)

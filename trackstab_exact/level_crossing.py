@@ -31,6 +31,9 @@ from fractions import Fraction
 import flint
 import mpmath
 
+from trackstab_exact._numbers import arb_mid_fraction as _arb_to_fraction
+from trackstab_exact._numbers import bits_for_digits as _bits
+from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.flexibility import (flexibility, flexibility_box, flexibility_point,
                                          working_precision)
 
@@ -41,20 +44,6 @@ __all__ = ["LevelCrossing", "certify_level_crossing", "level_newton_float",
 class CrossingNotCertified(ArithmeticError):
     """The Krawczyk test failed: no box around the Newton approximation could be proved to hold
     exactly one crossing (a near-tangency of the level and the branch, or a failed Newton)."""
-
-
-def _bits(digits: int) -> int:
-    return int(math.ceil(digits * math.log2(10))) + 16
-
-
-def _fmpq(f: Fraction):
-    return flint.fmpq(f.numerator, f.denominator)
-
-
-def _arb_to_fraction(x) -> Fraction:
-    m, e = x.mid().man_exp()
-    m, e = int(m), int(e)
-    return Fraction(m * 2 ** e) if e >= 0 else Fraction(m, 2 ** (-e))
 
 
 def _mpf(x):
