@@ -9,6 +9,7 @@ branches and the same level crossings).
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 import flint
@@ -210,7 +211,7 @@ _WINDOWS = {"case1": (("0.14", "0.63"), 1e5), "case3": (("0.25", "0.8"), 1e4), "
 @pytest.mark.parametrize("eta", ["1e-4", "1e-6", "1e-10"])
 def test_refinement_convergence_in_the_figure_windows(case, eta):
     """Issue 11, item 4: in the windows of Figs. 17–19, halving the slice spacing and the q-grid
-    factor changes neither the branch count, the closed-branch count nor the crossings of
+    factor, and taking the square root of the ladder ratio (twice the rungs), changes neither the branch count, the closed-branch count nor the crossings of
     ηM = 10, 60, 600 (10 digits); both runs are complete (no unresolved piece); the argument
     principle sees N change across every crossing.  (Two crossings the traces used to miss were
     found this way: Case 4 at 1e-10, ηM = 10, α = 0.4456058659, where a chord search returned
@@ -219,7 +220,8 @@ def test_refinement_convergence_in_the_figure_windows(case, eta):
     P = ts.TrackParams.preset(case).with_damping(eta)
     window, emax = _WINDOWS[case]
     base = ts.instability_lines(P, window, emax, executor="serial", slice_step="0.005")
-    fine = ts.instability_lines(P, window, emax, executor="serial", slice_step="0.0025", grid_factor=0.075)
+    fine = ts.instability_lines(P, window, emax, executor="serial", slice_step="0.0025", grid_factor=0.075,
+                                ladder_ratio=math.sqrt(inst.LADDER_RATIO))
     assert base.complete, (base.unresolved, base.unmatched_at)
     assert fine.complete, (fine.unresolved, fine.unmatched_at)
     assert (base.n_branches, base.n_closed) == (fine.n_branches, fine.n_closed)

@@ -1812,6 +1812,25 @@ def _slice_job(args) -> _SliceData:
                       tuple(complex(z) for z in bp), float(scan.q_max))
 
 
+def _local_pool(params, alpha):
+    """A process pool on this machine's cores ("serial" on one core), its workers forked from a
+    process that has built the tables of ``params`` (one slice scan at ``alpha``), so that no
+    worker builds them again."""
+    import concurrent.futures as cf
+    import os
+    n = min(os.cpu_count() or 1, 8)
+    if n < 2:
+        return "serial"
+    _slice_job((params, Fraction(alpha), GRID_FACTOR))
+    return cf.ProcessPoolExecutor(max_workers=n)
+
+
+def _shutdown(pool):
+    """Shut down a pool made by :func:`_local_pool` (nothing for None or "serial")."""
+    if hasattr(pool, "shutdown"):
+        pool.shutdown()
+
+
 def _run_jobs(fn, items, executor, progress, desc):
     """Map ``fn`` over ``items`` with an Executor (None: a local process pool; "serial": here)."""
     items = list(items)
@@ -2223,13 +2242,14 @@ def _special_points(params, data, lo, hi):
     return out
 
 
-_LADDER_RATIO = 32.0
+#: ratio of consecutive rungs of a ladder (α_c ± w·R^k); the refinement test runs with √R
+LADDER_RATIO = 1000.0
 #: cores wider than this (in α) are not special: the seeding slices resolve them
 _MAX_CORE_WIDTH = 1e-2
 
 
-def _ladder_alphas(specials, step, lo, hi, have):
-    """Slices at α_c ± w·R^k (R = :data:`_LADDER_RATIO`, k = 0, 1, … up to the slice step) around
+def _ladder_alphas(specials, step, lo, hi, have, ratio=LADDER_RATIO):
+    """Slices at α_c ± w·R^k (R = ``ratio``, k = 0, 1, … up to the slice step) around
     every special point:
     from the core of the crossing (w its width) out to the seeding slices, so that the
     continuation meets a complete scan on every scale of the structure."""
@@ -2241,13 +2261,14 @@ def _ladder_alphas(specials, step, lo, hi, have):
                 a = sp.alpha + sgn * off
                 if float(lo) < a < float(hi):
                     res.append(Fraction(a))
-            off *= _LADDER_RATIO
+            off *= ratio
     have = set(have)
     return sorted(a for a in set(res) if a not in have)
 
 
 def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=None, progress=None,
-                      slice_step="0.005", grid_factor=GRID_FACTOR, eta_cap_factor=100):
+                      slice_step="0.005", grid_factor=GRID_FACTOR, eta_cap_factor=100,
+                      ladder_ratio=LADDER_RATIO):
     """The branches of the instability lines in the window α ∈ alpha_range, 0 < ηM ≤ eta_M_max.
 
     Parameters
@@ -2274,6 +2295,11 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
     eta_cap_factor : number
         Branches are followed up to ηM = eta_cap_factor·eta_M_max before they count as leaving
         the window through the top (and their asymptote is classified there).
+    ladder_ratio : number > 1
+        Ratio of consecutive rungs of the ladders of slices around the cores of singular-frequency
+        crossings (α_c ± w·R^k, w the core width, up to the slice step; default
+        :data:`LADDER_RATIO`).  Like ``slice_step`` and ``grid_factor`` a sampling parameter:
+        the refinement tests check that √R gives the same lines.
 
     Returns
     -------
@@ -2297,12 +2323,26 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
     cap = float(real_arg(eta_cap_factor, "eta_cap_factor", positive=True))
     if digits is not None and int(digits) < 1:
         raise ValueError(f"digits must be a positive integer, got {digits}")
+    ratio = float(real_arg(ladder_ratio, "ladder_ratio", positive=True))
+    if not ratio > 1:
+        raise ValueError(f"ladder_ratio must be > 1, got {ladder_ratio}")
+    own = _local_pool(params, lo) if executor is None else None
+    try:
+        data = _all_slices(params, lo, hi, step, gf, ratio, own or executor, progress)
+    finally:
+        _shutdown(own)
+    return _lines_from_slices(params, lo, hi, emax, data, cap, digits, progress)
+
+
+def _all_slices(params, lo, hi, step, gf, ratio, executor, progress):
+    """The complete slice scans of the lines: seeding slices every ``step``, ladders down to the
+    cores of singular-frequency crossings, near-miss slices (up to three rounds)."""
     alphas = _slice_alphas(lo, hi, step)
     data = _run_jobs(_slice_job, [(params, a, gf) for a in alphas], executor, progress,
                      "instability slices")
     data.sort(key=lambda d: d.alpha)
     special = _special_points(params, data, lo, hi)
-    extra = _ladder_alphas(special, step, lo, hi, [d.alpha for d in data])
+    extra = _ladder_alphas(special, step, lo, hi, [d.alpha for d in data], ratio)
     data += _run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
                       "crossing slices")
     for _ in range(3):
@@ -2313,7 +2353,7 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
         data += _run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
                           "near-miss slices")
     data.sort(key=lambda d: d.alpha)
-    return _lines_from_slices(params, lo, hi, emax, data, cap, digits, progress)
+    return data
 
 
 def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=False):
@@ -2965,17 +3005,12 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
     _check_alpha_range(lo, hi)
     digits = _check_digits(digits)
     width = real_arg(chunk, "chunk", positive=True)
-    own = None
-    if executor is None:
-        import concurrent.futures as cf
-        import os
-        own = executor = cf.ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)))
+    own = _local_pool(params, lo) if executor is None else None
     try:
-        return _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step,
-                                     strict)
+        return _mass_critical_search(params, e, lo, hi, digits, width, own or executor, progress,
+                                     slice_step, strict)
     finally:
-        if own is not None:
-            own.shutdown()
+        _shutdown(own)
 
 
 def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step, strict):
