@@ -1,4 +1,4 @@
-"""Benchmark of K(ξ, q) (trackstab_exact.flexibility): evaluations per second.
+"""Benchmark of K(ξ, q) (trackstab_exact.equivalent_flexibility): evaluations per second.
 
 * float mode: arrays of 10⁴ and 10⁵ sorted q in [−5, 5] (one call each), per Table 3 case and
   damping 1e-2 / 1e-10, with the tier counts (float64 / longdouble / precision fallback);
@@ -21,7 +21,7 @@ import numpy as np
 
 from trackstab_exact import TrackParams
 from trackstab_exact import polynomials as gen
-from trackstab_exact.flexibility import FLEXIBILITY_STATS, flexibility, flexibility_point
+from trackstab_exact.equivalent_flexibility import FLEXIBILITY_STATS, flexibility, flexibility_point
 
 CASES = {"case1": Fraction("0.5"), "case2": Fraction("0.3"), "case3": Fraction("0.46369"),
          "case4": Fraction("0.4517")}

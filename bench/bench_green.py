@@ -1,7 +1,7 @@
 """Benchmark of the Green's-function method and the semi-analytical series (Sec. 5.5, Fig. 21).
 
 * Fig. 21b semi-analytical series: 50,000 q_r values (a = 1e-4, dq = 5e-5, q_r ≤ 2.5), 1001 τ
-  (τ = 0, 5, …, 5000) — K by residues (:mod:`trackstab_exact.flexibility`, the SAM proper) and,
+  (τ = 0, 5, …, 5000) — K by residues (:mod:`trackstab_exact.equivalent_flexibility`, the SAM proper) and,
   for comparison, by the Green's route; against the paper's 947 s (MATLAB, laptop i5-8265U);
 * Fig. 21 Green's-function series: τ ≤ 5000 at Δτ = 0.0258 (193,799 steps), κc = 9425.049 —
   the kernel g_w (paper: 6610 s) and the stepping with the contact law (paper: 1240 s), total

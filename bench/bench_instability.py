@@ -21,7 +21,7 @@ import time
 import mpmath
 
 import trackstab_exact as ts
-from trackstab_exact.flexibility import FLEXIBILITY_STATS
+from trackstab_exact.equivalent_flexibility import FLEXIBILITY_STATS
 
 
 def _load():

@@ -1,4 +1,4 @@
-"""Tests of trackstab_exact.flexibility: K(ξ, q) by residues (Eqs. 37–38, Sec. 3.1–3.2)."""
+"""Tests of trackstab_exact.equivalent_flexibility: K(ξ, q) by residues (Eqs. 37–38, Sec. 3.1–3.2)."""
 
 from __future__ import annotations
 
@@ -15,7 +15,7 @@ from strategies import track_params
 import trackstab_exact as ts
 from trackstab_exact import GaussianRational, TrackParams
 from trackstab_exact import polynomials as gen
-from trackstab_exact.flexibility import (
+from trackstab_exact.equivalent_flexibility import (
     FLEXIBILITY_STATS,
     PoleOnRealAxisError,
     flexibility,

@@ -1,7 +1,7 @@
 """Tests of trackstab_exact.green: the Green's-function route (Sec. 4, Eqs. 72–117).
 
 The Green's route (roots λ of H, Eq. 98) is checked against the residue route of
-:mod:`trackstab_exact.flexibility` through the exact relation Z(α, iq) = 2 ηM q² K(0, q)/π, in
+:mod:`trackstab_exact.equivalent_flexibility` through the exact relation Z(α, iq) = 2 ηM q² K(0, q)/π, in
 float and in ball arithmetic (15, 30, 100 digits); the D-decomposition verdict against the
 paper's Case 3/Case 4 values and against :mod:`trackstab_exact.instability`; the time stepping
 against the semi-analytical series and against the characteristic roots.

@@ -18,7 +18,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import trackstab_exact as ts
-from trackstab_exact.level_crossing import certify_level_crossing, level_newton_float
+from trackstab_exact.instability.level_crossing import certify_level_crossing, level_newton_float
 from tests.reference_values import CASE3_STABILITY, CASE4_LIMIT, LOW_DAMPING_BRANCHES, TABLE3_RESONANCES
 
 CASE4 = ts.TrackParams.preset("case4").with_damping(CASE4_LIMIT["damping"])

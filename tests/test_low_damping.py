@@ -18,7 +18,8 @@ import pytest
 
 import trackstab_exact as ts
 from trackstab_exact import instability as inst
-from trackstab_exact.level_crossing import CrossingNotCertified, certify_level_crossing
+from trackstab_exact.instability.continuation import Tracer
+from trackstab_exact.instability.level_crossing import CrossingNotCertified, certify_level_crossing
 
 CASE1_10 = ts.TrackParams.preset("case1").with_damping("1e-10")
 CASE4_6 = ts.TrackParams.preset("case4").with_damping("1e-6")
@@ -111,7 +112,7 @@ def test_refinement_does_not_change_the_answer_case4_1e_6():
 
 def _stall_traces(monkeypatch, inside):
     """Make every trace stall where it first leaves the α-range where ``inside(α)`` holds."""
-    real_run = inst._Tracer.run
+    real_run = Tracer.run
 
     def stalling_run(self, seed_alpha, seed_q, direction, slices, on_cross):
         S, end, ae = real_run(self, seed_alpha, seed_q, direction, slices, on_cross)
@@ -120,7 +121,7 @@ def _stall_traces(monkeypatch, inside):
             return S[:out], "stalled", S[out - 1].alpha
         return S, end, ae
 
-    monkeypatch.setattr(inst._Tracer, "run", stalling_run)
+    monkeypatch.setattr(Tracer, "run", stalling_run)
 
 
 WINDOW = ("0.44", "0.4525")

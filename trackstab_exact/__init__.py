@@ -13,7 +13,7 @@ from trackstab_exact.figures import available_figures, reproduce_all, reproduce_
 from trackstab_exact.results import format_table
 from trackstab_exact.params import PRESETS, TABLE2_RANGES, PhysicalScaling, TrackParams
 from trackstab_exact.guards import AccuracyWarning, BucklingError, buckling_load
-from trackstab_exact.flexibility import (FlexibilityPoint, PoleOnRealAxisError, flexibility, flexibility_box,
+from trackstab_exact.equivalent_flexibility import (FlexibilityPoint, PoleOnRealAxisError, flexibility, flexibility_box,
                                          flexibility_point,
                                          residue_integral)
 from trackstab_exact.resonance import (DegenerateResonanceError, Resonance, ResonanceCountError, ResonanceTable,
@@ -27,7 +27,7 @@ from trackstab_exact.instability import (Classification, IncompleteResultError, 
                                          OnStabilityBoundary, UnresolvedPiece, UnstableInterval, UnstableIntervals,
                                          branch_points, classify, instability_lines, instability_points,
                                          mass_critical_velocity, singular_frequencies, stability, unstable_intervals)
-from trackstab_exact.level_crossing import CrossingNotCertified, LevelCrossing, certify_level_crossing
+from trackstab_exact.instability.level_crossing import CrossingNotCertified, LevelCrossing, certify_level_crossing
 from trackstab_exact.timeseries import SamConvergence, sam_convergence, sam_time_series, sam_transform
 from trackstab_exact.steady import (PseudocriticalAnalysis, PseudocriticalCandidate, PseudocriticalVelocity,
                                     SteadyShape, SteadySweep, parametric_sweep, pseudocritical_candidates,

@@ -3,7 +3,7 @@
 Two things live here: the **D-decomposition** stability verdict (Sec. 4.1, Figs. 3, 4, 20) and
 the **time response with a contact spring** (Sec. 4.2, Figs. 21, 22).  Both are built from the
 generated coefficients h_j(α, q̄), r_j(α, q̄) of H(λ) = Σ h_j λ^(8−j) and R(λ) = Σ r_j λ^(4−j)
-(Eqs. 87, 90, Appendix A) — *not* from :func:`trackstab_exact.flexibility.flexibility` — so that
+(Eqs. 87, 90, Appendix A) — *not* from :func:`trackstab_exact.equivalent_flexibility.flexibility` — so that
 they are an independent route to the results of the semi-analytical method.
 
 The Green's sum and its relation to K
@@ -78,7 +78,7 @@ import numpy as np
 
 from trackstab_exact import polynomials as gen
 from trackstab_exact._numbers import GaussianRational, shown, to_acb, to_arb, to_complex_fraction, to_fraction
-from trackstab_exact.flexibility import working_precision  # a utility only: Z is computed from h_j, r_j, not from K
+from trackstab_exact.equivalent_flexibility import working_precision  # a utility only: Z is computed from h_j, r_j, not from K
 from trackstab_exact.guards import AccuracyWarning, require_damped, require_static_stability
 from trackstab_exact.params import TrackParams, _short
 from trackstab_exact.progress import resolve as _resolve_progress

@@ -16,7 +16,7 @@ In the moving frame ξ = χ(x − vt) the force ηC = 1 gives, with the Fourier 
 
 i.e. the factor is 8/(2π) = 4/π, consistent with Eq. 38 at q → 0 (W̃(0, q) ≈ 4 ηC K/(iqπ)).
 For ξ ≥ 0 the contour closes above, for ξ < 0 below (residues at the zeros of d3st;
-:func:`trackstab_exact.flexibility.residue_integral`).  Undamped, real poles are assigned
+:func:`trackstab_exact.equivalent_flexibility.residue_integral`).  Undamped, real poles are assigned
 by the radiation condition: the side they move to under a small positive increase of the
 damping (all three ratios scaled; for an undamped model ηp = ηb = ηf = η).  With that rule
 the undamped result is the limit of the damped one.
@@ -45,7 +45,7 @@ scanned on a grid fine enough for its shortest wave, continued outwards until th
 of every decaying term is negligible, and refined by Newton steps on w̃'(ξ) = 0.  Undamped,
 waves radiated along the real poles do not decay; the supremum over the beam then includes
 their amplitude sum (approached far from the load: reported at ξ = ±∞).  Every reported value
-at a finite ξ is recomputed with :func:`~trackstab_exact.flexibility.residue_integral` and
+at a finite ξ is recomputed with :func:`~trackstab_exact.equivalent_flexibility.residue_integral` and
 checked against the representation.
 
 Pseudocritical velocities
@@ -79,7 +79,7 @@ import numpy as np
 
 from trackstab_exact import _generated as gen
 from trackstab_exact._numbers import GaussianRational, real_arg, real_range, to_fraction
-from trackstab_exact.flexibility import residue_integral
+from trackstab_exact.equivalent_flexibility import residue_integral
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
 from trackstab_exact.progress import resolve as _resolve_progress

@@ -35,7 +35,7 @@ w_scale)^(−1/2)**.  For an unstable motion the abscissa a must also exceed the
 
 The undamped track is refused, as by the Green's-function route (:func:`trackstab_exact.green_kernel`):
 both methods are defined here as the limit of vanishing damping (``params.with_damping(small)``).  Every τ is independent: the K values are computed once
-(vectorized float path of :func:`trackstab_exact.flexibility.flexibility`, with its automatic
+(vectorized float path of :func:`trackstab_exact.equivalent_flexibility.flexibility`, with its automatic
 precision fallback) and reused.
 """
 
@@ -90,7 +90,7 @@ def _grid(a, q_max, dq):
 def sam_transform(params, alpha, eta_M, q, *, eta_C=1, method: str = "residue") -> np.ndarray:
     """W̃(0, q) = 4ηC K(0, q)/(iq(π − 2ηM q² K(0, q))) (Eq. 38) at complex q (Im q < 0).
 
-    ``method="residue"``: K from :func:`trackstab_exact.flexibility.flexibility` (the
+    ``method="residue"``: K from :func:`trackstab_exact.equivalent_flexibility.flexibility` (the
     semi-analytical method); ``"green"``: K from the Green's route
     (:func:`trackstab_exact.green.green_flexibility`) — an independent check.
     """
@@ -102,7 +102,7 @@ def sam_transform(params, alpha, eta_M, q, *, eta_C=1, method: str = "residue") 
         raise ValueError(f"alpha must be > 0, got {shown(alpha)}")
     q = np.asarray(q, dtype=complex)
     if method == "residue":
-        from trackstab_exact.flexibility import flexibility
+        from trackstab_exact.equivalent_flexibility import flexibility
         K = flexibility(params, float(a), q)
     elif method == "green":
         from trackstab_exact.green import green_flexibility
@@ -248,7 +248,7 @@ def sam_time_series(params, alpha, eta_M, taus, a=DEFAULT_A, q_max=DEFAULT_Q_MAX
 
 
 def _k00(params, alpha):
-    from trackstab_exact.flexibility import flexibility
+    from trackstab_exact.equivalent_flexibility import flexibility
     return flexibility(params, float(to_fraction(alpha, "alpha")), 0.0)
 
 

@@ -12,7 +12,7 @@ def plot_flexibility(q, K, *, title: str | None = None, ax=None):
     ----------
     q : array of float
     K : array of complex
-        Values of K(0, q), e.g. from :func:`trackstab_exact.flexibility`.
+        Values of K(0, q), e.g. from :func:`trackstab_exact.equivalent_flexibility`.
     """
     import matplotlib.pyplot as plt
 

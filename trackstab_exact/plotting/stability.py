@@ -22,7 +22,7 @@ def plot_stability(verdict, ax=None, *, n: int = 4000, q_max: float | None = Non
     """
     import matplotlib.pyplot as plt
 
-    from trackstab_exact.flexibility import flexibility
+    from trackstab_exact.equivalent_flexibility import flexibility
     from trackstab_exact.instability import instability_points
 
     a, e = float(verdict.alpha), float(verdict.eta_M)

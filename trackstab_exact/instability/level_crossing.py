@@ -8,14 +8,14 @@ holds for real (α, q): two real equations (Re F = Im F = 0) in two real unknown
 crossings are isolated points.  They are the ends of the α-intervals of instability.
 
 * :func:`level_newton_float` — Newton in (α, q) with single-point float values of K
-  (:func:`~trackstab_exact.flexibility.flexibility_point`, error-bounded, escalating to balls).
+  (:func:`~trackstab_exact.equivalent_flexibility.flexibility_point`, error-bounded, escalating to balls).
 * :func:`certify_level_crossing` — Newton in ball arithmetic at raised precision, then an
   interval-Newton (Krawczyk) test on a box X around the approximation:
 
       𝒦(X) = x̃ − Y F(x̃) + (I − Y J(X)) (X − x̃) ⊂ int X
 
   with J(X) the Jacobian of (Re F, Im F) over the whole box (ball values of K, ∂K/∂q, ∂K/∂α
-  valid on X, :func:`~trackstab_exact.flexibility.flexibility_box`) and Y ≈ J(x̃)⁻¹.  Then X
+  valid on X, :func:`~trackstab_exact.equivalent_flexibility.flexibility_box`) and Y ≈ J(x̃)⁻¹.  Then X
   holds exactly one zero of F (Krawczyk's theorem), and it lies in 𝒦(X) ∩ X: the α-radius of
   that box is a proven error bound.  The same balls decide the direction in which the root
   crosses: dq_M/dα = −F_α/F_q, and N (the number of frequencies with Im q_M < 0, counted with
@@ -34,7 +34,7 @@ import mpmath
 from trackstab_exact._numbers import arb_mid_fraction as _arb_to_fraction
 from trackstab_exact._numbers import bits_for_digits as _bits
 from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
-from trackstab_exact.flexibility import (flexibility, flexibility_box, flexibility_point,
+from trackstab_exact.equivalent_flexibility import (flexibility, flexibility_box, flexibility_point,
                                          working_precision)
 
 __all__ = ["LevelCrossing", "certify_level_crossing", "level_newton_float",

@@ -1,0 +1,59 @@
+"""Argument checks and exact readings of the evaluators' inputs (α, ξ, q as exact binary or rational numbers)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+import math
+import numbers
+
+import flint
+import numpy as np
+
+from trackstab_exact._numbers import GaussianRational
+from trackstab_exact._numbers import shown
+from trackstab_exact._numbers import to_complex_fraction
+from trackstab_exact._numbers import to_fraction
+from trackstab_exact.guards import require_static_stability
+from trackstab_exact.params import TrackParams
+
+
+def check_params(params):
+    if not isinstance(params, TrackParams):
+        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
+    return require_static_stability(params)
+
+
+def check_digits(digits):
+    if isinstance(digits, bool) or not isinstance(digits, numbers.Integral) or digits < 1:
+        raise ValueError(f"digits must be a positive integer or None, got {digits!r}")
+    return int(digits)
+
+
+def exact_real(x, name, *, nonnegative=False, binary_float=False):
+    if binary_float and isinstance(x, (float, np.floating)):
+        if not math.isfinite(x):
+            raise ValueError(f"{name} must be finite, got {shown(x)}")
+        f = Fraction(float(x))
+    else:
+        f = to_fraction(x, name)
+    if nonnegative and f < 0:
+        raise ValueError(f"{name} must be >= 0, got {shown(x)}")
+    return f
+
+
+def gauss_binary(x) -> GaussianRational:
+    """A float/complex number read exactly as its binary value."""
+    c = complex(x)
+    return GaussianRational(Fraction(c.real), Fraction(c.imag))
+
+
+def exact_complex(x, name, *, binary_float=False):
+    if binary_float and isinstance(x, (float, complex, np.floating, np.complexfloating)):
+        c = complex(x)
+        if not (math.isfinite(c.real) and math.isfinite(c.imag)):
+            raise ValueError(f"{name} must be finite, got {shown(x)}")
+        return GaussianRational(Fraction(c.real), Fraction(c.imag))
+    if isinstance(x, (flint.acb,)) and not x.is_finite():
+        raise ValueError(f"{name} must be finite, got {x}")
+    g = to_complex_fraction(x, name)
+    return g

@@ -1,0 +1,449 @@
+"""K in ball arithmetic (python-flint arb/acb): certified pole enclosures (Krawczyk / Newton on balls), the radiation side of real poles, residue sums, precision raised until the requested digits hold; flexibility_box (enclosures over a box)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+import dataclasses
+import math
+
+from flint import acb
+from flint import acb_poly
+from flint import arb
+import numpy as np
+
+from trackstab_exact._numbers import GaussianRational
+from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
+
+from .args import check_params, exact_complex, exact_real
+from .errors import PoleOnRealAxisError, NeedPrecision
+from .float_roots import companion_roots
+from .model import Model, model_for
+from .precision import precision_loop, working_precision
+from .values import FLEXIBILITY_STATS
+
+
+def _exact_eval(cs, q: GaussianRational) -> GaussianRational:
+    """Exact value of Σ (re + i im) q^j for a list of (re, im) fmpq pairs."""
+    acc = GaussianRational(0)
+    for re, im in reversed(cs):
+        acc = acc * q + GaussianRational(Fraction(int(re.p), int(re.q)), Fraction(int(im.p), int(im.q)))
+    return acc
+
+
+def acb_from_gauss(g: GaussianRational):
+    return acb(arb(_fmpq(g.re)), arb(_fmpq(g.im)))
+
+
+def acb_ok(x, bits) -> bool:
+    return x.is_finite() and x.rel_accuracy_bits() >= bits
+
+
+def _rad(x):
+    """An upper bound (arb) of the half-width of an acb box (max of real and imaginary radius)."""
+    r1, r2 = x.real.rad(), x.imag.rad()
+    return r1 if r1 >= r2 else r2
+
+
+def _krawczyk(den: acb_poly, dden: acb_poly, m, rho_start, rho_max=None, tries: int = 10):
+    """Certify a root near the exact point ``m``: the smallest box B = m ± ρ (ρ from ``rho_start``
+    growing ×16) with K(B) = m − Y den(m) + (1 − Y den'(B))(B − m) ⊂ B, Y ≈ 1/den'(m).
+
+    K(B) ⊂ B proves that z ↦ z − Y den(z) maps B into itself (for z ∈ B, den(z) − den(m) ∈
+    (z − m)·hull den'(B) and the box enclosure of den'(B) is convex), hence a root in B (Brouwer);
+    (Uniqueness is not needed: deg pairwise disjoint such balls hold all the roots, one each.)
+    Returns the ball K(B) or None.
+    """
+    d = dden(m)
+    if d.contains(0):
+        return None
+    Y = acb((1 / d).mid())
+    f = den(m)
+    rho = rho_start
+    for _ in range(tries):
+        if rho_max is not None and rho > rho_max:
+            return None
+        B = m + acb(arb(0, rho), arb(0, rho))
+        Kb = m - Y * f + (1 - Y * dden(B)) * (B - m)
+        if B.contains(Kb):
+            return Kb
+        rho = rho * 16
+    return None
+
+
+def _newton_point(den: acb_poly, dden: acb_poly, z, floor_rel, max_iter: int = 12):
+    """Point Newton iterations from ``z`` (acb, exact); returns (m, error guess as arb) or None.
+
+    Stops when the step is below ``floor_rel``·|m|, when the quadratic-convergence prediction of
+    the next step (s_k³/s_{k−1}²) is, or when the steps stop halving (rounding level).  The
+    returned error guess only seeds the Krawczyk radius; nothing relies on it being rigorous.
+    """
+    m = z
+    prev = None
+    step = None
+    for _ in range(max_iter):
+        d = dden(m)
+        if d.contains(0):
+            return None
+        dm = den(m) / d
+        step = abs(dm).upper()
+        m = acb((m - dm).mid())
+        lim = floor_rel * abs(m).upper()
+        if step <= lim:
+            return m, step
+        if prev is not None:
+            if not step < 0.5 * prev:
+                return m, step
+            if prev > 0:
+                pred = step * step * step / (prev * prev)
+                if pred <= lim:
+                    return m, max(pred, lim)
+        prev = step
+    return m, step
+
+
+def _disjoint(balls) -> bool:
+    n = len(balls)
+    for i in range(n):
+        for j in range(i + 1, n):
+            if balls[i].overlaps(balls[j]):
+                return False
+    return True
+
+
+def _float_seeds(den: acb_poly):
+    """Double-precision approximations of the roots of ``den`` (from the midpoints) or None."""
+    c = [complex(x.mid()) for x in den.coeffs()]
+    n = len(c) - 1
+    if n < 1 or c[-1] == 0 or not all(math.isfinite(v.real) and math.isfinite(v.imag) for v in c):
+        return None
+    C = np.array(c, dtype=complex)[None, :]
+    with np.errstate(all="ignore"):
+        R = companion_roots(C)[0]
+    if not np.all(np.isfinite(R)):
+        return None
+    return R
+
+
+def _refine_within(den: acb_poly, dden: acb_poly, box, prec: int):
+    """A small certified ball of the single root in ``box`` (Newton from its midpoint, Krawczyk
+    with growing radius, accepted only inside ``box``); ``box`` itself if that fails."""
+    floor_rel = arb(2) ** (-prec + 8)
+    res = _newton_point(den, dden, acb(box.mid()), floor_rel, max_iter=60)
+    if res is None:
+        return box
+    m, step = res
+    if not box.contains(m):
+        return box
+    rho = max(8 * step, floor_rel * abs(m).upper())
+    if rho == 0:
+        rho = arb(2) ** (-prec)
+    r0 = _rad(box)
+    for _ in range(12):
+        if not rho < r0:
+            break
+        ball = _krawczyk(den, dden, m, rho, tries=1)
+        if ball is not None and box.contains(ball):
+            return ball
+        rho = rho * 16
+    return box
+
+
+def _flint_isolate(den: acb_poly, prec: int):
+    """python-flint isolation (acb_poly.roots; internal precision up to 16·prec)."""
+    try:
+        return den.roots(maxprec=16 * prec)
+    except ValueError:
+        raise NeedPrecision() from None
+
+
+def _real_root_proved(balls, i) -> bool:
+    """For a real polynomial: the hull H of ball i and its mirror image meets no other ball ⇒ H
+    holds exactly one root r, and conj(r) ∈ H ⇒ r is real."""
+    b = balls[i]
+    H = acb(b.real, arb(0, abs(b.imag).upper()))
+    return all(not H.overlaps(o) for j, o in enumerate(balls) if j != i)
+
+
+def _newton_disc_balls(den: acb_poly, dden: acb_poly, mids):
+    """Inclusion discs for all roots from approximations ``mids`` (exact acb points).
+
+    Since den'/den(z) = Σ_k 1/(z − p_k), some root lies within n |den(z)/den'(z)| of any z (n the
+    degree) — the bound Arb's acb_poly_validate_roots uses.  If the n discs around the n points
+    are pairwise disjoint, each holds exactly one root (n disjoint discs, each with a root, and n
+    roots).  Returns boxes around the discs, or None if two overlap or den' may vanish.
+    """
+    n = len(mids)
+    if n != den.degree():
+        return None
+    out = []
+    for z in mids:
+        d = dden(z)
+        if d.contains(0):
+            return None
+        r = n * abs(den(z) / d).upper()
+        out.append(z + acb(arb(0, r), arb(0, r)))
+    if not _disjoint(out):
+        return None
+    return out
+
+
+def _newton_mid(den: acb_poly, dden: acb_poly, z, prec: int):
+    """Point Newton refinement of an exact approximation ``z`` to about the working precision
+    (returns the new exact midpoint; never used as a proof)."""
+    res = _newton_point(den, dden, z, arb(2) ** (-prec + 8))
+    return z if res is None else res[0]
+
+
+def roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int, real_poly: bool,
+                     radiation: bool, direction_poly=None):
+    """Certified root balls of ``den`` and their sides (+1 upper, −1 lower half plane).
+
+    Float seeds (given, or numpy companion eigenvalues) are refined by point Newton steps where it
+    matters — roots on the side ``want`` (whose residues are summed) and roots whose side the
+    first enclosure leaves open — and all roots are enclosed together by Newton inclusion discs
+    (:func:`_newton_disc_balls`); if those overlap, python-flint isolation plus Krawczyk
+    refinement is used instead.  A ball straddling the real axis: for a real polynomial
+    it is proved real (:func:`_real_root_proved`); then, or at ``maxprec``, the radiation rule
+    decides (sign of Im dp/dη = −∂_η den/∂_p den) or :class:`PoleOnRealAxisError` is raised;
+    otherwise the precision is raised.
+    """
+    dden = den.derivative()
+    n = den.degree()
+    if seeds is None:
+        seeds = _float_seeds(den)
+    balls = None
+    if seeds is not None and len(seeds) == n and all(
+            math.isfinite(complex(z).real) and math.isfinite(complex(z).imag) for z in seeds):
+        zs = [complex(z) for z in seeds]
+        mids = [acb(z) for z in zs]
+        refined = [False] * n
+        for i, z in enumerate(zs):
+            if (z.imag > 0) == (want > 0) and z.imag != 0:
+                mids[i] = _newton_mid(den, dden, mids[i], prec)
+                refined[i] = True
+        balls = _newton_disc_balls(den, dden, mids)
+        for _ in range(3):
+            if balls is None:
+                break
+            todo = [i for i, b in enumerate(balls) if not refined[i] and (
+                not (b.imag > 0 or b.imag < 0) or (b.imag > 0) == (want > 0))]
+            if not todo:
+                break
+            for i in todo:
+                mids[i] = _newton_mid(den, dden, mids[i], prec)
+                refined[i] = True
+            balls = _newton_disc_balls(den, dden, mids)
+    if balls is None:
+        balls = [_refine_within(den, dden, b, prec) for b in _flint_isolate(den, prec)]
+    sides = []
+    for i in range(len(balls)):
+        b = balls[i]
+        im = b.imag
+        if im > 0:
+            sides.append(1)
+            continue
+        if im < 0:
+            sides.append(-1)
+            continue
+        is_real = real_poly and _real_root_proved(balls, i)
+        if not is_real and prec < maxprec:
+            raise NeedPrecision()
+        where = complex(b.mid())
+        if not radiation:
+            if is_real:
+                raise PoleOnRealAxisError(
+                    f"a pole of the integrand lies on the real p-axis (p = {where.real:.15g}); the model "
+                    "is undamped at real q. Pass radiation=True for the limit of vanishing positive "
+                    "damping, or give damping.")
+            raise PoleOnRealAxisError(
+                f"cannot decide the side of the pole p ≈ {where:.15g} relative to the real axis at "
+                f"{prec} bits (|Im p| below the enclosure); pass radiation=True for the limit of "
+                "vanishing positive damping, or raise maxprec.")
+        v = -direction_poly(b) / dden(b)
+        if v.imag > 0:
+            sides.append(1)
+        elif v.imag < 0:
+            sides.append(-1)
+        elif prec < maxprec:
+            raise NeedPrecision()
+        else:
+            raise PoleOnRealAxisError(
+                f"the pole p ≈ {where:.15g} lies on the real axis and its first-order damping shift "
+                "Im dp/dη is not decided: the radiation limit is undetermined at first order")
+    return balls, sides, dden
+
+
+def residue_terms_ball(num: acb_poly, den: acb_poly, roots, sides, xi_ball, close_up: bool):
+    """Residues d2/d3' e^{ipξ} at the roots on the closing side, and their sum."""
+    dden = den.derivative()
+    S = acb(0)
+    want = 1 if close_up else -1
+    for p, s in zip(roots, sides):
+        if s != want:
+            continue
+        t = num(p) / dden(p)
+        if xi_ball is not None:
+            t = t * (acb(0, 1) * p * xi_ball).exp()
+        S += t
+    return S
+
+
+def _exact_degree(polys, q: GaussianRational) -> int:
+    """Exact p-degree of a coefficient list of q-polynomials at the exact point q."""
+    k = len(polys) - 1
+    while k >= 0:
+        cs = polys[k]
+        if cs and (len(cs) == 1 or _exact_eval(cs, q) != GaussianRational(0)):
+            return k
+        k -= 1
+    return -1
+
+
+def _eval_qpolys(qpolys, qa, n=None):
+    """acb_poly in p whose coefficients are the q-polynomials evaluated at the ball ``qa``."""
+    if n is not None:
+        qpolys = qpolys[: n + 1]
+    zero = acb(0)
+    return acb_poly([zero if c is None else (c if isinstance(c, acb) else c(qa)) for c in qpolys])
+
+
+def flexibility_balls(model: Model, alpha: Fraction, q: GaussianRational, xi: Fraction,
+                           digits: int, derivative, radiation: bool, maxprec: int, seeds=None):
+    """K (and derivatives) at one exact (α, q) as acb balls with ``digits`` correct digits."""
+    FLEXIBILITY_STATS.precision_calls += 1
+    want_q = derivative in (True, "both")
+    want_a = derivative == "both"
+    params = model.params
+    real_poly = params.undamped and q.im == 0
+    deg = _exact_degree(model.alpha_polys("d3", alpha), q)
+    if deg < 1:
+        raise ValueError(f"d3 has degree {deg} in p at alpha={alpha}, q={q}: K is not defined")
+    d2p = model.alpha_polys("d2", alpha)
+    if len(d2p) - 1 > deg - 2:
+        ndeg = _exact_degree(d2p, q)
+        if ndeg > deg - 2 and not (xi != 0 and ndeg <= deg - 1):
+            raise ValueError(f"deg d2 = {ndeg} > deg d3 - 2 = {deg - 2}: the integral does not converge")
+    seed_box = [seeds]
+    names = [n for n, flag in (("dq", want_q), ("dalpha", want_a)) if flag]
+
+    def attempt(prec, bits):
+        qa = acb_from_gauss(q)
+
+        def pcoeffs(name, n=None):
+            return _eval_qpolys(model.alpha_polys_acb(name, alpha, prec), qa, n)
+
+        polys = _BallPolys(pcoeffs("d3", deg), pcoeffs("d2"),
+                           [(pcoeffs("d3_" + n, deg), pcoeffs("d2_" + n)) for n in names],
+                           pcoeffs("d3_deta", deg) if radiation else None)
+        out, seed_box[0] = _ball_residues(polys, xi, prec, maxprec, seed_box[0], bits,
+                                          real_poly=real_poly, radiation=radiation)
+        return out[0] if len(out) == 1 else tuple(out)
+
+    return precision_loop(attempt, digits, maxprec)
+
+
+@dataclasses.dataclass
+class _BallPolys:
+    """The acb polynomials in p of one evaluation: den = d3, num = d2, (∂d3, ∂d2) pairs of the
+    parameter derivatives wanted, and the damping direction of d3 (radiation rule) or None."""
+
+    den: acb_poly
+    num: acb_poly
+    extras: list
+    deta: object = None
+
+
+def _ball_residues(polys: _BallPolys, xi, prec, maxprec, seeds, bits, *, real_poly=False,
+                   radiation=False):
+    """[K, ∂K…] by residues in ball arithmetic from the polynomials of one evaluation (exact
+    coefficients, or balls covering a box of (α, q)); ``bits`` = None accepts any finite
+    enclosure (box mode), else :class:`NeedPrecision` until the relative accuracy is ``bits``.
+    Returns (values, root midpoints for seeding)."""
+    den, num = polys.den, polys.num
+    close_up = xi >= 0
+    xa = arb(_fmpq(xi)) if xi != 0 else None
+    if den.coeffs()[-1].contains(0):
+        raise NeedPrecision()
+    want = 1 if close_up else -1
+    roots, sides, dden = roots_and_sides(den, prec, maxprec, seeds, want=want, real_poly=real_poly,
+                                          radiation=radiation, direction_poly=polys.deta)
+    two_pi_i = acb(0, 2) * arb.pi()
+    sgn = two_pi_i if close_up else -two_pi_i
+
+    def accurate(x):
+        if bits is None:
+            if not x.is_finite():
+                raise NeedPrecision()
+        elif not acb_ok(x, bits):
+            raise NeedPrecision(prec + max(32, bits - max(x.rel_accuracy_bits(), 0)))
+        return x
+
+    K = acb(0)
+    terms = []
+    for p, s_ in zip(roots, sides):
+        if s_ != want:
+            continue
+        e = (acb(0, 1) * p * xa).exp() if xa is not None else None
+        D1 = dden(p)
+        N0 = num(p)
+        r = N0 / D1
+        terms.append((p, e, D1, N0, r))
+        K += r if e is None else r * e
+    out = [accurate(sgn * K)]
+    if polys.extras:
+        ddden = dden.derivative()
+        dnum = num.derivative()
+    for Dv, Nv in polys.extras:
+        dDv = Dv.derivative()
+        G = acb(0)
+        for p, e, D1, N0, r in terms:
+            dp = -Dv(p) / D1
+            g = (Nv(p) + dnum(p) * dp) / D1 - N0 * (dDv(p) + ddden(p) * dp) / (D1 * D1)
+            if e is not None:
+                g = (g + r * acb(0, 1) * xa * dp) * e
+            G += g
+        out.append(accurate(sgn * G))
+    return out, [complex(r.mid()) for r in roots]
+
+
+def flexibility_box(params, alpha, q, *, prec=128):
+    """Enclosures of K(0, q), ∂K/∂q, ∂K/∂α valid for EVERY (α, q) in a box (ball arithmetic).
+
+    ``alpha`` is an ``arb`` ball (real) and ``q`` an ``acb`` ball (or exact numbers); the
+    coefficients of d3, d2 and their derivatives are evaluated on the box from the dense exact
+    tables, so each coefficient ball covers its values over the box, and the pole enclosures
+    (Newton inclusion discs / Krawczyk) hold for every polynomial of the family.  This is the
+    Jacobian over a box that interval Newton (Krawczyk) tests need.  Returns (K, Kq, Ka) as acb
+    balls, or None if the box is too large for the poles to be separated or their sides decided.
+
+    Examples
+    --------
+    >>> import flint, trackstab_exact as ts
+    >>> P = ts.TrackParams.preset("case4").with_damping("1e-6")
+    >>> K, Kq, Ka = ts.flexibility_box(P, flint.arb("0.4517", 1e-12), flint.acb("0.05", 0))
+    >>> K.contains(ts.flexibility(P, "0.4517", "0.05", digits=20))
+    True
+    """
+    check_params(params)
+    model = model_for(params)
+    with working_precision(int(prec)):
+        a = alpha if isinstance(alpha, arb) else arb(_fmpq(exact_real(alpha, "alpha", nonnegative=True)))
+        if isinstance(q, acb):
+            qa = q
+        elif isinstance(q, arb):
+            qa = acb(q)
+        else:
+            qa = acb_from_gauss(exact_complex(q, "q"))
+        if not a > 0:
+            raise ValueError("alpha must be a ball of positive numbers")
+        polys = _BallPolys(model.box_poly("d3", a, qa), model.box_poly("d2", a, qa),
+                           [(model.box_poly("d3_" + n, a, qa), model.box_poly("d2_" + n, a, qa))
+                            for n in ("dq", "dalpha")])
+        deg = polys.den.degree()
+        polys.extras = [(Dv if Dv.degree() <= deg else acb_poly(Dv.coeffs()[:deg + 1]), Nv)
+                        for Dv, Nv in polys.extras]
+        try:
+            out, _ = _ball_residues(polys, 0, int(prec), int(prec), None, None)
+        except (NeedPrecision, PoleOnRealAxisError):
+            return None
+    return tuple(out)

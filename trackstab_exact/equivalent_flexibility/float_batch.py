@@ -1,0 +1,445 @@
+"""The vectorized float tiers of K (float64, then longdouble): residue terms with a-posteriori error bounds, the second basis x = p − q/α, chunked evaluation of many (α, q) points, fallback to ball arithmetic."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+from trackstab_exact._numbers import GaussianRational
+
+from .ball import flexibility_balls
+from .float_roots import SMALL_BATCH, companion_roots, continued_roots, horner_cols, horner_d, powers, root_quality, small_powers
+from .model import EPS, EPS_LD, HAVE_LD
+from .values import FLEXIBILITY_STATS, FlexibilityInfo
+
+
+def _float_terms(C, Cabs, Nm, xi, *, radiation_dir=None, extra=None, order=None, R0=None,
+                 eps=EPS, shift=None):
+    """Per-root residue terms for a batch of rows of equal degree (float mode).
+
+    C (N, n+1): den coefficients, C[:, n] != 0; Cabs (N, n+1): upper bounds of |c| plus the
+    coefficient's evaluation error; Nm (N, m+1): numerator coefficients; all in the variable
+    x = p − shift (``shift`` (N,) or None for x = p).  ``extra``: (Dv, Nv) coefficient arrays of
+    parameter derivatives of den and num (same variable).  ``order``: a permutation along which
+    neighbouring rows are close (root continuation); ``R0``: starting roots in x; ``eps``: unit
+    roundoff of the float type.
+
+    Returns a dict of (N, n) arrays: p (poles), err (error bound of p), sep, up / amb (side and
+    whether it is decided), t (residue d2/d3' e^{ipξ}), terr (its error bound), g / gerr (lists,
+    the derivative terms); terms are not yet restricted to the closing side.
+    """
+    N, m1 = C.shape
+    n = m1 - 1
+    if R0 is not None:
+        R, err, sep, D1, D2 = root_quality(C, Cabs, R0.astype(C.dtype), eps)
+    elif order is not None and N >= 48 and n >= 2:
+        block = 64 if N >= 4096 else (32 if N >= 1024 else (16 if N >= 256 else 8))
+        R = continued_roots(C, order, block)
+        R, err, sep, D1, D2 = root_quality(C, Cabs, R, eps)
+        redo = ~((sep > 50 * err).all(axis=1) & (err < 1e-8 * (np.abs(R) + 1e-300)).all(axis=1))
+        if redo.any():
+            ri = np.nonzero(redo)[0]
+            out = root_quality(C[ri], Cabs[ri], companion_roots(C[ri]), eps)
+            for arr, new in zip((R, err, sep, D1, D2), out):
+                arr[ri] = new
+    else:
+        R, err, sep, D1, D2 = root_quality(C, Cabs, companion_roots(C), eps)
+    if shift is not None:
+        u = shift.astype(C.dtype)[:, None]
+        p = R + u
+        err = err + 2 * eps * (np.abs(u) + np.abs(p))
+    else:
+        p = R
+    im = p.imag
+    with np.errstate(all="ignore"):
+        margin_k = np.abs(im) / err
+    up = im > 0
+    amb = ~(margin_k >= 4)
+    V = small_powers(R, n)
+    aV = None if V is None else np.abs(V)
+    if radiation_dir is not None and amb.any():
+        Deta = horner_cols(radiation_dir, R, V=V)
+        with np.errstate(all="ignore"):
+            v = -Deta / D1
+        vdecided = np.abs(v.imag) > 1e-6 * np.abs(v)
+        up = np.where(amb & vdecided, v.imag > 0, up)
+        amb = amb & ~vdecided
+    N0, N1 = horner_d(Nm, R, V=V)
+    absR = np.abs(R).astype(float)
+    nscale = horner_cols(np.abs(Nm).astype(float), absR, V=aV)
+    scale = horner_cols(Cabs.astype(float), absR, V=aV)
+    ex_vals = []
+    for Dv, Nv in (extra or ()):
+        Dp, dDv = horner_d(Dv, R, V=V)
+        ex_vals.append((Dp, dDv, horner_cols(Nv, R, V=V)))
+    T = residue_terms_float(p, err, sep, D1, D2, N0, N1, scale, nscale, ex_vals, xi, n, eps)
+    T.update(up=up, amb=amb)
+    return T
+
+
+def residue_terms_float(p, err, sep, D1, D2, N0, N1, scale, nscale, ex_vals, xi, n, eps):
+    """Residues d2/d3' e^{ipξ} at the poles, their parameter derivatives and error bounds (the
+    formulas of the float mode, from the values of the polynomials at the poles).
+
+    ``ex_vals``: per parameter (∂d3(p), ∂d3'(p), ∂d2(p)); the error of a derivative term is its
+    size times the sensitivity err·(3/sep + |d3''/d3'| + |ξ| + 1) to the pole position."""
+    absD1 = np.abs(D1)
+    with np.errstate(all="ignore"):
+        r = N0 / D1
+        E = np.exp(1j * xi * p) if xi != 0 else None
+        t = r if E is None else r * E
+        dr = (N1 * D1 - N0 * D2) / (D1 * D1)
+        dt = dr if E is None else dr * E + (1j * xi) * t
+        aE = 1.0 if E is None else np.abs(E)
+        terr = np.abs(dt) * err + 4 * n * eps * (nscale / absD1 + np.abs(N0) * scale / absD1 ** 2) * aE
+        gs, gerrs = [], []
+        if ex_vals:
+            D1sq = D1 * D1
+            sens = err * (3.0 / sep + np.abs(D2 / D1) + abs(xi) + 1.0)
+        for Dp, dDv, Np in ex_vals:
+            dp = -Dp / D1
+            g = (Np + N1 * dp) / D1 - N0 * (dDv + D2 * dp) / D1sq
+            if E is not None:
+                g = g * E + t * (1j * xi) * dp
+            gs.append(g)
+            gerrs.append(np.abs(g) * sens)
+    return {"p": p, "err": err, "sep": sep, "t": t, "terr": terr, "g": gs, "gerr": gerrs, "n": n,
+            "eps": eps}
+
+
+def _combine_terms(T1, T2, rows):
+    """Per root, the better of two evaluations (T2 covers ``rows`` of T1): the one with the
+    smaller root-error bound, if both found the same root."""
+    T = {k: (v.copy() if isinstance(v, np.ndarray) else ([x.copy() for x in v] if isinstance(v, list) else v))
+         for k, v in T1.items()}
+    p1 = T1["p"][rows]
+    e1 = T1["err"][rows]
+    with np.errstate(all="ignore"):
+        same = np.abs(T2["p"].astype(complex) - p1) <= 10 * (e1 + T2["err"]) + 1e-12 * np.abs(p1)
+    use = same & (T2["err"] < e1) & np.isfinite(T2["p"])
+    for k in ("p", "err", "sep", "up", "amb", "t", "terr"):
+        sub = T[k][rows]
+        sub[use] = T2[k][use]
+        T[k][rows] = sub
+    for k in ("g", "gerr"):
+        for a, b in zip(T[k], T2[k]):
+            sub = a[rows]
+            sub[use] = b[use]
+            a[rows] = sub
+    T["eps"] = max(T1["eps"], T2["eps"])
+    return T
+
+
+def float_sums(T, close_up):
+    """Sums over the poles on the closing side and the a-posteriori relative error.
+
+    Returns (S, rel, margin, cancel, extra_sums), margin (N, 2) = (min |Im p|/err, min sep/err);
+    rel = inf where a side is undecided, a root is
+    not finite, or two roots are closer than 50 times their error bound."""
+    n, eps = T["n"], T["eps"]
+    p, err, sep = T["p"], T["err"], T["sep"]
+    bad = ~np.isfinite(p).all(axis=1) | (sep < 50 * err).any(axis=1) | T["amb"].any(axis=1)
+    with np.errstate(all="ignore"):
+        margin_k = np.abs(p.imag) / err
+        sep_k = sep / err
+    margin = np.stack([np.where(np.isfinite(margin_k), margin_k, 0).min(axis=1),
+                       np.where(np.isnan(sep_k), 0, sep_k).min(axis=1)], axis=1)
+    sel = T["up"] if close_up else ~T["up"]
+    t = np.where(sel, T["t"], 0)
+    terr = np.where(sel, T["terr"], 0)
+    S = t.sum(axis=1)
+    absS = np.abs(S)
+    with np.errstate(all="ignore"):
+        tsum = np.abs(t).sum(axis=1)
+        cancel = tsum / absS
+        rel = (terr.sum(axis=1) + 4 * n * eps * tsum) / absS
+    rel = np.where(np.isfinite(rel), rel, np.inf)
+    rel = np.where(bad, np.inf, rel)
+    extra_sums = []
+    for g, gerr in zip(T["g"], T["gerr"]):
+        g = np.where(sel, g, 0)
+        gerr = np.where(sel, gerr, 0)
+        G = g.sum(axis=1)
+        with np.errstate(all="ignore"):
+            grel = (gerr.sum(axis=1) + 4 * n * eps * np.abs(g).sum(axis=1)) / np.abs(G)
+        grel = np.where(np.isfinite(grel), grel, np.inf)
+        rel = np.maximum(rel, grel)
+        extra_sums.append(G)
+    return S, rel, margin, cancel, extra_sums
+
+
+def float_core(C, Cabs, Nm, xi, close_up, *, radiation_dir=None, extra=None, order=None, R0=None,
+                eps=EPS):
+    """Residue sums for a batch of rows (see :func:`_float_terms`, :func:`float_sums`).
+
+    Returns (S, relerr, margin, cancel, extra_sums, R) where K = ±2πi S (relerr = inf: do not
+    trust)."""
+    T = _float_terms(C, Cabs, Nm, xi, radiation_dir=radiation_dir, extra=extra, order=order,
+                     R0=R0, eps=eps)
+    S, rel, margin, cancel, ex = float_sums(T, close_up)
+    return S, rel, margin, cancel, ex, T["p"]
+
+
+def _horner_q(B, q):
+    """Rows Σ_i B[:, i] q^i for every q: (N, K) from B (K, nq) (Horner; no BLAS call, which
+    with a threaded BLAS costs more than it saves at these sizes)."""
+    nq = B.shape[1]
+    if q.shape[0] <= SMALL_BATCH:
+        dt = np.result_type(B, q)
+        return powers(q.astype(dt), nq - 1) @ B.T.astype(dt)
+    C = np.empty((q.shape[0], B.shape[0]), dtype=np.result_type(B, q))
+    C[...] = B[:, nq - 1]
+    qc = q[:, None]
+    for i in range(nq - 2, -1, -1):
+        C *= qc
+        C += B[:, i]
+    return C
+
+
+def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True, shifted=False,
+                  pw=None):
+    """(C, Cabs): coefficients in p (or, ``shifted``, in x = p − q/α) of ``name`` at each (q, α)
+    point, and a bound of their magnitude plus evaluation error (in the float type ``dtype``:
+    complex or clongdouble).  ``pw``: power tables (of q, of α) shared by the calls for a small
+    batch (:func:`_point_powers`)."""
+    eps = EPS if np.dtype(dtype) == np.dtype(complex) else EPS_LD
+    q = q.astype(dtype)
+    if alpha_scalar is not None:
+        B = (model.shifted_polys_float if shifted else model.alpha_polys_float)(name, alpha_scalar, dtype)
+        nq = B.shape[1]
+        C = _horner_q(B, q)
+        if not want_abs:
+            return C, None
+        Cabs = np.abs(C) + 4 * nq * eps * _horner_q(np.abs(B).astype(float), np.abs(q).astype(float))
+        return C, Cabs
+    A = model.dense(name, dtype)  # (K, nq, na)
+    K_, nq, na = A.shape
+    a = a.astype(dtype)
+    if q.shape[0] <= SMALL_BATCH:
+        Vq, Va = pw if pw is not None else _point_powers(model, q, a, dtype)
+        Vq, Va = Vq[:, :nq], Va[:, :na]
+        C = np.einsum("kij,ni,nj->nk", A, Vq, Va)
+        if not want_abs:
+            return C, None
+        Ca = np.einsum("kij,ni,nj->nk", model.dense_abs(name, dtype), np.abs(Vq), np.abs(Va))
+        return C, np.abs(C) + 4 * (nq + na) * eps * Ca
+    C = _horner_q(A[:, :, na - 1], q)
+    for j in range(na - 2, -1, -1):
+        C *= a[:, None]
+        C += _horner_q(A[:, :, j], q)
+    if not want_abs:
+        return C, None
+    Aa = np.abs(A).astype(float)
+    qa, aa = np.abs(q).astype(float), np.abs(a).astype(float)
+    Ca = _horner_q(Aa[:, :, na - 1], qa)
+    for j in range(na - 2, -1, -1):
+        Ca *= aa[:, None]
+        Ca += _horner_q(Aa[:, :, j], qa)
+    Cabs = np.abs(C) + 4 * (nq + na) * eps * Ca
+    return C, Cabs
+
+
+def _point_powers(model, q, a, dtype):
+    """Power tables of q and α (up to the largest degree of the dense tables) for a small batch."""
+    nq, na = model.dense_degrees
+    return powers(q.astype(dtype), nq - 1), powers(a.astype(dtype), na - 1)
+
+
+#: rows per chunk in float mode (keeps temporaries in cache)
+_CHUNK = 8192
+
+
+def group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a, radiation,
+                dtype=complex, R0=None, rtol=1e-10, dual_basis=True):
+    """Float evaluation of one group of points (equal exact p-degree of d3), in chunks.
+
+    Returns arrays aligned with ``idx``: (S, rel, margin, cancel, extra_sums, R); rows whose
+    leading coefficient vanishes in floating point get rel = inf.
+    """
+    eps = EPS if np.dtype(dtype) == np.dtype(complex) else EPS_LD
+    M = idx.size
+    qg = q_arr[idx].astype(complex)
+    ag = alpha_arr[idx].astype(float)
+    if af is not None:
+        polys = model.alpha_polys("d3", af)
+        deg = len(polys) - 1
+        while deg >= 0 and not polys[deg]:
+            deg -= 1
+    else:
+        deg = len(model.tables["d3"]) - 1
+    nex = int(want_q) + int(want_a)
+    S = np.zeros(M, dtype=complex)
+    rel = np.full(M, np.inf)
+    margin = np.zeros((M, 2))
+    cancel = np.ones(M)
+    ex_all = [np.zeros(M, dtype=complex) for _ in range(nex)]
+    R_all = np.full((M, max(deg, 1)), np.nan + 0j)
+    if R0 is None:
+        keys = (qg.imag, qg.real) if af is not None else (qg.imag, qg.real, ag)
+        order = np.lexsort(keys)
+    else:
+        order = np.arange(M)
+    dual = dual_basis and af is not None and af != 0 and R0 is None
+    for start in range(0, M, _CHUNK):
+        rows = order[start:start + _CHUNK]
+        qc, ac = qg[rows], ag[rows]
+        pw = _point_powers(model, qc, ac, dtype) if af is None and rows.size <= SMALL_BATCH else None
+        C, Cabs = _float_coeffs(model, "d3", qc, ac, af, dtype, pw=pw)
+        C = C[:, :deg + 1]
+        Cabs = Cabs[:, :deg + 1]
+        ok = np.nonzero(C[:, deg] != 0)[0]
+        if ok.size == 0:
+            continue
+        qo, ao = qc[ok], ac[ok]
+        if pw is not None and ok.size < rows.size:
+            pw = (pw[0][ok], pw[1][ok])
+        Nm, extra, rdir = _side_inputs(model, qo, ao, af, dtype, deg, want_q, want_a, radiation, pw=pw)
+        r = rows[ok]
+        T = _float_terms(C[ok], Cabs[ok], Nm, xif, radiation_dir=rdir, extra=extra,
+                         order=None if R0 is not None else np.arange(ok.size),
+                         R0=None if R0 is None else R0[r], eps=eps)
+        S_, rel_, m_, c_, ex_ = float_sums(T, close_up)
+        if dual:
+            # second basis x = p − q/α for the rows that failed (poles clustered near s = 0)
+            b = np.nonzero(~(rel_ <= rtol) & np.isfinite(T["p"]).all(axis=1))[0]
+            if b.size:
+                FLEXIBILITY_STATS.shifted_points += int(b.size)
+                u = qo[b] / float(af)
+                Cs, Csa = _float_coeffs(model, "d3", qo[b], ao[b], af, dtype, shifted=True)
+                Ns, exs, rds = _side_inputs(model, qo[b], ao[b], af, dtype, deg, want_q, want_a,
+                                            radiation, shifted=True)
+                T2 = _float_terms(Cs[:, :deg + 1], Csa[:, :deg + 1], Ns, xif, radiation_dir=rds,
+                                  extra=exs, R0=T["p"][b] - u[:, None], eps=eps, shift=u)
+                T = _combine_terms(T, T2, b)
+                S_, rel_, m_, c_, ex_ = float_sums(T, close_up)
+        S[r], rel[r], margin[r], cancel[r], R_all[r] = S_, rel_, m_, c_, T["p"]
+        for a_, e_ in zip(ex_all, ex_):
+            a_[r] = e_
+    return S, rel, margin, cancel, ex_all, R_all
+
+
+def _side_inputs(model, q, a, af, dtype, deg, want_q, want_a, radiation, shifted=False, pw=None):
+    """Numerator, derivative and radiation-direction coefficient arrays for a chunk."""
+    Nm, _ = _float_coeffs(model, "d2", q, a, af, dtype, want_abs=False, shifted=shifted, pw=pw)
+    extra = []
+    for flag, dn, nn in ((want_q, "d3_dq", "d2_dq"), (want_a, "d3_dalpha", "d2_dalpha")):
+        if flag:
+            Dv, _ = _float_coeffs(model, dn, q, a, af, dtype, want_abs=False, shifted=shifted, pw=pw)
+            Nv, _ = _float_coeffs(model, nn, q, a, af, dtype, want_abs=False, shifted=shifted, pw=pw)
+            extra.append((Dv[:, :deg + 1], Nv))
+    rdir = None
+    # the float path applies the radiation rule only to an undamped model; with damping an
+    # undecided side goes to precision mode, which decides it from the damping itself
+    if radiation and model.params.undamped:
+        Deta, _ = _float_coeffs(model, "d3_deta", q, a, af, dtype, want_abs=False, shifted=shifted)
+        rdir = Deta[:, :deg + 1]
+    return Nm, extra, rdir
+
+
+def _alpha_groups(model, alpha_arr):
+    """Index groups with a common exact p-degree of d3: (indices, exact α or None)."""
+    Npts = alpha_arr.size
+    ua = np.unique(alpha_arr)
+    if len(ua) <= 64 or len(ua) * 200 <= Npts:
+        return [(np.nonzero(alpha_arr == v)[0], Fraction(float(v))) for v in ua]
+    p = model.params
+    crit = []
+    for v in ua:
+        f = Fraction(float(v))
+        if f == 0 or p.mu_b * f * f == p.eta_s:
+            crit.append(v)
+    groups = []
+    mask_crit = np.isin(alpha_arr, crit) if crit else np.zeros(Npts, bool)
+    idx = np.nonzero(~mask_crit)[0]
+    if idx.size:
+        groups.append((idx, None))
+    for v in crit:
+        groups.append((np.nonzero(alpha_arr == v)[0], Fraction(float(v))))
+    return groups
+
+
+def flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol, fallback_digits,
+                       maxprec, progress):
+    """Vectorized float evaluation with automatic fallbacks; flat arrays in, flat arrays out.
+
+    Tier 1: float64 (roots continued along sorted q or companion eigenvalues).  Tier 2, for points
+    whose error estimate exceeds ``rtol``: the same in numpy longdouble (64-bit mantissa), Newton
+    steps seeded by the float64 roots.  Tier 3: precision mode (acb) at ``fallback_digits``.
+    """
+    Npts = q_arr.size
+    FLEXIBILITY_STATS.float_points += Npts
+    want_q = derivative in (True, "both")
+    want_a = derivative == "both"
+    K = np.zeros(Npts, dtype=complex)
+    dKq = np.zeros(Npts, dtype=complex) if want_q else None
+    dKa = np.zeros(Npts, dtype=complex) if want_a else None
+    rel = np.full(Npts, np.inf)
+    rel_final = np.full(Npts, np.inf)
+    margin = np.zeros((Npts, 2))
+    cancel = np.ones(Npts)
+    tier = np.zeros(Npts, dtype=np.int8)
+    close_up = xi >= 0
+    xif = float(xi)
+    sgn = (2j * np.pi) if close_up else (-2j * np.pi)
+    roots64 = {}
+
+    def store(gi, S, r_, ex, first):
+        K[gi] = sgn * S
+        j = 0
+        if want_q:
+            dKq[gi] = sgn * ex[j]
+            j += 1
+        if want_a:
+            dKa[gi] = sgn * ex[j]
+        rel_final[gi] = r_
+
+    for gnum, (idx, af) in enumerate(_alpha_groups(model, alpha_arr)):
+        if idx.size == 0:
+            continue
+        S, r_, m_, c_, ex, R = group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up,
+                                           want_q, want_a, radiation, rtol=rtol)
+        store(idx, S, r_, ex, True)
+        rel[idx] = r_
+        margin[idx] = m_
+        cancel[idx] = c_
+        tier[idx] = 1
+        # tier 2: longdouble for the rows that failed (seeded by their float64 roots)
+        bad = np.nonzero(~(r_ <= rtol) & np.isfinite(R).all(axis=1))[0]
+        if bad.size and HAVE_LD:
+            sub = idx[bad]
+            S2, r2, m2, c2, ex2, _R2 = group_eval(model, sub, af, q_arr, alpha_arr, xif, close_up,
+                                                   want_q, want_a, radiation, dtype=np.clongdouble,
+                                                   R0=R[bad], rtol=rtol)
+            good = r2 <= rtol
+            store(sub[good], S2[good], r2[good], [e[good] for e in ex2], False)
+            tier[sub[good]] = 2
+            FLEXIBILITY_STATS.longdouble_points += int(bad.size)
+    fb = ~(rel_final <= rtol)
+    nfb = int(np.count_nonzero(fb))
+    if nfb:
+        FLEXIBILITY_STATS.fallback_points += nfb
+        it = np.nonzero(fb)[0]
+        if progress:
+            from tqdm import tqdm
+            it = tqdm(it, desc="flexibility fallback", leave=False)
+        for i in it:
+            af = Fraction(float(alpha_arr[i]))
+            qc = complex(q_arr[i])
+            qg = GaussianRational(Fraction(qc.real), Fraction(qc.imag))
+            res = flexibility_balls(model, af, qg, Fraction(xif), fallback_digits,
+                                         derivative, radiation, maxprec)
+            if isinstance(res, tuple):
+                K[i] = complex(res[0].mid())
+                if want_q:
+                    dKq[i] = complex(res[1].mid())
+                if want_a:
+                    dKa[i] = complex(res[2].mid())
+            else:
+                K[i] = complex(res.mid())
+            tier[i] = 3
+            rel_final[i] = 10.0 ** -fallback_digits
+    info = FlexibilityInfo(rel_error=rel_final, rel_error_float64=rel, fallback=fb,
+                           min_im_margin=margin[:, 0], min_separation=margin[:, 1], cancellation=cancel,
+                           fallback_digits=fallback_digits, tier=tier)
+    return K, dKq, dKa, info

@@ -1,0 +1,288 @@
+"""The polynomials of K for one parameter set: exact and float tables of d3, d2 and their derivatives in (q, α), per-α coefficient caches (the model every evaluator reads)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+import functools
+import math
+
+from flint import acb
+from flint import acb_poly
+from flint import arb
+from flint import fmpq
+import flint
+import numpy as np
+
+from trackstab_exact import polynomials as gen
+from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
+from trackstab_exact.params import TrackParams
+
+from .precision import working_precision
+
+
+EPS = np.finfo(float).eps
+
+
+EPS_LD = float(np.finfo(np.longdouble).eps)
+
+
+#: numpy longdouble is wider than float64 here (x86 80-bit): used as the second float tier
+HAVE_LD = EPS_LD < 1e-17
+
+
+#: default cap of the working precision in precision mode (bits)
+DEFAULT_MAXPREC = 8192
+
+
+POLY_NAMES = ("d3", "d2", "d3_dq", "d2_dq", "d3_dalpha", "d2_dalpha")
+
+
+def _to_real_dtype(x, dtype):
+    """An fmpq correctly rounded (to ~1 ulp) to a numpy float type (float64 or longdouble)."""
+    if x == 0:
+        return dtype(0)
+    if dtype is np.float64 or dtype is float:
+        return int(x.p) / int(x.q)  # int / int is correctly rounded
+    with working_precision(192):
+        return dtype(arb(x).str(26, radius=False))
+
+
+def _to_complex_dtype(re, im, dtype):
+    if np.dtype(dtype) == np.dtype(complex):
+        return complex(_to_real_dtype(re, float), _to_real_dtype(im, float))
+    v = np.zeros((), dtype=np.clongdouble)
+    v.real = _to_real_dtype(re, np.longdouble)
+    v.imag = _to_real_dtype(im, np.longdouble)
+    return v[()]
+
+
+def _mpoly_to_table(entry, ctx):
+    """An mpoly in (q, a, i, t) (or a constant) → dict {(iq, ja): [re, im]} of fmpq, i reduced."""
+    out = {}
+    if not hasattr(entry, "terms"):
+        v = fmpq(entry) if not isinstance(entry, fmpq) else entry
+        if v != 0:
+            out[(0, 0)] = [v, fmpq(0)]
+        return out
+    for exps, c in entry.terms():
+        eq, ea, ei = exps[0], exps[1], exps[2]
+        if exps[3] != 0:
+            raise AssertionError("t left in a table entry")
+        # i^ei = 1, i, -1, -i
+        r = ei % 4
+        sign = -1 if r in (2, 3) else 1
+        slot = 1 if r in (1, 3) else 0
+        cell = out.setdefault((eq, ea), [fmpq(0), fmpq(0)])
+        cell[slot] += sign * c
+    return {k: v for k, v in out.items() if v[0] != 0 or v[1] != 0}
+
+
+class Model:
+    """Exact coefficient tables of d3, d2 and derivatives as polynomials in (p; q, α)."""
+
+    def __init__(self, params: TrackParams):
+        self.params = params
+        ctx = flint.fmpq_mpoly_ctx.get(("q", "a", "i", "t"), "lex")
+        q, a, i, t = ctx.gens()
+        P = list(params.as_tuple(_fmpq))
+        self.tables = {}
+        for name in POLY_NAMES:
+            coeffs = getattr(gen, name)(q, a, *P, I=i)
+            self.tables[name] = [_mpoly_to_table(c, ctx) for c in coeffs]
+        # ∂d3/∂η along the damping direction (damping scaled; undamped → equal damping)
+        damp = params.damping
+        direction = [_fmpq(d) for d in damp] if any(d != 0 for d in damp) else [fmpq(1)] * 3
+        Pt = P[:6] + [P[6 + k] + t * direction[k] for k in range(3)]
+        coeffs = gen.d3(q, a, *Pt, I=i)
+        d_eta = []
+        for c in coeffs:
+            if hasattr(c, "derivative"):
+                dc = c.derivative("t").subs({"t": 0})
+            else:
+                dc = 0
+            d_eta.append(_mpoly_to_table(dc, ctx))
+        self.tables["d3_deta"] = d_eta
+        self._dense = {}
+        self._alpha_cache = {}
+        self._box_tables = {}
+
+    # dense complex-float arrays A[k, iq, ja] for the float path
+    def dense(self, name, dtype=complex):
+        key = (name, dtype)
+        A = self._dense.get(key)
+        if A is not None:
+            return A
+        key = (name, np.dtype(dtype).str)
+        A = self._dense.get(key)
+        if A is None:
+            tab = self.tables[name]
+            nq = 1 + max((iq for row in tab for (iq, _ja) in row), default=0)
+            na = 1 + max((ja for row in tab for (_iq, ja) in row), default=0)
+            A = np.zeros((len(tab), nq, na), dtype=dtype)
+            for k, row in enumerate(tab):
+                for (iq, ja), (re, im) in row.items():
+                    A[k, iq, ja] = _to_complex_dtype(re, im, dtype)
+            self._dense[key] = A
+        self._dense[(name, dtype)] = A
+        return A
+
+    @functools.cached_property
+    def dense_degrees(self):
+        """(1 + max q-degree, 1 + max α-degree) over the dense tables."""
+        shapes = [self.dense(n).shape for n in POLY_NAMES]
+        return max(s[1] for s in shapes), max(s[2] for s in shapes)
+
+    def dense_abs(self, name, dtype=complex):
+        """|dense(name)| as a real array (for error bounds), cached."""
+        key = (name, "abs", np.dtype(dtype).str)
+        A = self._dense.get(key)
+        if A is None:
+            A = np.abs(self.dense(name, dtype)).astype(float if np.dtype(dtype) == np.dtype(complex)
+                                                       else np.longdouble)
+            self._dense[key] = A
+        return A
+
+    def box_poly(self, name, a, q):
+        """``name`` as an acb_poly in p with coefficients evaluated at the balls α = ``a``,
+        q = ``q`` from the exact table (each coefficient: Horner in α of acb polynomials in q)."""
+        key = (name, flint.ctx.prec)
+        rows = self._box_tables.get(key)
+        if rows is None:
+            rows = []
+            for row in self.tables[name]:
+                na = 1 + max((ja for (_iq, ja) in row), default=-1)
+                nq = 1 + max((iq for (iq, _ja) in row), default=-1)
+                cols = []
+                for ja in range(na):
+                    cs = [acb(0)] * nq
+                    for (iq, j), (re, im) in row.items():
+                        if j == ja:
+                            cs[iq] = acb(arb(re), arb(im))
+                    cols.append(acb_poly(cs))
+                rows.append(cols)
+            self._box_tables[key] = rows
+        coeffs = []
+        for cols in rows:
+            c = acb(0)
+            for P in reversed(cols):
+                c = c * a + P(q)
+            coeffs.append(c)
+        while len(coeffs) > 1 and coeffs[-1] == 0:
+            coeffs.pop()
+        return acb_poly(coeffs)
+
+    def alpha_polys(self, name, alpha: Fraction):
+        """Exact q-polynomial coefficients at fixed α: list over p-power k of list over q-power
+        of (re, im) fmpq pairs (trailing zero k entries kept as empty lists)."""
+        key = (name, alpha)
+        out = self._alpha_cache.get(key)
+        if out is None:
+            al = _fmpq(alpha)
+            out = []
+            for row in self.tables[name]:
+                nq = 1 + max((iq for (iq, _ja) in row), default=-1)
+                cs = [[fmpq(0), fmpq(0)] for _ in range(nq)]
+                for (iq, ja), (re, im) in row.items():
+                    w = al ** ja
+                    cs[iq][0] += re * w
+                    cs[iq][1] += im * w
+                while cs and cs[-1][0] == 0 and cs[-1][1] == 0:
+                    cs.pop()
+                out.append(cs)
+            if len(self._alpha_cache) > 4096:
+                self._alpha_cache.clear()
+            self._alpha_cache[key] = out
+        return out
+
+    def shifted_polys(self, name, alpha: Fraction):
+        """Exact coefficients of ``name`` in the variable x = p − q/α (α ≠ 0) as polynomials in q:
+        list over x-power j of list over q-power of (re, im).  Near s = q − αp = 0 (the poles
+        that cluster around p = q/α) this basis is far better conditioned than powers of p."""
+        key = (name, alpha, "shift")
+        out = self._alpha_cache.get(key)
+        if out is None:
+            if alpha == 0:
+                raise ValueError("the shifted basis needs alpha != 0")
+            ainv = 1 / _fmpq(alpha)
+            polys = self.alpha_polys(name, alpha)
+            n = len(polys) - 1
+            acc = [dict() for _ in range(n + 1)]
+            for k, cs in enumerate(polys):
+                for i, (re, im) in enumerate(cs):
+                    if re == 0 and im == 0:
+                        continue
+                    for j in range(k + 1):
+                        w = math.comb(k, j) * ainv ** (k - j)
+                        cell = acc[j].setdefault(i + k - j, [fmpq(0), fmpq(0)])
+                        cell[0] += re * w
+                        cell[1] += im * w
+            out = []
+            for d in acc:
+                nq = 1 + max(d, default=-1)
+                cs = [d.get(t, [fmpq(0), fmpq(0)]) for t in range(nq)]
+                while cs and cs[-1][0] == 0 and cs[-1][1] == 0:
+                    cs.pop()
+                out.append(cs)
+            self._alpha_cache[key] = out
+        return out
+
+    def shifted_polys_float(self, name, alpha: Fraction, dtype=complex):
+        key = (name, alpha, "shift", np.dtype(dtype).str)
+        B = self._alpha_cache.get(key)
+        if B is None:
+            B = _polys_to_array(self.shifted_polys(name, alpha), dtype)
+            self._alpha_cache[key] = B
+        return B
+
+    def alpha_polys_acb(self, name, alpha: Fraction, prec: int):
+        """The q-polynomials at fixed α as acb_poly (or acb constants) at working precision ``prec``."""
+        key = (name, alpha, prec)
+        out = self._alpha_cache.get(key)
+        if out is None:
+            out = []
+            for cs in self.alpha_polys(name, alpha):
+                if not cs:
+                    out.append(None)
+                elif len(cs) == 1:
+                    out.append(acb(arb(cs[0][0]), arb(cs[0][1])))
+                else:
+                    out.append(acb_poly([acb(arb(re), arb(im)) for re, im in cs]))
+            self._alpha_cache[key] = out
+        return out
+
+    def alpha_polys_float(self, name, alpha: Fraction, dtype=complex):
+        """Complex-float array B[k, iq] (q-polynomial coefficients at fixed α), correctly rounded."""
+        key = (name, alpha, np.dtype(dtype).str)
+        B = self._alpha_cache.get(key)
+        if B is None:
+            B = _polys_to_array(self.alpha_polys(name, alpha), dtype)
+            self._alpha_cache[key] = B
+        return B
+
+
+def _polys_to_array(polys, dtype):
+    """Complex array B[k, iq] from per-power lists of exact (re, im) q-coefficients, correctly rounded."""
+    nq = max((len(c) for c in polys), default=1) or 1
+    B = np.zeros((len(polys), nq), dtype=dtype)
+    for k, cs in enumerate(polys):
+        for iq, (re, im) in enumerate(cs):
+            B[k, iq] = _to_complex_dtype(re, im, dtype)
+    return B
+
+
+@functools.lru_cache(maxsize=64)
+def _model_of(params: TrackParams) -> Model:
+    return Model(params)
+
+
+_LAST_MODEL = [None, None]
+
+
+def model_for(params: TrackParams) -> Model:
+    """The exact tables of ``params`` (cached; the last one by identity, which spares hashing
+    nine Fractions on every single-point call of a continuation)."""
+    if _LAST_MODEL[0] is params:
+        return _LAST_MODEL[1]
+    m = _model_of(params)
+    _LAST_MODEL[0], _LAST_MODEL[1] = params, m
+    return m

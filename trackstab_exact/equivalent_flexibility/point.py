@@ -1,0 +1,219 @@
+"""The single-point path flexibility_point: K, ∂K/∂q, ∂K/∂α at one (α, q) from stacked dense tables, with the float tiers' error bounds and the ball fallback."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+import dataclasses
+import math
+
+import numpy as np
+
+from trackstab_exact._numbers import GaussianRational
+
+from .args import check_params, exact_complex, exact_real
+from .ball import flexibility_balls
+from .float_batch import float_sums, group_eval, residue_terms_float
+from .float_roots import companion_roots, powers, root_error, separation
+from .model import DEFAULT_MAXPREC, EPS, EPS_LD, HAVE_LD, POLY_NAMES, model_for
+from .values import FLEXIBILITY_STATS, FlexibilityPoint
+
+
+@dataclasses.dataclass(frozen=True)
+class _PointStack:
+    """The dense tables of the six polynomials stacked for single-point evaluation: one
+    contraction gives every coefficient at (q, α), one matrix product the columns
+    [d3, d3', d3'', d2, d2', ∂q d3, ∂q d3', ∂q d2, ∂α d3, ∂α d3', ∂α d2] (ascending in p)."""
+
+    T: np.ndarray      # (L, NQ, NA) complex
+    A3: np.ndarray     # |d3 table| (n+1, NQ, NA)
+    D: np.ndarray      # (11 (n+1), L) real selection/derivative map
+    n: int
+    m: int             # degree of d2
+    nqa3: int          # nq + na of the d3 table (its evaluation error bound)
+
+
+def _point_stack(model, dtype=complex) -> _PointStack:
+    key = ("_point_stack", np.dtype(dtype).str)
+    st = model._dense.get(key)
+    if st is not None:
+        return st
+    tabs = [model.dense(name, dtype) for name in POLY_NAMES]
+    NQ = max(t.shape[1] for t in tabs)
+    NA = max(t.shape[2] for t in tabs)
+    offs = np.cumsum([0] + [t.shape[0] for t in tabs])
+    T = np.zeros((offs[-1], NQ, NA), dtype=dtype)
+    for o, t in zip(offs, tabs):
+        T[o:o + t.shape[0], :t.shape[1], :t.shape[2]] = t
+    n = tabs[0].shape[0] - 1
+    m = tabs[1].shape[0] - 1
+    A3 = np.zeros((n + 1, NQ, NA), dtype=np.abs(tabs[0]).dtype)
+    A3[:, :tabs[0].shape[1], :tabs[0].shape[2]] = np.abs(tabs[0])
+    D = np.zeros((11, n + 1, offs[-1]))
+
+    def put(col, poly, der):
+        o, size = offs[poly], tabs[poly].shape[0]
+        for k in range(der, size):
+            fac = 1
+            for j in range(der):
+                fac *= k - j
+            D[col, k - der, o + k] = fac
+
+    for col, (poly, der) in enumerate(((0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (2, 0), (2, 1),
+                                       (3, 0), (4, 0), (4, 1), (5, 0))):
+        put(col, poly, der)
+    st = _PointStack(T, A3, D.reshape(11 * (n + 1), -1).astype(np.abs(tabs[0]).dtype), n, m,
+                     tabs[0].shape[1] + tabs[0].shape[2])
+    model._dense[key] = st
+    return st
+
+
+def _point_terms(model, af: float, q: complex, seeds=None, dtype=complex):
+    """The float residue terms (as :func:`_float_terms`) of K, ∂K/∂q, ∂K/∂α at ONE point, in
+    float64 or (``dtype=np.clongdouble``, seeded) longdouble, with a handful of array
+    operations: power tables and matrix products instead of Horner rows, the same root polish
+    (one Newton step, up to three more while the residual exceeds 20nε·scale), the same error
+    bounds (:func:`root_error`, :func:`residue_terms_float`).  None if the leading
+    coefficient vanishes in floating point."""
+    st = _point_stack(model, dtype)
+    n = st.n
+    eps = EPS if np.dtype(dtype) == np.dtype(complex) else EPS_LD
+    Vq = powers(np.array([q], dtype=dtype), st.T.shape[1] - 1)[0]
+    Va = powers(np.array([af], dtype=dtype), st.T.shape[2] - 1)[0]
+    c = (st.T @ Va) @ Vq
+    if c[n] == 0 or not np.all(np.isfinite(c)):
+        return None
+    Ca3 = np.abs(c[:n + 1]) + 4 * st.nqa3 * eps * ((st.A3 @ np.abs(Va)) @ np.abs(Vq))
+    M = (st.D @ c).reshape(11, n + 1).T
+    if seeds is not None and len(seeds) == n and np.all(np.isfinite(seeds)):
+        R = np.array(seeds, dtype=dtype)
+    else:
+        R = companion_roots(c[None, :n + 1].astype(complex))[0].astype(dtype)
+    for it in range(4):
+        V = powers(R, n)
+        Y = V @ M[:, :2]
+        if it > 0:
+            scale = np.abs(V) @ Ca3
+            if not np.any(np.abs(Y[:, 0]) > 20 * n * eps * scale):
+                break
+        with np.errstate(all="ignore"):
+            dz = Y[:, 0] / Y[:, 1]
+        R = R - np.where(np.isfinite(dz), dz, 0)
+    V = powers(R, n)
+    Y = V @ M
+    aV = np.abs(V)
+    scale = aV @ Ca3
+    nscale = aV[:, :st.m + 1] @ np.abs(M[:st.m + 1, 3])
+    err = root_error(Y[:, 0], Y[:, 1], scale, n, eps)
+    sep = separation(R[None])[0]
+    T = residue_terms_float(R, err, sep, Y[:, 1], Y[:, 2], Y[:, 3], Y[:, 4], scale, nscale,
+                             [(Y[:, 5], Y[:, 6], Y[:, 7]), (Y[:, 8], Y[:, 9], Y[:, 10])], 0.0, n, eps)
+    with np.errstate(all="ignore"):
+        margin = np.abs(R.imag) / err
+    T = {k: (v[None] if isinstance(v, np.ndarray) else ([x[None] for x in v] if isinstance(v, list) else v))
+         for k, v in T.items()}
+    T.update(up=(R.imag > 0)[None], amb=(~(margin >= 4))[None])
+    return T
+
+
+def digits_for_rtol(rtol: float) -> int:
+    """Digits of the ball-arithmetic tier for a relative tolerance ``rtol``."""
+    return max(4, int(math.ceil(-math.log10(rtol))) + 3)
+
+
+def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tier=1,
+                      maxprec=DEFAULT_MAXPREC) -> FlexibilityPoint:
+    """K(ξ, q), ∂K/∂q, ∂K/∂α at ONE point (α, q), cheaply, with a real error bound (Eq. 37).
+
+    The single-point path of :func:`flexibility` for continuations that need thousands of
+    sequential values at ever new α: the coefficients come from the dense (q, α) tables (no
+    per-α exact work), the float machinery is the same as the vectorized float mode's (same
+    root error bounds, margins and residue error estimate; small batches are evaluated through
+    power tables), and so are the fallback tiers: float64 → longdouble → ball arithmetic at
+    ``digits(rtol) + 3`` digits, each taken only when the previous tier's estimate exceeds
+    ``rtol``.
+
+    Parameters
+    ----------
+    params : TrackParams
+    alpha : real number ≥ 0
+        Read as its exact binary value when a float (like the float mode).
+    q : real or complex number
+    xi : real
+    rtol : float
+        Accepted relative error of K, ∂K/∂q and ∂K/∂α.
+    seeds : array of complex, optional
+        Approximate poles (e.g. ``previous.poles``): Newton from them instead of companion
+        eigenvalues; if the seeded set fails its checks the eigenvalues are computed anyway.
+    min_tier : {1, 2, 3}
+        Skip the cheaper tiers (3: go straight to ball arithmetic).
+
+    Returns
+    -------
+    FlexibilityPoint
+
+    Examples
+    --------
+    >>> import trackstab_exact as ts
+    >>> P = ts.TrackParams.preset("case4").with_damping("1e-6")
+    >>> v = ts.flexibility_point(P, 0.4517, 0.05)
+    >>> v.tier, v.rel_error < 1e-10
+    (1, True)
+    >>> abs(v.K - ts.flexibility(P, 0.4517, 0.05)) < 1e-9 * abs(v.K)
+    True
+    """
+    check_params(params)
+    rtol = float(rtol)
+    if not (0 < rtol < 1):
+        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
+    if min_tier not in (1, 2, 3):
+        raise ValueError(f"min_tier must be 1, 2 or 3, got {min_tier!r}")
+    af = float(exact_real(alpha, "alpha", nonnegative=True, binary_float=True))
+    xif = float(exact_real(xi, "xi", binary_float=True))
+    qc = complex(q) if isinstance(q, (int, float, complex, np.number)) else complex(exact_complex(q, "q"))
+    if not (math.isfinite(af) and math.isfinite(qc.real) and math.isfinite(qc.imag)):
+        raise ValueError("alpha and q must be finite")
+    model = model_for(params)
+    close_up = xif >= 0
+    sgn = (2j * np.pi) if close_up else (-2j * np.pi)
+    idx = np.zeros(1, dtype=int)
+    q_arr, a_arr = np.array([qc]), np.array([af])
+    R = None
+    if min_tier <= 2:
+        tries = (None,) if seeds is None else (np.asarray(seeds, dtype=complex), None)
+        for seed in tries:
+            if xif == 0:
+                T = _point_terms(model, af, qc, seed)
+                if T is None:
+                    break
+                S, rel, _m, _c, ex = float_sums(T, close_up)
+                R = T["p"]
+            else:
+                S, rel, _m, _c, ex, R = group_eval(
+                    model, idx, None, q_arr, a_arr, xif, close_up, True, True, False,
+                    R0=None if seed is None else seed[None, :], rtol=rtol)
+            if min_tier == 1 and rel[0] <= rtol:
+                return FlexibilityPoint(complex(sgn * S[0]), complex(sgn * ex[0][0]),
+                                        complex(sgn * ex[1][0]), float(rel[0]), 1, R[0])
+            if not np.isfinite(R).all():
+                R = None
+            elif np.isfinite(rel[0]):
+                break  # a valid root set whose bound is just too weak: eigenvalues would not help
+        if HAVE_LD and R is not None and np.isfinite(R).all():
+            FLEXIBILITY_STATS.longdouble_points += 1
+            if xif == 0:
+                T = _point_terms(model, af, qc, R, dtype=np.clongdouble)
+                S, rel, _m, _c, ex = float_sums(T, close_up) if T is not None else (None, [np.inf], 0, 0, 0)
+            else:
+                S, rel, _m, _c, ex, _R2 = group_eval(model, idx, None, q_arr, a_arr, xif, close_up,
+                                                      True, True, False, dtype=np.clongdouble, R0=R,
+                                                      rtol=rtol)
+            if rel[0] <= rtol:
+                return FlexibilityPoint(complex(sgn * S[0]), complex(sgn * ex[0][0]),
+                                        complex(sgn * ex[1][0]), float(rel[0]), 2, R[0])
+    digits = digits_for_rtol(rtol)
+    qg = GaussianRational(Fraction(qc.real), Fraction(qc.imag))
+    K, Kq, Ka = flexibility_balls(model, Fraction(af), qg, Fraction(xif), digits, "both",
+                                       False, int(maxprec))
+    poles = R[0] if R is not None else None
+    return FlexibilityPoint(complex(K.mid()), complex(Kq.mid()), complex(Ka.mid()),
+                            10.0 ** -digits, 3, poles)

@@ -1,0 +1,141 @@
+"""The number of unstable mass-induced frequencies by the argument principle (stability)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+from trackstab_exact._numbers import real_arg
+from trackstab_exact.results import StabilityVerdict
+
+from .branch_points import bp_distance
+from .checks import check_alpha, check_params
+from .points import instability_points
+from .scan import carry_signs, evaluate_samples, merge_samples, replace_samples, scan_slice
+from .settings import ARGUMENT_RTOL, GRID_FACTOR, SCAN_RTOL, HERMITE_EPS
+
+
+class OnStabilityBoundary(ValueError):
+    """The characteristic function vanishes on the real q-axis (ηM exactly on an instability line)."""
+
+
+def stability_by_argument(params, alpha: Fraction, eta_M: float, *, grid_factor=GRID_FACTOR,
+                        rtol=SCAN_RTOL, max_rounds=80) -> int:
+    """N from the argument principle on the lower half q-plane (see the module docstring)."""
+    af = float(alpha)
+    scan = scan_slice(params, alpha, grid_factor=grid_factor, rtol=rtol)
+    s = scan.samples
+    q_end = scan.q_max
+    tail = q_end * np.geomspace(1.25, 30, 10)
+    s = merge_samples(s, evaluate_samples(params, af, tail, rtol))
+    bps = scan.bps
+    two = 2.0 * eta_M
+
+    tightened = np.zeros(s.q.size, int)  # how many times each value was re-evaluated tighter
+    for _ in range(max_rounds):
+        q = s.q
+        f = np.pi - two * q * q * s.K
+        fp = -two * (2 * q * s.K + q * q * s.Kq)
+        af_ = np.abs(f)
+        # f must be known much better than its size (the refinement compares neighbours to
+        # 50 %): values within 1000 error bounds of 0 are re-evaluated to 1e-13, and a point
+        # still within 8 bounds of 0 is on the boundary as far as K can tell
+        errf = two * q * q * np.abs(s.K) * s.rel
+        weak = af_ <= 8 * errf
+        redo = np.nonzero((af_ <= 1000 * errf) & (tightened < len(ARGUMENT_RTOL)))[0]
+        if redo.size:
+            level = int(tightened[redo].max())
+            s = replace_samples(s, evaluate_samples(params, af, q[redo], ARGUMENT_RTOL[level]))
+            tightened[redo] = level + 1
+            continue
+        if np.any(weak | (af_ <= 1e-12 * np.pi)):
+            i = int(np.argmin(af_))
+            raise OnStabilityBoundary(
+                f"π − 2ηM q² K(0, q) vanishes at q ≈ {q[i]:.15g} (α = {af}, ηM = {eta_M}) to within "
+                "the accuracy of K: the point is on (or within rounding of) an instability line")
+        rho = bp_distance(q, bps)
+        rho = np.where(np.isfinite(rho), rho, np.maximum(q, 1.0))
+        Mf = np.abs(f - np.pi) + rho * np.abs(fp)
+        h = np.diff(q)
+        rho_i = np.maximum(np.minimum(rho[:-1], rho[1:]), 1e-300)
+        ratio = np.minimum(h / (grid_factor * rho_i), 4.0)
+        bound = HERMITE_EPS * ratio ** 4 * np.maximum(Mf[:-1], Mf[1:])
+        fmin = np.minimum(af_[:-1], af_[1:])
+        rel = np.abs(f[1:] - f[:-1]) / fmin
+        # next to a root just off the axis f is a straight line in q over many samples: there
+        # the chord is exact up to the curvature, and it decides the winding however fast |f|
+        # changes, as long as it passes 0 at a distance well above the curvature and the noise
+        df = f[1:] - f[:-1]
+        with np.errstate(all="ignore"):
+            t = np.clip(-(f[:-1] * np.conj(df)).real / np.abs(df) ** 2, 0, 1)
+        dchord = np.abs(f[:-1] + t * df)
+        curv = np.maximum(np.abs(df - fp[:-1] * h), np.abs(df - fp[1:] * h))
+        linear = (curv <= 0.1 * dchord) & (dchord >= 8 * np.maximum(errf[:-1], errf[1:]))
+        open_ = ((rel > 0.5) | (bound > 0.25 * fmin)) & ~linear
+        sus = open_ & (h > 1e-14 * q[1:])
+        if not sus.any():
+            if open_.any():  # unresolved at the float resolution of q
+                i = int(np.nonzero(open_)[0][0])
+                raise OnStabilityBoundary(
+                    f"the argument of π − 2ηM q² K(0, q) is not resolved near q ≈ {q[i]:.15g} at the "
+                    f"resolution of q (α = {af}, ηM = {eta_M}): the point is within rounding of an "
+                    "instability line")
+            break
+        j = np.nonzero(sus)[0]
+        s = merge_samples(s, evaluate_samples(params, af, 0.5 * (q[j] + q[j + 1]), rtol))
+        tightened = carry_signs(q, tightened, s.q)
+    else:
+        raise OnStabilityBoundary(f"the argument of π − 2ηM q² K(0, q) is not resolved in {max_rounds} "
+                                  f"refinement rounds (α = {af}, ηM = {eta_M})")
+    q = s.q
+    f = np.pi - two * q * q * s.K
+    dtheta = np.angle(f[1:] / f[:-1])
+    theta = float(np.sum(dtheta))  # arg f(q_end) − arg f(0), arg f(0) = 0
+    m = round((theta - np.pi / 4) / (2 * np.pi))
+    if abs(theta - np.pi / 4 - 2 * np.pi * m) > np.pi / 3:  # pragma: no cover - tail check failed
+        raise RuntimeError(f"arg f does not approach π/4 at q = {q[-1]:g} (α = {af}, ηM = {eta_M})")
+    return int(-2 * m)
+
+
+def stability(params, alpha, eta_M, *, method="argument", grid_factor=GRID_FACTOR) -> StabilityVerdict:
+    """Number of mass-induced frequencies q_M with Im q_M < 0 (0: stable), Secs. 3.1–3.2.
+
+    Returns a :class:`~trackstab_exact.results.StabilityVerdict`: an ``int`` (N; ``== 0``,
+    ``int(...)`` work as for a bare count) that prints N, the verdict and, after
+    ``.locate_roots()``, the unstable roots; ``.crossings`` lists the branch crossings below ηM
+    (method "branches").
+
+    Parameters
+    ----------
+    params : TrackParams (damped)
+    alpha : number
+        Velocity ratio α > 0.
+    eta_M : number
+        Mass ratio ηM = Mχ/m > 0 (Eq. 14).
+    method : {"argument", "branches"}
+        "argument": the argument principle for f(q) = π − 2ηM q² K(0, q) on the lower half
+        q-plane (K is analytic there for positive damping): along the real axis, sampled on the
+        branch-point-adapted grid of :func:`instability_points` and refined until the relative
+        change of f between neighbours is below 1/2 and its Hermite error bound is below |f|/4;
+        f(0) = π, arg f → π/4 as q → ∞ (free beam), and f(−q) = conj f(q), so
+        N = −(arg f(∞) − arg f(0) − π/4)/π·… = −2 m with arg f(∞) = π/4 + 2πm.
+        "branches": N = 2 Σ_{0<ηM_k<ηM} −sign(d Im K/dq) over the instability points at α.
+
+    Raises
+    ------
+    OnStabilityBoundary
+        When f vanishes on the real axis (ηM exactly on an instability line).
+    """
+    params = check_params(params)
+    a = check_alpha(alpha)
+    e_ex = real_arg(eta_M, "eta_M", positive=True)
+    e = float(e_ex)
+    info = dict(params=params, alpha=a, eta_M=e_ex, method=method)
+    if method == "argument":
+        return StabilityVerdict(stability_by_argument(params, a, e, grid_factor=float(grid_factor)), **info)
+    if method == "branches":
+        pts = instability_points(params, a, grid_factor=grid_factor)
+        return StabilityVerdict(pts.unstable_count(e), crossings=[p for p in pts if 0 < float(p.eta_M) < e],
+                                **info)
+    raise ValueError(f"method must be 'argument' or 'branches', got {method!r}")

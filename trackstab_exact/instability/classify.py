@@ -1,0 +1,149 @@
+"""Regular / irregular classification of the instability lines (Sec. 5.3, properties (i)–(iv))."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from trackstab_exact.results import TableMixin
+
+from .lines import InstabilityLines
+from .settings import ASYMPTOTIC_TOP
+
+
+@dataclass(frozen=True)
+class Classification(TableMixin):
+    """Result of :func:`classify`: "regular" when properties (i)–(iv) of Sec. 5.3 hold.
+
+    ``failed`` lists the properties that fail ("i" … "iv"), ``details`` says where.
+    """
+
+    kind: str
+    failed: tuple
+    details: tuple
+    boundaries: tuple
+
+    table_title = "classification (Sec. 5.3)"
+
+    @property
+    def regular(self) -> bool:
+        return self.kind == "regular"
+
+    def to_records(self):
+        rows = [{"property": p, "holds": p not in self.failed,
+                 "detail": "; ".join(d for d in self.details if d.startswith(f"({p})"))}
+                for p in ("i", "ii", "iii", "iv")]
+        return rows
+
+
+def classify(lines, resonances, *, pcv=()) -> Classification:
+    """Regular or irregular instability lines (Sec. 5.3).
+
+    Parameters
+    ----------
+    lines : InstabilityLines or a sequence of them
+        One damping level, or several (property (iii) compares levels).
+    resonances : ResonanceTable or sequence of (alpha, kind) / objects with ``alpha``, ``kind``
+        The moving-force resonances (:func:`trackstab_exact.critical_velocities`); CVs delimit
+        the regions, FCVs are ignored (they have no effect on the lines, Sec. 5.3).
+    pcv : sequence of numbers
+        Pseudocritical velocities (Table 3) that delimit regions as well.
+
+    Properties (Sec. 5.3): (i) at most one branch in each region between consecutive CV/PCV
+    (the last region extends to α → ∞); (ii) no branch crosses a CV or PCV; (iii) branches of
+    lower damping lie below those of higher damping and do not cross; (iv) in every region
+    but the last both ends of a branch go to infinite ηM (q → 0, or out through the top of the
+    window), in the last region the left end goes to infinite ηM and the right end to ηM → 0
+    (it leaves the window at its α-end with ηM decreasing).
+    """
+    levels = [lines] if isinstance(lines, InstabilityLines) else list(lines)
+    if not levels or not all(isinstance(L, InstabilityLines) for L in levels):
+        raise ValueError("lines must be an InstabilityLines or a non-empty sequence of them")
+    bounds = []
+    for r in resonances:
+        if hasattr(r, "kind"):
+            a, kind = r.alpha, r.kind
+        else:
+            a, kind = r
+        if str(kind).upper().startswith("CV") or str(kind).upper() == "PCV":
+            bounds.append(float(a))
+    bounds += [float(x) for x in pcv]
+    bounds = sorted(set(bounds))
+    if not bounds:
+        raise ValueError("no CV or PCV given: the regions are undefined")
+    failed, details = set(), []
+
+    def region(a):
+        return int(np.searchsorted(bounds, a))  # 0: left of the first, len(bounds): last region
+
+    last = len(bounds)
+    for L in levels:
+        eta = float(max(L.params.damping))
+        per = {}
+        for i, b in enumerate(L.branches):
+            ra, rb = region(b.alpha_min), region(b.alpha_max)
+            if ra != rb:
+                failed.add("ii")
+                crossed = [c for c in bounds if b.alpha_min < c < b.alpha_max]
+                details.append(f"(ii) η={eta:g}: branch {i} crosses α = "
+                               + ", ".join(f"{c:.4g}" for c in crossed))
+            r = region(0.5 * (b.alpha_min + b.alpha_max))
+            per.setdefault(r, []).append(i)
+            # (iv) ends
+            e0, e1 = b.ends
+            if b.closed:
+                failed.add("iv")
+                details.append(f"(iv) η={eta:g}: branch {i} is closed")
+                continue
+            if r == last:
+                dec = len(b.eta_M) > 1 and b.eta_M[-1] < b.eta_M[-2]
+                right = e1 if b.alpha[-1] >= b.alpha[0] else e0
+                left = e0 if b.alpha[-1] >= b.alpha[0] else e1
+                if left not in ASYMPTOTIC_TOP or right != "alpha_max" or not dec:
+                    failed.add("iv")
+                    details.append(f"(iv) η={eta:g}: branch {i} in the last region ends {b.ends}")
+            elif e0 not in ASYMPTOTIC_TOP or e1 not in ASYMPTOTIC_TOP:
+                failed.add("iv")
+                details.append(f"(iv) η={eta:g}: branch {i} ends {b.ends}")
+        for r, idx in per.items():
+            if len(idx) > 1:
+                failed.add("i")
+                details.append(f"(i) η={eta:g}: {len(idx)} branches in region {r}")
+    # (iii) ordering with damping
+    levels_sorted = sorted(levels, key=lambda L: float(max(L.params.damping)), reverse=True)
+    for hiL, loL in zip(levels_sorted, levels_sorted[1:]):
+        for i, b in enumerate(loL.branches):
+            for bh in hiL.branches:
+                lo_a, hi_a = max(b.alpha_min, bh.alpha_min), min(b.alpha_max, bh.alpha_max)
+                if hi_a <= lo_a or region(0.5 * (lo_a + hi_a)) != region(0.5 * (b.alpha_min + b.alpha_max)):
+                    continue
+                grid = np.linspace(lo_a, hi_a, 50)[1:-1]
+                lo_e = _branch_eta_at(b, grid)
+                hi_e = _branch_eta_at(bh, grid)
+                ok = np.isfinite(lo_e) & np.isfinite(hi_e)
+                if ok.any() and np.any(lo_e[ok] > hi_e[ok] * (1 + 1e-9)):
+                    failed.add("iii")
+                    details.append(f"(iii) η={float(max(loL.params.damping)):g} branch {i} rises above "
+                                   f"η={float(max(hiL.params.damping)):g} in α ∈ [{lo_a:.4g}, {hi_a:.4g}]")
+                    break
+    kind = "regular" if not failed else "irregular"
+    return Classification(kind, tuple(sorted(failed, key=["i", "ii", "iii", "iv"].index)), tuple(details),
+                          tuple(bounds))
+
+
+def _branch_eta_at(b, grid):
+    """Lowest ηM of a branch at each α of ``grid`` (NaN where the branch does not reach)."""
+    out = np.full(grid.shape, np.nan)
+    A, E = b.alpha, b.eta_M
+    for i in range(len(A) - 1):
+        a0, a1 = A[i], A[i + 1]
+        if a0 == a1:
+            continue
+        lo, hi = min(a0, a1), max(a0, a1)
+        m = (grid >= lo) & (grid <= hi)
+        if m.any():
+            fr = (grid[m] - a0) / (a1 - a0)
+            e = np.exp(np.log(E[i]) + fr * (np.log(E[i + 1]) - np.log(E[i])))
+            out[m] = np.where(np.isnan(out[m]), e, np.minimum(out[m], e))
+    return out

@@ -1,0 +1,606 @@
+"""Continuation of a branch of Im K(0, q) = 0 in (α, q): branch-point tracking, adapted coordinates, predictor/corrector with error-bounded values of K that escalate to balls."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+import math
+
+import numpy as np
+
+from trackstab_exact.equivalent_flexibility import PoleOnRealAxisError
+from trackstab_exact.equivalent_flexibility import flexibility_point
+
+from .branch_points import bp_newton_table, branch_points_full, d3_table, singular_flags
+from .settings import MATCH_RTOL, TRACE_RTOL, DEESCALATE_AFTER, ESCALATION, STEP_OK, S_ALPHA, VIRTUAL_W
+
+
+class _BPTrack:
+    """Singular branch points near the positive real q-axis, followed in α with stable ids
+    (Newton on the d3 table from a first-order prediction; re-isolated exactly when a point
+    jumps or the α step is large)."""
+
+    def __init__(self, params):
+        self.params = params
+        self.T = d3_table(params)
+        self.alpha = None
+        self.q = np.zeros(0, complex)
+        self.p = np.zeros(0, complex)
+        self.dq = np.zeros(0, complex)
+        self.ids = np.zeros(0, int)
+        self._next = 0
+
+    def _exact(self, af):
+        qs, ps, sing = branch_points_full(self.params, Fraction(af))
+        q, p = np.array(qs, dtype=complex), np.array(ps, dtype=complex)
+        keep = (np.isfinite(p) & (q.real > 0) & (np.abs(q.imag) < 0.5 * np.abs(q))
+                & np.array(sing, bool) & (np.abs(q.imag) > 1e-13 * np.abs(q)))
+        if keep.any():
+            p, q, _ok, dq = bp_newton_table(self.T, af, p[keep], q[keep])
+            return p, q, dq
+        return p[:0], q[:0], q[:0]
+
+    def _set(self, af, p, q, dq, ids, im0=None):
+        if im0 is None:
+            im0 = np.abs(q.imag)
+        # a collision followed by Newton may slide onto a non-singular partner (two poles on the
+        # same side): re-validate when |Im q_b| has changed by more than a factor 1.5
+        chk = (np.abs(q.imag) < im0 / 1.5) | (np.abs(q.imag) > 1.5 * im0)
+        if chk.any():
+            keep = np.ones(q.size, bool)
+            k = np.nonzero(chk)[0]
+            keep[k] = (singular_flags(self.params, af, q[k], p[k])
+                       & (np.abs(q[k].imag) > 1e-13 * np.abs(q[k])))
+            im0[k] = np.abs(q[k].imag)
+            p, q, dq, ids, im0 = p[keep], q[keep], dq[keep], ids[keep], im0[keep]
+        self.alpha, self.p, self.q, self.dq, self.ids, self.im0 = af, p, q, dq, ids, im0
+
+    def at(self, af):
+        if self.alpha is None:
+            p, q, dq = self._exact(af)
+            ids = np.arange(self._next, self._next + q.size)
+            self._next += q.size
+            self._set(af, p, q, dq, ids)
+            return
+        if af == self.alpha:
+            return
+        good = np.zeros(self.q.size, bool)
+        if self.q.size and abs(af - self.alpha) <= 0.02:
+            qpred = self.q + self.dq * (af - self.alpha)
+            p, q, ok, dq = bp_newton_table(self.T, af, self.p, qpred)
+            tol = 2 * np.abs(qpred - self.q) + 0.05 * np.abs(self.q.imag) + 1e-15
+            good = (ok & (np.abs(q - qpred) <= tol) & np.isfinite(q)
+                    & (np.abs(q.imag - qpred.imag) <= 0.5 * np.abs(qpred.imag)))
+            if good.all():
+                self._set(af, p, q, dq, self.ids, self.im0.copy())
+                return
+        # re-isolate and match the old ids by prediction
+        p2, q2, dq2 = self._exact(af)
+        qpred = self.q + self.dq * (af - self.alpha) if self.q.size else self.q
+        ids2 = np.full(q2.size, -1)
+        used = set()
+        for k in np.argsort(np.abs(qpred.imag)) if qpred.size else []:
+            if q2.size == 0:
+                break
+            d = np.abs(q2 - qpred[k])
+            j = int(np.argmin(d))
+            if j not in used and d[j] <= 2 * abs(qpred[k] - self.q[k]) + 0.5 * abs(self.q[k].imag) + 1e-12:
+                ids2[j] = self.ids[k]
+                used.add(j)
+        for j in range(q2.size):
+            if ids2[j] < 0:
+                ids2[j] = self._next
+                self._next += 1
+        self._set(af, p2, q2, dq2, ids2)
+
+    def get(self, af, bid):
+        """(q_b, dq_b/dα) of branch point ``bid`` at α, or None if it is not followed any more."""
+        self.at(af)
+        k = np.nonzero(self.ids == bid)[0]
+        if k.size == 0:
+            return None
+        return complex(self.q[k[0]]), complex(self.dq[k[0]])
+
+    def nearest(self, af, q_real):
+        """(id, q_b, dq_b/dα) of the branch point nearest to the real point q (id −1: the virtual
+        reference at the origin, q_b = i·1e-6, when it is nearer)."""
+        self.at(af)
+        best = (-1, 1j * VIRTUAL_W, 0j)
+        dbest = abs(q_real - 1j * VIRTUAL_W)
+        for k in range(self.q.size):
+            d = abs(q_real - self.q[k])
+            if d < dbest:
+                dbest = d
+                best = (int(self.ids[k]), complex(self.q[k]), complex(self.dq[k]))
+        return best
+
+
+@dataclass
+class TraceSample:
+    alpha: float
+    q: float
+    eta_M: float
+    sign: int
+    K: complex
+    bracket: tuple = None  # a window-edge point: the traced samples (inside, outside) around it
+    q_tol: float = math.nan  # an interpolated slice crossing: how far from q the root may lie
+
+
+def _ref_at(ref, af):
+    """(q_b, dq_b/dα) of a reference ``ref`` = (id, q_b0, q_b0', α0, q_b0'') at α: the
+    quadratic model q_b0 + q_b0'Δ + q_b0''Δ²/2 (Δ = α − α0).  At branch offsets ~1e-8 (damping
+    1e-10) a linear model would bend the branch artificially in (α, v)."""
+    _bid, qb0, dqb0, a0, d2 = ref
+    d = af - a0
+    return qb0 + d * (dqb0 + 0.5 * d * d2), dqb0 + d * d2
+
+
+def _converged(G, tol, d, d_prev, d_ok) -> bool:
+    """Newton on G = Im K/|K| has converged: |G| is below its noise level ``tol`` and the next
+    step ``d`` is either below ``d_ok`` or no longer shrinking (it stagnates at the rounding
+    level of K: as close as the arithmetic gets).  A small |G| alone is not enough: next to
+    q = 0 at a CV, G changes by 1e-11 over a step of 1e-4 in v."""
+    return abs(G) < tol and (abs(d) <= d_ok or abs(d) > 0.5 * d_prev)
+
+
+class Tracer:
+    """Pseudo-arclength continuation of g(α, q) = Im K(0, q; α)/q = 0 in (A = α/S_α, v)."""
+
+    H_MAX = 2.0
+    H_MIN = 1e-12
+    MAX_STEPS = 3000
+
+    def __init__(self, params, alpha_lo, alpha_hi, eta_cap, rtol=None):
+        self.params = params
+        self.lo, self.hi = float(alpha_lo), float(alpha_hi)
+        self.eta_cap = float(eta_cap)
+        self.rtol = TRACE_RTOL if rtol is None else rtol
+        self.min_tier = 1
+        self.track = _BPTrack(params)
+        self.n_eval = 0
+        self.tiers = [0, 0, 0, 0]
+        self.rejects = {}
+        self.last_err = 0.0
+        self._seeds = None
+        self.level = 0
+        self.escalations = [0] * len(ESCALATION)
+        self.q_cap = math.inf
+
+    def _reject(self, why):
+        self.rejects[why] = self.rejects.get(why, 0) + 1
+
+    def K3(self, af, q, rtol=None):
+        """K, ∂K/∂q, ∂K/∂α at (α, q) from :func:`flexibility_point` (seeded with the poles of the
+        previous evaluation); the relative error bound is kept in ``last_err``."""
+        self.n_eval += 1
+        v = flexibility_point(self.params, af, q, rtol=min(rtol or 1.0, self.rtol), seeds=self._seeds,
+                              min_tier=self.min_tier)
+        self._seeds = v.poles
+        self.tiers[v.tier] += 1
+        self.last_err = v.rel_error
+        return v.K, v.Kq, v.Ka
+
+    def ev(self, A, v, ref, rtol=None):
+        """Values at (A, v).  Inside a step the reference branch point moves on the quadratic
+        model of :func:`_ref_at`, so the map (A, v) → q is smooth and exactly known.  ``tol`` is
+        the noise level of G = Im K/|K| (from the error bound of K at ``rtol``)."""
+        af = A * S_ALPHA
+        qb, dqb = _ref_at(ref, af)
+        w = abs(qb.imag)
+        if not w > 0:
+            return None
+        q = qb.real + w * math.sinh(v)
+        if not (0 < q <= self.q_cap and math.isfinite(q)):
+            return None  # (a diverging Newton step: beyond the tail every scan proved crossing-free)
+        try:
+            K, Kq, Ka = self.K3(af, q, rtol)
+        except (PoleOnRealAxisError, ValueError):
+            return None  # K undecidable here within the precision cap: not a point of the trace
+        g = K.imag / q
+        gq = (q * Kq.imag - K.imag) / (q * q)
+        ga = Ka.imag / q
+        scale = abs(K) / q
+        if not (scale > 0 and math.isfinite(scale)):
+            return None
+        dq_dv = w * math.cosh(v)
+        dw = math.copysign(1.0, qb.imag) * dqb.imag
+        dq_dA = S_ALPHA * (dqb.real + dw * math.sinh(v))
+        G = g / scale
+        GA = (ga * S_ALPHA + gq * dq_dA) / scale
+        Gv = gq * dq_dv / scale
+        # noise level of G: the error bound of K, plus what the float coordinate being solved
+        # for can resolve (next to the cores of crossings at damping 1e-10, K changes by ~1e-6
+        # per ulp of α): "tol_v" when v is solved for at fixed α, "tol_A" when α is
+        noise = max(1e-10, 4 * self.last_err)
+        fv = abs(Gv) * max(math.ulp(v), math.ulp(q) / dq_dv)
+        fa = abs(GA) * max(math.ulp(A), math.ulp(af) / S_ALPHA)
+        return dict(A=A, v=v, af=af, q=q, K=K, Kq=Kq, Ka=Ka, G=G, GA=GA, Gv=Gv, ref=ref,
+                    tol_v=noise + 2 * fv, tol_A=noise + 2 * fa, tol=noise + fv + fa)
+
+    @staticmethod
+    def coords(q, ref, af=None):
+        qb = ref[1] if af is None else _ref_at(ref, af)[0]
+        return math.asinh((q - qb.real) / abs(qb.imag))
+
+    def make_ref(self, af, q):
+        bid, qb, dqb = self.track.nearest(af, q)
+        return (bid, qb, dqb, af, self.second_derivative(bid, af, dqb))
+
+    def second_derivative(self, bid, af, dqb):
+        """q_b'' at α by a central difference of the tracked q_b' (0 for the virtual origin)."""
+        if bid < 0:
+            return 0j
+        h = 1e-6 * max(af, 1e-3)
+        saved = (self.track.alpha, self.track.p, self.track.q, self.track.dq, self.track.ids,
+                 self.track.im0)
+        r1 = self.track.get(af + h, bid)
+        r0 = self.track.get(af - h, bid)
+        (self.track.alpha, self.track.p, self.track.q, self.track.dq, self.track.ids,
+         self.track.im0) = saved
+        if r0 is None or r1 is None:
+            return 0j
+        return (r1[1] - r0[1]) / (2 * h)
+
+    @staticmethod
+    def sample(e) -> TraceSample:
+        K = e["K"]
+        eta = math.pi / (2 * e["q"] ** 2 * K.real) if K.real != 0 else math.inf
+        return TraceSample(e["af"], e["q"], eta, int(np.sign(e["Kq"].imag)), K)
+
+    def correct_fixed_alpha(self, A, v0, ref, iters=14, rtol=None):
+        """Newton in v at fixed A (used at seeds, slice crossings and window edges); converged
+        as :func:`_converged` says, or when the step is below 1e-11 and |G| at the new point is
+        within 10× the noise level."""
+        v = v0
+        d_prev = math.inf
+        for _ in range(iters):
+            e = self.ev(A, v, ref, rtol)
+            if e is None or e["Gv"] == 0:
+                return None
+            dv = -e["G"] / e["Gv"]
+            if not math.isfinite(dv):
+                return None
+            if _converged(e["G"], e["tol_v"], dv, d_prev, STEP_OK * max(1.0, abs(v))):
+                return e
+            d_prev = abs(dv)
+            v += dv
+            if abs(dv) < 1e-11 * max(1.0, abs(v)):
+                e = self.ev(A, v, ref, rtol)
+                return e if (e is not None and abs(e["G"]) < 10 * e["tol_v"]) else None
+        return None
+
+    def corrector(self, xp, t, ref, lam=1.0, max_it=8):
+        """Local-parametrization corrector: Newton in v at the predicted A when the tangent is
+        not steep in (A, v) (one α per step: K's per-α tables are reused), else Newton in A at
+        the predicted v (folds in α are passed this way).  Converged as :func:`_converged` says
+        (noise level: the error bound of K plus the resolution of the float coordinate solved
+        for), or when the step is below 1e-10 and |G| at the new point is within 10× that level."""
+        A, v = xp
+        fix_A = abs(lam * t[0]) >= 0.3
+        d_prev = math.inf
+        for it in range(1, max_it + 1):
+            e = self.ev(A, v, ref)
+            if e is None:
+                return None, it
+            der = e["Gv"] if fix_A else e["GA"]
+            if der == 0 or not math.isfinite(der):
+                return None, it
+            d = -e["G"] / der
+            if not math.isfinite(d) or abs(d) * (1.0 if fix_A else lam) > 2.0:
+                return None, it
+            small = abs(d) < 1e-10 * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
+            tol = e["tol_v"] if fix_A else e["tol_A"]
+            d_ok = STEP_OK * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
+            if _converged(e["G"], tol, d, d_prev, d_ok):
+                return e, it
+            d_prev = abs(d)
+            if fix_A:
+                v += d
+            else:
+                A += d
+            if small:
+                e = self.ev(A, v, ref)
+                if e is None or not abs(e["G"]) < 10 * (e["tol_v"] if fix_A else e["tol_A"]):
+                    return None, it
+                return e, it
+        return None, max_it
+
+    @staticmethod
+    def tangent(e, lam, t_old=None):
+        """Unit tangent in the scaled coordinates (λA, v), as an unscaled direction (dA, dv)
+        normalised so that hypot(λ dA, dv) = 1, oriented along ``t_old``."""
+        tA, tv = -e["Gv"] / lam, e["GA"] / lam ** 2 * lam  # ∝ (−G_v, G_{A'}) with A' = λA
+        # (λ dA, dv) ∝ (−G_v, G_A/λ)  ⇒  dA ∝ −G_v/λ, dv ∝ G_A/λ
+        tA, tv = -e["Gv"] / lam, e["GA"] / lam
+        n = math.hypot(lam * tA, tv)
+        if n == 0 or not math.isfinite(n):
+            return None
+        tA, tv = tA / n, tv / n
+        if t_old is not None and lam * lam * tA * t_old[0] + tv * t_old[1] < 0:
+            tA, tv = -tA, -tv
+        return (tA, tv)
+
+    def transform_tangent(self, e, t, new_ref, lam=1.0):
+        """v and the tangent direction of point ``e`` in the coordinates of ``new_ref``."""
+        qb, dqb = _ref_at(e["ref"], e["af"])
+        w = abs(qb.imag)
+        v = e["v"]
+        dw = math.copysign(1.0, qb.imag) * dqb.imag
+        dq = t[0] * S_ALPHA * (dqb.real + dw * math.sinh(v)) + t[1] * w * math.cosh(v)
+        dA = t[0]
+        qn, dqn = _ref_at(new_ref, e["af"])
+        wn = abs(qn.imag)
+        vn = math.asinh((e["q"] - qn.real) / wn)
+        dwn = math.copysign(1.0, qn.imag) * dqn.imag
+        dqdA = S_ALPHA * (dqn.real + dwn * math.sinh(vn))
+        dv = (dq - dqdA * dA) / (wn * math.cosh(vn))
+        n = math.hypot(lam * dA, dv)
+        return vn, (dA / n, dv / n)
+
+    def asymptote_q0(self, af):
+        """α* with Im ∂K/∂q(0, 0; α*) = 0 near ``af`` (a branch meets q = 0, ηM → ∞)."""
+        def h(a):
+            return self.K3(a, 0.0)[1].imag
+        try:
+            return self._secant_q0(h, af)
+        except (PoleOnRealAxisError, ValueError):
+            return None  # K undecidable on the way: the asymptote is left unclassified
+
+    @staticmethod
+    def _secant_q0(h, af):
+        a0, a1 = af, af * (1 + 1e-6)
+        h0, h1 = h(a0), h(a1)
+        for _ in range(40):
+            if h1 == h0:
+                break
+            a2 = a1 - h1 * (a1 - a0) / (h1 - h0)
+            if not (a2 > 0 and abs(a2 - af) < 0.05):
+                return None
+            a0, h0, a1 = a1, h1, a2
+            h1 = h(a1)
+            if abs(a1 - a0) < 1e-14 * abs(a1):
+                break
+        return a1 if abs(a1 - af) < 0.05 else None
+
+    def asymptote_K0(self, af, q):
+        """(α0, q0) with K(0, q0; α0) = 0 near (af, q) (a branch through a zero of K, ηM → ±∞)."""
+        a = af
+        for _ in range(40):
+            if not (0 < q <= self.q_cap and a > 0):
+                return None
+            try:
+                K, Kq, Ka = self.K3(a, q)
+            except (PoleOnRealAxisError, ValueError):
+                return None  # K undecidable on the way: the asymptote is left unclassified
+            det = Ka.real * Kq.imag - Kq.real * Ka.imag
+            if det == 0:
+                return None
+            da = (-K.real * Kq.imag + Kq.real * K.imag) / det
+            dq = (-Ka.real * K.imag + Ka.imag * K.real) / det
+            a, q = a + da, q + dq
+            if abs(da) < 1e-14 * abs(a) and abs(dq) < 1e-14 * abs(q):
+                break
+        if abs(a - af) < 0.05 and q > 0:
+            return a, q
+        return None
+
+    def classify_exit(self, e_old, e_new):
+        s_old, s_new = self.sample(e_old), self.sample(e_new)
+        dlq = math.log(s_new.q / s_old.q)
+        dlk = math.log(abs(s_new.K.real) / abs(s_old.K.real)) if s_old.K.real and s_new.K.real else 0.0
+        if abs(2 * dlq) >= abs(dlk):
+            a = self.asymptote_q0(s_new.alpha)
+            return ("q->0", a if a is not None else s_new.alpha)
+        r = self.asymptote_K0(s_new.alpha, s_new.q)
+        return ("K->0", r[0] if r is not None else s_new.alpha)
+
+    def _phys_dir(self, e, t):
+        """Direction (dα/ρ, dq/ρ) in the (α, q) plane of tangent t at point e (ρ: the local
+        q-scale), for comparing directions across coordinate changes."""
+        qb, dqb = _ref_at(e["ref"], e["af"])
+        w = abs(qb.imag)
+        dw = math.copysign(1.0, qb.imag) * dqb.imag
+        da = t[0] * S_ALPHA
+        dq = da * (dqb.real + dw * math.sinh(e["v"])) + t[1] * w * math.cosh(e["v"])
+        rho = max(abs(e["q"] - qb), 1e-300)
+        return (da / rho, dq / rho)
+
+    def metric_scale(self, e):
+        """λ for the metric (λA, v): the α-scale on which other branch points move past the point,
+        relative to the reference, λ = S_α max_j |q_bj' − q_ref'| / |q − q_bj| (≥ 1).  Where two
+        singular curves cross, K has features ~1e-6 wide in α and λ ~ 1e4 keeps them round."""
+        self.track.at(e["af"])
+        bid = e["ref"][0]
+        dqb = _ref_at(e["ref"], e["af"])[1]
+        lam = 1.0
+        for k in range(self.track.q.size):
+            if int(self.track.ids[k]) == bid:
+                continue
+            d = abs(e["q"] - self.track.q[k])
+            if d > 0:
+                lam = max(lam, S_ALPHA * abs(self.track.dq[k] - dqb) / d)
+        return min(lam, 1e14)
+
+    def _set_level(self, level) -> bool:
+        """Accuracy level of K for the trace (index into :data:`ESCALATION`); False if none."""
+        if level >= len(ESCALATION):
+            return False
+        self.level = level
+        self.rtol, self.min_tier = ESCALATION[level]
+        self.escalations[level] += 1
+        return True
+
+    def run(self, seed_alpha, seed_q, direction, slices, on_cross):
+        """Trace from a seed point; ``direction`` ±1 orients the first tangent (+1: towards
+        increasing α, or increasing v at a vertical tangent).  ``on_cross(j, sample, n)`` is
+        called at every crossing of slice j (n: samples so far); it returns True when the crossing
+        is the seed itself (closed), "join" when it is a point owned by another branch.
+        Returns (samples, end, end_alpha).
+
+        Where the corrector fails at the smallest step (twice, from fresh restarts) the accuracy
+        of K is raised (:data:`ESCALATION`: tighter error bounds, then ball arithmetic only)
+        before the trace is given up as "stalled"."""
+        self.track = _BPTrack(self.params)
+        self._set_level(0)
+        A0 = seed_alpha / S_ALPHA
+        ref = self.make_ref(seed_alpha, seed_q)
+        e = self.correct_fixed_alpha(A0, self.coords(seed_q, ref), ref)
+        if e is None:
+            return [], "stalled", seed_alpha
+        lam = self.metric_scale(e)
+        t = self.tangent(e, lam)
+        if t is None:
+            return [self.sample(e)], "stalled", seed_alpha
+        if (t[0] if abs(lam * t[0]) > 1e-9 else t[1]) * direction < 0:
+            t = (-t[0], -t[1])
+        samples = [self.sample(e)]
+        h = 0.05
+        restarts = 0
+        accepted_at_level = 0
+        for _ in range(self.MAX_STEPS):
+            xp = (e["A"] + h * t[0], e["v"] + h * t[1])
+            en, its = self.corrector(xp, t, e["ref"], lam)
+            tn = None
+            if en is not None and not en["K"].real > 0:
+                # past a zero of Re K (ηM → +∞ there): approach it with shorter steps, so that the
+                # trace leaves through the top of the window (ηM > cap) and every level below is
+                # bracketed by two samples; at the smallest step the end is "K->0"
+                self._reject("K<=0")
+                if h * 0.3 < self.H_MIN:
+                    r = self.asymptote_K0(e["af"], e["q"])
+                    return samples, "K->0", (r[0] if r is not None else e["af"])
+                h *= 0.3
+                continue
+            if en is not None:
+                tn = self.tangent(en, lam, t)
+                if tn is not None:
+                    cosang = lam * lam * tn[0] * t[0] + tn[1] * t[1]
+                    dist = math.hypot(lam * (en["A"] - xp[0]), en["v"] - xp[1])
+                    if cosang < 0.97 or dist > 0.5 * h + 1e-12:
+                        self._reject("angle" if cosang < 0.97 else "dist")
+                        tn = None
+                    else:
+                        # no jump to a neighbouring curve: the chord midpoint must lie next to the
+                        # curve (|G| ≈ |∇G| κ h²/8 for a smooth arc with κh ≤ 0.25)
+                        em = self.ev(0.5 * (e["A"] + en["A"]), 0.5 * (e["v"] + en["v"]), e["ref"])
+                        chord = math.hypot(lam * (en["A"] - e["A"]), en["v"] - e["v"])
+                        grad = math.hypot(e["GA"] / lam, e["Gv"])
+                        if em is None or abs(em["G"]) > 0.05 * grad * chord + em["tol"]:
+                            self._reject("jump")
+                            tn = None
+                else:
+                    self._reject("tangent")
+            else:
+                self._reject("newton")
+            if tn is None:
+                h *= 0.3
+                if h < self.H_MIN:
+                    if restarts >= 2:
+                        if not self._set_level(self.level + 1):
+                            return samples, "stalled", e["af"]
+                        restarts = 0
+                        accepted_at_level = 0
+                    # restart from the last point: fresh reference, metric and tangent
+                    restarts += 1
+                    self.track = _BPTrack(self.params)
+                    ref = self.make_ref(e["af"], e["q"])
+                    e2 = self.correct_fixed_alpha(e["A"], self.coords(e["q"], ref), ref)
+                    if e2 is None:
+                        return samples, "stalled", e["af"]
+                    lam2 = self.metric_scale(e2)
+                    t2 = self.tangent(e2, lam2)
+                    if t2 is None:
+                        return samples, "stalled", e["af"]
+                    # keep the direction of travel (compare in the physical (α, q) plane)
+                    d_old = self._phys_dir(e, t)
+                    d_new = self._phys_dir(e2, t2)
+                    if d_old[0] * d_new[0] + d_old[1] * d_new[1] < 0:
+                        t2 = (-t2[0], -t2[1])
+                    e, t, lam, h = e2, t2, lam2, 1e-3
+                continue
+            a_old, a_new = e["af"], en["af"]
+            lo_, hi_ = (a_old, a_new) if a_new >= a_old else (a_new, a_old)
+            if a_new > a_old:
+                js = np.nonzero((slices > a_old) & (slices <= a_new))[0]
+            else:
+                js = np.nonzero((slices < a_old) & (slices >= a_new))[0][::-1]
+            for j in js:
+                aj = float(slices[j])
+                if aj < self.lo or aj > self.hi:
+                    continue
+                fr = (aj - a_old) / (a_new - a_old)
+                v_lin = e["v"] + fr * (en["v"] - e["v"])
+                ec = self.correct_fixed_alpha(aj / S_ALPHA, v_lin, e["ref"], rtol=MATCH_RTOL)
+                if ec is None and t[0] * tn[0] < 0:
+                    # the curve turns in α inside this segment (a fold): the chord may cross a
+                    # slice the curve never reaches — nothing to match there
+                    continue
+                if ec is None:
+                    # interpolated point (matched with a looser tolerance)
+                    q_lin = e["q"] + fr * (en["q"] - e["q"])
+                    sc = TraceSample(aj, q_lin, math.nan, e["Kq"].imag > 0 and 1 or -1, 0j,
+                                 q_tol=max(1e-3 * q_lin, 1.5 * abs(en["q"] - e["q"])))
+                else:
+                    sc = self.sample(ec)
+                res = on_cross(int(j), sc, len(samples))
+                if res == "join":
+                    samples.append(sc)
+                    return samples, "joined", aj
+                if res:
+                    samples.append(sc)
+                    return samples, "closed", aj
+            if a_new < self.lo or a_new > self.hi:
+                ab = self.lo if a_new < self.lo else self.hi
+                fr = (ab - a_old) / (a_new - a_old)
+                eb = self.correct_fixed_alpha(ab / S_ALPHA, e["v"] + fr * (en["v"] - e["v"]), e["ref"],
+                                              rtol=MATCH_RTOL)
+                if eb is not None:
+                    samples.append(self.sample(eb))
+                return samples, ("alpha_min" if ab == self.lo else "alpha_max"), ab
+            sn = self.sample(en)
+            if not math.isfinite(sn.eta_M):  # pragma: no cover - Re K > 0 was checked above
+                r = self.asymptote_K0(e["af"], e["q"])
+                return samples, "K->0", (r[0] if r is not None else e["af"])
+            if sn.eta_M > self.eta_cap:
+                samples.append(sn)
+                kind, a_end = self.classify_exit(e, en)
+                return samples, kind, a_end
+            e, t = en, tn
+            samples.append(sn)
+            # back to cheaper values of K once the trace has gone on well at a raised accuracy
+            accepted_at_level += 1
+            if self.level > 0 and accepted_at_level >= DEESCALATE_AFTER:
+                self._set_level(self.level - 1)
+                accepted_at_level = 0
+            # crawling (steps accepted but no progress, e.g. at the noise floor of K inside a
+            # crossing core at very low damping): raise the accuracy, or give up (stalled)
+            if len(samples) > 400 and len(samples) % 100 == 0:
+                s_old = samples[-400]
+                if (abs(sn.alpha - s_old.alpha) < 1e-9 * sn.alpha
+                        and abs(math.log(sn.q / s_old.q)) < 1e-7):
+                    if not self._set_level(self.level + 1):
+                        return samples, "stalled", e["af"]
+            grow = 2.0 if its <= 2 else (1.5 if its == 3 else (1.0 if its == 4 else 0.6))
+            h = min(self.H_MAX, h * grow)
+            # thin folds (α-widths ≪ 1e-6) are round in (λA, v)
+            lam_new = self.metric_scale(e)
+            lam_new = min(max(lam_new, lam / 4), 4 * lam)
+            if lam_new != lam:
+                n = math.hypot(lam_new * t[0], t[1])
+                h = h * math.hypot(lam_new * t[0], t[1]) / math.hypot(lam * t[0], t[1])
+                t = (t[0] / n, t[1] / n)
+                lam = lam_new
+            # another branch point when it is much closer)
+            old_ref = e["ref"]
+            cur = self.track.get(e["af"], old_ref[0]) if old_ref[0] >= 0 else (1j * VIRTUAL_W, 0j)
+            bid_c, qb_c, _dq_c = self.track.nearest(e["af"], e["q"])
+            if cur is None or (bid_c != old_ref[0]
+                               and abs(qb_c - e["q"]) < 0.7 * abs(cur[0] - e["q"])):
+                new_ref = self.make_ref(e["af"], e["q"])
+            else:
+                da_ = e["af"] - old_ref[3]
+                d2 = (cur[1] - old_ref[2]) / da_ if abs(da_) > 1e-9 * max(e["af"], 1e-3) else old_ref[4]
+                new_ref = (old_ref[0], cur[0], cur[1], e["af"], d2)
+            vn, t = self.transform_tangent(e, t, new_ref, lam)
+            e = dict(e, v=vn, ref=new_ref)
+        return samples, "max_steps", e["af"]

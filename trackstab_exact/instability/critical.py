@@ -1,0 +1,170 @@
+"""The critical velocity of a moving mass (mass_critical_velocity): the lowest certified onset of instability, searched upward in chunks."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+import math
+
+import mpmath
+
+from trackstab_exact._numbers import real_arg
+from trackstab_exact._numbers import real_range
+from trackstab_exact.params import TrackParams
+from trackstab_exact.progress import resolve as _resolve_progress
+from trackstab_exact.results import TableMixin
+
+from .checks import check_alpha_range, check_digits, check_params
+from .errors import IncompleteResultError
+from .intervals import events_and_intervals
+from .lines import instability_lines
+from .slices import local_pool, shutdown_pool
+
+
+@dataclass(frozen=True)
+class MassCriticalVelocity(TableMixin):
+    """Critical velocity of a moving mass (Sec. 3.2): the lowest unstable α for a given ηM.
+
+    Attributes
+    ----------
+    alpha : mpmath.mpf
+        The critical velocity ratio, correct to ``digits`` digits (below it the motion is
+        stable in the whole searched range, see ``completeness``).
+    alpha_err : float
+        Proven bound of the error of ``alpha`` (radius of the Krawczyk box of the crossing).
+    q : mpmath.mpf
+        The real mass-induced frequency at the limit (the root of π − 2ηM q² K that crosses the
+        real axis there); ``q_err`` its proven error bound.
+    eta_M : Fraction
+    digits : int
+    unstable_components : int
+        Number of mass-induced frequencies with Im q_M < 0 just above ``alpha``.
+    error : float
+        ``alpha_err`` relative to ``alpha``.
+    alpha_range : (Fraction, Fraction)
+        The searched range.
+    certificate : str
+        What was proved about the crossing itself.
+    complete : bool
+        True when everything below ``alpha`` rests on resolved traces and agreeing counts.
+    completeness : str
+        How the absence of instability below ``alpha`` was established (and what is not proved).
+    """
+
+    params: TrackParams
+    eta_M: Fraction
+    alpha: object
+    q: object
+    digits: int
+    unstable_components: int
+    error: float
+    alpha_range: tuple
+    alpha_err: float = math.inf
+    q_err: float = math.inf
+    certificate: str = ""
+    complete: bool = False
+    completeness: str = ""
+
+    table_title = "critical velocity of the moving mass"
+
+    def to_records(self):
+        return [{"eta_M": self.eta_M, "alpha": mpmath.nstr(self.alpha, self.digits),
+                 "alpha_err": self.alpha_err, "q": mpmath.nstr(self.q, self.digits),
+                 "N_above": self.unstable_components, "digits": self.digits,
+                 "complete": self.complete}]
+
+
+def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15,
+                           executor="serial", progress=None, slice_step="0.01",
+                           chunk="0.1", strict=True) -> MassCriticalVelocity:
+    """The lowest α at which a mass ηM moving on the track becomes unstable (Sec. 3.2).
+
+    The range is searched upward in chunks of width ``chunk``: in each, the instability lines
+    of the window ηM_k ≤ ηM are traced (complete slice scans every ``slice_step``, ladders of
+    slices down to the cores of singular-frequency crossings, continuation with error-bounded
+    values of K that escalate to ball arithmetic); the first crossing of the level ηM after
+    which N > 0 (confirmed by the argument principle and by the crossing's certified direction)
+    is enclosed by a Krawczyk test in (α, q): ``alpha_err`` is a proven bound.
+
+    With ``strict=True`` (default) a search that rests on an unresolved trace below the answer
+    raises :class:`IncompleteResultError` (its ``partial`` holds the result as far as it goes);
+    with ``strict=False`` the result is returned with ``complete=False``.
+
+    Raises
+    ------
+    ValueError
+        When the motion is stable in the whole range (or unstable at its lower end).
+    IncompleteResultError
+        See ``strict``.
+    """
+    params = check_params(params)
+    progress = _resolve_progress(progress)
+    e = real_arg(eta_M, "eta_M", positive=True)
+    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    check_alpha_range(lo, hi)
+    digits = check_digits(digits)
+    width = real_arg(chunk, "chunk", positive=True)
+    own = local_pool(params, lo) if executor is None else None
+    try:
+        return _mass_critical_search(params, e, lo, hi, digits, width, own or executor, progress,
+                                     slice_step, strict)
+    finally:
+        shutdown_pool(own)
+
+
+def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step, strict):
+    a = lo
+    stats = {"slices": 0, "specials": 0, "unresolved": [], "unmatched": 0, "agreed": True}
+    while a < hi:
+        b = min(hi, a + width)
+        lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
+                                  slice_step=slice_step)
+        ivs, bad, _ev, crossings = events_and_intervals(params, e, a, b, lines, digits)
+        stats["slices"] += len(lines.slices)
+        if ivs:
+            first = ivs[0]
+            if first.alpha_lo == a and a == lo:
+                raise ValueError(f"the motion is already unstable at the lower end α = {float(lo)} "
+                                 "of alpha_range; lower it")
+            onset = float(first.alpha_lo)
+            # only what lies at or below the onset matters for it (and the count just above)
+            stats["agreed"] &= bad > onset
+            stats["unmatched"] += sum(1 for u in lines.unmatched_at if u[0] <= onset)
+            stats["unresolved"] += [u for u in lines.unresolved if u.alpha <= onset]
+            c = next((c for c in crossings.values() if c is not None and c.alpha == first.alpha_lo), None)
+            if c is None:
+                raise IncompleteResultError(
+                    f"the instability of ηM = {float(e)} starts at α ≈ {onset:.15g} (chunk [{float(a):g}, "
+                    f"{float(b):g}]), but that onset is not a certified level crossing (the chunk starts "
+                    "unstable, or the Krawczyk test failed there)")
+            return _mass_result(params, e, c, first.N, digits, (lo, hi), stats, strict)
+        stats["agreed"] &= bad == math.inf
+        stats["unmatched"] += lines.unmatched
+        stats["unresolved"] += list(lines.unresolved)
+        a = b
+    if stats["unresolved"] or stats["unmatched"] or not stats["agreed"]:
+        raise IncompleteResultError(
+            f"no instability of ηM = {float(e)} found in alpha_range = ({float(lo)}, {float(hi)}), "
+            f"but {len(stats['unresolved'])} trace(s) stalled and {stats['unmatched']} slice crossing(s) "
+            "were unmatched: the search is not complete")
+    raise ValueError(f"no instability of ηM = {float(e)} in alpha_range = ({float(lo)}, {float(hi)})")
+
+
+def _mass_result(params, e, c, N, digits, rng, stats, strict):
+    complete = not stats["unresolved"] and not stats["unmatched"] and stats["agreed"]
+    how = (f"{stats['slices']} complete slice scans below the onset joined by continuation "
+           f"(error-bounded K, escalating to balls); N by branch formula = argument principle = "
+           f"certified crossing directions; {len(stats['unresolved'])} unresolved trace(s), "
+           f"{stats['unmatched']} unmatched slice crossing(s); between slices: continuation and "
+           "near-miss slices (not a proof)")
+    res = MassCriticalVelocity(params, e, c.alpha, c.q, digits, N, c.alpha_err / float(c.alpha), rng,
+                               c.alpha_err, c.q_err, c.guarantee, complete, how)
+    if strict and not complete:
+        u = stats["unresolved"]
+        where = f" (first at α = {u[0].alpha:.12g}, q = {u[0].q:.6g})" if u else ""
+        raise IncompleteResultError(
+            f"the onset α = {float(c.alpha):.15g} was found, but the search below it is not complete: "
+            f"{len(u)} trace(s) stalled even in ball arithmetic{where}, {stats['unmatched']} slice "
+            "crossing(s) unmatched" + ("" if stats["agreed"] else ", counts disagree")
+            + "; pass strict=False to get the result marked incomplete", res)
+    return res

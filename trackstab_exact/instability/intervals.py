@@ -1,0 +1,211 @@
+"""Intervals of instability of a mass ηM: the certified crossings of the level ηM by the traced branches, N between them (branch formula = argument principle = crossing directions)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from dataclasses import field
+from fractions import Fraction
+import math
+
+import mpmath
+
+from trackstab_exact._numbers import real_arg
+from trackstab_exact._numbers import real_range
+from trackstab_exact.instability.level_crossing import CrossingNotCertified
+from trackstab_exact.instability.level_crossing import certify_level_crossing
+from trackstab_exact.params import TrackParams
+from trackstab_exact.progress import resolve as _resolve_progress
+from trackstab_exact.results import TableMixin
+
+from .argument import OnStabilityBoundary, stability_by_argument
+from .checks import check_alpha_range, check_digits, check_params
+from .crossings import level_events
+from .errors import IncompleteResultError
+from .lines import instability_lines
+from .settings import GUARANTEE_INTERVALS
+
+
+@dataclass(frozen=True)
+class UnstableInterval:
+    """An α-interval of instability at fixed ηM with ``N`` unstable mass-induced frequencies.
+
+    ``lo_err`` / ``hi_err`` bound the error of each end (Krawczyk boxes of the level crossing;
+    0 at an end of the searched range, which is exact)."""
+
+    alpha_lo: object
+    alpha_hi: object
+    N: int
+    lo_err: float = 0.0
+    hi_err: float = 0.0
+
+
+@dataclass(frozen=True)
+class UnstableIntervals(TableMixin):
+    """Result of :func:`unstable_intervals`: every α-interval of instability in the range.
+
+    ``intervals`` are maximal intervals of constant N > 0; ``checked`` is True when the count
+    inside every interval was confirmed by the argument principle (:func:`stability`) and every
+    jump of N equals the certified direction of its crossing (±2); ``complete`` is True when
+    the instability lines behind it have no unresolved piece (see ``unresolved``);
+    ``guarantee`` says what the ends and the counts rest on.
+    """
+
+    params: TrackParams
+    eta_M: Fraction
+    alpha_range: tuple
+    intervals: tuple
+    digits: int
+    checked: bool
+    lines: object = field(default=None, repr=False, compare=False)
+    complete: bool = True
+    unresolved: tuple = ()
+    guarantee: str = ""
+
+    table_title = "unstable α-intervals"
+
+    def __len__(self):
+        return len(self.intervals)
+
+    def __iter__(self):
+        return iter(self.intervals)
+
+    def __getitem__(self, i):
+        return self.intervals[i]
+
+    def to_records(self):
+        d = self.digits
+
+        def fmt(x):
+            return mpmath.nstr(x, d) if isinstance(x, mpmath.mpf) else x
+
+        return [{"alpha_lo": fmt(iv.alpha_lo), "lo_err": iv.lo_err, "alpha_hi": fmt(iv.alpha_hi),
+                 "hi_err": iv.hi_err, "N": iv.N} for iv in self.intervals]
+
+
+def _argument_count(params, alpha: float, e: float):
+    """N by the argument principle at α (None where it cannot be decided)."""
+    try:
+        return stability_by_argument(params, Fraction(alpha), e)
+    except (OnStabilityBoundary, RuntimeError):  # pragma: no cover
+        return None
+
+
+def _interval_counts(params, e: float, cuts, lines, check: bool):
+    """N on each interval between consecutive cuts: the branch count, confirmed by the
+    argument principle at the midpoint (``check``), and at both ends of the range (just inside
+    them: a level crossing missed in the first or last interval would show there).  Returns
+    (counts, first_bad): the lowest α from which a count disagrees (inf if none)."""
+    counts, bad = [], math.inf
+    for a0, a1 in zip(cuts[:-1], cuts[1:]):
+        mid = 0.5 * (a0 + a1)
+        N = lines.unstable_count(mid, e)
+        if check and a1 - a0 > 1e-15 * a1:
+            Na = _argument_count(params, mid, e)
+            if Na != N:
+                bad = min(bad, a0)
+                N = Na if Na is not None else N
+        counts.append(N)
+    if check:
+        if _argument_count(params, cuts[0] + 1e-9 * (cuts[1] - cuts[0]), e) != counts[0]:
+            bad = min(bad, cuts[0])
+        if _argument_count(params, cuts[-1] - 1e-9 * (cuts[-1] - cuts[-2]), e) != counts[-1]:
+            bad = min(bad, cuts[-2])
+    return counts, bad
+
+
+def events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=True):
+    """Level crossings ηM_k(α) = ηM on the traced branches → intervals of constant N.
+
+    Every crossing that bounds an interval is certified (Krawczyk, :func:`certify_level_crossing`)
+    and its direction (±2) must equal the jump of N there.  Returns (intervals, first_bad,
+    events, crossings): ``first_bad`` is the lowest α from which the counts or the crossing
+    directions disagree (inf when everything agrees)."""
+    e = float(eta_M)
+    events, failed = level_events(params, e, lo, hi, lines)
+    cuts = [float(lo)] + [ev.alpha for ev in events] + [float(hi)]
+    counts, bad = _interval_counts(params, e, cuts, lines, check)
+    bad = min([bad] + failed)  # above an unsolved crossing nothing is known
+    crossings = {}
+
+    def crossing(i):  # the event between intervals i-1 and i
+        if i not in crossings:
+            ev = events[i - 1]
+            try:
+                crossings[i] = certify_level_crossing(params, eta_M, ev.alpha, ev.q, digits=digits or 15)
+            except CrossingNotCertified:
+                crossings[i] = None
+        return crossings[i]
+
+    def end(i):
+        if i == 0:
+            return Fraction(lo), 0.0
+        if i == len(cuts) - 1:
+            return Fraction(hi), 0.0
+        c = crossing(i)
+        if c is None:
+            return events[i - 1].alpha, math.inf
+        return (c.alpha if digits is not None else float(c.alpha)), c.alpha_err
+
+    for i in range(1, len(counts)):
+        jump = counts[i] - counts[i - 1]
+        if jump != 0 or counts[i] > 0 or counts[i - 1] > 0:
+            c = crossing(i)
+            if c is None or c.dN != jump:
+                bad = min(bad, cuts[i])
+    intervals = []
+    i = 0
+    while i < len(counts):
+        if counts[i] <= 0:
+            i += 1
+            continue
+        j = i
+        while j + 1 < len(counts) and counts[j + 1] == counts[i]:
+            j += 1
+        (a0, e0), (a1, e1) = end(i), end(j + 1)
+        intervals.append(UnstableInterval(a0, a1, int(counts[i]), e0, e1))
+        i = j + 1
+    return intervals, bad, events, crossings
+
+
+def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15, executor=None,
+                       progress=None, slice_step="0.005", strict=False) -> UnstableIntervals:
+    """Every α-interval of instability of a mass ηM in ``alpha_range`` (Secs. 3.2, 5.3–5.4).
+
+    The instability lines are traced in the window ηM_k ≤ ηM; their crossings of the level ηM
+    are certified (Krawczyk in (α, q), :mod:`trackstab_exact.instability.level_crossing`) and give each end
+    with a proven error bound (``lo_err``/``hi_err``); N between crossings is the branch count,
+    confirmed by the argument principle and by the certified crossing directions.  Intervals
+    are maximal intervals of constant N > 0.  They can be very narrow at low damping (widths
+    ~1e-8 at damping 1e-10 next to crossings of singular frequencies); the slices reach down to
+    the cores of those crossings.
+
+    ``strict=True`` raises :class:`IncompleteResultError` when a trace could not be resolved or
+    the counts disagree; otherwise the result says so (``complete`` / ``checked``).
+    """
+    params = check_params(params)
+    progress = _resolve_progress(progress)
+    e = real_arg(eta_M, "eta_M", positive=True)
+    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    check_alpha_range(lo, hi)
+    digits = check_digits(digits)
+    lines = instability_lines(params, (lo, hi), e, executor=executor, progress=progress,
+                              slice_step=slice_step)
+    ivs, bad, _ev, _cr = events_and_intervals(params, e, lo, hi, lines, digits)
+    ok = bad == math.inf
+    res = UnstableIntervals(params, e, (lo, hi), tuple(ivs), digits, ok, lines, lines.complete,
+                            lines.unresolved, GUARANTEE_INTERVALS)
+    if strict and not (ok and lines.complete):
+        raise IncompleteResultError(_incomplete_message(lines, ok), res)
+    return res
+
+
+def _incomplete_message(lines, ok):
+    parts = []
+    if lines.unresolved:
+        parts.append(f"{len(lines.unresolved)} trace(s) stalled even in ball arithmetic, first at "
+                     f"α = {lines.unresolved[0].alpha:.12g}, q = {lines.unresolved[0].q:.6g}")
+    if lines.unmatched:
+        parts.append(f"{lines.unmatched} slice crossing(s) matched no scanned point")
+    if not ok:
+        parts.append("N from the branches, the argument principle and the crossing directions disagree")
+    return "the instability lines are not complete: " + "; ".join(parts)

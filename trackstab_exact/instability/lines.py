@@ -1,0 +1,495 @@
+"""Instability lines: branches joined from the slice scans by continuation (instability_lines, InstabilityLines, InstabilityBranch, UnresolvedPiece)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from dataclasses import field
+from fractions import Fraction
+import math
+
+import numpy as np
+
+from trackstab_exact._numbers import real_arg
+from trackstab_exact._numbers import real_range
+from trackstab_exact.params import TrackParams
+from trackstab_exact.progress import resolve as _resolve_progress
+from trackstab_exact.results import TableMixin
+
+from .checks import check_alpha_range, check_params
+from .continuation import TraceSample, Tracer
+from .crossings import LevelEvent, dedupe_events, open_asymptotic_ends, solve_level_crossing
+from .errors import IncompleteResultError
+from .points import polish_point
+from .settings import GRID_FACTOR, LADDER_RATIO, UNRESOLVED_ENDS
+from .slices import all_slices, local_pool, shutdown_pool
+
+
+@dataclass(frozen=True)
+class InstabilityBranch:
+    """One branch of the instability lines inside the window (Figs. 6, 7, 13–19).
+
+    Attributes
+    ----------
+    alpha, q, eta_M : numpy arrays
+        Samples along the branch in tracing order (α, real mass-induced frequency, ηM).
+    sign : numpy array of int
+        sign(d Im K/dq) along the branch (constant between folds in α).
+    closed : bool
+        The branch is a closed curve lying entirely inside the window.
+    ends : (str, str)
+        How each end behaves: "q->0" (asymptote ηM → ∞ as q → 0 at a fixed α), "K->0"
+        (asymptote ηM → ∞ where K(0, q) → 0), "alpha_min"/"alpha_max" (leaves the α-window;
+        at "alpha_max" a decreasing ηM is the ηM → 0 as α → ∞ behaviour), "eta_M_max" (leaves the
+        window through the top), "closed", or "stalled" (continuation failed; reported, never
+        hidden).
+    end_alpha : (float, float)
+        α at each end (the asymptote's α for "q->0"/"K->0").
+    """
+
+    alpha: np.ndarray
+    q: np.ndarray
+    eta_M: np.ndarray
+    sign: np.ndarray
+    closed: bool
+    ends: tuple
+    end_alpha: tuple
+    end_brackets: tuple = field(default=(None, None), repr=False, compare=False)
+
+    @property
+    def alpha_min(self) -> float:
+        return float(np.min(self.alpha))
+
+    @property
+    def alpha_max(self) -> float:
+        return float(np.max(self.alpha))
+
+    @property
+    def eta_M_min(self) -> float:
+        return float(np.min(self.eta_M))
+
+    def __len__(self):
+        return len(self.alpha)
+
+
+@dataclass(frozen=True)
+class UnresolvedPiece:
+    """Where a traced branch could not be continued (even with ball arithmetic): the branch is
+    not known beyond this point.  ``reason``: "stalled" (the corrector fails at the smallest
+    step) or "max_steps" (the step budget of one trace was used up)."""
+
+    alpha: float
+    q: float
+    eta_M: float
+    reason: str
+
+
+@dataclass(frozen=True)
+class InstabilityLines(TableMixin):
+    """Result of :func:`instability_lines`: the branches in the α–ηM window.
+
+    ``slices`` are the α of the complete scans that seeded and checked the continuation;
+    ``unmatched`` counts slice crossings of a traced branch that could not be resolved there
+    and lie near no scanned point (``unmatched_at``: slice α, crossing q, nearest scanned q);
+    ``added_at`` lists verified zeros of Im K a trace found on a slice its scan had missed (a
+    pair of roots at the tip of a fold closer than the scan's grid); ``unresolved`` lists the
+    ends where a trace stalled (:class:`UnresolvedPiece`).  The result is ``complete`` only when
+    nothing is unmatched or unresolved.  ``evaluation_tiers`` counts the single-point values of
+    K the tracer used per tier (float64, longdouble, ball arithmetic).
+    """
+
+    params: TrackParams
+    alpha_range: tuple
+    eta_M_max: float
+    branches: tuple
+    slices: tuple
+    unmatched: int = 0
+    n_evaluations: int = 0
+    digits: int | None = None
+    unresolved: tuple = ()
+    evaluation_tiers: tuple = ()
+    unmatched_at: tuple = ()  # (slice α, crossing q, nearest scanned q) of each unmatched crossing
+    added_at: tuple = ()  # (slice α, q): verified zeros a trace found on a slice its scan missed
+
+    @property
+    def complete(self) -> bool:
+        """True when every trace resolved its curve and every slice point was matched."""
+        return not self.unresolved and self.unmatched == 0
+
+    table_title = "instability branches"
+
+    @property
+    def n_branches(self) -> int:
+        return len(self.branches)
+
+    @property
+    def n_closed(self) -> int:
+        return sum(1 for b in self.branches if b.closed)
+
+    def __len__(self):
+        return len(self.branches)
+
+    def __iter__(self):
+        return iter(self.branches)
+
+    def __getitem__(self, i):
+        return self.branches[i]
+
+    def to_records(self):
+        rows = []
+        for i, b in enumerate(self.branches):
+            rows.append({"branch": i, "alpha_min": b.alpha_min, "alpha_max": b.alpha_max,
+                         "eta_M_min": b.eta_M_min, "closed": b.closed, "start": b.ends[0],
+                         "end": b.ends[1], "start_alpha": b.end_alpha[0], "end_alpha": b.end_alpha[1],
+                         "points": len(b)})
+        return rows
+
+    def sample_records(self):
+        """Every sample of every branch (for CSV files of the figures)."""
+        rows = []
+        for i, b in enumerate(self.branches):
+            for a, q, e, s in zip(b.alpha, b.q, b.eta_M, b.sign):
+                rows.append({"branch": i, "alpha": float(a), "q": float(q), "eta_M": float(e),
+                             "sign_dImK_dq": int(s)})
+        return rows
+
+    def level_crossings(self, eta_M) -> tuple:
+        """The points (α, q) where the traced branches cross the level ηM (0 < ηM ≤ eta_M_max),
+        sorted by α: each bracketed by two traced samples, solved along their chord (or by
+        bisection on slices where the branch bends too much for it) and by Newton on
+        π − 2ηM q² K(0, q; α) = 0 (floats, ~1e-15 relative; certify one with
+        :func:`trackstab_exact.instability.level_crossing.certify_level_crossing`).  Raises
+        :class:`IncompleteResultError` (``partial``: the crossings solved so far) where a
+        bracketed crossing cannot be solved: none is dropped."""
+        e = float(real_arg(eta_M, "eta_M", positive=True))
+        if e > self.eta_M_max:
+            raise ValueError(f"eta_M = {e:g} is above the window top eta_M_max = {self.eta_M_max:g}")
+        found = []
+        for b in self.branches:
+            E = np.asarray(b.eta_M, dtype=float)
+            open_ends = open_asymptotic_ends(b, e)
+            if open_ends:
+                k = open_ends[0]
+                raise IncompleteResultError(
+                    f"a branch ends at an asymptote ηM → ∞ ({b.ends[k]}) from ηM = {E[k]:.6g} below "
+                    f"the level {e:g} at α = {b.alpha[k]:.12g}: its crossing is not bracketed by samples",
+                    tuple(dedupe_events(found)))
+            for i in np.nonzero((E[:-1] - e) * (E[1:] - e) < 0)[0]:
+                inside, outside = (i, i + 1) if E[i] < e else (i + 1, i)
+                pair = ((float(b.alpha[inside]), float(b.q[inside])),
+                        (float(b.alpha[outside]), float(b.q[outside])))
+                r = solve_level_crossing(self.params, e, *pair)
+                if r is None:
+                    raise IncompleteResultError(
+                        f"the crossing of ηM = {e:g} between the traced samples α = {pair[0][0]:.12g} "
+                        f"and {pair[1][0]:.12g} could not be solved", tuple(dedupe_events(found)))
+                found.append(LevelEvent(*r))
+        return tuple(dedupe_events(found))
+
+    def unstable_count(self, alpha, eta_M) -> int:
+        """N = 2 Σ −sign over the branch points at α with 0 < ηM_k < ηM (from the traced lines;
+        α and ηM must lie inside the window)."""
+        a = float(alpha)
+        e = float(eta_M)
+        N = 0
+        for b in self.branches:
+            A, E, S = b.alpha, b.eta_M, b.sign
+            for i in range(len(A) - 1):
+                a0, a1 = A[i], A[i + 1]
+                if (a0 - a) * (a1 - a) < 0 or a1 == a:
+                    fr = (a - a0) / (a1 - a0) if a1 != a0 else 0.0
+                    ek = math.exp(math.log(E[i]) + fr * (math.log(E[i + 1]) - math.log(E[i])))
+                    if ek < e:
+                        N += -2 * int(S[i] if fr < 0.5 else S[i + 1])
+        return N
+
+
+def _clip_curve(S, ends, end_alpha, closed, emax):
+    """Split a traced curve into the runs inside the window 0 < ηM ≤ emax (InstabilityBranch)."""
+    if not S:
+        return []
+    E = np.array([s.eta_M for s in S])
+    inside = (E > 0) & (E <= emax)
+    if closed and inside.all():
+        return [_branch(S, True, ("closed", "closed"), (S[0].alpha, S[0].alpha))]
+    if closed:
+        # rotate so that the curve starts outside the window (runs do not wrap around)
+        i = int(np.nonzero(~inside)[0][0])
+        S = S[i:] + S[1:i + 1]
+        E = np.array([s.eta_M for s in S])
+        inside = (E > 0) & (E <= emax)
+        ends, end_alpha = ("eta_M_max", "eta_M_max"), (S[0].alpha, S[-1].alpha)
+    out = []
+    n = len(S)
+    i = 0
+    while i < n:
+        if not inside[i]:
+            i += 1
+            continue
+        j = i
+        while j + 1 < n and inside[j + 1]:
+            j += 1
+        run = list(S[i:j + 1])
+        e0, a0 = (ends[0], end_alpha[0]) if i == 0 else ("eta_M_max", None)
+        e1, a1 = (ends[1], end_alpha[1]) if j == n - 1 else ("eta_M_max", None)
+        if i > 0:
+            run.insert(0, _level_point(S[i - 1], S[i], emax))
+            a0 = run[0].alpha
+        if j < n - 1:
+            run.append(_level_point(S[j], S[j + 1], emax))
+            a1 = run[-1].alpha
+        out.append(_branch(run, False, (e0, e1), (a0, a1)))
+        i = j + 1
+    return out
+
+
+def _level_point(s0, s1, level):
+    """Point of the segment s0–s1 where ηM = level (log-linear interpolation)."""
+    l0 = math.log(s0.eta_M) if s0.eta_M > 0 else -700.0
+    l1 = math.log(s1.eta_M) if s1.eta_M > 0 else -700.0
+    lv = math.log(level)
+    fr = (lv - l0) / (l1 - l0) if l1 != l0 else 0.0
+    fr = min(max(fr, 0.0), 1.0)
+    inside, outside = (s0, s1) if s0.eta_M <= level else (s1, s0)
+    return TraceSample(s0.alpha + fr * (s1.alpha - s0.alpha), s0.q + fr * (s1.q - s0.q), level,
+                   s0.sign if fr < 0.5 else s1.sign, s0.K, (inside, outside))
+
+
+def _branch(run, closed, ends, end_alpha):
+    brackets = tuple(None if s.bracket is None else tuple((b.alpha, b.q) for b in s.bracket)
+                     for s in (run[0], run[-1]))
+    return InstabilityBranch(np.array([s.alpha for s in run]), np.array([s.q for s in run]),
+                             np.array([s.eta_M for s in run]), np.array([s.sign for s in run], dtype=int),
+                             closed, tuple(ends), tuple(float(a) for a in end_alpha), brackets)
+
+
+def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=None, progress=None,
+                      slice_step="0.005", grid_factor=GRID_FACTOR, eta_cap_factor=100,
+                      ladder_ratio=LADDER_RATIO):
+    """The branches of the instability lines in the window α ∈ alpha_range, 0 < ηM ≤ eta_M_max.
+
+    Parameters
+    ----------
+    params : TrackParams (damped)
+    alpha_range : (lo, hi)
+        α-window, 0 < lo < hi.
+    eta_M_max : number
+        Upper ηM of the window (the paper's figures use 10⁴ at low damping).
+    digits : int or None
+        None: float samples.  An int: every sample is re-solved at its α in ball arithmetic
+        (Newton on Im K = 0) to ``digits`` digits (the arrays stay float64).
+    executor : concurrent.futures.Executor, "serial" or None
+        Runs the slice scans (pure picklable work items ``_slice_job((params, α, grid_factor))``);
+        None → a local process pool; a dask.distributed ``Client.get_executor()`` works the same
+        way (only ``submit`` and ``concurrent.futures.as_completed`` are used).  Use processes,
+        not threads: python-flint's working precision is process-global.
+    progress : bool or None
+        tqdm progress bar over the slices (None: the session default, off in library calls;
+        see :mod:`trackstab_exact.progress`).
+    slice_step : number
+        Spacing of the seeding slices (default 0.005); slices are added where a closed branch
+        may be born between them (near-miss test of the scans).
+    eta_cap_factor : number
+        Branches are followed up to ηM = eta_cap_factor·eta_M_max before they count as leaving
+        the window through the top (and their asymptote is classified there).
+    ladder_ratio : number > 1
+        Ratio of consecutive rungs of the ladders of slices around the cores of singular-frequency
+        crossings (α_c ± w·R^k, w the core width, up to the slice step; default
+        :data:`LADDER_RATIO`).  Like ``slice_step`` and ``grid_factor`` a sampling parameter:
+        the refinement tests check that √R gives the same lines.
+
+    Returns
+    -------
+    InstabilityLines
+
+    Notes
+    -----
+    Seeds: every point of a slice scan inside the window (and points above it whose ηM-slope
+    could bring them in before the next slice).  Each seed is continued in both directions
+    (pseudo-arclength / local parametrization in the coordinates of the module docstring);
+    every crossing of another slice is matched against that slice's points, so every scanned
+    point is used once and a branch that returns to its seed is closed.
+    """
+    params = check_params(params)
+    progress = _resolve_progress(progress)
+    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    check_alpha_range(lo, hi)
+    emax = float(real_arg(eta_M_max, "eta_M_max", positive=True))
+    step = real_arg(slice_step, "slice_step", positive=True)
+    gf = float(grid_factor)
+    cap = float(real_arg(eta_cap_factor, "eta_cap_factor", positive=True))
+    if digits is not None and int(digits) < 1:
+        raise ValueError(f"digits must be a positive integer, got {digits}")
+    ratio = float(real_arg(ladder_ratio, "ladder_ratio", positive=True))
+    if not ratio > 1:
+        raise ValueError(f"ladder_ratio must be > 1, got {ladder_ratio}")
+    own = local_pool(params, lo) if executor is None else None
+    try:
+        data = all_slices(params, lo, hi, step, gf, ratio, own or executor, progress)
+    finally:
+        shutdown_pool(own)
+    return _lines_from_slices(params, lo, hi, emax, data, cap, digits, progress)
+
+
+def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=False):
+    slices = np.array([float(d.alpha) for d in data])
+    tracer = Tracer(params, lo, hi, cap * emax)
+    tracer.q_cap = 4 * max((d.q_max for d in data), default=math.inf)
+    unmatched = [0]
+    unmatched_at = []
+    added_at = []
+    gaps = np.diff(slices) if slices.size > 1 else np.array([0.0])
+
+    def is_seed(j, k):
+        e = data[j].eta_M[k]
+        if 0 < e <= emax:
+            return True
+        if e > emax:
+            gap = max(gaps[j - 1] if j > 0 else 0.0, gaps[j] if j < len(gaps) else 0.0)
+            return e - abs(data[j].deta_dalpha[k]) * gap <= emax
+        return False
+
+    seeds = [(j, k) for j in range(len(data)) for k in range(len(data[j].q)) if is_seed(j, k)]
+    curves = []  # [samples, ends, end_alpha, closed]
+    owner = {}   # (slice, point) -> (curve id, index in that curve's samples)
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(seeds), desc="tracing branches", leave=False)
+    for (j, k) in seeds:
+        if bar:
+            bar.update(1)
+        if (j, k) in owner:
+            continue
+        cid = len(curves)
+        d = data[j]
+        hits = {"f": [], "b": []}
+        joined = {}
+
+        offset = {"f": 0, "b": 0}
+
+        def matcher(piece, seed=(j, k)):
+            def on_cross(jj, s, n_done):
+                n_done = n_done + offset[piece]
+                dd = data[jj]
+                best, bd = None, math.inf
+                loose = not math.isfinite(s.eta_M)
+                for kk, qk in enumerate(dd.q):
+                    # an interpolated crossing is known to within the q-extent of its segment
+                    tol = max(1e-5 * dd.rho[kk], 1e-10 * qk) if not loose else s.q_tol
+                    dist = abs(s.q - qk)
+                    # the two arms of a fold lie close together but cross a slice with opposite
+                    # signs of d Im K/dq: a match must agree in sign as well as in q
+                    if dist <= tol and dist < bd and (loose or dd.sign[kk] == s.sign):
+                        best, bd = kk, dist
+                if best is None:
+                    if loose:
+                        if any(abs(s.q - qk) <= 10 * s.q_tol for qk in dd.q):
+                            return False  # an interpolated crossing near the slice's points
+                        unmatched[0] += 1
+                        unmatched_at.append((float(dd.alpha), float(s.q), math.nan))
+                    elif 0 < s.eta_M <= emax:
+                        # a converged crossing is a verified zero of Im K on the slice that the
+                        # scan missed (two roots at the tip of a fold can lie closer than its
+                        # grid resolves): the trace is the better record there, kept as "added"
+                        added_at.append((float(dd.alpha), float(s.q)))
+                    return False
+                key = (jj, best)
+                if key == seed:
+                    return n_done >= 3 and not loose  # back at the seed after a tour: closed
+                if key in owner and owner[key][0] != cid:
+                    joined[piece] = owner[key]
+                    return "join"
+                hits[piece].append((key, n_done))
+                return False
+            return on_cross
+
+        def trace_dir(sign, piece):
+            """Trace in one direction.  A trace that stalls even with ball arithmetic ends
+            "stalled" there: the end is reported as an unresolved piece, never bridged."""
+            S_, end, ae = tracer.run(float(d.alpha), d.q[k], sign, slices, matcher(piece))
+            offset[piece] = len(S_) - 1
+            if not S_:
+                S_ = [TraceSample(float(d.alpha), d.q[k], d.eta_M[k], d.sign[k], 0j)]
+            return S_, end, ae
+
+        S_f, end_f, a_f = trace_dir(+1, "f")
+        if end_f == "closed":
+            curves.append([S_f, ("closed", "closed"), (a_f, a_f), True])
+            owner[(j, k)] = (cid, 0)
+            for key, i in hits["f"]:
+                owner[key] = (cid, i)
+            continue
+        S_b, end_b, a_b = trace_dir(-1, "b")
+        Lb = len(S_b)
+        S = list(reversed(S_b))[:-1] + list(S_f) if S_b else list(S_f)
+        off = Lb - 1 if S_b else 0
+        curve = [S, (end_b, end_f), (a_b, a_f), False]
+        idx = {}
+        idx[(j, k)] = off
+        for key, i in hits["f"]:
+            idx[key] = off + i
+        for key, i in hits["b"]:
+            idx[key] = max(0, Lb - 1 - i)
+        # joins onto curves traced earlier (which stalled): glue instead of duplicating
+        target = None
+        if "f" in joined:
+            target = joined["f"]
+        elif "b" in joined:
+            target = joined["b"]
+            S = list(reversed(S))
+            curve = [S, (end_f, end_b), (a_f, a_b), False]
+            idx = {key: len(S) - 1 - i for key, i in idx.items()}
+        if target is not None:
+            c_old, m = target
+            O = curves[c_old]
+            if O[1][1] in ("stalled", "max_steps"):
+                merged = O[0][:m + 1] + list(reversed(S))[1:]
+                O_new = [merged, (O[1][0], curve[1][0]), (O[2][0], curve[2][0]), False]
+                for key, i in idx.items():
+                    owner[key] = (c_old, m + (len(S) - 1 - i))
+            elif O[1][0] in ("stalled", "max_steps"):
+                merged = S + O[0][m + 1:]
+                shift = len(S) - (m + 1)
+                for key, (cc, i) in list(owner.items()):
+                    if cc == c_old:
+                        owner[key] = (c_old, max(0, i + shift))
+                for key, i in idx.items():
+                    owner[key] = (c_old, i)
+                O_new = [merged, (curve[1][0], O[1][1]), (curve[2][0], O[2][1]), False]
+            else:  # joined a complete curve: keep this one as a separate (short) piece
+                O_new = None
+            if O_new is not None:
+                curves[c_old] = O_new
+                continue
+            if curve[1][0] == "joined" and curve[1][1] == "joined":
+                continue  # a duplicate of parts of curves traced already
+        curves.append(curve)
+        for key, i in idx.items():
+            owner[key] = (cid, i)
+    if bar:
+        bar.close()
+    branches = []
+    unresolved = []
+    for S, ends, ea, closed in curves:
+        for end, s_end in ((ends[0], S[0]), (ends[1], S[-1])):
+            if end in UNRESOLVED_ENDS:
+                unresolved.append(UnresolvedPiece(float(s_end.alpha), float(s_end.q),
+                                                  float(s_end.eta_M), end))
+        if digits is not None:
+            S = _polish_samples(params, S, int(digits))
+        branches.extend(_clip_curve(S, ends, ea, closed, emax))
+    branches.sort(key=lambda b: (b.alpha_min, b.eta_M_min))
+    return InstabilityLines(params, (lo, hi), emax, tuple(branches), tuple(d.alpha for d in data),
+                            unmatched[0], tracer.n_eval, digits, tuple(unresolved),
+                            tuple(tracer.tiers[1:]), tuple(unmatched_at), tuple(added_at))
+
+
+def _polish_samples(params, S, digits):
+    out = []
+    for s in S:
+        try:
+            p = polish_point(params, Fraction(s.alpha), s.q, digits)
+            out.append(TraceSample(s.alpha, float(p.q), float(p.eta_M), p.sign, complex(p.K)))
+        except Exception:  # pragma: no cover - keep the float sample if the ball Newton fails
+            out.append(s)
+    return out

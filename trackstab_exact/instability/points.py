@@ -1,0 +1,203 @@
+"""Instability points of one slice as results (InstabilityPoint(s), instability_points), optionally polished in ball arithmetic."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+import math
+
+import flint
+import mpmath
+import numpy as np
+
+from trackstab_exact._numbers import arb_mid_fraction as _arb_to_fraction
+from trackstab_exact._numbers import bits_for_digits as _bits
+from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
+from trackstab_exact._numbers import real_arg
+from trackstab_exact.equivalent_flexibility import flexibility
+from trackstab_exact.params import TrackParams
+from trackstab_exact.results import TableMixin
+
+from .checks import check_alpha, check_params
+from .scan import SliceScan, refine_roots, scan_slice
+from .settings import GRID_FACTOR, SCAN_RTOL
+
+
+def _mpf_from_arb(x):
+    m, e = x.mid().man_exp()
+    return mpmath.ldexp(mpmath.mpf(int(m)), int(e))
+
+
+def _mpc_from_acb(z):
+    return mpmath.mpc(_mpf_from_arb(z.real), _mpf_from_arb(z.imag))
+
+
+@dataclass(frozen=True)
+class InstabilityPoint:
+    """One real q > 0 with Im K(0, q) = 0 at a given α (a point of an instability line).
+
+    Attributes
+    ----------
+    alpha : Fraction
+        The velocity ratio α (exact, as given).
+    q : float or mpmath.mpf
+        The real mass-induced frequency at this point.
+    K : complex or mpmath.mpc
+        K(0, q) (real up to rounding).
+    eta_M : float or mpmath.mpf
+        ηM = π/(2 q² K(0, q)) (Sec. 3.2); ``eta_M <= 0`` points are kept and flagged
+        (``physical`` is False).
+    sign : int
+        sign of d Im K/dq at the point; a root of f crosses into the lower half plane (unstable)
+        when ηM grows past ``eta_M`` if sign = −1 (see :func:`stability`).
+    dq_dalpha, deta_M_dalpha : float
+        Slopes along the branch through the point (implicit differentiation of Im K = 0).
+    """
+
+    alpha: Fraction
+    q: object
+    K: object
+    eta_M: object
+    sign: int
+    dq_dalpha: float
+    deta_M_dalpha: float
+
+    @property
+    def physical(self) -> bool:
+        return self.eta_M > 0
+
+
+def _point_from_values(alpha, q, K, Kq, Ka) -> InstabilityPoint:
+    """Point with slopes from float values (q float, K, Kq, Ka complex)."""
+    eta = math.pi / (2 * q * q * K.real) if K.real != 0 else math.inf
+    sgn = int(np.sign(Kq.imag))
+    with np.errstate(all="ignore"):
+        dq = -Ka.imag / Kq.imag if Kq.imag != 0 else math.inf
+        dK = Kq.real * dq + Ka.real
+        de = -eta * (2 * dq / q + dK / K.real)
+    return InstabilityPoint(alpha, float(q), complex(K), float(eta), sgn, float(dq), float(de))
+
+
+def polish_point(params, alpha: Fraction, q0: float, digits: int) -> InstabilityPoint:
+    """Newton on Im K(0, q) = 0 in ball arithmetic at ``digits`` + 10 digits."""
+    from trackstab_exact.equivalent_flexibility import working_precision
+
+    wd = digits + 10
+    q = Fraction(q0)
+    tol = Fraction(1, 10 ** (digits + 4))
+    with working_precision(_bits(wd)):
+        for _ in range(40):
+            K, Kq = flexibility(params, alpha, q, digits=wd, derivative=True)
+            step = K.imag / Kq.imag
+            qn = _arb_to_fraction(flint.arb(_fmpq(q)) - step)
+            done = abs(qn - q) <= tol * abs(q)
+            q = qn
+            if done:
+                break
+        K, Kq, Ka = flexibility(params, alpha, q, digits=wd, derivative="both")
+        qa = flint.arb(_fmpq(q))
+        eta = flint.arb.pi() / (2 * qa * qa * K.real)
+        with mpmath.workdps(wd):
+            qm = mpmath.mpf(q.numerator) / q.denominator
+            em = _mpf_from_arb(eta)
+            Km = _mpc_from_acb(K)
+    pf = _point_from_values(alpha, float(q), complex(K.mid()), complex(Kq.mid()), complex(Ka.mid()))
+    sgn = 1 if Kq.imag > 0 else (-1 if Kq.imag < 0 else 0)
+    return InstabilityPoint(alpha, qm, Km, em, sgn, pf.dq_dalpha, pf.deta_M_dalpha)
+
+
+@dataclass(frozen=True)
+class InstabilityPoints(TableMixin):
+    """All real q > 0 with Im K(0, q) = 0 at one α (result of :func:`instability_points`).
+
+    Iterate over it (or index it) for the :class:`InstabilityPoint` s, sorted by q.
+    ``q_max`` is the bound above which the scan proved K close to the free beam (no crossing),
+    ``n_samples`` the number of q at which K was evaluated, ``near_misses`` the interior extrema
+    of Im K/q that came close to zero without a crossing (q, value, scale).
+    """
+
+    params: TrackParams
+    alpha: Fraction
+    points: tuple
+    q_max: float
+    n_samples: int
+    near_misses: tuple = ()
+    digits: int | None = None
+
+    table_title = "instability points (Im K(0, q) = 0)"
+
+    def __len__(self):
+        return len(self.points)
+
+    def __iter__(self):
+        return iter(self.points)
+
+    def __getitem__(self, i):
+        return self.points[i]
+
+    def unstable_count(self, eta_M) -> int:
+        """N = 2 Σ_{0<ηM_k<ηM} −sign(d Im K/dq): unstable mass-induced frequencies at this ηM."""
+        e = float(real_arg(eta_M, "eta_M", positive=True))
+        return int(sum(-2 * p.sign for p in self.points if 0 < float(p.eta_M) < e))
+
+    def to_records(self):
+        rows = []
+        for p in self.points:
+            rows.append({"alpha": float(self.alpha), "q": p.q, "eta_M": p.eta_M, "K": p.K.real,
+                         "sign_dImK_dq": p.sign, "physical": p.physical,
+                         "dq_dalpha": p.dq_dalpha, "deta_M_dalpha": p.deta_M_dalpha})
+        return rows
+
+
+def points_from_scan(params, alpha: Fraction, scan: SliceScan, digits=None):
+    af = float(alpha)
+    roots = refine_roots(params, af, scan)
+    pts = []
+    if roots.size:
+        K, Kq, Ka = flexibility(params, af, roots, derivative="both", rtol=SCAN_RTOL)
+        K, Kq, Ka = (np.atleast_1d(np.asarray(x, dtype=complex)) for x in (K, Kq, Ka))
+        for i, q in enumerate(roots):
+            if digits is None:
+                pts.append(_point_from_values(alpha, float(q), K[i], Kq[i], Ka[i]))
+            else:
+                pts.append(polish_point(params, alpha, float(q), digits))
+    return pts
+
+
+def instability_points(params, alpha, *, digits=None, grid_factor=GRID_FACTOR) -> InstabilityPoints:
+    """Every real q > 0 with Im K(0, q) = 0 at velocity ratio α (Sec. 3.2).
+
+    Parameters
+    ----------
+    params : TrackParams
+        A damped parameter set (ηp, ηb, ηf > 0).
+    alpha : number
+        Velocity ratio α > 0 (Eq. 11); exact inputs are used exactly.
+    digits : int or None
+        None: float results (q to ~1e-12 relative, less next to branch points at very low
+        damping); an int: each point polished by Newton in ball arithmetic to ``digits`` digits
+        (mpmath numbers).
+    grid_factor : float
+        Step of the scan relative to the distance to the nearest branch point (default 0.15).
+
+    Returns
+    -------
+    InstabilityPoints
+        Points sorted by q, each with K, ηM = π/(2q²K) (ηM ≤ 0 kept, ``physical`` False),
+        sign(d Im K/dq) and slopes along the branch.  The completeness argument is in the module
+        docstring: the scan starts at q = 0, is refined near every branch point, checks Hermite
+        interpolants for near-double roots and proves the free-beam tail above ``q_max``.
+    """
+    params = check_params(params)
+    a = check_alpha(alpha)
+    if digits is not None:
+        digits = int(digits)
+        if digits < 1:
+            raise ValueError(f"digits must be a positive integer, got {digits}")
+    gf = float(grid_factor)
+    if not 0 < gf <= 0.5:
+        raise ValueError(f"grid_factor must be in (0, 0.5], got {grid_factor!r}")
+    scan = scan_slice(params, a, grid_factor=gf)
+    pts = points_from_scan(params, a, scan, digits)
+    return InstabilityPoints(params, a, tuple(pts), float(scan.q_max), int(len(scan.samples.q)),
+                             tuple(scan.near_misses), digits)

@@ -1,0 +1,322 @@
+"""The complete slice scan at one α: every real q > 0 with Im K(0, q) = 0 (grid from the branch points, Hermite error bounds, certified signs, tail check, Newton refinement of the roots)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+import math
+
+import numpy as np
+
+from trackstab_exact.equivalent_flexibility import flexibility
+from trackstab_exact.equivalent_flexibility import flexibility_point
+
+from .branch_points import branch_points_cached, q_max, bp_distance
+from .settings import GRID_FACTOR, ROOT_RTOL, ROOT_RTOL_FINAL, SCAN_RTOL, HERMITE_EPS
+
+
+def _scan_grid(bps, q_hi, c=GRID_FACTOR, h_cap=None):
+    """Points 0 = q_0 < q_1 < … ≥ q_hi with spacing ≈ c ρ(q) (ρ: distance to the nearest
+    branch point), capped at h_cap (default q_hi/40).
+
+    Vectorized: the cell count C(q) = ∫_0^q dq'/(c min(ρ, h_cap/c)) is integrated on the union
+    of local geometric grids around every branch point (q_b ± |Im q_b| sinh(c n/2)), which
+    resolves ρ, and the grid is placed at the integers of C.
+    """
+    h_cap = q_hi / 40 if h_cap is None else h_cap
+    b = np.asarray(bps, dtype=complex)
+    parts = [np.linspace(0.0, q_hi, int(math.ceil(q_hi / h_cap)) * 2 + 1)]
+    for z in b:
+        x = z.real
+        w = max(abs(z.imag), 1e-13 * max(abs(x), 1e-3))
+        if x + q_hi < 0 or x - q_hi > q_hi:
+            continue
+        nmax = math.asinh(2 * q_hi / w) / (0.5 * c)
+        n = np.arange(0, int(math.ceil(nmax)) + 1) * (0.5 * c)
+        off = w * np.sinh(n)
+        off = off[off <= 2 * q_hi]
+        parts.append(x + off)
+        parts.append(x - off)
+    U = np.concatenate(parts)
+    U = np.unique(U[(U >= 0) & (U <= q_hi)])
+    if U[0] > 0:
+        U = np.concatenate([[0.0], U])
+    if U[-1] < q_hi:
+        U = np.concatenate([U, [q_hi]])
+    rho = bp_distance(U, b) if b.size else np.full(U.shape, np.inf)
+    rho = np.maximum(rho, 1e-13 * np.maximum(U, 1e-3))  # (a branch point left on the axis)
+    dens = 1.0 / (c * np.minimum(rho, h_cap / c))
+    C = np.concatenate([[0.0], np.cumsum(0.5 * (dens[1:] + dens[:-1]) * np.diff(U))])
+    if not C[-1] < 2e6:  # pragma: no cover - never seen
+        raise RuntimeError(f"the q-grid would need {C[-1]:.3g} points (branch points {b})")
+    n = int(math.ceil(C[-1]))
+    targets = np.arange(0, n + 1, dtype=float)
+    q = np.interp(targets, C, U)
+    q = np.unique(np.concatenate([q, [q_hi]]))
+    return q
+
+
+def _k_beam(q):
+    """Free-beam limit of K(0, q) for large real q > 0: −(π/2)(1 + i)(2q)^(−3/2)."""
+    return -(np.pi / 2) * (1 + 1j) * (2 * np.asarray(q, dtype=float)) ** -1.5
+
+
+@dataclass
+class _Samples:
+    """g = Im K/q on a q-grid with its derivative, the K values and their error estimates."""
+
+    q: np.ndarray
+    K: np.ndarray
+    Kq: np.ndarray
+    rel: np.ndarray
+    g: np.ndarray = None
+    gp: np.ndarray = None
+
+    def __post_init__(self):
+        q, K, Kq = self.q, self.K, self.Kq
+        with np.errstate(all="ignore"):
+            g = np.where(q > 0, K.imag / np.where(q > 0, q, 1), Kq.imag)
+            gp = np.where(q > 0, (q * Kq.imag - K.imag) / np.where(q > 0, q, 1) ** 2, np.nan)
+        self.g, self.gp = g, gp
+
+
+def evaluate_samples(params, alpha_f, q, rtol=SCAN_RTOL):
+    q = np.asarray(q, dtype=float)
+    (K, Kq), info = flexibility(params, alpha_f, q, derivative=True, rtol=rtol, return_info=True)
+    K = np.atleast_1d(np.asarray(K, dtype=complex))
+    Kq = np.atleast_1d(np.asarray(Kq, dtype=complex))
+    rel = np.atleast_1d(np.asarray(info.rel_error, dtype=float))
+    rel = np.minimum(rel, rtol)  # the float tiers' estimate, or 10^-digits of the ball fallback
+    return _Samples(np.atleast_1d(q), K, Kq, rel)
+
+
+def _sign_certain(params, alpha: Fraction, q: float, what="K") -> int:
+    """Sign of Im K(0, q) (what="K") or of Im ∂K/∂q (what="Kq", used at q = 0) in ball arithmetic."""
+    for digits in (12, 25, 50, 100):
+        K, Kq = flexibility(params, alpha, Fraction(q), digits=digits, derivative=True)
+        x = (K if what == "K" else Kq).imag
+        if x > 0:
+            return 1
+        if x < 0:
+            return -1
+    return 0
+
+
+def _certified_signs(params, alpha: Fraction, s: _Samples) -> np.ndarray:
+    """sign(g) at the samples; signs the float estimate cannot decide come from ball arithmetic."""
+    sg = np.sign(s.g).astype(int)
+    absK = np.where(s.q > 0, np.abs(s.K), np.abs(s.Kq))
+    val = np.where(s.q > 0, s.K.imag, s.Kq.imag)
+    unsure = np.abs(val) <= 50 * s.rel * absK + 1e-300
+    for i in np.nonzero(unsure)[0]:
+        sg[i] = _sign_certain(params, alpha, float(s.q[i]), "K" if s.q[i] > 0 else "Kq")
+    return sg
+
+
+def _hermite_min(qa, qb, ga, gb, ma, mb, nt=24):
+    """Samples of the cubic Hermite interpolant on each interval: (values (N, nt), t)."""
+    t = np.linspace(0, 1, nt + 2)[1:-1]
+    h = (qb - qa)[:, None]
+    t2, t3 = t * t, t * t * t
+    h00 = 2 * t3 - 3 * t2 + 1
+    h10 = t3 - 2 * t2 + t
+    h01 = -2 * t3 + 3 * t2
+    h11 = t3 - t2
+    ma = np.where(np.isfinite(ma), ma, (gb - ga) / (qb - qa))
+    mb = np.where(np.isfinite(mb), mb, (gb - ga) / (qb - qa))
+    H = (ga[:, None] * h00 + h * ma[:, None] * h10 + gb[:, None] * h01 + h * mb[:, None] * h11)
+    return H, t
+
+
+def carry_signs(q_old, values, q_new):
+    """Per-sample integers of the points q_old carried over to the refined grid q_new (0 at
+    the new points)."""
+    out = np.zeros(q_new.size, dtype=values.dtype)
+    out[np.searchsorted(q_new, q_old)] = values
+    return out
+
+
+def replace_samples(s: _Samples, t: _Samples) -> _Samples:
+    """s with the values at t's points (a subset of s.q) replaced by t's."""
+    idx = np.searchsorted(s.q, t.q)
+    K, Kq, rel = s.K.copy(), s.Kq.copy(), s.rel.copy()
+    K[idx], Kq[idx], rel[idx] = t.K, t.Kq, t.rel
+    return _Samples(s.q, K, Kq, rel)
+
+
+def merge_samples(s: _Samples, t: _Samples) -> _Samples:
+    q = np.concatenate([s.q, t.q])
+    order = np.argsort(q, kind="stable")
+    q = q[order]
+    keep = np.concatenate([[True], np.diff(q) > 0])
+    idx = order[keep]
+
+    def cat(a, b):
+        return np.concatenate([a, b])[idx]
+
+    return _Samples(q[keep], cat(s.K, t.K), cat(s.Kq, t.Kq), cat(s.rel, t.rel))
+
+
+@dataclass
+class SliceScan:
+    """Raw result of a complete slice scan at one α (internal)."""
+
+    alpha: Fraction
+    samples: _Samples
+    signs: np.ndarray
+    bps: np.ndarray
+    q_max: float
+    brackets: list
+    near_misses: list  # (q, g, scale)
+
+
+def _interval_bounds(s: _Samples, bps, grid_factor):
+    """Hermite error bound for g on each interval [q_j, q_{j+1}] (see module docstring)."""
+    q = s.q
+    rho = bp_distance(q, bps)
+    rho = np.where(np.isfinite(rho), rho, np.maximum(q, 1.0))
+    M = np.abs(s.K) + rho * np.abs(s.Kq)
+    h = np.diff(q)
+    Mi = np.maximum(M[:-1], M[1:])
+    rho_i = np.minimum(rho[:-1], rho[1:])
+    qa = q[:-1]
+    denom = np.maximum(qa, h)
+    Mg = Mi / denom
+    Mg = np.where(qa == 0, np.maximum(Mg, np.abs(s.Kq[0])), Mg)
+    ratio = np.minimum(h / (grid_factor * np.maximum(rho_i, 1e-300)), 4.0)
+    return HERMITE_EPS * ratio ** 4 * Mg, Mg
+
+
+def scan_slice(params, alpha: Fraction, *, grid_factor=GRID_FACTOR, rtol=SCAN_RTOL, max_rounds=60):
+    af = float(alpha)
+    bps = np.array(branch_points_cached(params, alpha), dtype=complex)
+    q_hi = q_max(bps)
+    grid = _scan_grid(bps, q_hi, grid_factor)
+    s = evaluate_samples(params, af, grid, rtol)
+    # ---- tail beyond q_max: K must be within a factor 1/2 of the free-beam value (Im K < 0)
+    for _ in range(6):
+        tail = q_hi * np.geomspace(1.25, 30, 10)
+        st = evaluate_samples(params, af, tail, rtol)
+        dev = np.abs(st.K / _k_beam(tail) - 1)
+        bad = (dev >= 0.5) | (st.K.imag >= 0)
+        if not bad.any():
+            break
+        q_new = float(tail[np.nonzero(bad)[0][-1]]) * 2
+        extra = _scan_grid(bps, q_new, grid_factor, h_cap=q_new / 40)
+        extra = extra[extra > q_hi]
+        s = merge_samples(s, evaluate_samples(params, af, extra, rtol))
+        q_hi = float(s.q[-1])
+    else:  # pragma: no cover - never seen for admissible parameters
+        raise RuntimeError(f"K(0, q) does not approach the free-beam limit up to q = {q_hi:g} at α = {af}")
+    sg = _certified_signs(params, alpha, s)
+    # ---- refinement of intervals whose Hermite interpolant comes close to zero
+    for _ in range(max_rounds):
+        same = (sg[:-1] == sg[1:]) & (sg[:-1] != 0)
+        idx = np.nonzero(same)[0]
+        if idx.size == 0:
+            break
+        bound, _Mg = _interval_bounds(s, bps, grid_factor)
+        H, _t = _hermite_min(s.q[idx], s.q[idx + 1], s.g[idx], s.g[idx + 1], s.gp[idx], s.gp[idx + 1])
+        m = (H * sg[idx][:, None]).min(axis=1)
+        width_ok = (s.q[idx + 1] - s.q[idx]) > 1e-13 * np.maximum(s.q[idx + 1], 1e-300)
+        sus = (m < bound[idx]) & width_ok
+        if not sus.any():
+            break
+        j = idx[sus]
+        mids = 0.5 * (s.q[j] + s.q[j + 1])
+        t = evaluate_samples(params, af, mids, rtol)
+        s = merge_samples(s, t)
+        sg = _certified_signs(params, alpha, s)
+    # ---- near misses: interior extrema of g that come close to zero (for closed branches)
+    near = []
+    same = (sg[:-1] == sg[1:]) & (sg[:-1] != 0)
+    idx = np.nonzero(same & (s.gp[:-1] * s.gp[1:] < 0) & (s.gp[:-1] * sg[:-1] < 0))[0]
+    if idx.size:
+        _bound, Mg = _interval_bounds(s, bps, grid_factor)
+        H, t = _hermite_min(s.q[idx], s.q[idx + 1], s.g[idx], s.g[idx + 1], s.gp[idx], s.gp[idx + 1])
+        k = np.argmin(H * sg[idx][:, None], axis=1)
+        for n, j in enumerate(idx):
+            gmin = float(H[n, k[n]])
+            if abs(gmin) < 0.3 * Mg[j]:
+                qm = float(s.q[j] + t[k[n]] * (s.q[j + 1] - s.q[j]))
+                near.append((qm, gmin, float(Mg[j])))
+    # ---- brackets of sign changes (and exact zeros)
+    brackets = []
+    for j in range(len(s.q) - 1):
+        a, b = sg[j], sg[j + 1]
+        if s.q[j + 1] <= 0:
+            continue
+        if a * b < 0:
+            brackets.append((j, j + 1))
+        elif b == 0 and j + 1 < len(s.q) - 1:
+            brackets.append((j + 1, j + 1))
+    return SliceScan(alpha, s, sg, bps, q_hi, brackets, near)
+
+
+def _hermite_root(lo, hi, ga, gb, ma, mb, steps=30):
+    """A zero of the cubic Hermite interpolant of g on [lo, hi] (values ga, gb of opposite sign,
+    slopes ma, mb): a start for Newton that is good to the interpolant's accuracy."""
+    h = hi - lo
+    ma = ma if math.isfinite(ma) else (gb - ga) / h
+    mb = mb if math.isfinite(mb) else (gb - ga) / h
+
+    def H(t):
+        t2, t3 = t * t, t * t * t
+        return (ga * (2 * t3 - 3 * t2 + 1) + h * ma * (t3 - 2 * t2 + t) + gb * (-2 * t3 + 3 * t2)
+                + h * mb * (t3 - t2))
+
+    t0, t1, f0 = 0.0, 1.0, ga
+    for _ in range(steps):
+        tm = 0.5 * (t0 + t1)
+        fm = H(tm)
+        if (fm > 0) == (f0 > 0):
+            t0, f0 = tm, fm
+        else:
+            t1 = tm
+    return lo + 0.5 * (t0 + t1) * h
+
+
+def refine_roots(params, af, scan: SliceScan, iters=60):
+    """Safeguarded Newton on g = Im K/q in every bracket of the scan; returns root q values.
+
+    Single-point values of K (:func:`flexibility_point`): accurate to ROOT_RTOL while the
+    iteration moves, to ROOT_RTOL_FINAL once it reaches that noise level (a few last steps).
+    An exact zero is kept (it is a bracket end then); an iteration that runs out of steps
+    returns the middle of its (always valid) bracket."""
+    s, sg = scan.samples, scan.signs
+    out = []
+    for a, b in scan.brackets:
+        lo, hi = float(s.q[a]), float(s.q[b])
+        if lo == hi:
+            out.append(lo)
+            continue
+        slo = sg[a]
+        x = _hermite_root(lo, hi, float(s.g[a]), float(s.g[b]), float(s.gp[a]), float(s.gp[b]))
+        rtol, seeds = ROOT_RTOL, None
+        for _ in range(iters):
+            v = flexibility_point(params, af, x, rtol=rtol, seeds=seeds)
+            seeds = v.poles
+            g = v.K.imag / x
+            gp = (x * v.Kq.imag - v.K.imag) / (x * x)
+            if abs(v.K.imag) <= 4 * v.rel_error * abs(v.K):  # at the noise level of K
+                if rtol == ROOT_RTOL_FINAL:
+                    break
+                rtol = ROOT_RTOL_FINAL
+                continue
+            if g == 0:
+                break
+            if (g > 0) == (slo > 0):
+                lo = x
+            else:
+                hi = x
+            xn = x - g / gp if gp != 0 else math.nan
+            if not (lo < xn < hi):
+                xn = 0.5 * (lo + hi)
+            done = abs(xn - x) <= 2e-16 * x or hi - lo <= 4e-16 * x
+            x = xn
+            if done:
+                break
+        else:
+            x = 0.5 * (lo + hi)
+        out.append(x)
+    return np.array(out, dtype=float)

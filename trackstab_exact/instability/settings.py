@@ -1,0 +1,91 @@
+"""Tolerances, sampling factors and the supported range of the instability analysis (one place for every constant)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+
+import numpy as np
+
+
+GRID_FACTOR = 0.15
+
+
+#: float-mode error level accepted while scanning (points above it go to ball arithmetic)
+SCAN_RTOL = 1e-6
+
+
+#: error bound of K accepted while tracing (the corrector's tolerances follow the actual bound);
+#: slice crossings are re-solved at MATCH_RTOL
+TRACE_RTOL = 1e-5
+
+
+MATCH_RTOL = 1e-10
+
+
+#: error levels of K in the Newton refinement of the zeros found by a scan: the iteration runs
+#: with the first, and finishes with the second once it reaches the first's noise level
+ROOT_RTOL = 1e-9
+
+
+ROOT_RTOL_FINAL = 1e-10
+
+
+#: error levels of K, in turn, where the argument principle meets a value of f close to 0
+#: (float tiers, then ball arithmetic)
+ARGUMENT_RTOL = (1e-13, 1e-25)
+
+
+#: (rtol, min_tier) of K when a trace stalls: float tiers to a tighter bound, then balls only
+ESCALATION = ((TRACE_RTOL, 1), (1e-10, 1), (1e-13, 3))
+
+
+#: accepted steps at a raised accuracy after which the trace steps back down one level
+DEESCALATE_AFTER = 25
+
+
+HERMITE_EPS = 4e-3
+
+
+#: damping ratios ηp, ηb, ηf supported by the instability analysis (bounded time; refused outside)
+DAMPING_RANGE = (Fraction(1, 10 ** 12), Fraction(1))
+
+
+#: largest velocity ratio α supported by the instability analysis
+ALPHA_MAX = 20
+
+
+EPS64 = float(np.finfo(float).eps)
+
+
+VIRTUAL_W = 1e-6  # the origin as a virtual reference: v = asinh(q / 1e-6) ≈ log-scale in q
+
+
+S_ALPHA = 0.01    # α-scale of the continuation metric
+
+
+#: a Newton step below this (relative to the coordinate's scale) ends the corrector without one
+#: more evaluation: the point is then within 1e-8 ρ of the curve in q (ρ: distance to the
+#: reference branch point), far inside the 1e-5 ρ that slice matching allows
+STEP_OK = 1e-8
+
+
+UNRESOLVED_ENDS = ("stalled", "max_steps")
+
+
+#: ratio of consecutive rungs of a ladder (α_c ± w·R^k); the refinement test runs with √R
+LADDER_RATIO = 1000.0
+
+
+#: cores wider than this (in α) are not special: the seeding slices resolve them
+MAX_CORE_WIDTH = 1e-2
+
+
+GUARANTEE_INTERVALS = (
+    "ends: Krawczyk boxes of π − 2ηM q²K(0, q; α) = 0 (ball arithmetic); N: branch formula on the "
+    "traced lines = argument principle at each interval's midpoint = sum of the certified "
+    "crossing directions; completeness: complete scans on the slices (seeding grid, ladders down "
+    "to the cores of singular-frequency crossings, near-miss slices) joined by continuation — "
+    "no proof between slices")
+
+
+ASYMPTOTIC_TOP = ("q->0", "eta_M_max", "K->0")

@@ -1,0 +1,291 @@
+"""Which α get a complete slice scan: the seeding grid, ladders down to the cores of singular-frequency crossings, near-miss slices; the slice jobs and where they run."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from fractions import Fraction
+import math
+
+import numpy as np
+
+from trackstab_exact.equivalent_flexibility import flexibility
+
+from .branch_points import bp_newton_table, branch_points_full, d3_table, bp_distance
+from .points import points_from_scan
+from .scan import scan_slice
+from .settings import GRID_FACTOR, LADDER_RATIO, SCAN_RTOL, MAX_CORE_WIDTH
+
+
+@dataclass(frozen=True)
+class _SliceData:
+    """Picklable result of one slice scan (a work item of :func:`instability_lines`)."""
+
+    alpha: Fraction
+    q: tuple
+    eta_M: tuple
+    sign: tuple
+    dq_dalpha: tuple
+    deta_dalpha: tuple
+    rho: tuple
+    near: tuple  # (q, g, scale, dg/dα)
+    n_samples: int
+    bp_q: tuple = ()   # singular branch points near the positive real axis
+    bp_dq: tuple = ()  # their dq_b/dα
+    bp_p: tuple = ()   # the double root p_b of each
+    q_max: float = math.inf  # above it the scan proved K free-beam-like (no crossing)
+
+
+def _slice_job(args) -> _SliceData:
+    """Complete scan at one α (pure function of picklable inputs: any executor can run it)."""
+    params, alpha, grid_factor = args
+    scan = scan_slice(params, alpha, grid_factor=grid_factor)
+    pts = points_from_scan(params, alpha, scan)
+    bps = scan.bps
+    near = []
+    if scan.near_misses:
+        qs = np.array([m[0] for m in scan.near_misses])
+        _K, _Kq, Ka = flexibility(params, float(alpha), qs, derivative="both", rtol=SCAN_RTOL)
+        Ka = np.atleast_1d(np.asarray(Ka, dtype=complex))
+        for (qm, gm, sc), ka in zip(scan.near_misses, Ka):
+            near.append((float(qm), float(gm), float(sc), float(ka.imag / qm)))
+    rho = tuple(float(bp_distance(np.array([p.q]), bps)[0]) if bps.size else float(p.q) for p in pts)
+    qs, ps, sing = branch_points_full(params, alpha)
+    qs, ps = np.array(qs, dtype=complex), np.array(ps, dtype=complex)
+    sel = (np.array(sing, bool) & np.isfinite(ps) & (qs.real > 0) & (np.abs(qs.imag) < 0.1 * qs.real)
+           & (np.abs(qs.imag) > 1e-13 * np.abs(qs)))
+    bq, bdq, bp = qs[:0], qs[:0], qs[:0]
+    if sel.any():
+        bp, bq, _ok, bdq = bp_newton_table(d3_table(params), float(alpha), ps[sel], qs[sel])
+    return _SliceData(alpha, tuple(p.q for p in pts), tuple(p.eta_M for p in pts),
+                      tuple(p.sign for p in pts), tuple(p.dq_dalpha for p in pts),
+                      tuple(p.deta_M_dalpha for p in pts), rho, tuple(near), len(scan.samples.q),
+                      tuple(complex(z) for z in bq), tuple(complex(z) for z in bdq),
+                      tuple(complex(z) for z in bp), float(scan.q_max))
+
+
+def local_pool(params, alpha):
+    """A process pool on this machine's cores ("serial" on one core), its workers forked from a
+    process that has built the tables of ``params`` (one slice scan at ``alpha``), so that no
+    worker builds them again."""
+    import concurrent.futures as cf
+    import os
+    n = min(os.cpu_count() or 1, 8)
+    if n < 2:
+        return "serial"
+    _slice_job((params, Fraction(alpha), GRID_FACTOR))
+    return cf.ProcessPoolExecutor(max_workers=n)
+
+
+def shutdown_pool(pool):
+    """Shut down a pool made by :func:`local_pool` (nothing for None or "serial")."""
+    if hasattr(pool, "shutdown"):
+        pool.shutdown()
+
+
+def _run_jobs(fn, items, executor, progress, desc):
+    """Map ``fn`` over ``items`` with an Executor (None: a local process pool; "serial": here)."""
+    items = list(items)
+    if not items:
+        return []
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(items), desc=desc, leave=False)
+    out = [None] * len(items)
+    own = None
+    try:
+        if executor == "serial" or (executor is None and len(items) < 4):
+            for i, it in enumerate(items):
+                out[i] = fn(it)
+                if bar:
+                    bar.update(1)
+            return out
+        import concurrent.futures as cf
+        if executor is None:
+            import os
+            own = cf.ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)))
+            executor = own
+        futs = {executor.submit(fn, it): i for i, it in enumerate(items)}
+        for f in cf.as_completed(futs):
+            out[futs[f]] = f.result()
+            if bar:
+                bar.update(1)
+        return out
+    finally:
+        if own is not None:
+            own.shutdown()
+        if bar:
+            bar.close()
+
+
+def _slice_alphas(lo: Fraction, hi: Fraction, step: Fraction):
+    n = max(2, int(math.ceil((hi - lo) / step)))
+    return [lo + (hi - lo) * Fraction(k, n) for k in range(n + 1)]
+
+
+def _near_miss_alphas(data, lo, hi):
+    """Extra slices where an extremum of Im K/q in q is predicted to touch zero between slices
+    (to first order in α): a closed branch may be born there."""
+    out = []
+    al = [d.alpha for d in data]
+    for j, d in enumerate(data):
+        gap_l = float(d.alpha - al[j - 1]) if j > 0 else 0.0
+        gap_r = float(al[j + 1] - d.alpha) if j + 1 < len(al) else 0.0
+        for qm, gm, sc, ga in d.near:
+            if ga == 0 or not math.isfinite(ga):
+                continue
+            da = -gm / ga
+            gap = gap_r if da > 0 else gap_l
+            if 0 < abs(da) < 1.5 * gap:
+                for f in (1.0, 1.15):
+                    a = d.alpha + Fraction(da * f).limit_denominator(10 ** 12)
+                    if lo < a < hi:
+                        out.append(a)
+    # drop near-duplicates of existing slices
+    have = sorted(float(a) for a in al)
+    res = []
+    for a in sorted(set(out)):
+        k = np.searchsorted(have, float(a))
+        close = any(abs(float(a) - have[i]) < 1e-9 for i in (k - 1, k) if 0 <= i < len(have))
+        if not close and not any(abs(float(a) - float(b)) < 1e-9 for b in res):
+            res.append(a)
+    return res
+
+
+@dataclass(frozen=True)
+class _Special:
+    """An α where two singular frequencies cross (or one reaches q = 0, a CV), refined by
+    Newton on the tracked branch points; ``width`` is the α-scale of its core at this damping
+    (|Im q_b| over the relative speed of the branch points), where K's structure is finest."""
+
+    alpha: float
+    q: float
+    width: float
+
+
+def _special_candidates(data, lo, hi):
+    """First-order predictions (α, p_i, q_i, p_k, q_k) of the crossings from each slice's branch
+    points (k = None: q_i reaching q = 0)."""
+    out = []
+    al = [float(d.alpha) for d in data]
+    for j, d in enumerate(data):
+        a = al[j]
+        gap_l = a - al[j - 1] if j > 0 else 0.0
+        gap_r = al[j + 1] - a if j + 1 < len(al) else 0.0
+        qs, dqs = list(d.bp_q), list(d.bp_dq)
+        ps = list(d.bp_p) if d.bp_p else [complex(np.nan)] * len(qs)
+        for i in range(len(qs)):
+            pairs = [(None, -qs[i].real / dqs[i].real if dqs[i].real != 0 else math.inf)]
+            for k in range(i + 1, len(qs)):
+                dd = (dqs[i] - dqs[k]).real
+                pairs.append((k, -(qs[i] - qs[k]).real / dd if dd != 0 else math.inf))
+            for k, da in pairs:
+                c = a + da
+                if (a - 0.5 * gap_l) <= c <= (a + 0.5 * gap_r) and float(lo) < c < float(hi):
+                    pk = (ps[k], qs[k] + dqs[k] * da) if k is not None else (None, None)
+                    out.append((c, ps[i], qs[i] + dqs[i] * da, pk[0], pk[1]))
+        # pairs seen on different slices: a branch point born between two slices (e.g. the
+        # mirror of one that went through q = 0) can cross one that was there before
+        if j + 1 < len(data):
+            nxt = data[j + 1]
+            b = al[j + 1]
+            ps2 = list(nxt.bp_p) if nxt.bp_p else [complex(np.nan)] * len(nxt.bp_q)
+            for i in range(len(qs)):
+                for k in range(len(nxt.bp_q)):
+                    qk, dqk = nxt.bp_q[k], nxt.bp_dq[k]
+                    dd = (dqs[i] - dqk).real
+                    if dd == 0:
+                        continue
+                    c = (qk.real - qs[i].real + dqs[i].real * a - dqk.real * b) / dd
+                    if a < c < b and float(lo) < c < float(hi):
+                        out.append((c, ps[i], qs[i] + dqs[i] * (c - a), ps2[k], qk + dqk * (c - b)))
+    return out
+
+
+def _refine_special(T, c, p1, q1, p2, q2, iters=12):
+    """Newton in α on Re(q_b1(α) − q_b2(α)) = 0 (or Re q_b1(α) = 0 when p2 is None), the branch
+    points followed by Newton on d3 = ∂d3/∂p = 0; a :class:`_Special` or None."""
+    pair = p2 is not None
+    p = np.array([p1, p2] if pair else [p1], dtype=complex)
+    q = np.array([q1, q2] if pair else [q1], dtype=complex)
+    if not np.all(np.isfinite(p)):
+        return None
+    for _ in range(iters):
+        pn, qn, ok, dq = bp_newton_table(T, c, p, q)
+        if not ok.all():
+            return None
+        h = (qn[0] - qn[1]).real if pair else qn[0].real
+        dh = (dq[0] - dq[1]).real if pair else dq[0].real
+        if dh == 0 or not math.isfinite(dh):
+            return None
+        im = float(np.max(np.abs(qn.imag)))
+        width = max(im / abs(dh), 1e-15 * c)
+        step = -h / dh
+        c_new = c + step
+        if not c_new > 0 or abs(step) > 0.05 * c:
+            return None
+        p, q = pn, qn + dq * step
+        c = c_new
+        if abs(step) <= 1e-3 * width:
+            return _Special(c, float(q[0].real), width)
+    return None
+
+
+def _special_points(params, data, lo, hi):
+    """α where two singular frequencies cross, or one reaches q = 0 (a CV), each refined to its
+    core (:func:`_refine_special`); near-duplicates merged."""
+    T = d3_table(params)
+    found = []
+    for c, p1, q1, p2, q2 in _special_candidates(data, lo, hi):
+        sp = _refine_special(T, c, p1, q1, p2, q2)
+        if sp is not None and float(lo) < sp.alpha < float(hi):
+            found.append(sp)
+    # a core wider than the seeding step needs no ladder (and a "crossing" of a branch point
+    # with itself, seen on two slices, comes out with a huge width)
+    found = sorted((sp for sp in found if sp.width < MAX_CORE_WIDTH), key=lambda s: s.alpha)
+    out = []
+    for sp in found:
+        if out and abs(sp.alpha - out[-1].alpha) <= 10 * min(sp.width, out[-1].width) + 1e-15:
+            continue
+        out.append(sp)
+    return out
+
+
+def _ladder_alphas(specials, step, lo, hi, have, ratio=LADDER_RATIO):
+    """Slices at α_c ± w·R^k (R = ``ratio``, k = 0, 1, … up to the slice step) around
+    every special point:
+    from the core of the crossing (w its width) out to the seeding slices, so that the
+    continuation meets a complete scan on every scale of the structure."""
+    res = []
+    for sp in specials:
+        off = sp.width
+        while off < float(step):
+            for sgn in (-1, 1):
+                a = sp.alpha + sgn * off
+                if float(lo) < a < float(hi):
+                    res.append(Fraction(a))
+            off *= ratio
+    have = set(have)
+    return sorted(a for a in set(res) if a not in have)
+
+
+def all_slices(params, lo, hi, step, gf, ratio, executor, progress):
+    """The complete slice scans of the lines: seeding slices every ``step``, ladders down to the
+    cores of singular-frequency crossings, near-miss slices (up to three rounds)."""
+    alphas = _slice_alphas(lo, hi, step)
+    data = _run_jobs(_slice_job, [(params, a, gf) for a in alphas], executor, progress,
+                     "instability slices")
+    data.sort(key=lambda d: d.alpha)
+    special = _special_points(params, data, lo, hi)
+    extra = _ladder_alphas(special, step, lo, hi, [d.alpha for d in data], ratio)
+    data += _run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
+                      "crossing slices")
+    for _ in range(3):
+        data.sort(key=lambda d: d.alpha)
+        extra = _near_miss_alphas(data, lo, hi)
+        if not extra:
+            break
+        data += _run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
+                          "near-miss slices")
+    data.sort(key=lambda d: d.alpha)
+    return data
