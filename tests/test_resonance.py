@@ -194,8 +194,8 @@ def test_eta_s_and_eta_N_nonzero():
     t = ts.critical_velocities(P, 30)
     asym = mpmath.sqrt(mpmath.mpf(7) / 160)
     assert all(abs(r.alpha - asym) > 1e-3 for r in t)
-    S = rs._build_system(P)
-    assert any("leading coefficient" in role for _, _, role in S.factor_info)
+    S = rs.resonance_system(P)
+    assert any("leading coefficient" in f.role for f in S.factors)
     agree = ts.resonance_agreement(t, ts.modal_critical_velocities(P, 30))
     assert agree["labels_agree"] and agree["digits"] >= 25
 
@@ -226,13 +226,13 @@ def test_structure_check_raises_with_details():
     P = TrackParams.preset("case1")
     one = rs.Resonance(mpmath.mpf(1), mpmath.mpf(1), "CV", 3)
     with pytest.raises(ts.ResonanceCountError) as e:
-        rs._check_structure([one, one], P, "exact")
+        rs.check_resonance_structure([one, one], P, "exact")
     assert len(e.value.details["pairs"]) == 2
     with pytest.raises(ts.ResonanceCountError, match="alternate"):
-        rs._check_structure([one, one, one], P, "exact")
+        rs.check_resonance_structure([one, one, one], P, "exact")
     cv1 = rs.Resonance(mpmath.mpf(1), mpmath.mpf(1), "CV", 1)
     with pytest.raises(ts.ResonanceCountError, match="branch 1"):
-        rs._check_structure([cv1], P, "exact")
+        rs.check_resonance_structure([cv1], P, "exact")
 
 
 def test_table_output(exact30, tmp_path):

@@ -6,7 +6,7 @@ parameters (:mod:`~trackstab_exact.params`) → generated polynomials
 """
 
 from trackstab_exact import _generated as polynomials
-from trackstab_exact._numbers import GaussianRational
+from trackstab_exact.core.numbers import GaussianRational
 from trackstab_exact.cache import cached_call
 from trackstab_exact.progress import progress_default, set_progress_default
 from trackstab_exact.figures import available_figures, reproduce_all, reproduce_figure

@@ -30,18 +30,12 @@ import functools
 
 import mpmath
 
-from trackstab_exact.params import TrackParams, _short
+from trackstab_exact.core.checks import check_params
+from trackstab_exact.errors import AccuracyWarning, BucklingError
+from trackstab_exact.params import TrackParams, short_text
 
 __all__ = ["BucklingError", "AccuracyWarning", "buckling_load", "require_static_stability",
            "require_damped", "buckling_message"]
-
-
-class BucklingError(ValueError):
-    """The axial compression ηN is at or beyond the static buckling load of the track."""
-
-
-class AccuracyWarning(UserWarning):
-    """A discretization step (Δτ, dq, q_max, …) is too coarse for the requested accuracy."""
 
 
 def _h(P, u):
@@ -88,15 +82,14 @@ def buckling_load(params: TrackParams) -> float:
     >>> round(buckling_load(TrackParams.preset("case4")), 6)   # √κ_eff, κ_eff = 3/133
     0.150188
     """
-    if not isinstance(params, TrackParams):
-        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
+    params = check_params(params, stable=False)
     return float(_buckling_point(params.with_(eta_N=0))[0])
 
 
 def buckling_message(params: TrackParams) -> str:
     """The one message every public function gives for buckled parameters."""
     ecr, pstar = _buckling_point(params.with_(eta_N=0))
-    return (f"the axial force ratio ηN = {_short(params.eta_N)} (eta_N) is at or beyond the static "
+    return (f"the axial force ratio ηN = {short_text(params.eta_N)} (eta_N) is at or beyond the static "
             f"buckling load of this track, ηN,cr = {mpmath.nstr(ecr, 8)} (det S(p) ≤ 0 near "
             f"p ≈ {mpmath.nstr(pstar, 4)}: the compressed rail buckles on its foundation, so a "
             f"moving load on it has no meaning); use eta_N < {mpmath.nstr(ecr, 6)}")

@@ -18,9 +18,9 @@ from fractions import Fraction
 
 import mpmath
 
-from trackstab_exact._numbers import to_fraction
+from trackstab_exact.core.numbers import to_fraction
 
-__all__ = ["TrackParams", "PhysicalScaling", "PRESETS", "TABLE2_RANGES"]
+__all__ = ["TrackParams", "PhysicalScaling", "PRESETS", "TABLE2_RANGES", "exact_text", "short_text", "is_terminating"]
 
 FIELDS = ("mu_s", "mu_b", "kappa_p", "kappa_b", "eta_s", "eta_N", "eta_p", "eta_b", "eta_f")
 
@@ -39,7 +39,8 @@ _SYMBOLS = {
 }
 
 
-def _terminating(f: Fraction) -> bool:
+def is_terminating(f: Fraction) -> bool:
+    """True when the fraction has a finite decimal expansion (denominator 2^a 5^b)."""
     d = f.denominator
     while d % 2 == 0:
         d //= 2
@@ -68,20 +69,24 @@ def _decimal(f: Fraction) -> str:
     return sign + out
 
 
-def _fmt(f: Fraction) -> str:
-    """Exact text of a parameter: a decimal when it terminates (``0.6``), else ``p/q``."""
+def exact_text(f: Fraction) -> str:
+    """Exact text of a parameter: a decimal when it terminates (``0.6``), else ``p/q``.
+
+    >>> exact_text(Fraction(3, 5)), exact_text(Fraction(1, 3))
+    ('0.6', '1/3')
+    """
     if f.denominator == 1:
         return str(f.numerator)
-    if _terminating(f):
+    if is_terminating(f):
         s = f"{float(f):.15g}"
         return s if Fraction(s) == f else _decimal(f)
     return f"{f.numerator}/{f.denominator}"
 
 
-def _short(f, sig: int = 7) -> str:
+def short_text(f, sig: int = 7) -> str:
     """A short decimal for display (≤ ``sig`` significant digits; exact values print exactly).
 
-    >>> _short(Fraction(3, 5)), _short(Fraction(416666666666666666666666666667, 10**30))
+    >>> short_text(Fraction(3, 5)), short_text(Fraction(416666666666666666666666666667, 10**30))
     ('0.6', '0.4166667')
     """
     f = Fraction(f)
@@ -91,9 +96,13 @@ def _short(f, sig: int = 7) -> str:
 
 def _short_eq(symbol: str, f: Fraction, sig: int = 7) -> str:
     """``symbol=value``, with ``≈`` when the short decimal is not the exact value."""
-    s = _short(f, sig)
+    s = short_text(f, sig)
     return f"{symbol}={s}" if Fraction(s) == f else f"{symbol}≈{s}"
 
+
+
+# the former private spellings, kept for the modules that still import them
+_terminating, _fmt, _short = is_terminating, exact_text, short_text
 
 @dataclass(frozen=True)
 class TrackParams:
@@ -132,16 +141,16 @@ class TrackParams:
             object.__setattr__(self, name, value)
         for name in ("mu_s", "mu_b"):
             if getattr(self, name) <= 0:
-                raise ValueError(f"{name} (mass ratio) must be > 0, got {_fmt(getattr(self, name))}")
+                raise ValueError(f"{name} (mass ratio) must be > 0, got {exact_text(getattr(self, name))}")
         for name in ("kappa_p", "kappa_b"):
             if getattr(self, name) <= 0:
-                raise ValueError(f"{name} (stiffness ratio) must be > 0, got {_fmt(getattr(self, name))}")
+                raise ValueError(f"{name} (stiffness ratio) must be > 0, got {exact_text(getattr(self, name))}")
         if self.eta_s < 0:
-            raise ValueError(f"eta_s (ballast shear ratio) must be >= 0, got {_fmt(self.eta_s)}")
+            raise ValueError(f"eta_s (ballast shear ratio) must be >= 0, got {exact_text(self.eta_s)}")
         for name in ("eta_p", "eta_b", "eta_f"):
             if getattr(self, name) < 0:
                 raise ValueError(
-                    f"{name} (damping ratio) must be >= 0, got {_fmt(getattr(self, name))}; "
+                    f"{name} (damping ratio) must be >= 0, got {exact_text(getattr(self, name))}; "
                     "negative damping is not physical")
 
     # ------------------------------------------------------------------ access
@@ -149,7 +158,7 @@ class TrackParams:
         """The nine values in the generated functions' order, optionally converted.
 
         ``convert`` maps a Fraction to the working number type (e.g. ``float``,
-        :func:`trackstab_exact._numbers.to_arb`); ``None`` keeps Fractions.
+        :func:`trackstab_exact.core.numbers.to_arb`); ``None`` keeps Fractions.
         """
         vals = tuple(getattr(self, n) for n in FIELDS)
         return vals if convert is None else tuple(convert(v) for v in vals)
@@ -186,7 +195,7 @@ class TrackParams:
         """A copy with ηp = ηb = ηf = ``eta`` (the paper's 'equal damping')."""
         e = to_fraction(eta, "eta")
         if e < 0:
-            raise ValueError(f"eta (damping ratio) must be >= 0, got {_fmt(e)}")
+            raise ValueError(f"eta (damping ratio) must be >= 0, got {exact_text(e)}")
         return self.with_(eta_p=e, eta_b=e, eta_f=e)
 
     def undamped_copy(self) -> "TrackParams":
@@ -197,11 +206,11 @@ class TrackParams:
         return "TrackParams(" + ", ".join(_short_eq(_SYMBOLS[n], getattr(self, n)) for n in FIELDS) + ")"
 
     def __repr__(self) -> str:
-        return "TrackParams(" + ", ".join(f"{n}={_fmt(getattr(self, n))!r}" for n in FIELDS) + ")"
+        return "TrackParams(" + ", ".join(f"{n}={exact_text(getattr(self, n))!r}" for n in FIELDS) + ")"
 
     def to_records(self) -> list[dict]:
         return [{"parameter": n, "symbol": _SYMBOLS[n], "value": float(getattr(self, n)),
-                 "exact": _fmt(getattr(self, n))} for n in FIELDS]
+                 "exact": exact_text(getattr(self, n))} for n in FIELDS]
 
     # ------------------------------------------------------------ constructors
     @classmethod
@@ -347,7 +356,7 @@ class PhysicalScaling:
         """ηM = M χ / m (Eq. 14) for a moving mass M in kg (m: the rail mass per length)."""
         M = to_fraction(mass_kg, "mass")
         if M <= 0:
-            raise ValueError(f"mass must be > 0 kg, got {_fmt(M)}")
+            raise ValueError(f"mass must be > 0 kg, got {exact_text(M)}")
         return mpmath.mpf(M.numerator) / M.denominator * self.chi / self._input("m")
 
     def mass_of_eta_M(self, eta_M) -> mpmath.mpf:

@@ -48,10 +48,10 @@ _NUM_RE = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
 
 # ------------------------------------------------------------------------------ cells
 def _fraction_text(f: Fraction, sig: int = 20) -> str:
-    from trackstab_exact.params import _fmt, _terminating
+    from trackstab_exact.params import exact_text, is_terminating
 
-    if f.denominator == 1 or _terminating(f):
-        return _fmt(f)
+    if f.denominator == 1 or is_terminating(f):
+        return exact_text(f)
     with mpmath.workdps(sig + 5):
         return mpmath.nstr(mpmath.mpf(f.numerator) / f.denominator, sig)
 
@@ -245,7 +245,7 @@ def _v_ref_of(v_ref):
 
     if isinstance(v_ref, PhysicalScaling):
         return v_ref.v_ref
-    from trackstab_exact._numbers import to_fraction
+    from trackstab_exact.core.numbers import to_fraction
 
     f = to_fraction(v_ref, "v_ref")
     if f <= 0:
@@ -344,7 +344,7 @@ class PhysicalView(TableMixin):
 
     def mps(self, alpha) -> mpmath.mpf:
         """v = α v_ref in m/s."""
-        from trackstab_exact._numbers import to_fraction
+        from trackstab_exact.core.numbers import to_fraction
 
         a = to_fraction(alpha, "alpha")
         with mpmath.workdps(30):

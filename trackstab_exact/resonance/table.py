@@ -1,0 +1,177 @@
+"""Results of the resonance stage: :class:`Resonance`, :class:`ResonanceTable`, the structure check
+every route passes, and the comparison of two tables (:func:`resonance_agreement`)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import mpmath
+
+from trackstab_exact.errors import ResonanceCountError
+from trackstab_exact.params import TrackParams
+from trackstab_exact.results import TableMixin
+
+__all__ = ["Resonance", "ResonanceTable", "check_resonance_structure", "resonance_agreement"]
+
+
+@dataclass(frozen=True)
+class Resonance:
+    """One resonant pair of the undamped moving force.
+
+    Attributes
+    ----------
+    alpha : mpmath.mpf
+        Critical velocity ratio α = v/v_ref (Eq. 10).
+    p : mpmath.mpf
+        Wavenumber of the double root of d3st (Sec. 3.3).
+    kind : str
+        ``"CV"`` (local minimum of α_k(p): a critical velocity) or ``"FCV"`` (local maximum:
+        a false critical velocity), Sec. 3.4.
+    branch : int
+        Dispersion branch ϖ_k (1, 2, 3 from the lowest) the tangency lies on; the paper's
+        CV1/CV2/CV3 subscript.
+    alpha_err, p_err : mpmath.mpf or None
+        Certified bounds on |true − value| (exact route); ``None`` for the modal route.
+    """
+
+    alpha: mpmath.mpf
+    p: mpmath.mpf
+    kind: str
+    branch: int
+    alpha_err: mpmath.mpf | None = None
+    p_err: mpmath.mpf | None = None
+
+    @property
+    def label(self) -> str:
+        """The paper's label: ``CV1``, ``CV2``, ``CV3`` (subscript = branch) or ``FCV``."""
+        return f"CV{self.branch}" if self.kind == "CV" else "FCV"
+
+    @property
+    def frequency(self) -> mpmath.mpf:
+        """ϖ = α p, the natural frequency the force excites (Eq. 69)."""
+        return self.alpha * self.p
+
+
+@dataclass(frozen=True)
+class ResonanceTable(TableMixin):
+    """The sorted resonant pairs (α, p) of the undamped moving force (Sec. 3.3, Table 3).
+
+    Iterable, indexable; ``print(table)`` gives an aligned table, ``to_records()``,
+    ``to_frame()`` (pandas) and ``to_csv(path)`` the rows.
+
+    Attributes
+    ----------
+    params : TrackParams
+    resonances : tuple of Resonance
+        Sorted by α (ascending).
+    digits : int
+        Significant digits of every α and p.
+    method : str
+        ``"exact"`` (resultant, certified) or ``"modal"`` (Sec. 3.4 scan, uncertified).
+    prec : int
+        Final working precision in bits.
+    scaling : PhysicalScaling or None
+        If set (see :meth:`with_scaling`), the records include v in m/s and km/h.
+    """
+
+    params: TrackParams
+    resonances: tuple
+    digits: int
+    method: str
+    prec: int
+    scaling: object = field(default=None, compare=False)
+
+    def __len__(self):
+        return len(self.resonances)
+
+    def __iter__(self):
+        return iter(self.resonances)
+
+    def __getitem__(self, i):
+        return self.resonances[i]
+
+    @property
+    def table_title(self) -> str:  # type: ignore[override]
+        return (f"Critical velocities of a moving force ({self.method} route, {self.digits} digits; "
+                f"damping ignored) for {self.params}")
+
+    @property
+    def alphas(self) -> tuple:
+        return tuple(r.alpha for r in self.resonances)
+
+    @property
+    def kinds(self) -> tuple:
+        return tuple(r.kind for r in self.resonances)
+
+    @property
+    def branches(self) -> tuple:
+        return tuple(r.branch for r in self.resonances)
+
+    def with_scaling(self, scaling) -> "ResonanceTable":
+        """A copy whose records add v = α v_ref in m/s and km/h (``scaling``: a PhysicalScaling)."""
+        return ResonanceTable(self.params, self.resonances, self.digits, self.method, self.prec, scaling)
+
+    def to_records(self) -> list[dict]:
+        rows = []
+        for i, r in enumerate(self.resonances, 1):
+            row = {"#": i, "label": r.label, "kind": r.kind, "branch": r.branch,
+                   "alpha": mpmath.nstr(r.alpha, self.digits, min_fixed=-6, max_fixed=12, strip_zeros=False),
+                   "p": mpmath.nstr(r.p, self.digits, min_fixed=-6, max_fixed=12, strip_zeros=False)}
+            if self.scaling is not None:
+                with mpmath.workdps(self.digits + 10):
+                    v = r.alpha * self.scaling.v_ref
+                    row["v [m/s]"] = mpmath.nstr(v, min(self.digits, 12))
+                    row["v [km/h]"] = mpmath.nstr(v * mpmath.mpf("3.6"), min(self.digits, 12))
+            rows.append(row)
+        return rows
+
+
+def check_resonance_structure(res, params: TrackParams, method: str) -> None:
+    """Raise :class:`ResonanceCountError` unless ``res`` (Resonances sorted by α) has the
+    structure the theory proves (package docstring, "How the count 1, 3, 5 arises"): a count of
+    1, 3 or 5, kinds alternating CV, FCV, CV, … in α, and on every branch the pattern
+    min, max, min, … in increasing p with an odd count on branch 3 and an even one on 1, 2."""
+    details = {"params": str(params), "method": method,
+               "pairs": [{"alpha": mpmath.nstr(r.alpha, 20), "p": mpmath.nstr(r.p, 20),
+                          "kind": r.kind, "branch": r.branch} for r in res]}
+    n = len(res)
+    if n not in (1, 3, 5):
+        raise ResonanceCountError(
+            f"found {n} resonant pairs (expected 1, 3 or 5) for {params}; details: {details['pairs']}",
+            details)
+    kinds = [r.kind for r in res]
+    expect = ["CV" if i % 2 == 0 else "FCV" for i in range(n)]
+    if kinds != expect:
+        raise ResonanceCountError(
+            f"the kinds {kinds} do not alternate CV, FCV, CV, … in α for {params}; "
+            f"details: {details['pairs']}", details)
+    for k in (1, 2, 3):
+        on = sorted((r for r in res if r.branch == k), key=lambda r: r.p)
+        ks = [r.kind for r in on]
+        if ks != ["CV" if i % 2 == 0 else "FCV" for i in range(len(ks))] or \
+                (len(ks) % 2 == 1) != (k == 3):
+            raise ResonanceCountError(
+                f"branch {k} carries stationary points {ks} in increasing p, which contradicts its "
+                f"end behaviour (module docstring) for {params}; details: {details['pairs']}", details)
+
+
+def resonance_agreement(a: ResonanceTable, b: ResonanceTable) -> dict:
+    """Compare two resonance tables (e.g. the exact and the modal route).
+
+    Returns a dict: ``count_agree``, ``labels_agree`` (same count, kinds and branches in the
+    same order) and ``digits``: the smallest number of agreeing significant digits over all α
+    and p, −log10 of the largest relative difference (``math.inf`` if identical; ``0`` if the
+    counts differ).
+    """
+    count = len(a) == len(b)
+    labels = count and all(x.kind == y.kind and x.branch == y.branch for x, y in zip(a, b))
+    if not count:
+        return {"count_agree": False, "labels_agree": False, "digits": 0}
+    worst = mpmath.mpf(0)
+    with mpmath.workdps(max(a.digits, b.digits) + 10):
+        for x, y in zip(a, b):
+            for u, v in ((x.alpha, y.alpha), (x.p, y.p)):
+                worst = max(worst, abs(u - v) / abs(u))
+        d = math.inf if worst == 0 else float(-mpmath.log10(worst))
+    return {"count_agree": True, "labels_agree": bool(labels), "digits": d}
