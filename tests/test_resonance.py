@@ -285,3 +285,21 @@ def test_dispersion_branches_values():
             assert abs(val) < 1e-9 * max(abs(c) for c in e) * max(1, lam) ** 3
     a = ts.alpha_branches(P, np.array([2.0]))[0]
     assert np.allclose(a, ts.dispersion_branches(P, np.array([2.0]))[0] / 2, rtol=1e-14)
+
+
+def test_complex_double_roots_hold_the_resonances():
+    # the public seam steady.py needs: every root ᾱ of the resultant with its double root p̄;
+    # the real ones with ᾱ, p̄ > 0 are exactly the resonances of the exact route
+    P = TrackParams.preset("case1")
+    table = ts.critical_velocities(P, 20)
+    roots = rs.complex_double_roots(P, 160)
+    real = sorted((float(r.alpha_sq.real.mid()), float(r.p_sq.real.mid())) for r in roots
+                  if r.alpha_sq.imag.is_zero() and r.alpha_sq.real > 0 and r.p_sq.real > 0)
+    assert len(real) == len(table)
+    for (a2, p2), res in zip(real, table):
+        assert abs(a2 - float(res.alpha) ** 2) < 1e-12 * a2
+        assert abs(p2 - float(res.p) ** 2) < 1e-12 * p2
+    # the former private view (kept until steady.py switches) describes the same sources
+    legacy = rs._build_system(P)
+    assert [k for k, _ in legacy.sources] == [type(s).__name__.replace("Source", "").lower()
+                                              for s in rs.resonance_system(P).sources]

@@ -38,9 +38,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact._numbers import real_arg as _real_arg
+from trackstab_exact.core.checks import check_params
+from trackstab_exact.core.numbers import real_arg as _real_arg
 from trackstab_exact.guards import BucklingError, buckling_message
 from trackstab_exact.params import TrackParams
+from trackstab_exact.resonance.modal import branch_squares
 from trackstab_exact.results import TableMixin
 
 __all__ = [
@@ -53,7 +55,7 @@ __all__ = [
 
 
 def real_arg(x, name, **kw):
-    """``_numbers.real_arg`` also for numpy scalars (read as Python numbers)."""
+    """``core.numbers.real_arg`` also for numpy scalars (read as Python numbers)."""
     if isinstance(x, np.generic):
         x = x.item()
     return _real_arg(x, name, **kw)
@@ -124,8 +126,7 @@ class FiniteBeamModes(TableMixin):
 
 
 def _check_params(params, ignore_damping: bool) -> TrackParams:
-    if not isinstance(params, TrackParams):
-        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
+    params = check_params(params, stable=False)  # buckling shows as a natural frequency ϖ² ≤ 0
     if not params.undamped:
         if not ignore_damping:
             raise ValueError(
@@ -145,26 +146,6 @@ def _symmetric_stiffness(p, Pt) -> np.ndarray:
             out[..., i, j] = np.broadcast_to(np.asarray(Sm[i][j], dtype=float), p.shape)
     out[..., 0, :] /= 4.0
     return out
-
-
-def _cubic_roots(p, Pt) -> np.ndarray:
-    """The three ϖ² roots of Eq. 68 (generated ``modal_cubic``), ascending; shape (N, 3).
-
-    Batched companion-matrix eigenvalues, then two Newton steps on the cubic.
-    """
-    e = [np.broadcast_to(np.asarray(c, dtype=float), p.shape) for c in gen.modal_cubic(p, *Pt)]
-    e0, e1, e2, e3 = (c / e[3] for c in e)  # monic: λ³ + e2 λ² + e1 λ + e0
-    comp = np.zeros(p.shape + (3, 3))
-    comp[..., 0, :] = np.stack([-e2, -e1, -e0], axis=-1)
-    comp[..., 1, 0] = 1.0
-    comp[..., 2, 1] = 1.0
-    lam = np.sort(np.linalg.eigvals(comp).real, axis=-1)
-    for _ in range(2):
-        f = ((lam + e2[..., None]) * lam + e1[..., None]) * lam + e0[..., None]
-        df = (3 * lam + 2 * e2[..., None]) * lam + e1[..., None]
-        ok = np.abs(df) > 0
-        lam = np.where(ok, lam - np.divide(f, df, out=np.zeros_like(f), where=ok), lam)
-    return np.sort(lam, axis=-1)
 
 
 def _null_vectors(Sp, Mp, lam) -> np.ndarray:
@@ -212,7 +193,7 @@ def finite_beam_modes(params: TrackParams, length, *, n_modes: int | None = None
     Pt = params.as_tuple(float)
     n = np.arange(1, int(n_modes) + 1)
     p = n * (math.pi / L)
-    lam = _cubic_roots(p, Pt)
+    lam = branch_squares(params, p)  # Eq. 68, companion + 2 Newton steps
     if np.any(lam <= 0):
         raise BucklingError(f"a natural frequency ϖ² ≤ 0 of this finite beam: {buckling_message(params)}")
     Sp = _symmetric_stiffness(p, Pt)

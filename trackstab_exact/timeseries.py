@@ -44,13 +44,14 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field
-from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact._numbers import shown, to_fraction
-from trackstab_exact.guards import AccuracyWarning, require_damped, require_static_stability
-from trackstab_exact.params import TrackParams, _short
+from trackstab_exact.core.checks import check_params, positive
+from trackstab_exact.core.numbers import to_fraction
+from trackstab_exact.guards import require_damped
+from trackstab_exact.errors import AccuracyWarning
+from trackstab_exact.params import short_text
 from trackstab_exact.results import ArrayResult, TableMixin
 
 __all__ = ["sam_time_series", "sam_transform", "SamConvergence", "sam_convergence", "SamTimeSeries"]
@@ -59,23 +60,10 @@ __all__ = ["sam_time_series", "sam_transform", "SamConvergence", "sam_convergenc
 DEFAULT_A, DEFAULT_Q_MAX, DEFAULT_DQ = "1e-4", "2.5", "5e-5"
 
 
-def _check_params(params) -> TrackParams:
-    if not isinstance(params, TrackParams):
-        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
-    return require_static_stability(params)
-
-
-def _positive(x, name) -> Fraction:
-    f = to_fraction(x, name)
-    if f <= 0:
-        raise ValueError(f"{name} must be > 0, got {shown(x)}")
-    return f
-
-
 def _grid(a, q_max, dq):
-    a_ = float(_positive(a, "a"))
-    qm = float(_positive(q_max, "q_max"))
-    d = float(_positive(dq, "dq"))
+    a_ = float(positive(a, "a"))
+    qm = float(positive(q_max, "q_max"))
+    d = float(positive(dq, "dq"))
     m = int(round(qm / d))
     if m < 2:
         raise ValueError(f"q_max/dq must be >= 2, got {qm}/{d}")
@@ -94,12 +82,10 @@ def sam_transform(params, alpha, eta_M, q, *, eta_C=1, method: str = "residue") 
     semi-analytical method); ``"green"``: K from the Green's route
     (:func:`trackstab_exact.green.green_flexibility`) — an independent check.
     """
-    params = _check_params(params)
-    eM = float(_positive(eta_M, "eta_M"))
-    eC = float(_positive(eta_C, "eta_C"))
-    a = to_fraction(alpha, "alpha")
-    if a <= 0:
-        raise ValueError(f"alpha must be > 0, got {shown(alpha)}")
+    params = check_params(params)
+    eM = float(positive(eta_M, "eta_M"))
+    eC = float(positive(eta_C, "eta_C"))
+    a = positive(alpha, "alpha")
     q = np.asarray(q, dtype=complex)
     if method == "residue":
         from trackstab_exact.flexibility import flexibility
@@ -139,7 +125,7 @@ class SamTimeSeries(ArrayResult, TableMixin):
     def table_title(self) -> str:  # type: ignore[override]
         m = self._meta
         flag = "" if m["ok"] else "  [accuracy warning: see error_alias, error_truncation]"
-        return (f"semi-analytical w̃(0, τ) (Eq. 120) at α = {_short(m['alpha'])}, ηM = {_short(m['eta_M'])}; "
+        return (f"semi-analytical w̃(0, τ) (Eq. 120) at α = {short_text(m['alpha'])}, ηM = {short_text(m['eta_M'])}; "
                 f"a = {m['a']:g}, q_max = {m['q_max']:g}, dq = {m['dq']:g}{flag}")
 
     def plot(self, ax=None, **kw):
@@ -211,7 +197,7 @@ def sam_time_series(params, alpha, eta_M, taus, a=DEFAULT_A, q_max=DEFAULT_Q_MAX
         A numpy array of w̃(0, τ), the shape of ``taus``, with the settings and the error
         estimates as attributes.
     """
-    params = _check_params(params)
+    params = check_params(params)
     require_damped(params, "sam_time_series")
     a_, qr, wts = _grid(a, q_max, dq)
     rtol = float(rtol)

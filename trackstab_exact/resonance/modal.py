@@ -16,23 +16,46 @@ import numpy as np
 
 from trackstab_exact import _generated as gen
 from trackstab_exact.core.checks import check_digits, check_params
-from trackstab_exact.core.polyroots import companion_roots, derivative_coeffs, horner, horner_derivs
+from trackstab_exact.core.polyroots import companion_roots, derivative_coeffs, horner, horner_derivs, newton_polish
 from trackstab_exact.params import TrackParams
 from trackstab_exact.resonance.table import Resonance, ResonanceTable, check_resonance_structure
 
-__all__ = ["dispersion_branches", "alpha_branches", "modal_critical_velocities"]
+__all__ = ["branch_squares", "dispersion_branches", "alpha_branches", "modal_critical_velocities"]
+
+
+def _coeffs_last(cs, shape) -> np.ndarray:
+    """Generated coefficients (a list, ascending) as one float array, coefficients last."""
+    return np.stack([np.broadcast_to(np.asarray(c, dtype=float), shape) for c in cs], axis=-1)
+
+
+def branch_squares(params: TrackParams, p, *, newton: int = 2) -> np.ndarray:
+    """λ_k(p) = ϖ_k(p)², k = 1, 2, 3 (ascending, last axis), the roots of the cubic
+    det(S(p) − λM) (Eq. 68, generated ``modal_cubic``) in float.
+
+    Batched companion eigenvalues and ``newton`` Newton steps on the real parts
+    (:mod:`trackstab_exact.core.polyroots`); the roots are real (the package docstring).
+
+    >>> from trackstab_exact import TrackParams
+    >>> lam = branch_squares(TrackParams.preset("case1"), [0.0, 1.0])
+    >>> lam.shape, bool((lam[:, 0] < lam[:, 1]).all())
+    ((2, 3), True)
+    """
+    p = np.asarray(p, dtype=float)
+    E = _coeffs_last(gen.modal_cubic(p, *params.as_tuple(float)), p.shape)
+    lam = companion_roots(E).real
+    if newton:
+        lam = newton_polish(E, lam, newton).roots.real
+    return np.sort(lam, axis=-1)
 
 
 def _modal_float(params: TrackParams, p: np.ndarray):
-    """λ_k(p) = ϖ_k(p)² (sorted, shape (n, 3)) and dλ_k/dp from the generated cubic (Eq. 68)."""
-    P = params.as_tuple(float)
+    """λ_k(p) = ϖ_k(p)² (sorted, shape (n, 3)) and dλ_k/dp by implicit differentiation
+    (generated ``modal_cubic_dp``)."""
     p = np.asarray(p, dtype=float)
-    E = np.stack(np.broadcast_arrays(*(np.asarray(c, dtype=float) for c in gen.modal_cubic(p, *P))), axis=-1)
-    Ed = np.stack(np.broadcast_arrays(*(np.asarray(c, dtype=float) for c in gen.modal_cubic_dp(p, *P))), axis=-1)
-    E, Ed = np.broadcast_to(E, p.shape + (4,)), np.broadcast_to(Ed, p.shape + (3,))
-    lam = np.sort(companion_roots(E).real, axis=-1)
-    dlam = -horner(Ed, lam) / horner(derivative_coeffs(E), lam)
-    return lam, dlam
+    lam = branch_squares(params, p)
+    E = _coeffs_last(gen.modal_cubic(p, *params.as_tuple(float)), p.shape)
+    Ed = _coeffs_last(gen.modal_cubic_dp(p, *params.as_tuple(float)), p.shape)
+    return lam, -horner(Ed, lam) / horner(derivative_coeffs(E), lam)
 
 
 def dispersion_branches(params: TrackParams, p) -> np.ndarray:
