@@ -194,8 +194,8 @@ def test_eta_s_and_eta_N_nonzero():
     t = ts.critical_velocities(P, 30)
     asym = mpmath.sqrt(mpmath.mpf(7) / 160)
     assert all(abs(r.alpha - asym) > 1e-3 for r in t)
-    S = rs._build_system(P)
-    assert any("leading coefficient" in role for _, _, role in S.factor_info)
+    S = rs.resonance_system(P)
+    assert any("leading coefficient" in f.role for f in S.factors)
     agree = ts.resonance_agreement(t, ts.modal_critical_velocities(P, 30))
     assert agree["labels_agree"] and agree["digits"] >= 25
 
@@ -226,13 +226,13 @@ def test_structure_check_raises_with_details():
     P = TrackParams.preset("case1")
     one = rs.Resonance(mpmath.mpf(1), mpmath.mpf(1), "CV", 3)
     with pytest.raises(ts.ResonanceCountError) as e:
-        rs._check_structure([one, one], P, "exact")
+        rs.check_resonance_structure([one, one], P, "exact")
     assert len(e.value.details["pairs"]) == 2
     with pytest.raises(ts.ResonanceCountError, match="alternate"):
-        rs._check_structure([one, one, one], P, "exact")
+        rs.check_resonance_structure([one, one, one], P, "exact")
     cv1 = rs.Resonance(mpmath.mpf(1), mpmath.mpf(1), "CV", 1)
     with pytest.raises(ts.ResonanceCountError, match="branch 1"):
-        rs._check_structure([cv1], P, "exact")
+        rs.check_resonance_structure([cv1], P, "exact")
 
 
 def test_table_output(exact30, tmp_path):
@@ -285,3 +285,21 @@ def test_dispersion_branches_values():
             assert abs(val) < 1e-9 * max(abs(c) for c in e) * max(1, lam) ** 3
     a = ts.alpha_branches(P, np.array([2.0]))[0]
     assert np.allclose(a, ts.dispersion_branches(P, np.array([2.0]))[0] / 2, rtol=1e-14)
+
+
+def test_complex_double_roots_hold_the_resonances():
+    # the public seam steady.py needs: every root ᾱ of the resultant with its double root p̄;
+    # the real ones with ᾱ, p̄ > 0 are exactly the resonances of the exact route
+    P = TrackParams.preset("case1")
+    table = ts.critical_velocities(P, 20)
+    roots = rs.complex_double_roots(P, 160)
+    real = sorted((float(r.alpha_sq.real.mid()), float(r.p_sq.real.mid())) for r in roots
+                  if r.alpha_sq.imag.is_zero() and r.alpha_sq.real > 0 and r.p_sq.real > 0)
+    assert len(real) == len(table)
+    for (a2, p2), res in zip(real, table):
+        assert abs(a2 - float(res.alpha) ** 2) < 1e-12 * a2
+        assert abs(p2 - float(res.p) ** 2) < 1e-12 * p2
+    # the former private view (kept until steady.py switches) describes the same sources
+    legacy = rs._build_system(P)
+    assert [k for k, _ in legacy.sources] == [type(s).__name__.replace("Source", "").lower()
+                                              for s in rs.resonance_system(P).sources]
