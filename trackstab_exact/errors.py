@@ -20,22 +20,25 @@ ResonanceCountError         RuntimeError                 the resonance algebra f
                                                          1, 3, 5 or a non-alternating sequence
 DegenerateResonanceError    ResonanceCountError          non-generic parameters (triple root, two
                                                          resonances at one α)
-PoleOnRealAxisError         ValueError                   flexibility.py (to move here)
-OnStabilityBoundary         ValueError                   instability.py (to move here)
-IncompleteResultError       RuntimeError                 instability.py (to move here)
-CrossingNotCertified        ArithmeticError              level_crossing.py (to move here)
+PoleOnRealAxisError         ValueError                   a pole of d2/d3 lies on the real p-axis within
+                                                         its enclosure (K needs the radiation rule)
+OnStabilityBoundary         ValueError                   the characteristic function vanishes on the
+                                                         real q-axis (ηM on an instability line)
+IncompleteResultError       RuntimeError                 a result would rest on an unresolved piece
+                                                         (``partial``: the result as far as it goes)
+CrossingNotCertified        ArithmeticError              the Krawczyk test of a level crossing failed
 AtlasIncompleteError        RuntimeError                 atlas/run.py (to move here)
 AtlasStoreError             ValueError                   atlas/store.py (to move here)
 ==========================  ===========================  ==============================================
 
-(``flexibility._NeedPrecision`` and ``resonance``'s former ``_Undecided`` are the internal signal
-:class:`PrecisionNotReached`; flexibility aliases it with ``_NeedPrecision = PrecisionNotReached``.)
+(The ball path of K and the exact resonance route raise the internal signal
+:class:`PrecisionNotReached`; :func:`~trackstab_exact.core.precision.escalate` turns it into a retry.)
 
 >>> from trackstab_exact import errors
 >>> issubclass(errors.PrecisionCapReached, ValueError)
 True
->>> errors.PoleOnRealAxisError.__module__        # still defined in its stage, same object
-'trackstab_exact.flexibility'
+>>> errors.PoleOnRealAxisError.__module__
+'trackstab_exact.errors'
 """
 
 from __future__ import annotations
@@ -115,12 +118,35 @@ class DegenerateResonanceError(ResonanceCountError):
     """Non-generic parameters: a triple root of d3st, or two resonances at the same α."""
 
 
+
+class PoleOnRealAxisError(ValueError):
+    """A pole of d2/d3 lies on the real p-axis within its enclosure (K undefined without a rule).
+
+    Pass ``radiation=True`` for the limit of vanishing positive damping.
+    """
+
+
+class OnStabilityBoundary(ValueError):
+    """The characteristic function vanishes on the real q-axis (ηM exactly on an instability line)."""
+
+
+class IncompleteResultError(RuntimeError):
+    """A result would rest on a piece the code could not resolve: a trace that stalled even in
+    ball arithmetic, a scanned point no branch passed, or counts that disagree.  ``partial`` is
+    the result as far as it goes (never to be read as complete)."""
+
+    def __init__(self, message, partial=None):
+        super().__init__(message)
+        self.partial = partial
+
+
+class CrossingNotCertified(ArithmeticError):
+    """The Krawczyk test failed: no box around the Newton approximation could be proved to hold
+    exactly one crossing (a near-tangency of the level and the branch, or a failed Newton)."""
+
+
 #: error classes still defined in their stage: name → module (lazy re-export, same object)
 _ELSEWHERE = {
-    "PoleOnRealAxisError": "trackstab_exact.flexibility",
-    "OnStabilityBoundary": "trackstab_exact.instability",
-    "IncompleteResultError": "trackstab_exact.instability",
-    "CrossingNotCertified": "trackstab_exact.level_crossing",
     "AtlasIncompleteError": "trackstab_exact.atlas.run",
     "AtlasStoreError": "trackstab_exact.atlas.store",
 }

@@ -83,9 +83,9 @@ from .api import flexibility, residue_integral
 from .point import flexibility_point
 from .ball import flexibility_box
 from .values import FLEXIBILITY_STATS, FlexibilityInfo, FlexibilityPoint, FlexibilityValues
-from .errors import PoleOnRealAxisError
+from trackstab_exact.errors import PoleOnRealAxisError
 from .model import DEFAULT_MAXPREC
-from .precision import working_precision
+from trackstab_exact.core.precision import workprec as working_precision
 
 __all__ = [
     "flexibility",

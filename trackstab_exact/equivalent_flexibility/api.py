@@ -10,17 +10,18 @@ from flint import acb_poly
 from flint import arb
 import numpy as np
 
-from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
+from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import certified
 
-from .args import check_digits, check_params, exact_complex, exact_real, gauss_binary
-from .ball import acb_from_gauss, acb_ok, flexibility_balls, residue_terms_ball, roots_and_sides
-from .errors import NeedPrecision
+from trackstab_exact.core.checks import check_digits, check_params
+from .args import exact_complex, exact_real, gauss_binary
+from .ball import CAP_HINT, acb_from_gauss, acb_ok, flexibility_balls, residue_terms_ball, roots_and_sides
+from trackstab_exact.core.precision import bits_for_digits, escalate
+from trackstab_exact.errors import PrecisionNotReached
 from .float_batch import flexibility_float, float_core
 from .model import DEFAULT_MAXPREC, model_for
 from .point import digits_for_rtol
-from .precision import precision_loop
 from .values import FLEXIBILITY_STATS, FlexibilityValues
 
 
@@ -207,7 +208,7 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e
             if len(dc) < 2:
                 raise ValueError("den has degree < 1")
             if dc[-1].contains(0):
-                raise NeedPrecision()
+                raise PrecisionNotReached()
             dd = len(dc) - 1
             nd = len(nc) - 1
             if nd > dd - 2 and not (xi_f != 0 and nd <= dd - 1):
@@ -224,10 +225,12 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e
             two_pi_i = acb(0, 2) * arb.pi()
             K = two_pi_i * S if close_up else -two_pi_i * S
             if not acb_ok(K, bits):
-                raise NeedPrecision(prec + max(32, bits - max(K.rel_accuracy_bits(), 0)))
+                raise PrecisionNotReached(prec + max(32, bits - max(K.rel_accuracy_bits(), 0)))
             return K
 
-        return precision_loop(attempt, digits, maxprec)
+        bits = bits_for_digits(digits)
+        return escalate(lambda prec: attempt(prec, bits), digits, start_bits=bits + 32, cap=maxprec,
+                        hint=CAP_HINT)
     # float mode
     rtol = float(rtol)
     if not (0 < rtol < 1):

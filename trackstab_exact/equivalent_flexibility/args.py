@@ -9,24 +9,10 @@ import numbers
 import flint
 import numpy as np
 
-from trackstab_exact._numbers import GaussianRational
-from trackstab_exact._numbers import shown
-from trackstab_exact._numbers import to_complex_fraction
-from trackstab_exact._numbers import to_fraction
-from trackstab_exact.guards import require_static_stability
-from trackstab_exact.params import TrackParams
-
-
-def check_params(params):
-    if not isinstance(params, TrackParams):
-        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
-    return require_static_stability(params)
-
-
-def check_digits(digits):
-    if isinstance(digits, bool) or not isinstance(digits, numbers.Integral) or digits < 1:
-        raise ValueError(f"digits must be a positive integer or None, got {digits!r}")
-    return int(digits)
+from trackstab_exact.core.numbers import GaussianRational
+from trackstab_exact.core.numbers import shown
+from trackstab_exact.core.numbers import to_complex_fraction
+from trackstab_exact.core.numbers import to_fraction
 
 
 def exact_real(x, name, *, nonnegative=False, binary_float=False):

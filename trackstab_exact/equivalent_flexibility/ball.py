@@ -11,15 +11,19 @@ from flint import acb_poly
 from flint import arb
 import numpy as np
 
-from trackstab_exact._numbers import GaussianRational
-from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
+from trackstab_exact.core.numbers import GaussianRational
+from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 
-from .args import check_params, exact_complex, exact_real
-from .errors import PoleOnRealAxisError, NeedPrecision
+from trackstab_exact.core.checks import check_params
+from .args import exact_complex, exact_real
+from trackstab_exact.core.precision import bits_for_digits, escalate, workprec
+from trackstab_exact.errors import PoleOnRealAxisError, PrecisionNotReached
 from .float_roots import companion_roots
 from .model import Model, model_for
-from .precision import precision_loop, working_precision
 from .values import FLEXIBILITY_STATS
+
+#: advice appended to the error at the precision cap
+CAP_HINT = "the result is zero to within its enclosure, or the input is ill-posed at this precision"
 
 
 def _exact_eval(cs, q: GaussianRational) -> GaussianRational:
@@ -153,7 +157,7 @@ def _flint_isolate(den: acb_poly, prec: int):
     try:
         return den.roots(maxprec=16 * prec)
     except ValueError:
-        raise NeedPrecision() from None
+        raise PrecisionNotReached() from None
 
 
 def _real_root_proved(balls, i) -> bool:
@@ -247,7 +251,7 @@ def roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int,
             continue
         is_real = real_poly and _real_root_proved(balls, i)
         if not is_real and prec < maxprec:
-            raise NeedPrecision()
+            raise PrecisionNotReached()
         where = complex(b.mid())
         if not radiation:
             if is_real:
@@ -265,7 +269,7 @@ def roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int,
         elif v.imag < 0:
             sides.append(-1)
         elif prec < maxprec:
-            raise NeedPrecision()
+            raise PrecisionNotReached()
         else:
             raise PoleOnRealAxisError(
                 f"the pole p ≈ {where:.15g} lies on the real axis and its first-order damping shift "
@@ -339,7 +343,9 @@ def flexibility_balls(model: Model, alpha: Fraction, q: GaussianRational, xi: Fr
                                           real_poly=real_poly, radiation=radiation)
         return out[0] if len(out) == 1 else tuple(out)
 
-    return precision_loop(attempt, digits, maxprec)
+    bits = bits_for_digits(digits)
+    return escalate(lambda prec: attempt(prec, bits), digits, start_bits=bits + 32, cap=maxprec,
+                    hint=CAP_HINT)
 
 
 @dataclasses.dataclass
@@ -357,13 +363,13 @@ def _ball_residues(polys: _BallPolys, xi, prec, maxprec, seeds, bits, *, real_po
                    radiation=False):
     """[K, ∂K…] by residues in ball arithmetic from the polynomials of one evaluation (exact
     coefficients, or balls covering a box of (α, q)); ``bits`` = None accepts any finite
-    enclosure (box mode), else :class:`NeedPrecision` until the relative accuracy is ``bits``.
+    enclosure (box mode), else :class:`PrecisionNotReached` until the relative accuracy is ``bits``.
     Returns (values, root midpoints for seeding)."""
     den, num = polys.den, polys.num
     close_up = xi >= 0
     xa = arb(_fmpq(xi)) if xi != 0 else None
     if den.coeffs()[-1].contains(0):
-        raise NeedPrecision()
+        raise PrecisionNotReached()
     want = 1 if close_up else -1
     roots, sides, dden = roots_and_sides(den, prec, maxprec, seeds, want=want, real_poly=real_poly,
                                           radiation=radiation, direction_poly=polys.deta)
@@ -373,9 +379,9 @@ def _ball_residues(polys: _BallPolys, xi, prec, maxprec, seeds, bits, *, real_po
     def accurate(x):
         if bits is None:
             if not x.is_finite():
-                raise NeedPrecision()
+                raise PrecisionNotReached()
         elif not acb_ok(x, bits):
-            raise NeedPrecision(prec + max(32, bits - max(x.rel_accuracy_bits(), 0)))
+            raise PrecisionNotReached(prec + max(32, bits - max(x.rel_accuracy_bits(), 0)))
         return x
 
     K = acb(0)
@@ -426,7 +432,7 @@ def flexibility_box(params, alpha, q, *, prec=128):
     """
     check_params(params)
     model = model_for(params)
-    with working_precision(int(prec)):
+    with workprec(int(prec)):
         a = alpha if isinstance(alpha, arb) else arb(_fmpq(exact_real(alpha, "alpha", nonnegative=True)))
         if isinstance(q, acb):
             qa = q
@@ -444,6 +450,6 @@ def flexibility_box(params, alpha, q, *, prec=128):
                         for Dv, Nv in polys.extras]
         try:
             out, _ = _ball_residues(polys, 0, int(prec), int(prec), None, None)
-        except (NeedPrecision, PoleOnRealAxisError):
+        except (PrecisionNotReached, PoleOnRealAxisError):
             return None
     return tuple(out)

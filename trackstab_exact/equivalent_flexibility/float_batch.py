@@ -6,7 +6,9 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact._numbers import GaussianRational
+from trackstab_exact.core.numbers import GaussianRational
+
+from trackstab_exact.core.polyroots import horner
 
 from .ball import flexibility_balls
 from .float_roots import SMALL_BATCH, companion_roots, continued_roots, horner_cols, horner_d, powers, root_quality, small_powers
@@ -188,13 +190,7 @@ def _horner_q(B, q):
     if q.shape[0] <= SMALL_BATCH:
         dt = np.result_type(B, q)
         return powers(q.astype(dt), nq - 1) @ B.T.astype(dt)
-    C = np.empty((q.shape[0], B.shape[0]), dtype=np.result_type(B, q))
-    C[...] = B[:, nq - 1]
-    qc = q[:, None]
-    for i in range(nq - 2, -1, -1):
-        C *= qc
-        C += B[:, i]
-    return C
+    return horner(B[None], q[:, None])
 
 
 def _float_coeffs(model, name, q, a, alpha_scalar, dtype=complex, want_abs=True, shifted=False,

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from trackstab_exact.core.polyroots import companion_roots as core_companion_roots
+from trackstab_exact.core.polyroots import horner, horner_derivs, newton_polish, power_table
+
 from .model import EPS
 from .values import FLEXIBILITY_STATS
 
@@ -13,14 +16,8 @@ from .values import FLEXIBILITY_STATS
 SMALL_BATCH = 4
 
 
-def powers(x, n):
-    """x^0 … x^n along a new last axis (cumulative products; same dtype as x)."""
-    V = np.empty(x.shape + (n + 1,), dtype=x.dtype)
-    V[..., 0] = 1
-    if n:
-        V[..., 1:] = x[..., None]
-        np.cumprod(V[..., 1:], axis=-1, out=V[..., 1:])
-    return V
+#: x^0 … x^n along a new last axis (the core's power table)
+powers = power_table
 
 
 def small_powers(x, n):
@@ -29,92 +26,32 @@ def small_powers(x, n):
 
 
 def horner_cols(C, x, V=None):
-    """Σ_k C[:, k] x^k (C shape (N, n+1); x shape (N,) or (N, m), evaluated row-wise).
-
-    ``V``: a power table of x (:func:`powers`, at least n + 1 powers) to evaluate with instead."""
-    n = C.shape[-1] - 1
+    """Σ_k C[:, k] x^k row-wise (C (N, n+1); x (N,) or (N, m)): the core's Horner, through a power
+    table of x for a small batch (:data:`SMALL_BATCH` rows) or the given one ``V``."""
     if V is None and C.shape[0] <= SMALL_BATCH:
-        V = powers(np.asarray(x, dtype=np.result_type(C, x)), n)
-    if V is not None:
-        dt = np.result_type(C, V)
-        return np.einsum("n...k,nk->n...", V[..., :n + 1].astype(dt, copy=False), C.astype(dt, copy=False))
-    if x.ndim == 2:
-        acc = np.empty(x.shape, dtype=np.result_type(C, x))
-        acc[...] = C[:, n:n + 1]
-        for k in range(n - 1, -1, -1):
-            acc *= x
-            acc += C[:, k:k + 1]
-        return acc
-    acc = C[:, n].astype(np.result_type(C, x))
-    for k in range(n - 1, -1, -1):
-        acc = acc * x + C[:, k]
-    return acc
+        V = power_table(np.asarray(x, dtype=np.result_type(C, x)), C.shape[-1] - 1)
+    return horner(C, x, powers=V)
 
 
 def horner_d(C, x, nder=1, V=None):
-    """Row-wise value and the first ``nder`` (1 or 2) derivatives at x (N, m) in one pass
-    (``V``: a power table of x to evaluate with, as in :func:`horner_cols`)."""
-    n = C.shape[-1] - 1
-    dt = np.result_type(C, x)
+    """Row-wise value and the first ``nder`` (1 or 2) derivatives at x (N, m) (the core's
+    :func:`~trackstab_exact.core.polyroots.horner_derivs`; power tables as in :func:`horner_cols`)."""
     if V is None and C.shape[0] <= SMALL_BATCH:
-        V = powers(x.astype(dt), n)
-    if V is not None:
-        V = V[..., :n + 1]
-        k = np.arange(n + 1)
-        Cd = C.astype(dt, copy=False)
-        f = np.einsum("nmk,nk->nm", V, Cd)
-        d1 = np.einsum("nmk,nk->nm", V[..., :-1], Cd[:, 1:] * k[1:])
-        if nder > 1:
-            return f, d1, np.einsum("nmk,nk->nm", V[..., :-2], Cd[:, 2:] * (k[2:] * k[1:-1]))
-        return f, d1
-    f = np.empty(x.shape, dtype=dt)
-    f[...] = C[:, n:n + 1]
-    d1 = np.zeros(x.shape, dtype=dt)
-    d2 = np.zeros(x.shape, dtype=dt) if nder > 1 else None
-    for k in range(n - 1, -1, -1):
-        if d2 is not None:
-            d2 *= x
-            d2 += d1
-        d1 *= x
-        d1 += f
-        f *= x
-        f += C[:, k:k + 1]
-    if d2 is not None:
-        return f, d1, 2 * d2
-    return f, d1
+        V = power_table(x.astype(np.result_type(C, x)), C.shape[-1] - 1)
+    return horner_derivs(C, x, nder, powers=V)
 
 
 def companion_roots(C):
-    """All roots of the rows of C (ascending coefficients, C[:, -1] != 0) via batched eigvals."""
-    N, m = C.shape
-    n = m - 1
-    if n == 1:
-        return (-C[:, 0] / C[:, 1])[:, None]
-    with np.errstate(all="ignore"):
-        a = C[:, :n] / C[:, n:]
-    M = np.zeros((N, n, n), dtype=complex)
-    M[:, 0, :] = -a[:, ::-1]
-    idx = np.arange(n - 1)
-    M[:, idx + 1, idx] = 1.0
-    ok = np.isfinite(M).all(axis=(1, 2))
-    R = np.full((N, n), np.nan + 0j)
-    if ok.any():
-        R[ok] = np.linalg.eigvals(M[ok])
-    FLEXIBILITY_STATS.eig_points += int(N)
-    return R
+    """All roots of the rows of C (ascending coefficients): the core's batched companion
+    eigenvalues, counted in :data:`FLEXIBILITY_STATS`."""
+    FLEXIBILITY_STATS.eig_points += int(C.shape[0])
+    return core_companion_roots(C)
 
 
 def _newton_steps(C, R, iters):
-    """Simultaneous (independent) Newton steps on the roots R (N, n); returns (R, |last step|)."""
-    step = np.zeros(R.shape)
-    for _ in range(iters):
-        f, d = horner_d(C, R)
-        with np.errstate(all="ignore"):
-            dz = f / d
-        dz = np.where(np.isfinite(dz), dz, 0)
-        R = R - dz
-        step = np.abs(dz)
-    return R, step
+    """``iters`` simultaneous Newton steps on the roots R (N, n); returns (R, |last step|)."""
+    pol = newton_polish(C, R, iters)
+    return pol.roots, pol.step
 
 
 def continued_roots(C, order, block):

@@ -14,10 +14,10 @@ import flint
 import numpy as np
 
 from trackstab_exact import polynomials as gen
-from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
+from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.params import TrackParams
 
-from .precision import working_precision
+from trackstab_exact.core.precision import PRECISION_CAP, workprec
 
 
 EPS = np.finfo(float).eps
@@ -31,7 +31,7 @@ HAVE_LD = EPS_LD < 1e-17
 
 
 #: default cap of the working precision in precision mode (bits)
-DEFAULT_MAXPREC = 8192
+DEFAULT_MAXPREC = PRECISION_CAP
 
 
 POLY_NAMES = ("d3", "d2", "d3_dq", "d2_dq", "d3_dalpha", "d2_dalpha")
@@ -43,7 +43,7 @@ def _to_real_dtype(x, dtype):
         return dtype(0)
     if dtype is np.float64 or dtype is float:
         return int(x.p) / int(x.q)  # int / int is correctly rounded
-    with working_precision(192):
+    with workprec(192):
         return dtype(arb(x).str(26, radius=False))
 
 

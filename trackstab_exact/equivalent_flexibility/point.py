@@ -8,9 +8,10 @@ import math
 
 import numpy as np
 
-from trackstab_exact._numbers import GaussianRational
+from trackstab_exact.core.numbers import GaussianRational
 
-from .args import check_params, exact_complex, exact_real
+from trackstab_exact.core.checks import check_params
+from .args import exact_complex, exact_real
 from .ball import flexibility_balls
 from .float_batch import float_sums, group_eval, residue_terms_float
 from .float_roots import companion_roots, powers, root_error, separation

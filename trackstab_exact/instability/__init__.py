@@ -105,7 +105,7 @@ from .lines import InstabilityBranch, InstabilityLines, UnresolvedPiece, instabi
 from .argument import OnStabilityBoundary, stability
 from .critical import MassCriticalVelocity, mass_critical_velocity
 from .intervals import UnstableInterval, UnstableIntervals, unstable_intervals
-from .errors import IncompleteResultError
+from trackstab_exact.errors import IncompleteResultError
 from .classify import Classification, classify
 from .branch_points import branch_points, singular_frequencies
 from .level_crossing import CrossingNotCertified, LevelCrossing, certify_level_crossing

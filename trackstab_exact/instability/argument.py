@@ -6,18 +6,16 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact._numbers import real_arg
+from trackstab_exact.core.numbers import real_arg
+from trackstab_exact.errors import OnStabilityBoundary
 from trackstab_exact.results import StabilityVerdict
 
 from .branch_points import bp_distance
 from .checks import check_alpha, check_params
 from .points import instability_points
 from .scan import carry_signs, evaluate_samples, merge_samples, replace_samples, scan_slice
-from .settings import ARGUMENT_RTOL, GRID_FACTOR, SCAN_RTOL, HERMITE_EPS
+from .settings import ARGUMENT_RTOL, GRID_FACTOR, HERMITE_EPS, SCAN_RTOL
 
-
-class OnStabilityBoundary(ValueError):
-    """The characteristic function vanishes on the real q-axis (ηM exactly on an instability line)."""
 
 
 def stability_by_argument(params, alpha: Fraction, eta_M: float, *, grid_factor=GRID_FACTOR,

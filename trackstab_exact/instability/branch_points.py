@@ -10,8 +10,11 @@ import flint
 import numpy as np
 
 from trackstab_exact import polynomials as gen
-from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
+from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
+from trackstab_exact.core.polyroots import derivative_coeffs, horner
+from trackstab_exact.core.precision import workprec
 from trackstab_exact.equivalent_flexibility.float_roots import companion_roots
+from trackstab_exact.equivalent_flexibility.model import model_for
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
 
@@ -28,19 +31,6 @@ def _coeff_matrix(fun, q, alpha, P):
     q = np.asarray(q, dtype=complex)
     c = fun(q, alpha, *P, I=1j)
     return np.array([np.broadcast_to(np.asarray(ci, dtype=complex), q.shape) for ci in c])
-
-
-def _horner(c, x):
-    """Σ_k c[k] x^k for coefficient matrix c (n, N) and x (N,)."""
-    acc = np.zeros_like(x, dtype=complex) + c[-1]
-    for k in range(c.shape[0] - 2, -1, -1):
-        acc = acc * x + c[k]
-    return acc
-
-
-def _dcoeff(c):
-    n = c.shape[0]
-    return c[1:] * np.arange(1, n)[:, None]
 
 
 @functools.lru_cache(maxsize=64)
@@ -78,10 +68,8 @@ def _undamped_disc_roots(params: TrackParams, alpha: Fraction) -> tuple:
     if up.degree() < 1:
         return ()
     num = up.numer()
-    old = flint.ctx.prec
     roots = []
-    try:
-        flint.ctx.prec = 64
+    with workprec(64):
         try:
             roots = [complex(r.mid()) for r in flint.acb_poly(num).roots()]
         except ValueError:  # clustered roots at 64 bits: squarefree factors, certified isolation
@@ -89,8 +77,6 @@ def _undamped_disc_roots(params: TrackParams, alpha: Fraction) -> tuple:
             for fac, _mult in facs:
                 if fac.degree() >= 1:
                     roots.extend(complex(r.mid()) for r, _m in fac.complex_roots())
-    finally:
-        flint.ctx.prec = old
     return tuple(roots)
 
 
@@ -142,14 +128,14 @@ def _bp_newton(Pf, alpha_f, p, q, iters=40, rtol=1e-12):
         pa, qa = p[act], q[act]
         c = _coeff_matrix(gen.d3, qa, alpha_f, Pf)
         cq = _coeff_matrix(gen.d3_dq, qa, alpha_f, Pf)
-        c1 = _dcoeff(c)
-        c2 = _dcoeff(c1)
-        cq1 = _dcoeff(cq)
-        F1 = _horner(c, pa)
-        F2 = _horner(c1, pa)
-        F2p = _horner(c2, pa)
-        F1q = _horner(cq, pa)
-        F2q = _horner(cq1, pa)
+        c1 = derivative_coeffs(c.T).T
+        c2 = derivative_coeffs(c1.T).T
+        cq1 = derivative_coeffs(cq.T).T
+        F1 = horner(c.T, pa)
+        F2 = horner(c1.T, pa)
+        F2p = horner(c2.T, pa)
+        F1q = horner(cq.T, pa)
+        F2q = horner(cq1.T, pa)
         det = F2 * F2q - F1q * F2p
         with np.errstate(all="ignore"):
             dp = (F1 * F2q - F1q * F2) / det
@@ -165,35 +151,10 @@ def _bp_newton(Pf, alpha_f, p, q, iters=40, rtol=1e-12):
     return p, q, ok
 
 
-@functools.lru_cache(maxsize=64)
 def d3_table(params: TrackParams) -> np.ndarray:
-    """Dense complex table T[k, i, j] with d3 = Σ_k p^k Σ_{i,j} T[k, i, j] q^i α^j (exact → float)."""
-    return _dense_table(params, gen.d3)
-
-
-@functools.lru_cache(maxsize=64)
-def _d2_table(params: TrackParams) -> np.ndarray:
-    """Dense complex table of d2 (as :func:`d3_table`)."""
-    return _dense_table(params, gen.d2)
-
-
-def _dense_table(params, fun):
-    ctx = flint.fmpq_mpoly_ctx.get(("q", "a", "i"), "lex")
-    q, a, i = ctx.gens()
-    coeffs = fun(q, a, *[_fmpq(v) for v in params.as_tuple()], I=i)
-    entries = []
-    for k, c in enumerate(coeffs):
-        if hasattr(c, "to_dict"):
-            for (eq, ea, ei), v in c.to_dict().items():
-                entries.append((k, int(eq), int(ea), (1, 1j, -1, -1j)[int(ei) % 4] * float(v)))
-        elif c != 0:
-            entries.append((k, 0, 0, complex(float(c))))
-    nq = 1 + max(e[1] for e in entries)
-    na = 1 + max(e[2] for e in entries)
-    T = np.zeros((len(coeffs), nq, na), dtype=complex)
-    for k, eq, ea, v in entries:
-        T[k, eq, ea] += v
-    return T
+    """Dense complex table T[k, i, j] with d3 = Σ_k p^k Σ_{i,j} T[k, i, j] q^i α^j: the model's
+    (:meth:`~trackstab_exact.equivalent_flexibility.model.Model.dense`, one table per parameter set)."""
+    return model_for(params).dense("d3")
 
 
 def _table_eval(T, q, a):
@@ -224,9 +185,9 @@ def bp_newton_table(T, alpha_f, p, q, iters=30, rtol=1e-12):
             break
         pa, qa = p[act], q[act]
         c, cq, _ca = _table_eval(T, qa, alpha_f)
-        c1 = _dcoeff(c)
-        F1, F2, F2p = _horner(c, pa), _horner(c1, pa), _horner(_dcoeff(c1), pa)
-        F1q, F2q = _horner(cq, pa), _horner(_dcoeff(cq), pa)
+        c1 = derivative_coeffs(c.T).T
+        F1, F2, F2p = horner(c.T, pa), horner(c1.T, pa), horner(derivative_coeffs(c1.T), pa)
+        F1q, F2q = horner(cq.T, pa), horner(derivative_coeffs(cq.T), pa)
         det = F2 * F2q - F1q * F2p
         with np.errstate(all="ignore"):
             dp = (F1 * F2q - F1q * F2) / det
@@ -242,7 +203,7 @@ def bp_newton_table(T, alpha_f, p, q, iters=30, rtol=1e-12):
         act = act[~done & ~bad]
     c, cq, ca = _table_eval(T, q, alpha_f)
     with np.errstate(all="ignore"):
-        dqda = -_horner(ca, p) / _horner(cq, p)
+        dqda = -horner(ca.T, p) / horner(cq.T, p)
     return p, q, ok, dqda
 
 

@@ -1,19 +1,24 @@
-"""Argument checks of the instability analysis: damped, statically stable parameters in the supported damping range; α in the supported range; digits."""
+"""Argument checks of the instability analysis, on top of :mod:`trackstab_exact.core.checks`:
+damped parameters inside the supported damping range (``DAMPING_RANGE``), α up to ``ALPHA_MAX``."""
 
 from __future__ import annotations
 
 from fractions import Fraction
 
-from trackstab_exact._numbers import real_arg
-from trackstab_exact.guards import require_static_stability
+from trackstab_exact.core import checks as core_checks
 from trackstab_exact.params import TrackParams
 
 from .settings import ALPHA_MAX, DAMPING_RANGE
 
+#: the digits rule is the core's (an integer in [1, DIGITS_CAP])
+check_digits = core_checks.check_digits
+
+_WHERE = "the instability analysis"
+
 
 def check_params(params) -> TrackParams:
-    if not isinstance(params, TrackParams):
-        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
+    """A damped, statically stable TrackParams whose damping ratios lie in ``DAMPING_RANGE``."""
+    params = core_checks.check_params(params, stable=False)
     if params.eta_p <= 0 or params.eta_b <= 0 or params.eta_f <= 0:
         raise ValueError(
             "params must be damped (eta_p, eta_b, eta_f > 0): K(0, q) has poles on the real p-axis "
@@ -24,30 +29,18 @@ def check_params(params) -> TrackParams:
         if not lo <= d <= hi:
             raise ValueError(
                 f"{name} = {float(d):.3g} is outside the supported damping range [{float(lo):g}, "
-                f"{float(hi):g}] of the instability analysis (below it the singular structure of K "
+                f"{float(hi):g}] of {_WHERE} (below it the singular structure of K "
                 "is finer than the bounded-time search resolves) — use params.with_damping(eta)")
-    return require_static_stability(params)
+    return core_checks.check_params(params)
 
 
 def check_alpha(alpha, name="alpha") -> Fraction:
-    a = real_arg(alpha, name, positive=True)
-    if a > ALPHA_MAX:
-        raise ValueError(f"{name} = {float(a):g} is above the supported α ≤ {ALPHA_MAX} of the "
-                         "instability analysis")
-    return a
+    """α > 0 as an exact Fraction, at most ``ALPHA_MAX``."""
+    return core_checks.check_alpha(alpha, name, maximum=ALPHA_MAX, where=_WHERE)
 
 
 def check_alpha_range(lo, hi):
+    """Refuse an α-range that ends above ``ALPHA_MAX`` (its ends are checked by ``real_range``)."""
     if hi > ALPHA_MAX:
         raise ValueError(f"alpha_range ends at {float(hi):g}, above the supported α ≤ {ALPHA_MAX} of "
-                         "the instability analysis")
-
-
-def check_digits(digits):
-    try:
-        d = int(digits)
-    except (TypeError, ValueError):
-        raise ValueError(f"digits must be a positive integer, got {digits!r}") from None
-    if d < 1 or d != digits:
-        raise ValueError(f"digits must be a positive integer, got {digits!r}")
-    return d
+                         f"{_WHERE}")

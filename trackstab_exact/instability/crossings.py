@@ -6,7 +6,7 @@ from dataclasses import dataclass
 import math
 
 from trackstab_exact.equivalent_flexibility import flexibility_point
-from trackstab_exact.instability.level_crossing import level_newton_float
+from .level_crossing import level_newton_float
 
 from .continuation import Tracer
 from .settings import S_ALPHA, VIRTUAL_W

@@ -9,10 +9,10 @@ import math
 
 import mpmath
 
-from trackstab_exact._numbers import real_arg
-from trackstab_exact._numbers import real_range
-from trackstab_exact.instability.level_crossing import CrossingNotCertified
-from trackstab_exact.instability.level_crossing import certify_level_crossing
+from trackstab_exact.core.numbers import real_arg
+from trackstab_exact.core.numbers import real_range
+from .level_crossing import CrossingNotCertified
+from .level_crossing import certify_level_crossing
 from trackstab_exact.params import TrackParams
 from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import TableMixin
@@ -20,7 +20,7 @@ from trackstab_exact.results import TableMixin
 from .argument import OnStabilityBoundary, stability_by_argument
 from .checks import check_alpha_range, check_digits, check_params
 from .crossings import level_events
-from .errors import IncompleteResultError
+from trackstab_exact.errors import IncompleteResultError
 from .lines import instability_lines
 from .settings import GUARANTEE_INTERVALS
 

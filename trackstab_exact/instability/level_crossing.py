@@ -31,19 +31,16 @@ from fractions import Fraction
 import flint
 import mpmath
 
-from trackstab_exact._numbers import arb_mid_fraction as _arb_to_fraction
-from trackstab_exact._numbers import bits_for_digits as _bits
-from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
-from trackstab_exact.equivalent_flexibility import (flexibility, flexibility_box, flexibility_point,
-                                         working_precision)
+from trackstab_exact.core.numbers import arb_mid_fraction as _arb_to_fraction
+from trackstab_exact.core.precision import bits_for_digits as _bits
+from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
+from trackstab_exact.core.precision import workprec
+from trackstab_exact.equivalent_flexibility import flexibility, flexibility_box, flexibility_point
+from trackstab_exact.errors import CrossingNotCertified
 
 __all__ = ["LevelCrossing", "certify_level_crossing", "level_newton_float",
            "CrossingNotCertified"]
 
-
-class CrossingNotCertified(ArithmeticError):
-    """The Krawczyk test failed: no box around the Newton approximation could be proved to hold
-    exactly one crossing (a near-tangency of the level and the branch, or a failed Newton)."""
 
 
 def _mpf(x):
@@ -190,9 +187,9 @@ def certify_level_crossing(params, eta_M, alpha, q, *, digits=15) -> LevelCrossi
     eta = Fraction(eta_M) if not isinstance(eta_M, Fraction) else eta_M
     wd = int(digits) + 15
     prec = _bits(wd) + 32
-    with working_precision(prec):
+    with workprec(prec):
         a, qx, _step = _ball_newton(params, eta, Fraction(alpha), Fraction(q), wd)
-    with working_precision(prec):
+    with workprec(prec):
         eta2 = 2 * flint.arb(_fmpq(eta))
         K = flexibility(params, a, qx, digits=wd)
         Fx = flint.arb.pi() - eta2 * flint.acb(flint.arb(_fmpq(qx))) ** 2 * K

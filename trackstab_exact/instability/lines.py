@@ -9,8 +9,8 @@ import math
 
 import numpy as np
 
-from trackstab_exact._numbers import real_arg
-from trackstab_exact._numbers import real_range
+from trackstab_exact.core.numbers import real_arg
+from trackstab_exact.core.numbers import real_range
 from trackstab_exact.params import TrackParams
 from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import TableMixin
@@ -18,7 +18,7 @@ from trackstab_exact.results import TableMixin
 from .checks import check_alpha_range, check_params
 from .continuation import TraceSample, Tracer
 from .crossings import LevelEvent, dedupe_events, open_asymptotic_ends, solve_level_crossing
-from .errors import IncompleteResultError
+from trackstab_exact.errors import IncompleteResultError
 from .points import polish_point
 from .settings import GRID_FACTOR, LADDER_RATIO, UNRESOLVED_ENDS
 from .slices import all_slices, local_pool, shutdown_pool

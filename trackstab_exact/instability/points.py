@@ -10,10 +10,11 @@ import flint
 import mpmath
 import numpy as np
 
-from trackstab_exact._numbers import arb_mid_fraction as _arb_to_fraction
-from trackstab_exact._numbers import bits_for_digits as _bits
-from trackstab_exact._numbers import fraction_to_fmpq as _fmpq
-from trackstab_exact._numbers import real_arg
+from trackstab_exact.core.numbers import arb_mid_fraction as _arb_to_fraction
+from trackstab_exact.core.precision import bits_for_digits as _bits
+from trackstab_exact.core.precision import workprec
+from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
+from trackstab_exact.core.numbers import real_arg
 from trackstab_exact.equivalent_flexibility import flexibility
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
@@ -80,12 +81,11 @@ def _point_from_values(alpha, q, K, Kq, Ka) -> InstabilityPoint:
 
 def polish_point(params, alpha: Fraction, q0: float, digits: int) -> InstabilityPoint:
     """Newton on Im K(0, q) = 0 in ball arithmetic at ``digits`` + 10 digits."""
-    from trackstab_exact.equivalent_flexibility import working_precision
 
     wd = digits + 10
     q = Fraction(q0)
     tol = Fraction(1, 10 ** (digits + 4))
-    with working_precision(_bits(wd)):
+    with workprec(_bits(wd)):
         for _ in range(40):
             K, Kq = flexibility(params, alpha, q, digits=wd, derivative=True)
             step = K.imag / Kq.imag
