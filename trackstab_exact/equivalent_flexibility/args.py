@@ -4,7 +4,6 @@ from __future__ import annotations
 
 from fractions import Fraction
 import math
-import numbers
 
 import flint
 import numpy as np

@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
-from fractions import Fraction
 import math
 
 import numpy as np
@@ -11,108 +11,47 @@ import numpy as np
 from trackstab_exact.equivalent_flexibility import PoleOnRealAxisError
 from trackstab_exact.equivalent_flexibility import flexibility_point
 
-from .branch_points import bp_newton_table, branch_points_full, d3_table, singular_flags
+from .bp_tracking import BranchPointTrack
 from .settings import MATCH_RTOL, TRACE_RTOL, DEESCALATE_AFTER, ESCALATION, STEP_OK, S_ALPHA, VIRTUAL_W
 
 
-class _BPTrack:
-    """Singular branch points near the positive real q-axis, followed in α with stable ids
-    (Newton on the d3 table from a first-order prediction; re-isolated exactly when a point
-    jumps or the α step is large)."""
+@dataclass(frozen=True)
+class TracePoint:
+    """A point of the trace in the adapted coordinates (A = α/S_ALPHA, v) with its values:
+    q, K, ∂K/∂q, ∂K/∂α, G = Im K/|K| and its derivatives, the reference branch point ``ref`` of
+    the coordinates, and the noise levels of G (``tol_v`` solving for v, ``tol_A`` for A)."""
 
-    def __init__(self, params):
-        self.params = params
-        self.T = d3_table(params)
-        self.alpha = None
-        self.q = np.zeros(0, complex)
-        self.p = np.zeros(0, complex)
-        self.dq = np.zeros(0, complex)
-        self.ids = np.zeros(0, int)
-        self._next = 0
+    A: float
+    v: float
+    af: float
+    q: float
+    K: complex
+    Kq: complex
+    Ka: complex
+    G: float
+    GA: float
+    Gv: float
+    ref: tuple
+    tol_v: float
+    tol_A: float
+    tol: float
 
-    def _exact(self, af):
-        qs, ps, sing = branch_points_full(self.params, Fraction(af))
-        q, p = np.array(qs, dtype=complex), np.array(ps, dtype=complex)
-        keep = (np.isfinite(p) & (q.real > 0) & (np.abs(q.imag) < 0.5 * np.abs(q))
-                & np.array(sing, bool) & (np.abs(q.imag) > 1e-13 * np.abs(q)))
-        if keep.any():
-            p, q, _ok, dq = bp_newton_table(self.T, af, p[keep], q[keep])
-            return p, q, dq
-        return p[:0], q[:0], q[:0]
 
-    def _set(self, af, p, q, dq, ids, im0=None):
-        if im0 is None:
-            im0 = np.abs(q.imag)
-        # a collision followed by Newton may slide onto a non-singular partner (two poles on the
-        # same side): re-validate when |Im q_b| has changed by more than a factor 1.5
-        chk = (np.abs(q.imag) < im0 / 1.5) | (np.abs(q.imag) > 1.5 * im0)
-        if chk.any():
-            keep = np.ones(q.size, bool)
-            k = np.nonzero(chk)[0]
-            keep[k] = (singular_flags(self.params, af, q[k], p[k])
-                       & (np.abs(q[k].imag) > 1e-13 * np.abs(q[k])))
-            im0[k] = np.abs(q[k].imag)
-            p, q, dq, ids, im0 = p[keep], q[keep], dq[keep], ids[keep], im0[keep]
-        self.alpha, self.p, self.q, self.dq, self.ids, self.im0 = af, p, q, dq, ids, im0
+@dataclass
+class _Walk:
+    """The changing state of one trace (:meth:`Tracer.run`): the last point, the unit tangent
+    in (λA, v), the metric scale λ, the step length, the samples so far, the restarts at the
+    smallest step and the steps accepted at the current accuracy of K."""
 
-    def at(self, af):
-        if self.alpha is None:
-            p, q, dq = self._exact(af)
-            ids = np.arange(self._next, self._next + q.size)
-            self._next += q.size
-            self._set(af, p, q, dq, ids)
-            return
-        if af == self.alpha:
-            return
-        good = np.zeros(self.q.size, bool)
-        if self.q.size and abs(af - self.alpha) <= 0.02:
-            qpred = self.q + self.dq * (af - self.alpha)
-            p, q, ok, dq = bp_newton_table(self.T, af, self.p, qpred)
-            tol = 2 * np.abs(qpred - self.q) + 0.05 * np.abs(self.q.imag) + 1e-15
-            good = (ok & (np.abs(q - qpred) <= tol) & np.isfinite(q)
-                    & (np.abs(q.imag - qpred.imag) <= 0.5 * np.abs(qpred.imag)))
-            if good.all():
-                self._set(af, p, q, dq, self.ids, self.im0.copy())
-                return
-        # re-isolate and match the old ids by prediction
-        p2, q2, dq2 = self._exact(af)
-        qpred = self.q + self.dq * (af - self.alpha) if self.q.size else self.q
-        ids2 = np.full(q2.size, -1)
-        used = set()
-        for k in np.argsort(np.abs(qpred.imag)) if qpred.size else []:
-            if q2.size == 0:
-                break
-            d = np.abs(q2 - qpred[k])
-            j = int(np.argmin(d))
-            if j not in used and d[j] <= 2 * abs(qpred[k] - self.q[k]) + 0.5 * abs(self.q[k].imag) + 1e-12:
-                ids2[j] = self.ids[k]
-                used.add(j)
-        for j in range(q2.size):
-            if ids2[j] < 0:
-                ids2[j] = self._next
-                self._next += 1
-        self._set(af, p2, q2, dq2, ids2)
+    e: TracePoint
+    t: tuple
+    lam: float
+    h: float
+    samples: list
+    restarts: int = 0
+    accepted: int = 0
 
-    def get(self, af, bid):
-        """(q_b, dq_b/dα) of branch point ``bid`` at α, or None if it is not followed any more."""
-        self.at(af)
-        k = np.nonzero(self.ids == bid)[0]
-        if k.size == 0:
-            return None
-        return complex(self.q[k[0]]), complex(self.dq[k[0]])
 
-    def nearest(self, af, q_real):
-        """(id, q_b, dq_b/dα) of the branch point nearest to the real point q (id −1: the virtual
-        reference at the origin, q_b = i·1e-6, when it is nearer)."""
-        self.at(af)
-        best = (-1, 1j * VIRTUAL_W, 0j)
-        dbest = abs(q_real - 1j * VIRTUAL_W)
-        for k in range(self.q.size):
-            d = abs(q_real - self.q[k])
-            if d < dbest:
-                dbest = d
-                best = (int(self.ids[k]), complex(self.q[k]), complex(self.dq[k]))
-        return best
 
 
 @dataclass
@@ -156,7 +95,7 @@ class Tracer:
         self.eta_cap = float(eta_cap)
         self.rtol = TRACE_RTOL if rtol is None else rtol
         self.min_tier = 1
-        self.track = _BPTrack(params)
+        self.track = BranchPointTrack(params)
         self.n_eval = 0
         self.tiers = [0, 0, 0, 0]
         self.rejects = {}
@@ -214,8 +153,8 @@ class Tracer:
         noise = max(1e-10, 4 * self.last_err)
         fv = abs(Gv) * max(math.ulp(v), math.ulp(q) / dq_dv)
         fa = abs(GA) * max(math.ulp(A), math.ulp(af) / S_ALPHA)
-        return dict(A=A, v=v, af=af, q=q, K=K, Kq=Kq, Ka=Ka, G=G, GA=GA, Gv=Gv, ref=ref,
-                    tol_v=noise + 2 * fv, tol_A=noise + 2 * fa, tol=noise + fv + fa)
+        return TracePoint(A, v, af, q, K, Kq, Ka, G, GA, Gv, ref, tol_v=noise + 2 * fv,
+                          tol_A=noise + 2 * fa, tol=noise + fv + fa)
 
     @staticmethod
     def coords(q, ref, af=None):
@@ -243,9 +182,9 @@ class Tracer:
 
     @staticmethod
     def sample(e) -> TraceSample:
-        K = e["K"]
-        eta = math.pi / (2 * e["q"] ** 2 * K.real) if K.real != 0 else math.inf
-        return TraceSample(e["af"], e["q"], eta, int(np.sign(e["Kq"].imag)), K)
+        K = e.K
+        eta = math.pi / (2 * e.q ** 2 * K.real) if K.real != 0 else math.inf
+        return TraceSample(e.af, e.q, eta, int(np.sign(e.Kq.imag)), K)
 
     def correct_fixed_alpha(self, A, v0, ref, iters=14, rtol=None):
         """Newton in v at fixed A (used at seeds, slice crossings and window edges); converged
@@ -255,18 +194,18 @@ class Tracer:
         d_prev = math.inf
         for _ in range(iters):
             e = self.ev(A, v, ref, rtol)
-            if e is None or e["Gv"] == 0:
+            if e is None or e.Gv == 0:
                 return None
-            dv = -e["G"] / e["Gv"]
+            dv = -e.G / e.Gv
             if not math.isfinite(dv):
                 return None
-            if _converged(e["G"], e["tol_v"], dv, d_prev, STEP_OK * max(1.0, abs(v))):
+            if _converged(e.G, e.tol_v, dv, d_prev, STEP_OK * max(1.0, abs(v))):
                 return e
             d_prev = abs(dv)
             v += dv
             if abs(dv) < 1e-11 * max(1.0, abs(v)):
                 e = self.ev(A, v, ref, rtol)
-                return e if (e is not None and abs(e["G"]) < 10 * e["tol_v"]) else None
+                return e if (e is not None and abs(e.G) < 10 * e.tol_v) else None
         return None
 
     def corrector(self, xp, t, ref, lam=1.0, max_it=8):
@@ -282,16 +221,16 @@ class Tracer:
             e = self.ev(A, v, ref)
             if e is None:
                 return None, it
-            der = e["Gv"] if fix_A else e["GA"]
+            der = e.Gv if fix_A else e.GA
             if der == 0 or not math.isfinite(der):
                 return None, it
-            d = -e["G"] / der
+            d = -e.G / der
             if not math.isfinite(d) or abs(d) * (1.0 if fix_A else lam) > 2.0:
                 return None, it
             small = abs(d) < 1e-10 * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
-            tol = e["tol_v"] if fix_A else e["tol_A"]
+            tol = e.tol_v if fix_A else e.tol_A
             d_ok = STEP_OK * (max(1.0, abs(v)) if fix_A else 1.0 / lam)
-            if _converged(e["G"], tol, d, d_prev, d_ok):
+            if _converged(e.G, tol, d, d_prev, d_ok):
                 return e, it
             d_prev = abs(d)
             if fix_A:
@@ -300,7 +239,7 @@ class Tracer:
                 A += d
             if small:
                 e = self.ev(A, v, ref)
-                if e is None or not abs(e["G"]) < 10 * (e["tol_v"] if fix_A else e["tol_A"]):
+                if e is None or not abs(e.G) < 10 * (e.tol_v if fix_A else e.tol_A):
                     return None, it
                 return e, it
         return None, max_it
@@ -309,9 +248,9 @@ class Tracer:
     def tangent(e, lam, t_old=None):
         """Unit tangent in the scaled coordinates (λA, v), as an unscaled direction (dA, dv)
         normalised so that hypot(λ dA, dv) = 1, oriented along ``t_old``."""
-        tA, tv = -e["Gv"] / lam, e["GA"] / lam ** 2 * lam  # ∝ (−G_v, G_{A'}) with A' = λA
+        tA, tv = -e.Gv / lam, e.GA / lam ** 2 * lam  # ∝ (−G_v, G_{A'}) with A' = λA
         # (λ dA, dv) ∝ (−G_v, G_A/λ)  ⇒  dA ∝ −G_v/λ, dv ∝ G_A/λ
-        tA, tv = -e["Gv"] / lam, e["GA"] / lam
+        tA, tv = -e.Gv / lam, e.GA / lam
         n = math.hypot(lam * tA, tv)
         if n == 0 or not math.isfinite(n):
             return None
@@ -322,15 +261,15 @@ class Tracer:
 
     def transform_tangent(self, e, t, new_ref, lam=1.0):
         """v and the tangent direction of point ``e`` in the coordinates of ``new_ref``."""
-        qb, dqb = _ref_at(e["ref"], e["af"])
+        qb, dqb = _ref_at(e.ref, e.af)
         w = abs(qb.imag)
-        v = e["v"]
+        v = e.v
         dw = math.copysign(1.0, qb.imag) * dqb.imag
         dq = t[0] * S_ALPHA * (dqb.real + dw * math.sinh(v)) + t[1] * w * math.cosh(v)
         dA = t[0]
-        qn, dqn = _ref_at(new_ref, e["af"])
+        qn, dqn = _ref_at(new_ref, e.af)
         wn = abs(qn.imag)
-        vn = math.asinh((e["q"] - qn.real) / wn)
+        vn = math.asinh((e.q - qn.real) / wn)
         dwn = math.copysign(1.0, qn.imag) * dqn.imag
         dqdA = S_ALPHA * (dqn.real + dwn * math.sinh(vn))
         dv = (dq - dqdA * dA) / (wn * math.cosh(vn))
@@ -397,26 +336,26 @@ class Tracer:
     def _phys_dir(self, e, t):
         """Direction (dα/ρ, dq/ρ) in the (α, q) plane of tangent t at point e (ρ: the local
         q-scale), for comparing directions across coordinate changes."""
-        qb, dqb = _ref_at(e["ref"], e["af"])
+        qb, dqb = _ref_at(e.ref, e.af)
         w = abs(qb.imag)
         dw = math.copysign(1.0, qb.imag) * dqb.imag
         da = t[0] * S_ALPHA
-        dq = da * (dqb.real + dw * math.sinh(e["v"])) + t[1] * w * math.cosh(e["v"])
-        rho = max(abs(e["q"] - qb), 1e-300)
+        dq = da * (dqb.real + dw * math.sinh(e.v)) + t[1] * w * math.cosh(e.v)
+        rho = max(abs(e.q - qb), 1e-300)
         return (da / rho, dq / rho)
 
     def metric_scale(self, e):
         """λ for the metric (λA, v): the α-scale on which other branch points move past the point,
         relative to the reference, λ = S_α max_j |q_bj' − q_ref'| / |q − q_bj| (≥ 1).  Where two
         singular curves cross, K has features ~1e-6 wide in α and λ ~ 1e4 keeps them round."""
-        self.track.at(e["af"])
-        bid = e["ref"][0]
-        dqb = _ref_at(e["ref"], e["af"])[1]
+        self.track.at(e.af)
+        bid = e.ref[0]
+        dqb = _ref_at(e.ref, e.af)[1]
         lam = 1.0
         for k in range(self.track.q.size):
             if int(self.track.ids[k]) == bid:
                 continue
-            d = abs(e["q"] - self.track.q[k])
+            d = abs(e.q - self.track.q[k])
             if d > 0:
                 lam = max(lam, S_ALPHA * abs(self.track.dq[k] - dqb) / d)
         return min(lam, 1e14)
@@ -440,11 +379,22 @@ class Tracer:
         Where the corrector fails at the smallest step (twice, from fresh restarts) the accuracy
         of K is raised (:data:`ESCALATION`: tighter error bounds, then ball arithmetic only)
         before the trace is given up as "stalled"."""
-        self.track = _BPTrack(self.params)
+        w = self._start(seed_alpha, seed_q, direction)
+        if not isinstance(w, _Walk):
+            return w
+        for _ in range(self.MAX_STEPS):
+            end = self._step(w, slices, on_cross)
+            if end is not None:
+                return end
+        return w.samples, "max_steps", w.e.af
+
+    def _start(self, seed_alpha, seed_q, direction):
+        """The first point and tangent of a trace (a :class:`_Walk`), or the (samples, end, α)
+        of a trace that cannot start."""
+        self.track = BranchPointTrack(self.params)
         self._set_level(0)
-        A0 = seed_alpha / S_ALPHA
         ref = self.make_ref(seed_alpha, seed_q)
-        e = self.correct_fixed_alpha(A0, self.coords(seed_q, ref), ref)
+        e = self.correct_fixed_alpha(seed_alpha / S_ALPHA, self.coords(seed_q, ref), ref)
         if e is None:
             return [], "stalled", seed_alpha
         lam = self.metric_scale(e)
@@ -453,154 +403,195 @@ class Tracer:
             return [self.sample(e)], "stalled", seed_alpha
         if (t[0] if abs(lam * t[0]) > 1e-9 else t[1]) * direction < 0:
             t = (-t[0], -t[1])
-        samples = [self.sample(e)]
-        h = 0.05
-        restarts = 0
-        accepted_at_level = 0
-        for _ in range(self.MAX_STEPS):
-            xp = (e["A"] + h * t[0], e["v"] + h * t[1])
-            en, its = self.corrector(xp, t, e["ref"], lam)
-            tn = None
-            if en is not None and not en["K"].real > 0:
-                # past a zero of Re K (ηM → +∞ there): approach it with shorter steps, so that the
-                # trace leaves through the top of the window (ηM > cap) and every level below is
-                # bracketed by two samples; at the smallest step the end is "K->0"
-                self._reject("K<=0")
-                if h * 0.3 < self.H_MIN:
-                    r = self.asymptote_K0(e["af"], e["q"])
-                    return samples, "K->0", (r[0] if r is not None else e["af"])
-                h *= 0.3
+        return _Walk(e, t, lam, 0.05, [self.sample(e)])
+
+    def _step(self, w, slices, on_cross):
+        """One predictor-corrector step of the walk ``w``; the (samples, end, α) of the trace
+        when it ends here, else None."""
+        e = w.e
+        xp = (e.A + w.h * w.t[0], e.v + w.h * w.t[1])
+        en, its = self.corrector(xp, w.t, e.ref, w.lam)
+        if en is not None and not en.K.real > 0:
+            # past a zero of Re K (ηM → +∞ there): approach it with shorter steps, so that the
+            # trace leaves through the top of the window (ηM > cap) and every level below is
+            # bracketed by two samples; at the smallest step the end is "K->0"
+            self._reject("K<=0")
+            if w.h * 0.3 < self.H_MIN:
+                r = self.asymptote_K0(e.af, e.q)
+                return w.samples, "K->0", (r[0] if r is not None else e.af)
+            w.h *= 0.3
+            return None
+        tn = self._checked_tangent(w, xp, en)
+        if tn is None:
+            return self._shrink_or_restart(w)
+        end = self._cross_slices(w, en, tn, slices, on_cross) or self._leave_window(w, en)
+        if end is not None:
+            return end
+        sn = self.sample(en)
+        if not math.isfinite(sn.eta_M):  # pragma: no cover - Re K > 0 was checked above
+            r = self.asymptote_K0(e.af, e.q)
+            return w.samples, "K->0", (r[0] if r is not None else e.af)
+        if sn.eta_M > self.eta_cap:
+            w.samples.append(sn)
+            kind, a_end = self.classify_exit(e, en)
+            return w.samples, kind, a_end
+        return self._accept(w, en, tn, sn, its)
+
+    def _checked_tangent(self, w, xp, en):
+        """The tangent at the corrected point ``en``, or None when the step is rejected: no point,
+        no tangent, a turn of more than ~14°, a corrector that moved more than h/2, or a chord
+        whose midpoint is off the curve (a jump to a neighbouring branch)."""
+        e, t, lam = w.e, w.t, w.lam
+        if en is None:
+            self._reject("newton")
+            return None
+        tn = self.tangent(en, lam, t)
+        if tn is None:
+            self._reject("tangent")
+            return None
+        cosang = lam * lam * tn[0] * t[0] + tn[1] * t[1]
+        dist = math.hypot(lam * (en.A - xp[0]), en.v - xp[1])
+        if cosang < 0.97 or dist > 0.5 * w.h + 1e-12:
+            self._reject("angle" if cosang < 0.97 else "dist")
+            return None
+        # no jump to a neighbouring curve: the chord midpoint must lie next to the curve
+        # (|G| ≈ |∇G| κ h²/8 for a smooth arc with κh ≤ 0.25)
+        em = self.ev(0.5 * (e.A + en.A), 0.5 * (e.v + en.v), e.ref)
+        chord = math.hypot(lam * (en.A - e.A), en.v - e.v)
+        grad = math.hypot(e.GA / lam, e.Gv)
+        if em is None or abs(em.G) > 0.05 * grad * chord + em.tol:
+            self._reject("jump")
+            return None
+        return tn
+
+    def _shrink_or_restart(self, w):
+        """After a rejected step: a shorter step; below the smallest step a restart from the last
+        point (fresh reference, metric and tangent), after two restarts with a raised accuracy
+        of K.  The (samples, "stalled", α) of the trace when nothing is left, else None."""
+        w.h *= 0.3
+        if w.h >= self.H_MIN:
+            return None
+        e = w.e
+        if w.restarts >= 2:
+            if not self._set_level(self.level + 1):
+                return w.samples, "stalled", e.af
+            w.restarts = 0
+            w.accepted = 0
+        w.restarts += 1
+        self.track = BranchPointTrack(self.params)
+        ref = self.make_ref(e.af, e.q)
+        e2 = self.correct_fixed_alpha(e.A, self.coords(e.q, ref), ref)
+        if e2 is None:
+            return w.samples, "stalled", e.af
+        lam2 = self.metric_scale(e2)
+        t2 = self.tangent(e2, lam2)
+        if t2 is None:
+            return w.samples, "stalled", e.af
+        # keep the direction of travel (compare in the physical (α, q) plane)
+        d_old, d_new = self._phys_dir(e, w.t), self._phys_dir(e2, t2)
+        if d_old[0] * d_new[0] + d_old[1] * d_new[1] < 0:
+            t2 = (-t2[0], -t2[1])
+        w.e, w.t, w.lam, w.h = e2, t2, lam2, 1e-3
+        return None
+
+    def _cross_slices(self, w, en, tn, slices, on_cross):
+        """Match the step e → en against every slice it crosses (``on_cross``); the end of the
+        trace when a crossing closes it or joins another branch, else None."""
+        e, t = w.e, w.t
+        a_old, a_new = e.af, en.af
+        if a_new > a_old:
+            js = np.nonzero((slices > a_old) & (slices <= a_new))[0]
+        else:
+            js = np.nonzero((slices < a_old) & (slices >= a_new))[0][::-1]
+        for j in js:
+            aj = float(slices[j])
+            if aj < self.lo or aj > self.hi:
                 continue
-            if en is not None:
-                tn = self.tangent(en, lam, t)
-                if tn is not None:
-                    cosang = lam * lam * tn[0] * t[0] + tn[1] * t[1]
-                    dist = math.hypot(lam * (en["A"] - xp[0]), en["v"] - xp[1])
-                    if cosang < 0.97 or dist > 0.5 * h + 1e-12:
-                        self._reject("angle" if cosang < 0.97 else "dist")
-                        tn = None
-                    else:
-                        # no jump to a neighbouring curve: the chord midpoint must lie next to the
-                        # curve (|G| ≈ |∇G| κ h²/8 for a smooth arc with κh ≤ 0.25)
-                        em = self.ev(0.5 * (e["A"] + en["A"]), 0.5 * (e["v"] + en["v"]), e["ref"])
-                        chord = math.hypot(lam * (en["A"] - e["A"]), en["v"] - e["v"])
-                        grad = math.hypot(e["GA"] / lam, e["Gv"])
-                        if em is None or abs(em["G"]) > 0.05 * grad * chord + em["tol"]:
-                            self._reject("jump")
-                            tn = None
-                else:
-                    self._reject("tangent")
-            else:
-                self._reject("newton")
-            if tn is None:
-                h *= 0.3
-                if h < self.H_MIN:
-                    if restarts >= 2:
-                        if not self._set_level(self.level + 1):
-                            return samples, "stalled", e["af"]
-                        restarts = 0
-                        accepted_at_level = 0
-                    # restart from the last point: fresh reference, metric and tangent
-                    restarts += 1
-                    self.track = _BPTrack(self.params)
-                    ref = self.make_ref(e["af"], e["q"])
-                    e2 = self.correct_fixed_alpha(e["A"], self.coords(e["q"], ref), ref)
-                    if e2 is None:
-                        return samples, "stalled", e["af"]
-                    lam2 = self.metric_scale(e2)
-                    t2 = self.tangent(e2, lam2)
-                    if t2 is None:
-                        return samples, "stalled", e["af"]
-                    # keep the direction of travel (compare in the physical (α, q) plane)
-                    d_old = self._phys_dir(e, t)
-                    d_new = self._phys_dir(e2, t2)
-                    if d_old[0] * d_new[0] + d_old[1] * d_new[1] < 0:
-                        t2 = (-t2[0], -t2[1])
-                    e, t, lam, h = e2, t2, lam2, 1e-3
+            fr = (aj - a_old) / (a_new - a_old)
+            v_lin = e.v + fr * (en.v - e.v)
+            ec = self.correct_fixed_alpha(aj / S_ALPHA, v_lin, e.ref, rtol=MATCH_RTOL)
+            if ec is None and t[0] * tn[0] < 0:
+                # the curve turns in α inside this segment (a fold): the chord may cross a
+                # slice the curve never reaches — nothing to match there
                 continue
-            a_old, a_new = e["af"], en["af"]
-            lo_, hi_ = (a_old, a_new) if a_new >= a_old else (a_new, a_old)
-            if a_new > a_old:
-                js = np.nonzero((slices > a_old) & (slices <= a_new))[0]
+            if ec is None:
+                # interpolated point (matched with a looser tolerance)
+                q_lin = e.q + fr * (en.q - e.q)
+                sc = TraceSample(aj, q_lin, math.nan, e.Kq.imag > 0 and 1 or -1, 0j,
+                                 q_tol=max(1e-3 * q_lin, 1.5 * abs(en.q - e.q)))
             else:
-                js = np.nonzero((slices < a_old) & (slices >= a_new))[0][::-1]
-            for j in js:
-                aj = float(slices[j])
-                if aj < self.lo or aj > self.hi:
-                    continue
-                fr = (aj - a_old) / (a_new - a_old)
-                v_lin = e["v"] + fr * (en["v"] - e["v"])
-                ec = self.correct_fixed_alpha(aj / S_ALPHA, v_lin, e["ref"], rtol=MATCH_RTOL)
-                if ec is None and t[0] * tn[0] < 0:
-                    # the curve turns in α inside this segment (a fold): the chord may cross a
-                    # slice the curve never reaches — nothing to match there
-                    continue
-                if ec is None:
-                    # interpolated point (matched with a looser tolerance)
-                    q_lin = e["q"] + fr * (en["q"] - e["q"])
-                    sc = TraceSample(aj, q_lin, math.nan, e["Kq"].imag > 0 and 1 or -1, 0j,
-                                 q_tol=max(1e-3 * q_lin, 1.5 * abs(en["q"] - e["q"])))
-                else:
-                    sc = self.sample(ec)
-                res = on_cross(int(j), sc, len(samples))
-                if res == "join":
-                    samples.append(sc)
-                    return samples, "joined", aj
-                if res:
-                    samples.append(sc)
-                    return samples, "closed", aj
-            if a_new < self.lo or a_new > self.hi:
-                ab = self.lo if a_new < self.lo else self.hi
-                fr = (ab - a_old) / (a_new - a_old)
-                eb = self.correct_fixed_alpha(ab / S_ALPHA, e["v"] + fr * (en["v"] - e["v"]), e["ref"],
-                                              rtol=MATCH_RTOL)
-                if eb is not None:
-                    samples.append(self.sample(eb))
-                return samples, ("alpha_min" if ab == self.lo else "alpha_max"), ab
-            sn = self.sample(en)
-            if not math.isfinite(sn.eta_M):  # pragma: no cover - Re K > 0 was checked above
-                r = self.asymptote_K0(e["af"], e["q"])
-                return samples, "K->0", (r[0] if r is not None else e["af"])
-            if sn.eta_M > self.eta_cap:
-                samples.append(sn)
-                kind, a_end = self.classify_exit(e, en)
-                return samples, kind, a_end
-            e, t = en, tn
-            samples.append(sn)
-            # back to cheaper values of K once the trace has gone on well at a raised accuracy
-            accepted_at_level += 1
-            if self.level > 0 and accepted_at_level >= DEESCALATE_AFTER:
-                self._set_level(self.level - 1)
-                accepted_at_level = 0
-            # crawling (steps accepted but no progress, e.g. at the noise floor of K inside a
-            # crossing core at very low damping): raise the accuracy, or give up (stalled)
-            if len(samples) > 400 and len(samples) % 100 == 0:
-                s_old = samples[-400]
-                if (abs(sn.alpha - s_old.alpha) < 1e-9 * sn.alpha
-                        and abs(math.log(sn.q / s_old.q)) < 1e-7):
-                    if not self._set_level(self.level + 1):
-                        return samples, "stalled", e["af"]
-            grow = 2.0 if its <= 2 else (1.5 if its == 3 else (1.0 if its == 4 else 0.6))
-            h = min(self.H_MAX, h * grow)
-            # thin folds (α-widths ≪ 1e-6) are round in (λA, v)
-            lam_new = self.metric_scale(e)
-            lam_new = min(max(lam_new, lam / 4), 4 * lam)
-            if lam_new != lam:
-                n = math.hypot(lam_new * t[0], t[1])
-                h = h * math.hypot(lam_new * t[0], t[1]) / math.hypot(lam * t[0], t[1])
-                t = (t[0] / n, t[1] / n)
-                lam = lam_new
-            # another branch point when it is much closer)
-            old_ref = e["ref"]
-            cur = self.track.get(e["af"], old_ref[0]) if old_ref[0] >= 0 else (1j * VIRTUAL_W, 0j)
-            bid_c, qb_c, _dq_c = self.track.nearest(e["af"], e["q"])
-            if cur is None or (bid_c != old_ref[0]
-                               and abs(qb_c - e["q"]) < 0.7 * abs(cur[0] - e["q"])):
-                new_ref = self.make_ref(e["af"], e["q"])
-            else:
-                da_ = e["af"] - old_ref[3]
-                d2 = (cur[1] - old_ref[2]) / da_ if abs(da_) > 1e-9 * max(e["af"], 1e-3) else old_ref[4]
-                new_ref = (old_ref[0], cur[0], cur[1], e["af"], d2)
-            vn, t = self.transform_tangent(e, t, new_ref, lam)
-            e = dict(e, v=vn, ref=new_ref)
-        return samples, "max_steps", e["af"]
+                sc = self.sample(ec)
+            res = on_cross(int(j), sc, len(w.samples))
+            if res == "join":
+                w.samples.append(sc)
+                return w.samples, "joined", aj
+            if res:
+                w.samples.append(sc)
+                return w.samples, "closed", aj
+        return None
+
+    def _leave_window(self, w, en):
+        """The end of the trace where the step e → en leaves the α-window, else None."""
+        e = w.e
+        a_old, a_new = e.af, en.af
+        if not (a_new < self.lo or a_new > self.hi):
+            return None
+        ab = self.lo if a_new < self.lo else self.hi
+        fr = (ab - a_old) / (a_new - a_old)
+        eb = self.correct_fixed_alpha(ab / S_ALPHA, e.v + fr * (en.v - e.v), e.ref, rtol=MATCH_RTOL)
+        if eb is not None:
+            w.samples.append(self.sample(eb))
+        return w.samples, ("alpha_min" if ab == self.lo else "alpha_max"), ab
+
+    def _accept(self, w, en, tn, sn, its):
+        """Accept the step: the new sample, the accuracy level (down after a good run, up when
+        the trace crawls), the next step length and metric, and the reference branch point of
+        the coordinates.  The end "stalled" when the trace crawls at the highest accuracy."""
+        w.e, w.t = en, tn
+        w.samples.append(sn)
+        # back to cheaper values of K once the trace has gone on well at a raised accuracy
+        w.accepted += 1
+        if self.level > 0 and w.accepted >= DEESCALATE_AFTER:
+            self._set_level(self.level - 1)
+            w.accepted = 0
+        # crawling (steps accepted but no progress, e.g. at the noise floor of K inside a
+        # crossing core at very low damping): raise the accuracy, or give up (stalled)
+        samples = w.samples
+        if len(samples) > 400 and len(samples) % 100 == 0:
+            s_old = samples[-400]
+            if abs(sn.alpha - s_old.alpha) < 1e-9 * sn.alpha and abs(math.log(sn.q / s_old.q)) < 1e-7:
+                if not self._set_level(self.level + 1):
+                    return samples, "stalled", en.af
+        grow = 2.0 if its <= 2 else (1.5 if its == 3 else (1.0 if its == 4 else 0.6))
+        w.h = min(self.H_MAX, w.h * grow)
+        self._rescale(w)
+        self._move_reference(w)
+        return None
+
+    def _rescale(self, w):
+        """Follow the metric scale λ (thin folds, α-widths ≪ 1e-6, are round in (λA, v)), at
+        most a factor 4 a step; the tangent and step length are carried over."""
+        lam_new = self.metric_scale(w.e)
+        lam_new = min(max(lam_new, w.lam / 4), 4 * w.lam)
+        if lam_new != w.lam:
+            t = w.t
+            n = math.hypot(lam_new * t[0], t[1])
+            w.h = w.h * n / math.hypot(w.lam * t[0], t[1])
+            w.t = (t[0] / n, t[1] / n)
+            w.lam = lam_new
+
+    def _move_reference(self, w):
+        """The reference branch point of the coordinates follows the trace (and switches to
+        another branch point when it is much closer)."""
+        e = w.e
+        old_ref = e.ref
+        cur = self.track.get(e.af, old_ref[0]) if old_ref[0] >= 0 else (1j * VIRTUAL_W, 0j)
+        bid_c, qb_c, _dq_c = self.track.nearest(e.af, e.q)
+        if cur is None or (bid_c != old_ref[0] and abs(qb_c - e.q) < 0.7 * abs(cur[0] - e.q)):
+            new_ref = self.make_ref(e.af, e.q)
+        else:
+            da_ = e.af - old_ref[3]
+            d2 = (cur[1] - old_ref[2]) / da_ if abs(da_) > 1e-9 * max(e.af, 1e-3) else old_ref[4]
+            new_ref = (old_ref[0], cur[0], cur[1], e.af, d2)
+        vn, w.t = self.transform_tangent(e, w.t, new_ref, w.lam)
+        w.e = dataclasses.replace(e, v=vn, ref=new_ref)

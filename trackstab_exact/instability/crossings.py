@@ -120,9 +120,9 @@ def _level_on_slices(params, e: float, inside, outside, iters=60):
         if ref is None:
             return None
         ev = tr.correct_fixed_alpha(a / S_ALPHA, v0 + t * (v1 - v0), ref, rtol=1e-10)
-        if ev is None or ev["K"].real == 0:
+        if ev is None or ev.K.real == 0:
             return None
-        return ev["af"], ev["q"], math.pi / (2 * ev["q"] ** 2 * ev["K"].real) - e
+        return ev.af, ev.q, math.pi / (2 * ev.q ** 2 * ev.K.real) - e
 
     lo_, hi_ = (0.0, eta_at(0.0)), (1.0, eta_at(1.0))
     if lo_[1] is None or hi_[1] is None or not (lo_[1][2] < 0 < hi_[1][2]):
