@@ -21,7 +21,9 @@ from reference_values import CASE3_STABILITY, CASE4_LIMIT, FIG21
 from strategies import track_params
 import trackstab_exact as ts
 from trackstab_exact import TrackParams, flexibility
-from trackstab_exact.green import _width_estimate, _model, _sum_float_core
+from trackstab_exact.green.ddecomposition import feature_width
+from trackstab_exact.green.model import green_model
+from trackstab_exact.green.sums import float_sums
 
 CASE3 = TrackParams.preset("case3").with_damping(CASE3_STABILITY["damping"])
 CASE4 = TrackParams.preset("case4").with_damping(CASE4_LIMIT["damping"])
@@ -167,13 +169,11 @@ def test_verdict_agrees_with_instability_points(case, damping, alpha, log_eta):
 
 def test_width_estimate_tracks_damping():
     """Near the Case 4 instability (η = 1e-6) the feature width estimate is of order η."""
-    m = _model(CASE4, Fraction(4517, 10000))
+    m = green_model(CASE4, Fraction(4517, 10000))
     q = np.linspace(0.0, 0.02, 2001)
-    _, _, _, lam, t4 = _sum_float_core(m, 1j * q, full=True)
-    w4 = _width_estimate(m, q, lam).min()
-    m3 = _model(CASE3, A3)
-    _, _, _, lam3 = _sum_float_core(m3, 1j * q)
-    w3 = _width_estimate(m3, q, lam3).min()
+    w4 = feature_width(m, q, float_sums(m, 1j * q).lam).min()
+    m3 = green_model(CASE3, A3)
+    w3 = feature_width(m3, q, float_sums(m3, 1j * q).lam).min()
     assert w4 < 1e-3 * w3
 
 

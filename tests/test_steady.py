@@ -282,9 +282,9 @@ def test_table3_case4_pcv():
     p = A.by_label("PCV1")
     lo, hi = ref["PCV1_range"]
     assert lo - 2e-4 <= p.alpha <= hi + 2e-4
-    grid = {c: [e[3] for e in p.extremes if e[0] == c] for c in ("max", "min", "active")}
-    big = [e for e in p.extremes if e[0] == "max" and e[2] > 33.9]  # the two leading maxima
-    maxima = sorted(e[3] for e in big)
+    grid = {c: [e.grid_alpha for e in p.extremes if e.curve == c] for c in ("max", "min", "active")}
+    big = [e for e in p.extremes if e.curve == "max" and e.value > 33.9]  # the two leading maxima
+    maxima = sorted(e.grid_alpha for e in big)
     assert maxima[0] == pytest.approx(ref["extremes"][0], abs=2e-4)
     assert min(abs(m - ref["extremes"][1]) for m in maxima[1:]) <= 2e-4
     assert p.grid_alphas[1] == pytest.approx(ref["extremes"][2], abs=2e-4)

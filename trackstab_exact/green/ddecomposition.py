@@ -1,0 +1,325 @@
+"""D-decomposition of the moving mass (Sec. 4.1, Figs. 3, 4, 20): the curve Z(α, ±iq) and its count."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from fractions import Fraction
+
+import numpy as np
+
+from trackstab_exact._numbers import to_fraction
+from trackstab_exact.green.arguments import check_alpha, check_params, contact_stiffness, positive
+from trackstab_exact.green.model import GreenModel, green_model
+from trackstab_exact.green.roots import horner
+from trackstab_exact.green.sums import float_sums, recompute_doubtful, z_from_sum
+from trackstab_exact.guards import require_damped
+from trackstab_exact.params import TrackParams
+from trackstab_exact.progress import resolve as resolve_progress
+from trackstab_exact.results import TableMixin
+
+__all__ = ["d_decomposition", "DDecomposition", "D_DECOMPOSITION_ALPHA_MAX", "feature_width"]
+
+#: largest α of the D-decomposition: its adaptive sampling of Z(α, iq) grows steeply with α
+#: (0.7 s at α = 5, 1.5 s at 10, 46 s at 14 for Case 4 at damping 1e-6), so beyond it the
+#: function refuses rather than run unbounded; stability(...) (argument principle on K) covers
+#: the instability analysis up to its own limit.
+D_DECOMPOSITION_ALPHA_MAX = 10
+
+
+@dataclass(frozen=True)
+class DDecomposition(TableMixin):
+    """Result of :func:`d_decomposition` (Sec. 4.1, Figs. 3, 4, 20).
+
+    Attributes
+    ----------
+    q, z : arrays
+        Adaptive samples q ≥ 0 (ascending, q[0] = 0) and Z_c(α, iq) there (Z_c = Z without a
+        contact spring).  The other half of the curve, Z(α, −iq) = conj Z(α, iq), is in
+        :attr:`curve`.
+    zeta, z_shifted :
+        Z_c(α, ζ + iq) at the same q for a small ζ > 0: the curve drawn inside the unstable
+        side (the paper's second curve in Figs. 3, 4, 20).
+    unstable_roots : int
+        Number of roots of Z_c(α, q̄) = 1 with Re q̄ > 0, i.e. Im q < 0 (growth e^{iqτ}).
+    phase_inf : float
+        Unwrapped arg(1 − Z_c(α, iq)) continued from q = 0 to q = ∞.
+    closest_q, closest_distance : float
+        Where the curve passes nearest to the point (1, 0), and that distance.
+    asymptotic_ratio : complex
+        (1 − Z_c)/(C (iq)^β) at the last sample (→ 1; see the Notes of :func:`d_decomposition`).
+    """
+
+    params: TrackParams
+    alpha: Fraction
+    eta_M: Fraction
+    kappa_c: Fraction | None
+    q: np.ndarray = field(repr=False)
+    z: np.ndarray = field(repr=False)
+    zeta: float
+    z_shifted: np.ndarray = field(repr=False)
+    unstable_roots: int
+    phase_inf: float
+    q_tail: float
+    closest_q: float
+    closest_distance: float
+    asymptotic_ratio: complex
+
+    table_title = "D-decomposition (Eq. 98): roots of Z(α, q̄) = 1 with Re q̄ > 0"
+
+    @property
+    def stable(self) -> bool:
+        return self.unstable_roots == 0
+
+    @property
+    def curve(self):
+        """(q, Z) over −Q ≤ q ≤ Q: the closed D-decomposition curve Z(α, ±iq)."""
+        q = np.concatenate([-self.q[:0:-1], self.q])
+        z = np.concatenate([np.conj(self.z[:0:-1]), self.z])
+        return q, z
+
+    def to_records(self) -> list[dict]:
+        return [{
+            "alpha": float(self.alpha), "eta_M": float(self.eta_M),
+            "kappa_c": "rigid" if self.kappa_c is None else float(self.kappa_c),
+            "unstable_roots": self.unstable_roots, "stable": self.stable,
+            "closest_q": self.closest_q, "closest_distance": self.closest_distance,
+            "samples": int(self.q.size), "q_tail": self.q_tail,
+        }]
+
+
+# =============================================================================== sampling Z(α, iq)
+def feature_width(model: GreenModel, q: np.ndarray, lam: np.ndarray, terms=None, S=None) -> np.ndarray:
+    """Local feature width of Z(α, iq) in q.
+
+    Z(α, iq) has narrow features where a root of H from the right half λ-plane and one from
+    the left half pinch the imaginary axis (a nearly undamped wave of the track; the feature is
+    about as wide as the damping, and both roots' terms R/H' grow like the inverse of their
+    distance).  Roots on the same side may approach each other freely (their terms in S combine
+    into a symmetric, analytic function).  The estimate is the minimum over right roots i and
+    left roots k of |λ_i − λ_k| / (|dλ_i/dq| + |dλ_k/dq|), with |dλ/dq| = |H_q̄(λ)/H_λ(λ)|
+    (exact derivative of the h_j in q̄); pairs whose terms are both below 1e-6 |S| cannot move
+    Z visibly and are skipped (given ``terms`` and ``S``) — far out in q the foundation roots
+    near λ ≈ iq/α have terms ~1e-9 |S| and float positions too rough to estimate a width; where
+    the curve comes close to (1, 0) the |ΔZ| < 0.2 |1 − Z| rule resolves it anyway.
+    """
+    qb = 1j * q
+    h = model.h(qb)
+    hq = model.h_q(qb)
+    Hq, _ = horner(hq, lam)
+    _, Hl = horner(h, lam)
+    with np.errstate(all="ignore"):
+        dl = np.abs(Hq / Hl)
+        right = lam.real > 0
+        pair = right[:, :, None] & ~right[:, None, :]
+        if terms is not None:
+            big = np.abs(terms) >= 1e-6 * np.abs(S)[:, None]
+            pair &= big[:, :, None] | big[:, None, :]
+        dist = np.abs(lam[:, :, None] - lam[:, None, :])
+        w = dist / (dl[:, :, None] + dl[:, None, :])
+    w = np.where(pair & np.isfinite(w), w, np.inf)
+    return w.min(axis=(1, 2))
+
+
+@dataclass(frozen=True)
+class _CurveSampler:
+    """Z_c(α, iq) and the local feature width at real q ≥ 0, for one (params, α, ηM, κc)."""
+
+    params: TrackParams
+    alpha: Fraction
+    model: GreenModel
+    eta_M: float
+    kappa_c: float | None
+    rtol: float
+
+    def __call__(self, q: np.ndarray):
+        """Float first; a point is recomputed in ball arithmetic only if its error estimate exceeds
+        max(rtol, 1e-3 |1 − Z|/|Z|): the verdict needs Z accurately only where the curve comes
+        near the point (1, 0) (far out in q, |1 − Z| ≈ |Z| is large and 1e-3 is plenty)."""
+        qb = 1j * q
+        fs = float_sums(self.model, qb)
+        z = z_from_sum(fs.S, qb, self.eta_M, self.kappa_c)
+        with np.errstate(all="ignore"):
+            tol = np.maximum(self.rtol, 1e-3 * np.abs(1 - z) / np.abs(z))
+        tol = np.where(np.isfinite(tol), tol, self.rtol)
+        if np.any(~(fs.err <= tol)):
+            recompute_doubtful(self.params, self.alpha, qb, fs.S, fs.err, tol)
+            z = z_from_sum(fs.S, qb, self.eta_M, self.kappa_c)
+        return z, feature_width(self.model, q, fs.lam, fs.terms, fs.S)
+
+
+@dataclass(frozen=True)
+class _Asymptote:
+    """1 − Z_c ~ C (iq)^β as |q| → ∞: β = 1/2, C = ηM/2 rigid; β = 2, C = ηM/κc with a spring."""
+
+    eta_M: float
+    kappa_c: float | None
+
+    @property
+    def beta(self) -> float:
+        return 0.5 if self.kappa_c is None else 2.0
+
+    def __call__(self, qq):
+        qb = 1j * np.asarray(qq)
+        if self.kappa_c is None:
+            return (self.eta_M / 2) * np.sqrt(qb)
+        return self.eta_M * qb * qb / self.kappa_c
+
+
+def _initial_grid(params: TrackParams, alpha: float, q_max) -> np.ndarray:
+    """Dense samples up to 4× the track's frequency scale, geometric beyond, to q_max (or 20×)."""
+    # frequency scale of the track: local natural frequencies and the beam's cut-on
+    om2 = [float((params.kappa_p + params.kappa_b) / params.mu_s), float((params.kappa_b + 1) / params.mu_b),
+           float(params.kappa_p), 1.0]
+    q_scale = math.sqrt(max(om2)) * (1 + alpha) + 1.0
+    q_hi = 20.0 * q_scale if q_max is None else float(positive(q_max, "q_max"))
+    q_dense = min(4.0 * q_scale, q_hi)
+    base = np.linspace(0.0, q_dense, 801)
+    if q_hi > q_dense:
+        base = np.concatenate([base, np.geomspace(q_dense, q_hi, 200)[1:]])
+    return np.unique(base)
+
+
+def _sample_curve(sample: _CurveSampler, asym: _Asymptote, q: np.ndarray, extend: bool,
+                  max_points: int, bar):
+    """Adaptive samples (q, Z_c) that resolve every phase increment of 1 − Z_c (Notes of
+    :func:`d_decomposition`); the range is extended until the asymptotic regime if ``extend``."""
+    z, wid = sample(q)
+    bar.update(q.size)
+    for _round in range(400):
+        if extend:
+            rat = (1 - z[-3:]) / asym(q[-3:])
+            if not np.all(np.abs(rat - 1) < 0.3):
+                if q[-1] > 1e7:
+                    raise ValueError("d_decomposition: no asymptotic regime of Z up to q = 1e7")
+                new = np.geomspace(q[-1], 4 * q[-1], 40)[1:]
+                zn, wn = sample(new)
+                q, z, wid = np.concatenate([q, new]), np.concatenate([z, zn]), np.concatenate([wid, wn])
+                bar.update(new.size)
+                continue
+        dqs = np.diff(q)
+        w_int = np.minimum(wid[:-1], wid[1:])
+        dist = np.minimum(np.abs(1 - z[:-1]), np.abs(1 - z[1:]))
+        need = (dqs > w_int / 3) | (np.abs(np.diff(z)) > 0.2 * dist)
+        need &= dqs > 1e-13 * np.maximum(1.0, q[1:])
+        if not need.any():
+            return q, z
+        mids = 0.5 * (q[:-1][need] + q[1:][need])
+        if q.size + mids.size > max_points:
+            raise ValueError(f"d_decomposition: more than max_points={max_points} samples needed "
+                             "(damping too small for the resolution requested?)")
+        zm, wm = sample(mids)
+        q, z, wid = np.concatenate([q, mids]), np.concatenate([z, zm]), np.concatenate([wid, wm])
+        o = np.argsort(q, kind="stable")
+        q, z, wid = q[o], z[o], wid[o]
+        bar.update(mids.size)
+    raise ValueError("d_decomposition: adaptive sampling did not settle")
+
+
+def _wrap(x):
+    return (x + np.pi) % (2 * np.pi) - np.pi
+
+
+def _count(q, z, asym: _Asymptote):
+    """(unstable roots N, φ(∞), asymptotic ratio) from the unwrapped phase of 1 − Z_c."""
+    f = 1 - z
+    phi = np.unwrap(np.angle(f))
+    phi -= phi[0]  # f(0) = 1
+    ratio = complex(f[-1] / asym(q[-1]))
+    phase_inf = float(phi[-1] + _wrap(asym.beta * np.pi / 2 - phi[-1]))
+    m = (phase_inf - asym.beta * np.pi / 2) / (2 * np.pi)
+    N = -2 * int(round(m))
+    if N < 0:
+        raise ValueError("d_decomposition: negative root count — the sampling did not resolve the curve")
+    return N, phase_inf, ratio
+
+
+def _default_zeta(q, z, d1, k, eta_max) -> float:
+    """Shift of the second curve: about half the closest distance near the point (1, 0)."""
+    kk = min(max(k, 1), q.size - 2)
+    dz = abs((z[kk + 1] - z[kk - 1]) / (q[kk + 1] - q[kk - 1]))
+    zeta = 0.5 * d1[k] / dz if dz > 0 else 1e-4
+    return float(min(max(zeta, 1e-12), max(1e-4, 0.02 * eta_max)))
+
+
+def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None,
+                    max_points: int = 400_000, rtol: float = 1e-9, progress=None) -> DDecomposition:
+    """D-decomposition of the moving mass (Sec. 4.1): the curve Z(α, ±iq) and the verdict.
+
+    Parameters
+    ----------
+    params : TrackParams (damped)
+    alpha : number > 0;  eta_M : number > 0 (ηM = Mχ/m)
+    kappa_c : number or None
+        Contact-spring stiffness κc (Eq. 104); None is the rigid contact of the semi-analytical
+        method.
+    q_max : float or None
+        Upper end of the sampled range; None chooses it from the track's frequencies and
+        extends it until the asymptotic regime is reached.
+    zeta : float or None
+        Shift of the second, 'unstable-side' curve Z(α, ζ + iq) (default: such that it passes
+        about half the closest distance from the first one near the point (1, 0)).
+    max_points : cap on the number of samples (ValueError beyond).
+    rtol : relative accuracy of Z at the samples (float path; doubtful points are recomputed in
+        ball arithmetic).
+    progress : tqdm bar over the samples (None: the session default, :mod:`trackstab_exact.progress`).
+
+    Returns
+    -------
+    DDecomposition
+        ``.stable``, ``.unstable_roots``, the sampled curve and the plot data
+        (:func:`trackstab_exact.plotting.plot_d_decomposition`).
+
+    Notes
+    -----
+    **Counting.**  f(q̄) = 1 − Z_c(α, q̄) is analytic in Re q̄ > 0 (the damped beam alone has no
+    growing free waves, so no root λ of H crosses the imaginary axis there) and its zeros there
+    are the unstable roots.  The argument principle on the boundary of the right half plane —
+    the imaginary axis q̄ = iq run from q = +∞ to −∞, then the half circle at infinity — counts
+    them: N = (Δ_axis arg f + Δ_arc arg f)/(2π).
+
+    * **q → 0.**  Z_c(α, 0) = 0 (the factor q̄²; S is finite for a damped model), so f(0) = 1
+      and the phase φ(q) = arg f(iq) starts at 0.  By the symmetry Z(α, −iq) = conj Z(α, iq),
+      φ(−q) = −φ(q) and Δ_axis = −2 φ(+∞): only q ≥ 0 is sampled.
+    * **|q| → ∞.**  K(0, q) → π/(4 q̄^{3/2}) (the beam term p⁴ + 4q̄² dominates d3/d2), so
+      Z → −(ηM/2) q̄^{1/2} and f ~ C q̄^β with C = ηM/2, β = 1/2; with a contact spring the term
+      ηM q̄²/κc takes over (C = ηM/κc, β = 2).  The arc then contributes βπ and φ(+∞) =
+      βπ/2 + 2πm, so **N = −2m** with m = (φ(∞) − βπ/2)/(2π).  (N is even: a real root q̄ > 0
+      comes with a second one, since f(0) > 0 and f(+∞) > 0.)  The samples are extended in q
+      until |f/(C (iq)^β) − 1| < 0.3 at the last three; φ(∞) is the last unwrapped phase plus the
+      wrapped difference to βπ/2.
+    * **In between** the samples are adaptive: every interval is shorter than a third of the
+      local feature width (:func:`feature_width`: narrow features are about as wide as the
+      damping) and |ΔZ| < 0.2 |1 − Z| across it, so every phase increment is resolved and no
+      chord passes on the wrong side of the point 1.
+
+    The verdict is correct when these resolution conditions hold.
+    """
+    params = check_params(params)
+    require_damped(params, "d_decomposition")
+    a_ex = check_alpha(alpha, D_DECOMPOSITION_ALPHA_MAX)
+    eM = positive(eta_M, "eta_M")
+    kc = contact_stiffness(kappa_c)
+    model = green_model(params, a_ex)
+    eMf, kcf = float(eM), None if kc is None else float(kc)
+    if zeta is not None:
+        zeta = float(to_fraction(zeta, "zeta"))
+        if zeta <= 0:
+            raise ValueError(f"zeta must be > 0, got {zeta}")
+    sample = _CurveSampler(params, a_ex, model, eMf, kcf, rtol)
+    asym = _Asymptote(eMf, kcf)
+    from tqdm import tqdm
+    bar = tqdm(desc="D-decomposition", unit="pt", disable=not resolve_progress(progress), leave=False)
+    q, z = _sample_curve(sample, asym, _initial_grid(params, float(a_ex), q_max), q_max is None,
+                         max_points, bar)
+    bar.close()
+    N, phase_inf, ratio = _count(q, z, asym)
+    d1 = np.abs(1 - z)
+    k = int(np.argmin(d1))
+    if zeta is None:
+        zeta = _default_zeta(q, z, d1, k, float(max(params.damping)))
+    qb = zeta + 1j * q
+    z_sh = z_from_sum(float_sums(model, qb).S, qb, eMf, kcf)   # for the picture only: float, no fallback
+    return DDecomposition(params=params, alpha=a_ex, eta_M=eM, kappa_c=kc, q=q, z=z, zeta=zeta,
+                          z_shifted=z_sh, unstable_roots=N, phase_inf=phase_inf, q_tail=float(q[-1]),
+                          closest_q=float(q[k]), closest_distance=float(d1[k]), asymptotic_ratio=ratio)

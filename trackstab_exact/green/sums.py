@@ -1,0 +1,281 @@
+"""The Green's sum S(α, q̄), the flexibility K(0, q) = −2πS and Z(α, q̄) (Eqs. 96–98, 112).
+
+The Green's sum and its relation to K
+-------------------------------------
+λ = D_ξ is the ξ-derivative, so λ = i p for the Fourier variable p (∂/∂ξ → ip), and the
+generated identity H(λ = ip; q̄ = iq) = d3(p; q), R(λ = ip; q̄ = iq) = d2(p; q) holds.  Hence
+p = −iλ and **Re λ > 0 ⇔ Im p < 0** (the lower half p-plane).  The Green's function of H
+(Eq. 96) decaying at ξ → ±∞ is
+
+    g(ξ) = −Σ_{Re λ_i > 0} e^{λ_i ξ}/H'(λ_i)   (ξ < 0),      g(ξ) = Σ_{Re λ_i < 0} e^{λ_i ξ}/H'(λ_i)   (ξ > 0),
+
+and with H'(λ_i) = h0 Π_{k≠i}(λ_i − λ_k) = −h0 Π_{k≠i}(λ_k − λ_i) (seven factors) this is the
+paper's G_H^- with its printed sign.  Define the **Green's sum**
+
+    S(α, q̄) = Σ_{Re λ_i > 0} R(λ_i)/H'(λ_i) = −(1/h0) Σ_{i=1}^{n} R(λ_i) / Π_{k≠i}(λ_k − λ_i).
+
+Then (R g)(0) = −S, the frequency-domain Green's function of the beam at the mass (Eq. 112) is
+G_w(0, 0, iq) = −S, and closing the p-integral of Eq. 37 in the lower half plane,
+
+    K(0, q) = −2πi Σ_{Im p_k < 0} d2(p_k)/d3'(p_k) = −2π S(α, q̄ = iq),   i.e.   G_w(0, 0, iq) = K(0, q)/(2π).
+
+The characteristic equation 1 + 4 ηM q̄² (R g)(0) = 0 (Eqs. 92–95) is Z(α, q̄) = 1 with
+
+    Z(α, q̄) = 4 ηM q̄² S(α, q̄) = −(4 ηM q̄²/h0) Σ_{i=1}^{n} R(λ_i)/Π_{k≠i}(λ_k − λ_i)     (Eq. 98),
+
+(the extraction of the paper lost the leading minus of Eq. 98), and therefore, exactly,
+
+    **Z(α, q̄ = iq) = 2 ηM q² K(0, q)/π**   (and Z(α, −iq) = conj Z(α, iq) for real q),
+
+so Z = 1 is the semi-analytical characteristic equation π − 2 ηM q² K(0, q) = 0.  With a linear
+contact spring κc between mass and beam the characteristic equation becomes
+1 − Z(α, q̄) + ηM q̄²/κc = 0, i.e. Z_c = Z − ηM q̄²/κc = 1 (on q̄ = iq: Z_c = Z + ηM q²/κc).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import flint
+import numpy as np
+
+from trackstab_exact import _generated as gen
+from trackstab_exact._numbers import GaussianRational, to_acb, to_arb, to_complex_fraction
+from trackstab_exact.flexibility import working_precision
+from trackstab_exact.green.arguments import (check_alpha, check_digits, check_params, check_rtol, complex_array,
+                                             contact_stiffness, positive)
+from trackstab_exact.green.model import GreenModel, green_model
+from trackstab_exact.green.roots import horner, horner2, roots_batch
+from trackstab_exact.params import TrackParams
+
+__all__ = ["green_sum", "green_flexibility", "z_function", "FloatSums", "float_sums", "ball_sum",
+           "checked_float_sums", "recompute_doubtful", "z_from_sum"]
+
+_EPS = float(np.finfo(float).eps)
+_LOG2_10 = math.log2(10)
+
+
+# =============================================================================== float core
+@dataclass(frozen=True)
+class FloatSums:
+    """S(α, q̄) at many q̄ (float) with what the error estimate and the callers need.
+
+    ``S`` the sums, ``err`` the estimated relative error, ``margin`` the smallest |Re λ|/δλ over
+    the roots whose terms matter, ``lam`` (N, n) the roots of H, ``terms`` R(λ)/H'(λ) per root.
+    """
+
+    S: np.ndarray
+    err: np.ndarray
+    margin: np.ndarray
+    lam: np.ndarray
+    terms: np.ndarray
+
+
+def float_sums(model: GreenModel, qbar: np.ndarray, *, coarse: int = 16) -> FloatSums:
+    """S(α, q̄) = Σ_{Re λ>0} R(λ)/H'(λ) vectorized, with an a-posteriori error estimate.
+
+    The error model: a root is known to δλ = 2ε Σ|h_j||λ|^(8−j)/|H'(λ)| (or the last Newton
+    step, if larger), propagated through R/H'; a root whose side is uncertain (|Re λ| < 100 δλ)
+    adds its whole term |R/H'|, since it might belong to the other side.  (Far out, the roots
+    near λ ≈ iq/α of the foundation layers are barely off the axis and their side is uncertain
+    in float, but their terms are tiny: this keeps such points in float.)  Calibrated against
+    ball arithmetic the estimate is pessimistic by about 10–100×.
+    """
+    h = model.h(qbar)
+    r = model.r(qbar)
+    lam, last = roots_batch(h, coarse)
+    Hv, dH, d2H = horner2(h, lam)
+    Rv, dR = horner(r, lam)
+    with np.errstate(all="ignore"):
+        terms = Rv / dH
+        habs, _ = horner(np.abs(h), np.abs(lam))
+        dlam = np.maximum(2 * _EPS * habs / np.abs(dH), last)
+        margin = np.abs(lam.real) / dlam
+        tsens = (np.abs(dR) + np.abs(Rv) * np.abs(d2H / dH)) / np.abs(dH) * dlam
+    right = lam.real > 0
+    S = np.where(right, terms, 0).sum(axis=1)
+    aS = np.abs(S)
+    at = np.abs(terms)
+    unsure = ~(margin >= 100)
+    with np.errstate(all="ignore"):
+        e = np.where(right, at * 8 * _EPS + tsens, 0) + np.where(unsure, at, 0)
+        err = e.sum(axis=1) / aS
+        relevant = at > 1e-13 * aS[:, None]
+    err = np.where(np.isfinite(err), err, np.inf)
+    mm = np.where(relevant, margin, np.inf).min(axis=1)
+    return FloatSums(S=S, err=err, margin=mm, lam=lam, terms=terms)
+
+
+# =============================================================================== precision core
+def _bits(digits: int) -> int:
+    return int(math.ceil(digits * _LOG2_10)) + 2
+
+
+def _ball_sum_at(params, alpha, qbar, digits, prec):
+    """One attempt at ``prec`` bits: the acb sum, or the ValueError saying why it failed."""
+    target = _bits(digits)
+    Pa = params.as_tuple(to_arb)
+    al = to_arb(alpha)
+    qb = to_acb(qbar)
+    hh = [flint.acb(x) for x in gen.h(al, qb, *Pa)]
+    if alpha * alpha * params.mu_b == params.eta_s:
+        hh = hh[1:]
+    Hp = flint.acb_poly(list(reversed(hh)))
+    Rp = flint.acb_poly(list(reversed([flint.acb(x) for x in gen.r(al, qb, *Pa)])))
+    dH = Hp.derivative()
+    cf = [complex(c.mid()) for c in hh]
+    bound = max([1.0] + [2 * abs(cf[j] / cf[0]) ** (1.0 / j) for j in range(1, len(cf)) if cf[j]])
+    # root radius tied to the working precision, so that raising it sharpens the roots
+    tol = flint.arb(2) ** (-max(target + 16, (3 * prec) // 4)) * flint.arb(bound)
+    try:
+        lams = Hp.roots(tol=tol, maxprec=4 * prec)
+    except ValueError as e:
+        return e
+    s = flint.acb(0)
+    for lam in lams:
+        if lam.real > 0:
+            s += Rp(lam) / dH(lam)
+        elif not lam.real < 0:
+            return ValueError("a root of H lies on the imaginary axis within its enclosure")
+    if s.is_finite() and s.rel_accuracy_bits() >= target:
+        return s
+    return ValueError(f"result not accurate to {digits} digits at {prec} bits")
+
+
+def ball_sum(params: TrackParams, alpha, qbar: GaussianRational, digits: int, maxprec: int = 4096):
+    """S(α, q̄) as an acb ball with ``digits`` correct significant digits (or ValueError).
+
+    Roots of H isolated by python-flint (``acb_poly.roots``), each root's side of the
+    imaginary axis decided rigorously, R/H' summed in ball arithmetic; the precision doubles
+    until the result's radius meets the target.
+    """
+    target = _bits(digits)
+    prec = max(64, target + 30)
+    last = None
+    while prec <= maxprec:
+        with working_precision(prec):
+            out = _ball_sum_at(params, alpha, qbar, digits, prec)
+        if not isinstance(out, ValueError):
+            return out
+        last = out
+        prec *= 2
+    raise ValueError(f"Green's sum at q̄ = {complex(qbar)}: {last} (maxprec {maxprec} bits reached; "
+                     "a root of H on the imaginary axis means Z is undefined there — add damping)")
+
+
+def recompute_doubtful(params, a_ex, qbar, S, err, tol):
+    """Recompute in ball arithmetic the points whose error estimate exceeds ``tol`` (array/scalar).
+
+    ``S`` and ``err`` are updated in place and returned.
+    """
+    bad = ~(err <= tol)
+    if bad.any():
+        tmin = float(np.min(np.broadcast_to(tol, err.shape)[bad]))
+        fd = max(4, int(math.ceil(-math.log10(max(tmin, 1e-30)))) + 3)
+        for i in np.nonzero(bad)[0]:
+            S[i] = complex(ball_sum(params, a_ex, to_complex_fraction(complex(qbar[i]), "qbar"), fd))
+            err[i] = 10.0 ** (-fd)
+    return S, err
+
+
+def checked_float_sums(params: TrackParams, a_ex, qbar: np.ndarray, rtol: float, *, coarse: int = 16) -> FloatSums:
+    """Float S with the precision fallback for the points whose estimate exceeds ``rtol`` (1-D qbar)."""
+    fs = float_sums(green_model(params, a_ex), qbar, coarse=coarse)
+    recompute_doubtful(params, a_ex, qbar, fs.S, fs.err, rtol)
+    return fs
+
+
+def z_from_sum(S, qbar, eta_M, kappa_c=None):
+    """Z_c = 4 ηM q̄² S − ηM q̄²/κc (Eq. 98; no spring term when ``kappa_c`` is None).
+
+    Works for numpy arrays and for python-flint balls alike (pass numbers of that type).
+    """
+    z = 4 * eta_M * qbar * qbar * S
+    if kappa_c is not None:
+        z = z - eta_M * qbar * qbar / kappa_c
+    return z
+
+
+# =============================================================================== public: S, K, Z
+def green_sum(params, alpha, qbar, *, digits=None, rtol=1e-10, return_error=False):
+    """The Green's sum S(α, q̄) = Σ_{Re λ_i > 0} R(λ_i)/H'(λ_i) (Eqs. 96–98, 112).
+
+    λ_i are the roots of H(λ) = Σ h_j(α, q̄) λ^(8−j) (Eq. 87), R(λ) = Σ r_j(α, q̄) λ^(4−j)
+    (Eq. 90).  G_w(0, 0, iq) = −S(α, iq) = K(0, q)/(2π) and Z = 4 ηM q̄² S.
+
+    Parameters
+    ----------
+    params : TrackParams
+    alpha : number, > 0 (floats are read through their shortest repr)
+    qbar : number or array (complex)
+        Laplace variable q̄ = iq (time factor e^{q̄ τ}); Re q̄ > 0 is the unstable side.  Arrays
+        are best passed as points along a path (neighbours seed each other's root finding).
+    digits : int or None
+        None: float mode (numpy complex); int: python-flint ``acb`` (a list for arrays) with that
+        many correct significant digits.
+    rtol : float
+        Float mode: points whose error estimate exceeds ``rtol`` (or whose roots are too close to
+        the imaginary axis to tell their side) are recomputed in precision mode.
+    return_error : bool
+        Float mode: also return the estimated relative error per point.
+    """
+    params = check_params(params)
+    digits = check_digits(digits)
+    a = check_alpha(alpha)
+    if digits is not None:
+        if np.ndim(qbar) == 0:
+            return ball_sum(params, a, to_complex_fraction(qbar, "qbar"), digits)
+        return [ball_sum(params, a, to_complex_fraction(x, "qbar"), digits) for x in np.ravel(qbar)]
+    rtol = check_rtol(rtol)
+    qb = complex_array(qbar, "qbar")
+    shape = qb.shape
+    fs = checked_float_sums(params, a, qb.ravel(), rtol)
+    S, err = fs.S, fs.err
+    if np.ndim(qbar) == 0:
+        return (complex(S[0]), float(err[0])) if return_error else complex(S[0])
+    S = S.reshape(shape)
+    return (S, err.reshape(shape)) if return_error else S
+
+
+def green_flexibility(params, alpha, q, *, digits=None, rtol=1e-10):
+    """K(0, q) by the D-decomposition route: K(0, q) = −2π S(α, q̄ = iq) = 2π G_w(0, 0, iq).
+
+    An independent computation of the equivalent flexibility of Eq. 37 (roots λ of H in the
+    right half λ-plane instead of the residues of d2/d3 in the upper half p-plane).  ``q`` may be
+    complex (the inverse-Laplace contour has Im q < 0).  Float or precision mode as
+    :func:`green_sum`.
+    """
+    if digits is not None:
+        digits = check_digits(digits)
+        if np.ndim(q) == 0:
+            qq = to_complex_fraction(q, "q")
+            s = green_sum(params, alpha, GaussianRational(-qq.im, qq.re), digits=digits + 1)
+            with working_precision(_bits(digits) + 20):
+                return -2 * flint.arb.pi() * s
+        return [green_flexibility(params, alpha, x, digits=digits) for x in np.ravel(q)]
+    qa = complex_array(q, "q")
+    S = green_sum(params, alpha, 1j * qa, rtol=rtol)
+    return -2 * np.pi * S
+
+
+def z_function(params, alpha, qbar, eta_M, *, kappa_c=None, digits=None, rtol=1e-10):
+    """Z(α, q̄) of Eq. 98 (sign restored): Z = 4 ηM q̄² S(α, q̄) = −(4ηM q̄²/h0) Σ R(λ_i)/Π(λ_k − λ_i).
+
+    On q̄ = iq (real q), Z(α, iq) = 2 ηM q² K(0, q)/π exactly.  With ``kappa_c`` the contact
+    spring's term is included: Z_c = Z − ηM q̄²/κc (the characteristic equation stays Z_c = 1).
+    Float mode returns numpy complex; ``digits=int`` an acb ball (list for arrays).
+    """
+    eta_M_f = positive(eta_M, "eta_M")
+    kc = contact_stiffness(kappa_c)
+    if digits is not None:
+        digits = check_digits(digits)
+        if np.ndim(qbar) != 0:
+            return [z_function(params, alpha, x, eta_M, kappa_c=kappa_c, digits=digits) for x in np.ravel(qbar)]
+        qq = to_complex_fraction(qbar, "qbar")
+        s = green_sum(params, alpha, qq, digits=digits + 2)
+        with working_precision(_bits(digits) + 30):
+            return z_from_sum(s, to_acb(qq), to_arb(eta_M_f), None if kc is None else to_arb(kc))
+    qb = complex_array(qbar, "qbar")
+    S = green_sum(params, alpha, qb, rtol=rtol)
+    return z_from_sum(S, qb, float(eta_M_f), None if kc is None else float(kc))
