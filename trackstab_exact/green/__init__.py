@@ -6,12 +6,13 @@ generated coefficients h_j(α, q̄), r_j(α, q̄) of H(λ) = Σ h_j λ^(8−j) a
 (Eqs. 87, 90, Appendix A) — *not* from :func:`trackstab_exact.flexibility.flexibility` — so that
 they are an independent route to the results of the semi-analytical method.
 
-The package, one job a module (data flows down the list):
+The package, one job a module (data flows down the list); the building blocks — argument checks,
+exact numbers, the Horner and root finders, the working precision — are
+:mod:`trackstab_exact.core`'s:
 
 ==================  =============================================================================
-``arguments``       argument checks shared by the stage
+``arguments``       the stage's own argument checks (κc, rtol, complex arrays)
 ``model``           h_j(α, q̄), r_j(α, q̄) as exact polynomials in q̄ → float coefficient tables
-``roots``           all roots of a batch of polynomials (companion eigenvalues + Newton)
 ``sums``            the Green's sum S(α, q̄), K(0, q) = −2πS and Z(α, q̄) (Eqs. 96–98, 112)
 ``ddecomposition``  the D-decomposition curve Z(α, ±iq) and its root count (Sec. 4.1)
 ``characteristic``  roots q_M of Z_c = 1, the stability limit in α, growth rates versus κc

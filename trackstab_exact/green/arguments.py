@@ -1,4 +1,5 @@
-"""Argument checks of the Green's-function stage (exact conversion, ranges, types)."""
+"""Argument checks particular to the Green's-function stage (the shared ones are in
+:mod:`trackstab_exact.core.checks`)."""
 
 from __future__ import annotations
 
@@ -6,36 +7,10 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact._numbers import shown, to_complex_fraction, to_fraction
-from trackstab_exact.guards import require_static_stability
-from trackstab_exact.params import TrackParams
+from trackstab_exact.core.checks import positive
+from trackstab_exact.core.numbers import to_complex_fraction
 
-
-def check_params(params) -> TrackParams:
-    """``params`` if it is a statically stable :class:`TrackParams` (else ValueError/BucklingError)."""
-    if not isinstance(params, TrackParams):
-        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
-    return require_static_stability(params)
-
-
-def check_alpha(alpha, limit=None) -> Fraction:
-    """α > 0 as an exact Fraction (and ≤ ``limit`` if given, naming the D-decomposition's range)."""
-    a = to_fraction(alpha, "alpha")
-    if a <= 0:
-        raise ValueError(f"alpha must be > 0 (a moving mass), got {shown(alpha)}")
-    if limit is not None and a > limit:
-        raise ValueError(f"alpha = {float(a):g} is above α ≤ {limit}, the range in which the "
-                         "D-decomposition answers in bounded time; use stability(params, alpha, "
-                         "eta_M) (argument principle on K) for the verdict")
-    return a
-
-
-def positive(x, name) -> Fraction:
-    """``x`` > 0 as an exact Fraction (ValueError naming ``name`` otherwise)."""
-    f = to_fraction(x, name)
-    if f <= 0:
-        raise ValueError(f"{name} must be > 0, got {shown(x)}")
-    return f
+__all__ = ["contact_stiffness", "check_rtol", "complex_array"]
 
 
 def contact_stiffness(kappa_c) -> Fraction | None:
@@ -43,15 +18,6 @@ def contact_stiffness(kappa_c) -> Fraction | None:
     if kappa_c is None:
         return None
     return positive(kappa_c, "kappa_c")
-
-
-def check_digits(digits) -> int | None:
-    """None (float mode) or a positive int."""
-    if digits is None:
-        return None
-    if isinstance(digits, bool) or not isinstance(digits, (int, np.integer)) or digits < 1:
-        raise ValueError(f"digits must be a positive int or None, got {digits!r}")
-    return int(digits)
 
 
 def check_rtol(rtol) -> float:

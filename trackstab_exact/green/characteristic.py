@@ -12,10 +12,11 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact.green.arguments import check_alpha, check_params, contact_stiffness, positive
+from trackstab_exact.core.checks import check_alpha, check_params, positive
+from trackstab_exact.core.polyroots import companion_roots, horner, horner_derivs, newton_polish
+from trackstab_exact.green.arguments import contact_stiffness
 from trackstab_exact.green.ddecomposition import d_decomposition
 from trackstab_exact.green.model import green_model
-from trackstab_exact.green.roots import eig_roots, horner, newton
 from trackstab_exact.green.sums import z_from_sum
 from trackstab_exact.guards import require_damped
 from trackstab_exact.results import TableMixin
@@ -26,8 +27,7 @@ __all__ = ["characteristic_root", "green_stability_limit", "StabilityLimit", "co
 
 def _right_roots(h: np.ndarray):
     """Roots of H (one row) and which of them lie right of the imaginary axis."""
-    z = eig_roots(h)
-    z, _, _ = newton(h, z, 6)
+    z = newton_polish(h, companion_roots(h), 6, rtol=1e-12).roots
     return z, z.real > 0
 
 
@@ -37,7 +37,8 @@ def _follow_roots(model, start: complex, shift: float, z: np.ndarray) -> np.ndar
     while t < 1.0:
         tn = min(1.0, t + dt_)
         ht = model.h(np.array([start + tn * shift]))
-        zn, conv, _ = newton(ht, z.copy(), 30)
+        pol = newton_polish(ht, z, 30, rtol=1e-12)
+        zn, conv = pol.roots, pol.converged
         dprev = np.abs(z[0][:, None] - z[0][None, :])
         np.fill_diagonal(dprev, np.inf)
         moved = np.abs(zn[0] - z[0])
@@ -69,8 +70,8 @@ def continued_sum(params, a_ex, qbar: complex) -> complex:
         start = 1j * qbar.imag
         z, sel = _right_roots(model.h(np.array([start])))
         z = _follow_roots(model, start, qbar.real, z)
-    _, dH = horner(h, z)
-    Rv, _ = horner(r, z)
+    _, dH = horner_derivs(h, z)
+    Rv = horner(r, z)
     return complex(np.where(sel, Rv / dH, 0).sum())
 
 

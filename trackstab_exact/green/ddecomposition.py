@@ -8,10 +8,11 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact._numbers import to_fraction
-from trackstab_exact.green.arguments import check_alpha, check_params, contact_stiffness, positive
+from trackstab_exact.core.checks import check_alpha, check_params, positive
+from trackstab_exact.core.numbers import to_fraction
+from trackstab_exact.core.polyroots import horner, horner_derivs
+from trackstab_exact.green.arguments import contact_stiffness
 from trackstab_exact.green.model import GreenModel, green_model
-from trackstab_exact.green.roots import horner
 from trackstab_exact.green.sums import float_sums, recompute_doubtful, z_from_sum
 from trackstab_exact.guards import require_damped
 from trackstab_exact.params import TrackParams
@@ -106,8 +107,8 @@ def feature_width(model: GreenModel, q: np.ndarray, lam: np.ndarray, terms=None,
     qb = 1j * q
     h = model.h(qb)
     hq = model.h_q(qb)
-    Hq, _ = horner(hq, lam)
-    _, Hl = horner(h, lam)
+    Hq = horner(hq, lam)
+    _, Hl = horner_derivs(h, lam)
     with np.errstate(all="ignore"):
         dl = np.abs(Hq / Hl)
         right = lam.real > 0
@@ -297,7 +298,9 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
     """
     params = check_params(params)
     require_damped(params, "d_decomposition")
-    a_ex = check_alpha(alpha, D_DECOMPOSITION_ALPHA_MAX)
+    a_ex = check_alpha(alpha, maximum=D_DECOMPOSITION_ALPHA_MAX, where="the D-decomposition",
+                       hint="it answers in bounded time only there; use stability(params, alpha, eta_M) "
+                            "(argument principle on K) for the verdict")
     eM = positive(eta_M, "eta_M")
     kc = contact_stiffness(kappa_c)
     model = green_model(params, a_ex)

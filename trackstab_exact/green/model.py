@@ -2,7 +2,9 @@
 
 The generated functions ``h`` and ``r`` are evaluated once per (params, α) on an exact
 polynomial number type in q̄ (:class:`QPoly`), so that no formula is typed here; the result is
-a float table per coefficient, evaluated at many q̄ at once.
+a float table per coefficient, evaluated at many q̄ at once.  Coefficient order is ascending
+throughout (the order of :mod:`trackstab_exact.core.polyroots`): ``T[..., k]`` multiplies q̄^k,
+and the λ-coefficients of H and R are stored from λ^0 up.
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from fractions import Fraction
 import numpy as np
 
 from trackstab_exact import _generated as gen
+from trackstab_exact.core.polyroots import derivative_coeffs, horner
 from trackstab_exact.params import TrackParams
 
 __all__ = ["QPoly", "GreenModel", "green_model"]
@@ -72,13 +75,12 @@ class QPoly:
 
 
 def _table(entries) -> np.ndarray:
-    """(number of polynomials, degree+1) float table, descending powers of q̄ per row."""
+    """(number of polynomials, degree+1) float table, ascending powers of q̄ per row."""
     polys = [e.c if isinstance(e, QPoly) else [e] for e in entries]
     d = max(len(p) for p in polys)
     T = np.zeros((len(polys), d))
     for i, p in enumerate(polys):
-        for k, v in enumerate(p):
-            T[i, d - 1 - k] = float(v)
+        T[i, :len(p)] = [float(v) for v in p]
     return T
 
 
@@ -90,23 +92,19 @@ def _is_zero(e) -> bool:
 class GreenModel:
     """h_j(α, q̄) and r_j(α, q̄) as exact polynomials in q̄ (float tables), for one (params, α).
 
-    ``h(qbar)`` is the (len(qbar), degree+1) array of the coefficients of H in λ (descending:
-    column j multiplies λ^(degree−j)), ``h_q`` their q̄-derivatives, ``r`` those of R.
+    ``h(qbar)`` is the (len(qbar), degree+1) array of the coefficients of H in λ (ascending:
+    column k multiplies λ^k), ``h_q`` their q̄-derivatives, ``r`` those of R.
     """
 
-    H: np.ndarray        # (n+1, dq+1): row j = coefficients of h_j in q̄ (descending)
+    H: np.ndarray        # (n+1, dq+1): row k = the coefficient of λ^k as a polynomial in q̄
     dH: np.ndarray       # ∂/∂q̄ of the rows of H
     R: np.ndarray        # (5, dr+1)
     degree: int          # degree of H in λ (8, or 7 where μb α² = ηs)
 
     @staticmethod
     def _evalq(T, qbar):
-        out = np.empty((qbar.shape[0], T.shape[0]), dtype=complex)
-        out[:] = T[:, 0]
-        for k in range(1, T.shape[1]):
-            out *= qbar[:, None]
-            out += T[:, k]
-        return out
+        """(len(qbar), rows of T): every row polynomial of T at every q̄."""
+        return np.ascontiguousarray(horner(T, np.asarray(qbar, dtype=complex)[None, :]).T)
 
     def h(self, qbar):
         return self._evalq(self.H, qbar)
@@ -130,7 +128,6 @@ def green_model(params: TrackParams, alpha: Fraction) -> GreenModel:
         degree = 7
         if _is_zero(hh[0]):
             raise ValueError("the degree of H in λ dropped by two (alpha too small?)")
-    H = _table(hh)
-    dcols = H.shape[1] - 1
-    dH = H[:, :-1] * np.arange(dcols, 0, -1)[None, :] if dcols > 0 else np.zeros((H.shape[0], 1))
-    return GreenModel(H=H, dH=dH, R=_table(rr), degree=degree)
+    H = _table(hh[::-1])
+    dH = derivative_coeffs(H) if H.shape[1] > 1 else np.zeros((H.shape[0], 1))
+    return GreenModel(H=H, dH=dH, R=_table(rr[::-1]), degree=degree)

@@ -19,12 +19,13 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact.green.arguments import check_alpha, check_params, check_rtol, positive
+from trackstab_exact.core.checks import check_alpha, check_params, positive
+from trackstab_exact.green.arguments import check_rtol
 from trackstab_exact.green.kernel import GreenKernel, green_kernel
 from trackstab_exact.green.pathsampling import lagrange4
 from trackstab_exact.green.stepping import ContactProblem, step_series
-from trackstab_exact.guards import AccuracyWarning
-from trackstab_exact.params import TrackParams, _short
+from trackstab_exact.errors import AccuracyWarning
+from trackstab_exact.params import TrackParams, short_text
 from trackstab_exact.progress import resolve as resolve_progress
 from trackstab_exact.results import TableMixin
 
@@ -66,12 +67,12 @@ class GreenTimeSeries(TableMixin):
 
     @property
     def table_title(self) -> str:  # type: ignore[override]
-        kc = "rigid" if self.kappa_c is None else _short(self.kappa_c)
+        kc = "rigid" if self.kappa_c is None else short_text(self.kappa_c)
         acc = ""
         if self.dtau_error is not None:
             acc = (f"; Δτ error ≈ {self.dtau_error:.2g}" if self.dtau_needed is None else
                    f"; Δτ error ≈ {self.dtau_error:.2g} > rtol — use Δτ ≤ {self.dtau_needed:.3g}")
-        return (f"Green's-function time series (Eqs. 114–117), α = {_short(self.alpha)}, ηM = {_short(self.eta_M)}, "
+        return (f"Green's-function time series (Eqs. 114–117), α = {short_text(self.alpha)}, ηM = {short_text(self.eta_M)}, "
                 f"κc = {kc}, Δτ = {self.kernel.dtau:g}{acc}")
 
     def _n_records(self) -> int:

@@ -41,19 +41,18 @@ import flint
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact._numbers import GaussianRational, to_acb, to_arb, to_complex_fraction
-from trackstab_exact.flexibility import working_precision
-from trackstab_exact.green.arguments import (check_alpha, check_digits, check_params, check_rtol, complex_array,
-                                             contact_stiffness, positive)
+from trackstab_exact.core.checks import check_alpha, check_digits, check_params, positive
+from trackstab_exact.core.numbers import GaussianRational, to_acb, to_arb, to_complex_fraction
+from trackstab_exact.core.polyroots import continued_roots, horner, horner_derivs
+from trackstab_exact.core.precision import PrecisionNotReached, bits_for_digits, escalate, workprec
+from trackstab_exact.green.arguments import check_rtol, complex_array, contact_stiffness
 from trackstab_exact.green.model import GreenModel, green_model
-from trackstab_exact.green.roots import horner, horner2, roots_batch
 from trackstab_exact.params import TrackParams
 
 __all__ = ["green_sum", "green_flexibility", "z_function", "FloatSums", "float_sums", "ball_sum",
            "checked_float_sums", "recompute_doubtful", "z_from_sum"]
 
 _EPS = float(np.finfo(float).eps)
-_LOG2_10 = math.log2(10)
 
 
 # =============================================================================== float core
@@ -75,7 +74,7 @@ class FloatSums:
 def float_sums(model: GreenModel, qbar: np.ndarray, *, coarse: int = 16) -> FloatSums:
     """S(α, q̄) = Σ_{Re λ>0} R(λ)/H'(λ) vectorized, with an a-posteriori error estimate.
 
-    The error model: a root is known to δλ = 2ε Σ|h_j||λ|^(8−j)/|H'(λ)| (or the last Newton
+    The error model: a root is known to δλ = 2ε Σ_k|h_k||λ|^k/|H'(λ)| (or the last Newton
     step, if larger), propagated through R/H'; a root whose side is uncertain (|Re λ| < 100 δλ)
     adds its whole term |R/H'|, since it might belong to the other side.  (Far out, the roots
     near λ ≈ iq/α of the foundation layers are barely off the axis and their side is uncertain
@@ -84,12 +83,12 @@ def float_sums(model: GreenModel, qbar: np.ndarray, *, coarse: int = 16) -> Floa
     """
     h = model.h(qbar)
     r = model.r(qbar)
-    lam, last = roots_batch(h, coarse)
-    Hv, dH, d2H = horner2(h, lam)
-    Rv, dR = horner(r, lam)
+    lam, last = continued_roots(h, coarse)
+    Hv, dH, d2H = horner_derivs(h, lam, 2)
+    Rv, dR = horner_derivs(r, lam)
     with np.errstate(all="ignore"):
         terms = Rv / dH
-        habs, _ = horner(np.abs(h), np.abs(lam))
+        habs = horner(np.abs(h), np.abs(lam))
         dlam = np.maximum(2 * _EPS * habs / np.abs(dH), last)
         margin = np.abs(lam.real) / dlam
         tsens = (np.abs(dR) + np.abs(Rv) * np.abs(d2H / dH)) / np.abs(dH) * dlam
@@ -108,13 +107,9 @@ def float_sums(model: GreenModel, qbar: np.ndarray, *, coarse: int = 16) -> Floa
 
 
 # =============================================================================== precision core
-def _bits(digits: int) -> int:
-    return int(math.ceil(digits * _LOG2_10)) + 2
-
-
 def _ball_sum_at(params, alpha, qbar, digits, prec):
-    """One attempt at ``prec`` bits: the acb sum, or the ValueError saying why it failed."""
-    target = _bits(digits)
+    """One attempt at ``prec`` bits: the acb sum (PrecisionNotReached when it does not decide)."""
+    target = bits_for_digits(digits)
     Pa = params.as_tuple(to_arb)
     al = to_arb(alpha)
     qb = to_acb(qbar)
@@ -124,44 +119,38 @@ def _ball_sum_at(params, alpha, qbar, digits, prec):
     Hp = flint.acb_poly(list(reversed(hh)))
     Rp = flint.acb_poly(list(reversed([flint.acb(x) for x in gen.r(al, qb, *Pa)])))
     dH = Hp.derivative()
-    cf = [complex(c.mid()) for c in hh]
+    cf = [complex(c.mid()) for c in hh]          # descending: cf[0] leads
     bound = max([1.0] + [2 * abs(cf[j] / cf[0]) ** (1.0 / j) for j in range(1, len(cf)) if cf[j]])
     # root radius tied to the working precision, so that raising it sharpens the roots
     tol = flint.arb(2) ** (-max(target + 16, (3 * prec) // 4)) * flint.arb(bound)
     try:
         lams = Hp.roots(tol=tol, maxprec=4 * prec)
     except ValueError as e:
-        return e
+        raise PrecisionNotReached(reason=str(e)) from None
     s = flint.acb(0)
     for lam in lams:
         if lam.real > 0:
             s += Rp(lam) / dH(lam)
         elif not lam.real < 0:
-            return ValueError("a root of H lies on the imaginary axis within its enclosure")
+            raise PrecisionNotReached(reason="a root of H lies on the imaginary axis within its enclosure")
     if s.is_finite() and s.rel_accuracy_bits() >= target:
         return s
-    return ValueError(f"result not accurate to {digits} digits at {prec} bits")
+    raise PrecisionNotReached(reason=f"result not accurate to {digits} digits at {prec} bits")
 
 
-def ball_sum(params: TrackParams, alpha, qbar: GaussianRational, digits: int, maxprec: int = 4096):
-    """S(α, q̄) as an acb ball with ``digits`` correct significant digits (or ValueError).
+def ball_sum(params: TrackParams, alpha, qbar: GaussianRational, digits: int, maxprec: int | None = None):
+    """S(α, q̄) as an acb ball with ``digits`` correct significant digits.
 
     Roots of H isolated by python-flint (``acb_poly.roots``), each root's side of the
     imaginary axis decided rigorously, R/H' summed in ball arithmetic; the precision doubles
-    until the result's radius meets the target.
+    (:func:`~trackstab_exact.core.precision.escalate`) until the result's radius meets the
+    target, up to ``maxprec`` bits (default: the package's cap), then
+    :class:`~trackstab_exact.errors.PrecisionCapReached` (a ValueError).
     """
-    target = _bits(digits)
-    prec = max(64, target + 30)
-    last = None
-    while prec <= maxprec:
-        with working_precision(prec):
-            out = _ball_sum_at(params, alpha, qbar, digits, prec)
-        if not isinstance(out, ValueError):
-            return out
-        last = out
-        prec *= 2
-    raise ValueError(f"Green's sum at q̄ = {complex(qbar)}: {last} (maxprec {maxprec} bits reached; "
-                     "a root of H on the imaginary axis means Z is undefined there — add damping)")
+    return escalate(lambda prec: _ball_sum_at(params, alpha, qbar, digits, prec), digits,
+                    start_bits=max(64, bits_for_digits(digits) + 16), cap=maxprec,
+                    what=f"Green's sum at q̄ = {complex(qbar)}",
+                    hint="a root of H on the imaginary axis means Z is undefined there — add damping")
 
 
 def recompute_doubtful(params, a_ex, qbar, S, err, tol):
@@ -221,7 +210,7 @@ def green_sum(params, alpha, qbar, *, digits=None, rtol=1e-10, return_error=Fals
         Float mode: also return the estimated relative error per point.
     """
     params = check_params(params)
-    digits = check_digits(digits)
+    digits = check_digits(digits, allow_none=True)
     a = check_alpha(alpha)
     if digits is not None:
         if np.ndim(qbar) == 0:
@@ -251,7 +240,7 @@ def green_flexibility(params, alpha, q, *, digits=None, rtol=1e-10):
         if np.ndim(q) == 0:
             qq = to_complex_fraction(q, "q")
             s = green_sum(params, alpha, GaussianRational(-qq.im, qq.re), digits=digits + 1)
-            with working_precision(_bits(digits) + 20):
+            with workprec(bits_for_digits(digits + 1)):
                 return -2 * flint.arb.pi() * s
         return [green_flexibility(params, alpha, x, digits=digits) for x in np.ravel(q)]
     qa = complex_array(q, "q")
@@ -274,7 +263,7 @@ def z_function(params, alpha, qbar, eta_M, *, kappa_c=None, digits=None, rtol=1e
             return [z_function(params, alpha, x, eta_M, kappa_c=kappa_c, digits=digits) for x in np.ravel(qbar)]
         qq = to_complex_fraction(qbar, "qbar")
         s = green_sum(params, alpha, qq, digits=digits + 2)
-        with working_precision(_bits(digits) + 30):
+        with workprec(bits_for_digits(digits + 2)):
             return z_from_sum(s, to_acb(qq), to_arb(eta_M_f), None if kc is None else to_arb(kc))
     qb = complex_array(qbar, "qbar")
     S = green_sum(params, alpha, qb, rtol=rtol)

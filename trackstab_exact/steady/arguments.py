@@ -1,37 +1,22 @@
-"""Argument checks of the steady-state stage."""
+"""Argument checks particular to the steady-state stage (the shared ones are in
+:mod:`trackstab_exact.core.checks`)."""
 
 from __future__ import annotations
 
 import numpy as np
 
-from trackstab_exact._numbers import to_fraction
-from trackstab_exact.guards import require_static_stability
-from trackstab_exact.params import TrackParams
+from trackstab_exact.core.numbers import to_fraction
 
-__all__ = ["LAYERS", "check_params", "check_layer", "real_array", "check_digits"]
+__all__ = ["LAYERS", "check_layer", "real_array"]
 
 #: the numerator polynomial of each layer's deflection (over d3st)
 LAYERS = {"beam": "d2st", "sleeper": "nVst", "ballast": "nUst"}
-
-
-def check_params(params) -> TrackParams:
-    """``params`` if it is a statically stable :class:`TrackParams` (else ValueError/BucklingError)."""
-    if not isinstance(params, TrackParams):
-        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
-    return require_static_stability(params)
 
 
 def check_layer(layer) -> str:
     if layer not in LAYERS:
         raise ValueError(f"layer must be one of {sorted(LAYERS)}, got {layer!r}")
     return layer
-
-
-def check_digits(digits) -> int:
-    """A positive int."""
-    if isinstance(digits, bool) or not isinstance(digits, int) or digits < 1:
-        raise ValueError(f"digits must be a positive integer, got {digits!r}")
-    return digits
 
 
 def real_array(x, name, *, nonnegative=False, positive=False) -> np.ndarray:

@@ -22,9 +22,10 @@ import mpmath
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact.flexibility import working_precision
+from trackstab_exact.core.checks import check_digits, check_params
+from trackstab_exact.core.precision import bits_for_digits
 from trackstab_exact.params import TrackParams
-from trackstab_exact.steady.arguments import check_digits, check_params
+from trackstab_exact.resonance import complex_double_roots
 
 __all__ = ["PseudocriticalCandidate", "pseudocritical_candidates", "WINDOW_FACTOR"]
 
@@ -58,29 +59,6 @@ class PseudocriticalCandidate:
     @property
     def alpha_im(self) -> float:
         return float(self.alpha.imag)
-
-
-def _resultant_roots(params: TrackParams, prec: int):
-    """Complex roots ᾱ (acb) of the resonance resultant without the factors ᾱ and μb ᾱ − ηs,
-    with the double root p̄(ᾱ) from :mod:`trackstab_exact.resonance`'s exact system."""
-    from trackstab_exact import resonance as res
-
-    S = res._build_system(params)
-    with working_precision(prec):
-        out = []
-        for kind, data in S.sources:
-            if kind == "generic":
-                g, u, v = data
-                uu = flint.acb_poly([flint.acb(c) for c in u.coeffs()])
-                vv = flint.acb_poly([flint.acb(c) for c in v.coeffs()])
-                for r, _m in res._to_fmpz_poly(g).complex_roots():
-                    out.append((r, -vv(r) / uu(r)))
-            elif kind == "field":
-                g, G = data
-                c0 = flint.acb_poly([flint.acb(c) for c in G[0].coeffs()])
-                for r, _m in res._to_fmpz_poly(g).complex_roots():
-                    out.append((r, -c0(r)))
-        return out
 
 
 def _shear_resultant(params: TrackParams):
@@ -230,8 +208,8 @@ def pseudocritical_candidates(params: TrackParams, *, digits: int = 15) -> list:
     """
     params = check_params(params).undamped_copy()
     check_digits(digits)
-    prec = int(digits * 3.33) + 30
-    roots = _resultant_roots(params, prec)
+    # the roots to the digits shown in mpmath below (digits + 5)
+    roots = complex_double_roots(params, bits_for_digits(digits + 5))
     try:
         skip = _asymptote_pair(params)
     except RuntimeError as err:
@@ -239,7 +217,8 @@ def pseudocritical_candidates(params: TrackParams, *, digits: int = 15) -> list:
         skip = []
     out = []
     with mpmath.workdps(digits + 5):
-        for r, pb in roots:
+        for root in roots:
+            r, pb = root.alpha_sq, root.p_sq
             if r.imag.contains(0) or not (r.imag > 0):
                 continue
             if not (r.real > 0):

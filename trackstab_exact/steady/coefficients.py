@@ -12,7 +12,7 @@ from fractions import Fraction
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact._numbers import GaussianRational
+from trackstab_exact.core.numbers import GaussianRational
 from trackstab_exact.params import TrackParams
 
 __all__ = ["damping_direction", "float_coeffs", "float_radiation_dir", "exact_coeffs", "exact_radiation_dir"]

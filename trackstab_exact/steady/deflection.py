@@ -41,11 +41,13 @@ from dataclasses import dataclass, field
 import flint
 import numpy as np
 
-from trackstab_exact._numbers import real_arg
-from trackstab_exact.flexibility import residue_integral, working_precision
+from trackstab_exact.core.checks import check_digits, check_params
+from trackstab_exact.core.numbers import real_arg
+from trackstab_exact.core.precision import bits_for_digits, workprec
+from trackstab_exact.flexibility import residue_integral
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
-from trackstab_exact.steady.arguments import LAYERS, check_digits, check_layer, check_params, real_array
+from trackstab_exact.steady.arguments import LAYERS, check_layer, real_array
 from trackstab_exact.steady.coefficients import (exact_coeffs, exact_radiation_dir, float_coeffs,
                                                  float_radiation_dir)
 from trackstab_exact.steady.terms import steady_terms
@@ -194,7 +196,7 @@ def _steady_precise(params, alpha, xi, layer, digits):
         num, den, rd = cache[a]
         # a few guard digits for the division by 2π and the real part
         val = residue_integral(num, den, x, digits=digits + 2, radiation_dir=rd)
-        with working_precision(max(flint.ctx.prec, int(3.33 * digits) + 64)):
+        with workprec(max(flint.ctx.prec, bits_for_digits(digits + 2))):
             out[idx] = val.real / (2 * flint.arb.pi())
     if scalar:
         return out.reshape(())[()]

@@ -17,10 +17,11 @@ from typing import NamedTuple
 
 import numpy as np
 
-from trackstab_exact._numbers import real_arg, real_range
+from trackstab_exact.core.checks import check_params
+from trackstab_exact.core.numbers import real_arg, real_range
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
-from trackstab_exact.steady.arguments import check_layer, check_params
+from trackstab_exact.steady.arguments import check_layer
 from trackstab_exact.steady.candidates import WINDOW_FACTOR, pseudocritical_candidates
 from trackstab_exact.steady.sweep import SteadySweep, parametric_sweep
 

@@ -11,36 +11,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from trackstab_exact.core.polyroots import companion_roots, derivative_coeffs, horner, newton_polish
 from trackstab_exact.params import TrackParams
 from trackstab_exact.steady.arguments import LAYERS
 from trackstab_exact.steady.coefficients import float_coeffs, float_radiation_dir
 
 __all__ = ["PoleTerms", "SideTerms", "steady_terms"]
-
-
-def _batched_roots(C: np.ndarray) -> np.ndarray:
-    """Roots of each row of C (ascending coefficients, nonzero last), companion + Newton."""
-    n = C.shape[1] - 1
-    a = C[:, :n] / C[:, n:]
-    M = np.zeros((C.shape[0], n, n), dtype=complex)
-    M[:, 0, :] = -a[:, ::-1]
-    M[:, np.arange(1, n), np.arange(n - 1)] = 1.0
-    R = np.linalg.eigvals(M)
-    dC = C[:, 1:] * np.arange(1, n + 1)
-    for _ in range(3):
-        f = _horner(C, R)
-        df = _horner(dC, R)
-        with np.errstate(all="ignore"):
-            step = f / df
-        R = R - np.where(np.isfinite(step), step, 0)
-    return R
-
-
-def _horner(C: np.ndarray, R: np.ndarray) -> np.ndarray:
-    acc = np.zeros(R.shape, dtype=complex)
-    for k in range(C.shape[1] - 1, -1, -1):
-        acc = acc * R + C[:, k:k + 1]
-    return acc
 
 
 @dataclass(frozen=True)
@@ -105,11 +81,10 @@ def steady_terms(params: TrackParams, alpha: np.ndarray, layer: str = "beam") ->
     for d in np.unique(degs):
         idx = np.nonzero(degs == d)[0]
         C = den[idx, :d + 1]
-        R = _batched_roots(C)
-        dC = C[:, 1:] * np.arange(1, d + 1)
-        D1 = _horner(dC, R)
-        Nv = _horner(num[idx], R)
-        Rd = _horner(rdir[idx, :d + 1], R)
+        R = newton_polish(C, companion_roots(C), 3).roots    # three Newton steps on every root
+        D1 = horner(derivative_coeffs(C), R)
+        Nv = horner(num[idx], R)
+        Rd = horner(rdir[idx, :d + 1], R)
         with np.errstate(all="ignore"):
             v = -Rd / D1
         scale = np.maximum(np.abs(R), 1.0)
