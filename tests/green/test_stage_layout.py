@@ -80,3 +80,17 @@ def test_the_checker_sees_a_private_import():
                      "import trackstab_exact._numbers\nfrom trackstab_exact import _generated as gen\n")
     assert _private_imports(tree) == ["from trackstab_exact.params import _short",
                                       "from trackstab_exact import _numbers", "import trackstab_exact._numbers"]
+
+
+@pytest.mark.parametrize("stage", STAGES)
+def test_docstring_examples_run(stage):
+    """The >>> examples of every module of the stage run and hold (the public functions have one)."""
+    import doctest
+    import importlib
+
+    attempted = 0
+    for m in _modules(stage):
+        res = doctest.testmod(importlib.import_module(f"trackstab_exact.{stage}.{m.stem}"))
+        assert res.failed == 0, f"{m.name}: {res.failed} failing example(s)"
+        attempted += res.attempted
+    assert attempted >= 10

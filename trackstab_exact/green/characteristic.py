@@ -82,6 +82,16 @@ def characteristic_root(params, alpha, eta_M, q0, *, kappa_c=None, tol: float = 
     The time factor is e^{iqτ}: Im q_M < 0 grows at the rate −Im q_M.  Roots on the stable side
     (Im q_M > 0) are roots of the analytic continuation of Z from the real axis (the roots λ
     are followed, see :func:`continued_sum`).  Uses the Green's route only (float).
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case3").with_damping("0.01")
+    >>> from trackstab_exact import d_decomposition, z_function
+    >>> q0 = d_decomposition(P, "0.4637", 60).closest_q
+    >>> q = characteristic_root(P, "0.4637", 60, q0)
+    >>> q.imag < 0, bool(abs(1 - z_function(P, "0.4637", 1j * q, 60)) < 1e-10)      # growing, Z_c = 1
+    (True, True)
     """
     params = check_params(params)
     require_damped(params, "characteristic_root")
@@ -166,6 +176,16 @@ def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, tol: float = 1e-
     (e.g. a stable and an unstable verdict of :func:`d_decomposition`).
     Returns a :class:`StabilityLimit`, which unpacks as (α_limit, q_M) (floats) and says how
     many digits of α_limit are earned (``alpha_err``, ``digits``; printed rounded to them).
+
+    Examples
+    --------
+    Between the two D-decomposition verdicts of Fig. 20:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case3").with_damping("0.01")
+    >>> lim = green_stability_limit(P, 60, "0.46369", "0.4637")
+    >>> 0.46369 < lim.alpha < 0.4637 and lim.digits >= 10
+    True
     """
     params = check_params(params)
     a0 = float(check_alpha(alpha_lo))
@@ -236,6 +256,15 @@ def contact_growth_rates(params, alpha, eta_M, kappa_cs, *, q0=None) -> GrowthRa
     from ``q0``); the spring roots are continued from it in decreasing κc.  Shows how the
     Green's-function model tends to the semi-analytical (rigid-contact) verdict as κc → ∞
     (Sec. 5.5, Fig. 22): the root moves by O(1/κc).
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case3").with_damping("0.01")
+    >>> t = contact_growth_rates(P, "0.4637", 60, [1e4, 1e5])
+    >>> d = [abs(r - t.rigid_root) for r in t.roots]          # κc = 1e5, then 1e4
+    >>> 9 < d[1] / d[0] < 11                                 # O(1/κc)
+    True
     """
     params = check_params(params)
     if q0 is None:

@@ -295,6 +295,15 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
       chord passes on the wrong side of the point 1.
 
     The verdict is correct when these resolution conditions hold.
+
+    Examples
+    --------
+    Fig. 20 (Case 3, damping 0.01, ηM = 60): stable at α = 0.46369, two unstable roots at 0.4637.
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case3").with_damping("0.01")
+    >>> d_decomposition(P, "0.46369", 60).stable, d_decomposition(P, "0.4637", 60).unstable_roots
+    (True, 2)
     """
     params = check_params(params)
     require_damped(params, "d_decomposition")

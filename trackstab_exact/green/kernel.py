@@ -179,6 +179,16 @@ def green_kernel(params, alpha, dtau, n_steps, *, weights: str = "cq", n_fft=Non
     dtau : time step Δτ;  n_steps : number of steps (weights ω_0..ω_{n_steps})
     weights : "cq", "exact" or "paper";  n_fft : override N;  rtol : sampling tolerance
     with_g : also compute the samples g_w(kΔτ) (one more FFT)
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case3").with_damping("0.01")
+    >>> from trackstab_exact import flexibility
+    >>> k = green_kernel(P, "0.4637", 0.1, 200)
+    >>> K0 = flexibility(P, 0.4637, 0.0).real
+    >>> abs(k.G0 - K0 / (2 * np.pi)) < 1e-10 * K0, k.omega.size
+    (True, 201)
     """
     params = check_params(params)
     require_damped(params, "green_kernel")

@@ -207,6 +207,14 @@ def green_time_series(params, alpha, eta_M, kappa_c, tau_max, dtau, *, eta_C=1, 
     Returns
     -------
     GreenTimeSeries with numpy arrays ``tau``, ``w``, ``z``, ``contact_force``.
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case3").with_damping("0.01")
+    >>> g = green_time_series(P, "0.4637", 60, None, 20, 0.05)     # rigid contact, 400 steps
+    >>> g.w.size, g.dtau_error < 1e-3
+    (401, True)
     """
     params = check_params(params)
     a_ex = check_alpha(alpha)

@@ -208,6 +208,16 @@ def green_sum(params, alpha, qbar, *, digits=None, rtol=1e-10, return_error=Fals
         the imaginary axis to tell their side) are recomputed in precision mode.
     return_error : bool
         Float mode: also return the estimated relative error per point.
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case3").with_damping("0.01")
+    >>> s = green_sum(P, "0.4637", 0.3j, digits=20)          # a certified ball
+    >>> s.rel_accuracy_bits() >= 66
+    True
+    >>> abs(green_sum(P, "0.4637", 0.3j) - complex(s)) < 1e-10 * abs(complex(s))   # the float path
+    True
     """
     params = check_params(params)
     digits = check_digits(digits, allow_none=True)
@@ -234,6 +244,15 @@ def green_flexibility(params, alpha, q, *, digits=None, rtol=1e-10):
     right half λ-plane instead of the residues of d2/d3 in the upper half p-plane).  ``q`` may be
     complex (the inverse-Laplace contour has Im q < 0).  Float or precision mode as
     :func:`green_sum`.
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case3").with_damping("0.01")
+    >>> from trackstab_exact import flexibility
+    >>> K = flexibility(P, 0.4637, 0.3)                       # residues of d2/d3 (Eq. 37)
+    >>> abs(green_flexibility(P, "0.4637", 0.3) - K) < 1e-10 * abs(K)   # roots of H (Eq. 98)
+    True
     """
     if digits is not None:
         digits = check_digits(digits)
@@ -254,6 +273,16 @@ def z_function(params, alpha, qbar, eta_M, *, kappa_c=None, digits=None, rtol=1e
     On q̄ = iq (real q), Z(α, iq) = 2 ηM q² K(0, q)/π exactly.  With ``kappa_c`` the contact
     spring's term is included: Z_c = Z − ηM q̄²/κc (the characteristic equation stays Z_c = 1).
     Float mode returns numpy complex; ``digits=int`` an acb ball (list for arrays).
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case3").with_damping("0.01")
+    >>> from trackstab_exact import flexibility
+    >>> q = 0.3
+    >>> z = z_function(P, "0.4637", 1j * q, 60)
+    >>> bool(abs(z - 2 * 60 * q**2 * flexibility(P, 0.4637, q) / np.pi) < 1e-10 * abs(z))   # Z = 2ηM q² K/π
+    True
     """
     eta_M_f = positive(eta_M, "eta_M")
     kc = contact_stiffness(kappa_c)

@@ -205,6 +205,16 @@ def pseudocritical_candidates(params: TrackParams, *, digits: int = 15) -> list:
     Returns
     -------
     list of PseudocriticalCandidate, sorted by Re α.
+
+    Examples
+    --------
+    Case 2 has one critical velocity (CV3); the two missing ones are the candidates near the
+    paper's PCV1 = 0.149 and PCV2 = 0.599 (Table 3; the sweep's extremes lie near them):
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case2")                 # μs = 6, μb = 35, κp = 30, κb = 7, undamped
+    >>> [round(c.alpha_re, 4) for c in pseudocritical_candidates(P)]
+    [0.1488, 0.5911]
     """
     params = check_params(params).undamped_copy()
     check_digits(digits)

@@ -89,6 +89,19 @@ def steady_deflection(params: TrackParams, alpha, xi=0, *, layer: str = "beam", 
     ValueError
         Bad arguments; ``PoleOnRealAxisError`` (a ValueError) at a resonance (a double real
         pole, e.g. α exactly at a critical velocity of an undamped model).
+
+    Examples
+    --------
+    The static limit: three springs in series under a Winkler beam, w̃(0) = κ_eff^(−3/4).
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case2")                 # μs = 6, μb = 35, κp = 30, κb = 7, undamped
+    >>> k_eff = 1 / (1 / 30 + 1 / 7 + 1)
+    >>> abs(steady_deflection(P, 0, 0) - k_eff ** -0.75) < 1e-12
+    True
+    >>> w = steady_deflection(P, "3/10", "3/2", digits=30)     # a certified arb ball
+    >>> abs(float(w) - steady_deflection(P, 0.3, 1.5)) < 1e-12
+    True
     """
     params = check_params(params)
     check_layer(layer)
@@ -211,6 +224,11 @@ def winkler_steady_deflection(alpha, xi):
     w̃ = e^{−b|ξ|}(cos(aξ)/b + sin(a|ξ|)/a).  For α > 1 (radiation condition), with
     k₁,₂ = √(2α² ± 2√(α⁴ − 1)): w̃ = −2 sin(k₁ξ)/(k₁√(α⁴ − 1)) ahead (ξ ≥ 0) and
     −2 sin(k₂ξ)/(k₂√(α⁴ − 1)) behind (ξ < 0).  α = 1 is the critical velocity (no steady state).
+
+    Examples
+    --------
+    >>> bool(winkler_steady_deflection(0.5, 0) == 1 / np.sqrt(1 - 0.5 ** 2))     # w̃(0) = 1/√(1 − α²)
+    True
     """
     a = real_array(alpha, "alpha", nonnegative=True)
     x = real_array(xi, "xi")

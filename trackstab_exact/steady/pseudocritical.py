@@ -325,6 +325,15 @@ def pseudocritical_velocities(params: TrackParams, *, damping=None, alpha_range=
     Returns
     -------
     PseudocriticalAnalysis
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case2")                 # μs = 6, μb = 35, κp = 30, κb = 7, undamped
+    >>> A = pseudocritical_velocities(P, alpha_range=(0.12, 0.18))
+    >>> p = A.by_label("PCV1")
+    >>> round(p.alpha, 3), p.ambiguous                    # Table 3: PCV1 = 0.149, ambiguous
+    (0.149, True)
     """
     from trackstab_exact.resonance import critical_velocities
 

@@ -97,6 +97,14 @@ def parametric_sweep(params: TrackParams, alphas, *, layer: str = "beam", progre
     Returns
     -------
     SteadySweep
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case2")                 # μs = 6, μb = 35, κp = 30, κb = 7, undamped
+    >>> S = parametric_sweep(P, [0.3, 0.5], progress=False)
+    >>> bool(np.all(S.w_min <= S.w_active) and np.all(S.w_active <= S.w_max))
+    True
     """
     params = check_params(params)
     check_layer(layer)
