@@ -1,7 +1,7 @@
 """The layout rules of issue 14 for the Green's-function and steady-state stages: files of one job
 and at most ~600 lines, functions of at most 80 lines (docstring aside), and no import of another
 module's private (underscore) name — the generated code ``trackstab_exact._generated`` is the one
-sanctioned private import (the pipeline's generated stage, DESIGN.md)."""
+sanctioned private import (the generated stage of the pipeline, written by `make derive`)."""
 
 from __future__ import annotations
 
