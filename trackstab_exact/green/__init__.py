@@ -3,7 +3,7 @@
 Two things live here: the **D-decomposition** stability verdict (Sec. 4.1, Figs. 3, 4, 20) and
 the **time response with a contact spring** (Sec. 4.2, Figs. 21, 22).  Both are built from the
 generated coefficients h_j(α, q̄), r_j(α, q̄) of H(λ) = Σ h_j λ^(8−j) and R(λ) = Σ r_j λ^(4−j)
-(Eqs. 87, 90, Appendix A) — *not* from :func:`trackstab_exact.flexibility.flexibility` — so that
+(Eqs. 87, 90, Appendix A) — *not* from :func:`trackstab_exact.equivalent_flexibility.flexibility` — so that
 they are an independent route to the results of the semi-analytical method.
 
 The package, one job a module (data flows down the list); the building blocks — argument checks,

@@ -12,7 +12,7 @@ In the moving frame ξ = χ(x − vt) the force ηC = 1 gives, with the Fourier 
 
 i.e. the factor is 8/(2π) = 4/π, consistent with Eq. 38 at q → 0 (W̃(0, q) ≈ 4 ηC K/(iqπ)).
 For ξ ≥ 0 the contour closes above, for ξ < 0 below (residues at the zeros of d3st;
-:func:`trackstab_exact.flexibility.residue_integral`).  Undamped, real poles are assigned
+:func:`trackstab_exact.equivalent_flexibility.residue_integral`).  Undamped, real poles are assigned
 by the radiation condition (:mod:`~trackstab_exact.steady.coefficients`); with that rule the
 undamped result is the limit of the damped one.
 
@@ -44,7 +44,7 @@ import numpy as np
 from trackstab_exact.core.checks import check_digits, check_params
 from trackstab_exact.core.numbers import real_arg
 from trackstab_exact.core.precision import bits_for_digits, workprec
-from trackstab_exact.flexibility import residue_integral
+from trackstab_exact.equivalent_flexibility import residue_integral
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
 from trackstab_exact.steady.arguments import LAYERS, check_layer, real_array

@@ -3,7 +3,7 @@
 For each α: the global maximum and minimum of w̃ over the whole beam and w̃(0) at the active
 point, from the exponential-sum representation (:mod:`~trackstab_exact.steady.terms`,
 :mod:`~trackstab_exact.steady.extremes`).  Every reported value at a finite ξ is recomputed
-with :func:`~trackstab_exact.flexibility.residue_integral` and checked against the
+with :func:`~trackstab_exact.equivalent_flexibility.residue_integral` and checked against the
 representation.
 """
 
