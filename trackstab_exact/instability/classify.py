@@ -60,6 +60,19 @@ def classify(lines, resonances, *, pcv=()) -> Classification:
     levels = [lines] if isinstance(lines, InstabilityLines) else list(lines)
     if not levels or not all(isinstance(L, InstabilityLines) for L in levels):
         raise ValueError("lines must be an InstabilityLines or a non-empty sequence of them")
+    bounds = _region_bounds(resonances, pcv)
+    found = []  # (property, detail)
+    for L in levels:
+        found += _check_level(L, bounds)
+    found += _check_ordering(levels, bounds)
+    failed = {f for f, _d in found}
+    kind = "regular" if not failed else "irregular"
+    return Classification(kind, tuple(sorted(failed, key=["i", "ii", "iii", "iv"].index)),
+                          tuple(d for _f, d in found), tuple(bounds))
+
+
+def _region_bounds(resonances, pcv):
+    """The sorted α of the CVs and PCVs that delimit the regions (FCVs ignored)."""
     bounds = []
     for r in resonances:
         if hasattr(r, "kind"):
@@ -68,68 +81,74 @@ def classify(lines, resonances, *, pcv=()) -> Classification:
             a, kind = r
         if str(kind).upper().startswith("CV") or str(kind).upper() == "PCV":
             bounds.append(float(a))
-    bounds += [float(x) for x in pcv]
-    bounds = sorted(set(bounds))
+    bounds = sorted(set(bounds + [float(x) for x in pcv]))
     if not bounds:
         raise ValueError("no CV or PCV given: the regions are undefined")
-    failed, details = set(), []
+    return bounds
 
-    def region(a):
-        return int(np.searchsorted(bounds, a))  # 0: left of the first, len(bounds): last region
 
-    last = len(bounds)
-    for L in levels:
-        eta = float(max(L.params.damping))
-        per = {}
-        for i, b in enumerate(L.branches):
-            ra, rb = region(b.alpha_min), region(b.alpha_max)
-            if ra != rb:
-                failed.add("ii")
-                crossed = [c for c in bounds if b.alpha_min < c < b.alpha_max]
-                details.append(f"(ii) η={eta:g}: branch {i} crosses α = "
-                               + ", ".join(f"{c:.4g}" for c in crossed))
-            r = region(0.5 * (b.alpha_min + b.alpha_max))
-            per.setdefault(r, []).append(i)
-            # (iv) ends
-            e0, e1 = b.ends
-            if b.closed:
-                failed.add("iv")
-                details.append(f"(iv) η={eta:g}: branch {i} is closed")
-                continue
-            if r == last:
-                dec = len(b.eta_M) > 1 and b.eta_M[-1] < b.eta_M[-2]
-                right = e1 if b.alpha[-1] >= b.alpha[0] else e0
-                left = e0 if b.alpha[-1] >= b.alpha[0] else e1
-                if left not in ASYMPTOTIC_TOP or right != "alpha_max" or not dec:
-                    failed.add("iv")
-                    details.append(f"(iv) η={eta:g}: branch {i} in the last region ends {b.ends}")
-            elif e0 not in ASYMPTOTIC_TOP or e1 not in ASYMPTOTIC_TOP:
-                failed.add("iv")
-                details.append(f"(iv) η={eta:g}: branch {i} ends {b.ends}")
-        for r, idx in per.items():
-            if len(idx) > 1:
-                failed.add("i")
-                details.append(f"(i) η={eta:g}: {len(idx)} branches in region {r}")
-    # (iii) ordering with damping
+def _region(bounds, a):
+    """0: left of the first bound, len(bounds): the last region."""
+    return int(np.searchsorted(bounds, a))
+
+
+def _check_level(L, bounds):
+    """Properties (i), (ii), (iv) for the branches of one damping level: (property, detail)."""
+    eta = float(max(L.params.damping))
+    found, per = [], {}
+    for i, b in enumerate(L.branches):
+        ra, rb = _region(bounds, b.alpha_min), _region(bounds, b.alpha_max)
+        if ra != rb:
+            crossed = [c for c in bounds if b.alpha_min < c < b.alpha_max]
+            found.append(("ii", f"(ii) η={eta:g}: branch {i} crosses α = "
+                          + ", ".join(f"{c:.4g}" for c in crossed)))
+        r = _region(bounds, 0.5 * (b.alpha_min + b.alpha_max))
+        per.setdefault(r, []).append(i)
+        bad_end = _check_ends(b, r == len(bounds))
+        if bad_end:
+            found.append(("iv", f"(iv) η={eta:g}: branch {i} " + bad_end))
+    for r, idx in per.items():
+        if len(idx) > 1:
+            found.append(("i", f"(i) η={eta:g}: {len(idx)} branches in region {r}"))
+    return found
+
+
+def _check_ends(b, last_region):
+    """Property (iv) for one branch: '' when it holds, else what is wrong."""
+    e0, e1 = b.ends
+    if b.closed:
+        return "is closed"
+    if last_region:
+        dec = len(b.eta_M) > 1 and b.eta_M[-1] < b.eta_M[-2]
+        right = e1 if b.alpha[-1] >= b.alpha[0] else e0
+        left = e0 if b.alpha[-1] >= b.alpha[0] else e1
+        if left not in ASYMPTOTIC_TOP or right != "alpha_max" or not dec:
+            return f"in the last region ends {b.ends}"
+    elif e0 not in ASYMPTOTIC_TOP or e1 not in ASYMPTOTIC_TOP:
+        return f"ends {b.ends}"
+    return ""
+
+
+def _check_ordering(levels, bounds):
+    """Property (iii): a branch of lower damping never rises above one of higher damping in the
+    same region (sampled on 48 interior points of their common α-range)."""
+    found = []
     levels_sorted = sorted(levels, key=lambda L: float(max(L.params.damping)), reverse=True)
     for hiL, loL in zip(levels_sorted, levels_sorted[1:]):
         for i, b in enumerate(loL.branches):
             for bh in hiL.branches:
                 lo_a, hi_a = max(b.alpha_min, bh.alpha_min), min(b.alpha_max, bh.alpha_max)
-                if hi_a <= lo_a or region(0.5 * (lo_a + hi_a)) != region(0.5 * (b.alpha_min + b.alpha_max)):
+                if hi_a <= lo_a or (_region(bounds, 0.5 * (lo_a + hi_a))
+                                    != _region(bounds, 0.5 * (b.alpha_min + b.alpha_max))):
                     continue
                 grid = np.linspace(lo_a, hi_a, 50)[1:-1]
-                lo_e = _branch_eta_at(b, grid)
-                hi_e = _branch_eta_at(bh, grid)
+                lo_e, hi_e = _branch_eta_at(b, grid), _branch_eta_at(bh, grid)
                 ok = np.isfinite(lo_e) & np.isfinite(hi_e)
                 if ok.any() and np.any(lo_e[ok] > hi_e[ok] * (1 + 1e-9)):
-                    failed.add("iii")
-                    details.append(f"(iii) η={float(max(loL.params.damping)):g} branch {i} rises above "
-                                   f"η={float(max(hiL.params.damping)):g} in α ∈ [{lo_a:.4g}, {hi_a:.4g}]")
+                    found.append(("iii", f"(iii) η={float(max(loL.params.damping)):g} branch {i} rises "
+                                  f"above η={float(max(hiL.params.damping)):g} in α ∈ [{lo_a:.4g}, {hi_a:.4g}]"))
                     break
-    kind = "regular" if not failed else "irregular"
-    return Classification(kind, tuple(sorted(failed, key=["i", "ii", "iii", "iv"].index)), tuple(details),
-                          tuple(bounds))
+    return found
 
 
 def _branch_eta_at(b, grid):
