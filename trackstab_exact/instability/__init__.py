@@ -63,7 +63,7 @@ there — an interval of instability 1.5e-8 wide for ηM = 60.  Three things res
 
 1. *Ladders of slices.*  Every such crossing is predicted from the branch points of the seeding
    slices and refined by Newton on the tracked branch points (:func:`_special_points`); its core
-   width w = |Im q_b| / |Re(q_b1' − q_b2')| sets extra complete slices at α_c ± w·32^k, from the
+   width w = |Im q_b| / |Re(q_b1' − q_b2')| sets extra complete slices at α_c ± w·R^k (R = ``LADDER_RATIO``, 32), from the
    core out to the seeding step, so a complete scan meets the structure on every scale.
 2. *Error-bounded values of K.*  The continuation evaluates K, ∂K/∂q, ∂K/∂α with
    :func:`~trackstab_exact.equivalent_flexibility.flexibility_point` (float64 with a real a-posteriori bound,

@@ -73,7 +73,7 @@ UNRESOLVED_ENDS = ("stalled", "max_steps")
 
 
 #: ratio of consecutive rungs of a ladder (α_c ± w·R^k); the refinement test runs with √R
-LADDER_RATIO = 1000.0
+LADDER_RATIO = 32.0
 
 
 #: cores wider than this (in α) are not special: the seeding slices resolve them
