@@ -13,7 +13,7 @@ integer constants, so they run unchanged on Python ints and Fractions (exact),
 floats and complex numbers, mpmath ``mpf``/``mpc``, python-flint ``arb``/``acb``
 and numpy arrays.  Functions with complex coefficients take the imaginary unit
 ``I`` of the caller's number type (by default chosen from the arguments by
-``trackstab_exact._numbers.imag_unit``).
+``trackstab_exact.core.numbers.imag_unit``).
 """
 
 from __future__ import annotations
@@ -161,7 +161,7 @@ def generate(outdir: Path) -> list[Path]:
         "``h`` and ``r`` follow the paper's descending order.  Entries that do not depend on an\n"
         "array argument come back as scalars: broadcast them if you need arrays.\n"
         '"""\n',
-        "from trackstab_exact._numbers import imag_unit\n",
+        "from trackstab_exact.core.numbers import imag_unit\n",
         f"PARAM_NAMES = {PARAM_NAMES!r}\n",
         "__all__ = [\n" + "".join(f"    {n!r},\n" for n in SPECS) + "    'PARAM_NAMES',\n]\n",
     ]

@@ -101,7 +101,7 @@ def test_kappa_eff_and_ranges():
 def test_numpy_scalars_are_read_like_floats():
     import numpy as np
 
-    from trackstab_exact._numbers import to_fraction
+    from trackstab_exact.core.numbers import to_fraction
 
     assert to_fraction(np.float64(0.8)) == Fraction(4, 5)
     assert to_fraction(np.float32(0.5)) == Fraction(1, 2)

@@ -3,7 +3,7 @@
 # Written by derivations/generate.py from derivations/model.py with
 # SymPy 1.14.0.  Regenerate with `make derive`; `make derive-check`
 # fails if this file differs from what the generator writes.
-# Source digest (model.py + generate.py): 44cd80765c1de1ff
+# Source digest (model.py + generate.py): c41d76a8a4f0d9cd
 # ----------------------------------------------------------------------------
 
 """Coefficient functions of the model (generated).
@@ -15,7 +15,7 @@ Lists named after a polynomial in p hold ascending powers (c[k] multiplies p**k)
 array argument come back as scalars: broadcast them if you need arrays.
 """
 
-from trackstab_exact._numbers import imag_unit
+from trackstab_exact.core.numbers import imag_unit
 
 PARAM_NAMES = ('mu_s', 'mu_b', 'kappa_p', 'kappa_b', 'eta_s', 'eta_N', 'eta_p', 'eta_b', 'eta_f')
 

@@ -7,7 +7,7 @@ import dataclasses
 
 import numpy as np
 
-from trackstab_exact.params import _short
+from trackstab_exact.params import short_text as _short
 from trackstab_exact.results import ArrayResult
 from trackstab_exact.results import TableMixin
 
