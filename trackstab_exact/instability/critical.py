@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from fractions import Fraction
 import math
 
@@ -112,15 +112,30 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
         shutdown_pool(own)
 
 
+@dataclass
+class _SearchStats:
+    """What the upward search saw below the onset: slices scanned, unresolved trace ends,
+    unmatched slice crossings, and whether the counts agreed (branch formula = argument principle)."""
+
+    slices: int = 0
+    unresolved: list = field(default_factory=list)
+    unmatched: int = 0
+    agreed: bool = True
+
+    @property
+    def complete(self) -> bool:
+        return not self.unresolved and not self.unmatched and self.agreed
+
+
 def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step, strict):
     a = lo
-    stats = {"slices": 0, "specials": 0, "unresolved": [], "unmatched": 0, "agreed": True}
+    stats = _SearchStats()
     while a < hi:
         b = min(hi, a + width)
         lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
                                   slice_step=slice_step)
         ivs, bad, _ev, crossings = events_and_intervals(params, e, a, b, lines, digits)
-        stats["slices"] += len(lines.slices)
+        stats.slices += len(lines.slices)
         if ivs:
             first = ivs[0]
             if first.alpha_lo == a and a == lo:
@@ -128,9 +143,9 @@ def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, 
                                  "of alpha_range; lower it")
             onset = float(first.alpha_lo)
             # only what lies at or below the onset matters for it (and the count just above)
-            stats["agreed"] &= bad > onset
-            stats["unmatched"] += sum(1 for u in lines.unmatched_at if u[0] <= onset)
-            stats["unresolved"] += [u for u in lines.unresolved if u.alpha <= onset]
+            stats.agreed &= bad > onset
+            stats.unmatched += sum(1 for u in lines.unmatched_at if u[0] <= onset)
+            stats.unresolved += [u for u in lines.unresolved if u.alpha <= onset]
             c = next((c for c in crossings.values() if c is not None and c.alpha == first.alpha_lo), None)
             if c is None:
                 raise IncompleteResultError(
@@ -138,33 +153,33 @@ def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, 
                     f"{float(b):g}]), but that onset is not a certified level crossing (the chunk starts "
                     "unstable, or the Krawczyk test failed there)")
             return _mass_result(params, e, c, first.N, digits, (lo, hi), stats, strict)
-        stats["agreed"] &= bad == math.inf
-        stats["unmatched"] += lines.unmatched
-        stats["unresolved"] += list(lines.unresolved)
+        stats.agreed &= bad == math.inf
+        stats.unmatched += lines.unmatched
+        stats.unresolved += list(lines.unresolved)
         a = b
-    if stats["unresolved"] or stats["unmatched"] or not stats["agreed"]:
+    if not stats.complete:
         raise IncompleteResultError(
             f"no instability of ηM = {float(e)} found in alpha_range = ({float(lo)}, {float(hi)}), "
-            f"but {len(stats['unresolved'])} trace(s) stalled and {stats['unmatched']} slice crossing(s) "
+            f"but {len(stats.unresolved)} trace(s) stalled and {stats.unmatched} slice crossing(s) "
             "were unmatched: the search is not complete")
     raise ValueError(f"no instability of ηM = {float(e)} in alpha_range = ({float(lo)}, {float(hi)})")
 
 
 def _mass_result(params, e, c, N, digits, rng, stats, strict):
-    complete = not stats["unresolved"] and not stats["unmatched"] and stats["agreed"]
-    how = (f"{stats['slices']} complete slice scans below the onset joined by continuation "
+    complete = stats.complete
+    how = (f"{stats.slices} complete slice scans below the onset joined by continuation "
            f"(error-bounded K, escalating to balls); N by branch formula = argument principle = "
-           f"certified crossing directions; {len(stats['unresolved'])} unresolved trace(s), "
-           f"{stats['unmatched']} unmatched slice crossing(s); between slices: continuation and "
+           f"certified crossing directions; {len(stats.unresolved)} unresolved trace(s), "
+           f"{stats.unmatched} unmatched slice crossing(s); between slices: continuation and "
            "near-miss slices (not a proof)")
     res = MassCriticalVelocity(params, e, c.alpha, c.q, digits, N, c.alpha_err / float(c.alpha), rng,
                                c.alpha_err, c.q_err, c.guarantee, complete, how)
     if strict and not complete:
-        u = stats["unresolved"]
+        u = stats.unresolved
         where = f" (first at α = {u[0].alpha:.12g}, q = {u[0].q:.6g})" if u else ""
         raise IncompleteResultError(
             f"the onset α = {float(c.alpha):.15g} was found, but the search below it is not complete: "
-            f"{len(u)} trace(s) stalled even in ball arithmetic{where}, {stats['unmatched']} slice "
-            "crossing(s) unmatched" + ("" if stats["agreed"] else ", counts disagree")
+            f"{len(u)} trace(s) stalled even in ball arithmetic{where}, {stats.unmatched} slice "
+            "crossing(s) unmatched" + ("" if stats.agreed else ", counts disagree")
             + "; pass strict=False to get the result marked incomplete", res)
     return res
