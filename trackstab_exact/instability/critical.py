@@ -8,17 +8,18 @@ import math
 
 import mpmath
 
+from trackstab_exact.core.jobs import shutdown_pool
 from trackstab_exact.core.numbers import real_arg
 from trackstab_exact.core.numbers import real_range
+from trackstab_exact.errors import IncompleteResultError
 from trackstab_exact.params import TrackParams
 from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import TableMixin
 
 from .checks import check_alpha_range, check_digits, check_params
-from trackstab_exact.errors import IncompleteResultError
 from .intervals import events_and_intervals
 from .lines import instability_lines
-from .slices import local_pool, shutdown_pool
+from .slices import local_pool
 
 
 @dataclass(frozen=True)

@@ -21,7 +21,9 @@ from .crossings import LevelEvent, dedupe_events, open_asymptotic_ends, solve_le
 from trackstab_exact.errors import IncompleteResultError
 from .points import polish_point
 from .settings import GRID_FACTOR, LADDER_RATIO, UNRESOLVED_ENDS
-from .slices import all_slices, local_pool, shutdown_pool
+from trackstab_exact.core.jobs import shutdown_pool
+
+from .slices import all_slices, local_pool
 
 
 @dataclass(frozen=True)

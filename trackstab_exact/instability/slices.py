@@ -10,6 +10,8 @@ import numpy as np
 
 from trackstab_exact.equivalent_flexibility import flexibility
 
+from trackstab_exact.core.jobs import run_jobs
+
 from .branch_points import bp_newton_table, branch_points_full, d3_table, bp_distance
 from .points import points_from_scan
 from .scan import scan_slice
@@ -74,48 +76,6 @@ def local_pool(params, alpha):
         return "serial"
     _slice_job((params, Fraction(alpha), GRID_FACTOR))
     return cf.ProcessPoolExecutor(max_workers=n)
-
-
-def shutdown_pool(pool):
-    """Shut down a pool made by :func:`local_pool` (nothing for None or "serial")."""
-    if hasattr(pool, "shutdown"):
-        pool.shutdown()
-
-
-def _run_jobs(fn, items, executor, progress, desc):
-    """Map ``fn`` over ``items`` with an Executor (None: a local process pool; "serial": here)."""
-    items = list(items)
-    if not items:
-        return []
-    bar = None
-    if progress:
-        from tqdm import tqdm
-        bar = tqdm(total=len(items), desc=desc, leave=False)
-    out = [None] * len(items)
-    own = None
-    try:
-        if executor == "serial" or (executor is None and len(items) < 4):
-            for i, it in enumerate(items):
-                out[i] = fn(it)
-                if bar:
-                    bar.update(1)
-            return out
-        import concurrent.futures as cf
-        if executor is None:
-            import os
-            own = cf.ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)))
-            executor = own
-        futs = {executor.submit(fn, it): i for i, it in enumerate(items)}
-        for f in cf.as_completed(futs):
-            out[futs[f]] = f.result()
-            if bar:
-                bar.update(1)
-        return out
-    finally:
-        if own is not None:
-            own.shutdown()
-        if bar:
-            bar.close()
 
 
 def _slice_alphas(lo: Fraction, hi: Fraction, step: Fraction):
@@ -273,19 +233,19 @@ def all_slices(params, lo, hi, step, gf, ratio, executor, progress):
     """The complete slice scans of the lines: seeding slices every ``step``, ladders down to the
     cores of singular-frequency crossings, near-miss slices (up to three rounds)."""
     alphas = _slice_alphas(lo, hi, step)
-    data = _run_jobs(_slice_job, [(params, a, gf) for a in alphas], executor, progress,
+    data = run_jobs(_slice_job, [(params, a, gf) for a in alphas], executor, progress,
                      "instability slices")
     data.sort(key=lambda d: d.alpha)
     special = _special_points(params, data, lo, hi)
     extra = _ladder_alphas(special, step, lo, hi, [d.alpha for d in data], ratio)
-    data += _run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
+    data += run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
                       "crossing slices")
     for _ in range(3):
         data.sort(key=lambda d: d.alpha)
         extra = _near_miss_alphas(data, lo, hi)
         if not extra:
             break
-        data += _run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
+        data += run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
                           "near-miss slices")
     data.sort(key=lambda d: d.alpha)
     return data

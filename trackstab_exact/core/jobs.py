@@ -1,0 +1,51 @@
+"""Running pure work items on an executor: in this process ("serial"), on a local process pool,
+or on any ``concurrent.futures``-style executor (a dask.distributed ``Client.get_executor()``
+works the same way: only ``submit`` and ``concurrent.futures.as_completed`` are used).  Use
+processes, not threads: python-flint's working precision is process-global."""
+
+from __future__ import annotations
+
+__all__ = ["run_jobs", "shutdown_pool"]
+
+
+def shutdown_pool(pool):
+    """Shut down an executor this package made (nothing for None or "serial")."""
+    if hasattr(pool, "shutdown"):
+        pool.shutdown()
+
+
+def run_jobs(fn, items, executor, progress, desc):
+    """Map ``fn`` over ``items`` with an Executor (None: a local process pool; "serial": here), with a
+    tqdm bar when ``progress``; results in the order of ``items``."""
+    items = list(items)
+    if not items:
+        return []
+    bar = None
+    if progress:
+        from tqdm import tqdm
+        bar = tqdm(total=len(items), desc=desc, leave=False)
+    out = [None] * len(items)
+    own = None
+    try:
+        if executor == "serial" or (executor is None and len(items) < 4):
+            for i, it in enumerate(items):
+                out[i] = fn(it)
+                if bar:
+                    bar.update(1)
+            return out
+        import concurrent.futures as cf
+        if executor is None:
+            import os
+            own = cf.ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)))
+            executor = own
+        futs = {executor.submit(fn, it): i for i, it in enumerate(items)}
+        for f in cf.as_completed(futs):
+            out[futs[f]] = f.result()
+            if bar:
+                bar.update(1)
+        return out
+    finally:
+        if own is not None:
+            own.shutdown()
+        if bar:
+            bar.close()
