@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import math
 
 from flint import acb
 from flint import acb_poly
@@ -21,7 +20,7 @@ from trackstab_exact.core.precision import bits_for_digits, escalate
 from trackstab_exact.errors import PrecisionNotReached
 from .float_batch import flexibility_float, float_core
 from .model import DEFAULT_MAXPREC, model_for
-from .point import digits_for_rtol
+from .point import check_rtol, digits_for_rtol
 from .values import FLEXIBILITY_STATS, FlexibilityValues
 
 
@@ -73,53 +72,80 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
     xi_f = exact_real(xi, "xi", binary_float=digits is None)
     model = model_for(params)
     if digits is not None:
-        digits = check_digits(digits)
-        maxprec = int(maxprec)
-        a_scalar = np.ndim(alpha) == 0
-        q_scalar = np.ndim(q) == 0
-        if a_scalar and q_scalar:
-            a = exact_real(alpha, "alpha", nonnegative=True)
-            qq = exact_complex(q, "q")
-            return _balls(flexibility_balls(model, a, qq, xi_f, digits, derivative, radiation, maxprec),
-                          digits)
-        A = np.asarray(alpha, dtype=object)
-        Q = np.asarray(q, dtype=object)
-        A, Q = np.broadcast_arrays(A, Q)
-        out = []
+        ev = _BallEvaluator(model, xi_f, check_digits(digits), derivative, radiation, int(maxprec))
+        return ev.values(alpha, q, progress)
+    return _float_mode(params, model, alpha, q, xi_f, derivative=derivative, radiation=radiation,
+                       rtol=rtol, return_info=return_info, maxprec=maxprec, progress=progress)
+
+
+@dataclasses.dataclass(frozen=True)
+class _BallEvaluator:
+    """The precision-mode settings of one :func:`flexibility` call (exact ξ, digits, derivative
+    flag, radiation rule, precision cap)."""
+
+    model: object
+    xi: object
+    digits: int
+    derivative: object
+    radiation: bool
+    maxprec: int
+
+    def value(self, alpha, q):
+        """Certified ball (or tuple of balls) at one exact (α, q)."""
+        a = exact_real(alpha, "alpha", nonnegative=True)
+        qq = exact_complex(q, "q")
+        return _balls(flexibility_balls(self.model, a, qq, self.xi, self.digits, self.derivative,
+                                        self.radiation, self.maxprec), self.digits)
+
+    def values(self, alpha, q, progress):
+        """One value for scalar α and q, else a flat list over the broadcast (α, q) pairs."""
+        if np.ndim(alpha) == 0 and np.ndim(q) == 0:
+            return self.value(alpha, q)
+        A, Q = np.broadcast_arrays(np.asarray(alpha, dtype=object), np.asarray(q, dtype=object))
         it = list(zip(A.ravel(), Q.ravel()))
         if progress:
             from tqdm import tqdm
             it = tqdm(it, desc="flexibility", leave=False)
-        for a_, q_ in it:
-            a = exact_real(a_, "alpha", nonnegative=True)
-            qq = exact_complex(q_, "q")
-            out.append(_balls(flexibility_balls(model, a, qq, xi_f, digits, derivative, radiation,
-                                                     maxprec), digits))
-        return out
-    # float mode
-    rtol = float(rtol)
-    if not (0 < rtol < 1):
-        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
-    fallback_digits = digits_for_rtol(rtol)
-    scalar_out = np.ndim(alpha) == 0 and np.ndim(q) == 0
+        return [self.value(a_, q_) for a_, q_ in it]
+
+
+def _float_array(x, name, dtype, exact):
+    """``x`` as a numpy array of ``dtype``, entries numpy cannot convert read by ``exact``."""
     try:
-        A = np.asarray(alpha, dtype=float)
+        return np.asarray(x, dtype=dtype)
     except (TypeError, ValueError):
-        A = np.asarray([float(exact_real(x, "alpha")) for x in np.ravel(alpha)]).reshape(np.shape(alpha))
+        return np.asarray([dtype(exact(v, name)) for v in np.ravel(x)]).reshape(np.shape(x))
+
+
+def _float_alpha(alpha):
+    """α as a finite, non-negative float array (float mode)."""
+    A = _float_array(alpha, "alpha", float, exact_real)
     if not np.all(np.isfinite(A)):
         raise ValueError("alpha must be finite")
     if np.any(A < 0):
         raise ValueError("alpha must be >= 0")
-    try:
-        Q = np.asarray(q, dtype=complex)
-    except (TypeError, ValueError):
-        Q = np.asarray([complex(exact_complex(x, "q")) for x in np.ravel(q)]).reshape(np.shape(q))
+    return A
+
+
+def _float_q(q):
+    """q as a finite complex array (float mode)."""
+    Q = _float_array(q, "q", complex, exact_complex)
     if not np.all(np.isfinite(Q)):
         raise ValueError("q must be finite")
-    A, Q = np.broadcast_arrays(A, Q)
+    return Q
+
+
+def _float_mode(params, model, alpha, q, xi_f, *, derivative, radiation, rtol, return_info, maxprec,
+                progress):
+    """Float mode of :func:`flexibility`: the tiered batch over the broadcast (α, q), results in
+    the inputs' shape (complex for scalars, FlexibilityValues for arrays without derivatives)."""
+    rtol = check_rtol(rtol)
+    fallback_digits = digits_for_rtol(rtol)
+    scalar_out = np.ndim(alpha) == 0 and np.ndim(q) == 0
+    A, Q = np.broadcast_arrays(_float_alpha(alpha), _float_q(q))
     shape = Q.shape
     K, dKq, dKa, info = flexibility_float(model, A.ravel(), Q.ravel(), float(xi_f), derivative,
-                                           radiation, rtol, fallback_digits, int(maxprec), progress)
+                                          radiation, rtol, fallback_digits, int(maxprec), progress)
 
     def shaped(x):
         if scalar_out:
@@ -136,15 +162,19 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
             res = FlexibilityValues(res, params=params, alpha=A.reshape(shape) if np.ndim(alpha) else float(A.flat[0]),
                                     q=Q.reshape(shape), xi=float(xi_f))
     if return_info:
-        info = dataclasses.replace(info, rel_error=info.rel_error.reshape(shape),
-                                   rel_error_float64=info.rel_error_float64.reshape(shape),
-                                   fallback=info.fallback.reshape(shape),
-                                   min_im_margin=info.min_im_margin.reshape(shape),
-                                   min_separation=info.min_separation.reshape(shape),
-                                   cancellation=info.cancellation.reshape(shape),
-                                   tier=info.tier.reshape(shape))
-        return res, info
+        return res, _shaped_info(info, shape)
     return res
+
+
+def _shaped_info(info, shape):
+    """The per-point arrays of a FlexibilityInfo reshaped to the inputs' shape."""
+    return dataclasses.replace(info, rel_error=info.rel_error.reshape(shape),
+                               rel_error_float64=info.rel_error_float64.reshape(shape),
+                               fallback=info.fallback.reshape(shape),
+                               min_im_margin=info.min_im_margin.reshape(shape),
+                               min_separation=info.min_separation.reshape(shape),
+                               cancellation=info.cancellation.reshape(shape),
+                               tier=info.tier.reshape(shape))
 
 
 def _balls(res, digits):
@@ -185,62 +215,89 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e
     if len(den) < 2:
         raise ValueError("den must have degree >= 1")
     if digits is not None:
-        digits = check_digits(digits)
-        maxprec = int(maxprec)
-        close_up = xi_f >= 0
+        return _residue_integral_ball(num, den, xi_f, check_digits(digits), radiation_dir, int(maxprec))
+    return _residue_integral_float(num, den, xi_f, radiation_dir, rtol, maxprec)
 
-        def attempt(prec, bits):
-            def conv(cs, name):
-                out = []
-                for j, c in enumerate(cs):
-                    if isinstance(c, (acb, arb)):
-                        out.append(acb(c))
-                    else:
-                        out.append(acb_from_gauss(exact_complex(c, f"{name}[{j}]")))
-                return out
 
-            dc = conv(den, "den")
-            nc = conv(num, "num")
-            while dc and dc[-1].is_zero():
-                dc.pop()
-            while nc and nc[-1].is_zero():
-                nc.pop()
-            if len(dc) < 2:
-                raise ValueError("den has degree < 1")
-            if dc[-1].contains(0):
-                raise PrecisionNotReached()
-            dd = len(dc) - 1
-            nd = len(nc) - 1
-            if nd > dd - 2 and not (xi_f != 0 and nd <= dd - 1):
-                raise ValueError(f"deg num = {nd} too large for deg den = {dd}: the integral does not converge")
-            D = acb_poly(dc)
-            Nn = acb_poly(nc) if nc else acb_poly([0])
-            real_poly = all(c.imag.is_zero() for c in dc)
-            Rd = acb_poly(conv(radiation_dir, "radiation_dir")) if radiation_dir is not None else None
-            roots, sides, _dD = roots_and_sides(D, prec, maxprec, None, want=1 if close_up else -1,
-                                                 real_poly=real_poly, radiation=Rd is not None,
-                                                 direction_poly=Rd)
-            xa = arb(_fmpq(xi_f)) if xi_f != 0 else None
-            S = residue_terms_ball(Nn, D, roots, sides, xa, close_up)
-            two_pi_i = acb(0, 2) * arb.pi()
-            K = two_pi_i * S if close_up else -two_pi_i * S
-            if not acb_ok(K, bits):
-                raise PrecisionNotReached(prec + max(32, bits - max(K.rel_accuracy_bits(), 0)))
-            return K
+def _residue_integral_ball(num, den, xi_f, digits, radiation_dir, maxprec):
+    """Precision mode of :func:`residue_integral`: ball attempts at rising precision up to ``maxprec``."""
+    bits = bits_for_digits(digits)
+    return escalate(lambda prec: _residue_attempt(num, den, xi_f, radiation_dir, prec, bits, maxprec),
+                    digits, start_bits=bits + 32, cap=maxprec, hint=CAP_HINT)
 
-        bits = bits_for_digits(digits)
-        return escalate(lambda prec: attempt(prec, bits), digits, start_bits=bits + 32, cap=maxprec,
-                        hint=CAP_HINT)
-    # float mode
-    rtol = float(rtol)
-    if not (0 < rtol < 1):
-        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
-    fallback_digits = max(4, int(math.ceil(-math.log10(rtol))) + 3)
+
+def _acb_coeffs(cs, name):
+    """Coefficients as ``acb`` (balls kept, other entries read exactly), trailing zeros dropped."""
+    out = []
+    for j, c in enumerate(cs):
+        if isinstance(c, (acb, arb)):
+            out.append(acb(c))
+        else:
+            out.append(acb_from_gauss(exact_complex(c, f"{name}[{j}]")))
+    return out
+
+
+def _trimmed(cs):
+    """``cs`` without its trailing (exactly) zero coefficients."""
+    while cs and cs[-1].is_zero():
+        cs.pop()
+    return cs
+
+
+def _check_ball_degrees(dc, nc, xi_f):
+    """den of degree ≥ 1 with a leading ball away from 0 (else more precision), and deg num
+    small enough for the integral to converge."""
+    if len(dc) < 2:
+        raise ValueError("den has degree < 1")
+    if dc[-1].contains(0):
+        raise PrecisionNotReached()
+    dd = len(dc) - 1
+    nd = len(nc) - 1
+    if nd > dd - 2 and not (xi_f != 0 and nd <= dd - 1):
+        raise ValueError(f"deg num = {nd} too large for deg den = {dd}: the integral does not converge")
+
+
+def _residue_attempt(num, den, xi_f, radiation_dir, prec, bits, maxprec):
+    """One ball-arithmetic evaluation at working precision ``prec``; raises
+    PrecisionNotReached (with a suggested precision) if the result has fewer than ``bits``."""
+    close_up = xi_f >= 0
+    dc = _trimmed(_acb_coeffs(den, "den"))
+    nc = _trimmed(_acb_coeffs(num, "num"))
+    _check_ball_degrees(dc, nc, xi_f)
+    D = acb_poly(dc)
+    Nn = acb_poly(nc) if nc else acb_poly([0])
+    real_poly = all(c.imag.is_zero() for c in dc)
+    Rd = acb_poly(_acb_coeffs(radiation_dir, "radiation_dir")) if radiation_dir is not None else None
+    roots, sides, _dD = roots_and_sides(D, prec, maxprec, None, want=1 if close_up else -1,
+                                        real_poly=real_poly, radiation=Rd is not None,
+                                        direction_poly=Rd)
+    xa = arb(_fmpq(xi_f)) if xi_f != 0 else None
+    S = residue_terms_ball(Nn, D, roots, sides, xa, close_up)
+    two_pi_i = acb(0, 2) * arb.pi()
+    K = two_pi_i * S if close_up else -two_pi_i * S
+    if not acb_ok(K, bits):
+        raise PrecisionNotReached(prec + max(32, bits - max(K.rel_accuracy_bits(), 0)))
+    return K
+
+
+@dataclasses.dataclass(frozen=True)
+class _FloatRows:
+    """The float-mode batch of :func:`residue_integral`: one row of coefficients (ascending
+    powers) per point for the numerator, the denominator and the radiation direction (or
+    None), and the batch's shape."""
+
+    num: np.ndarray
+    den: np.ndarray
+    direction: np.ndarray | None
+    shape: tuple
+
+
+def _float_rows(num, den, radiation_dir):
+    """The coefficient sequences broadcast together into rows of finite complex numbers."""
     arrs = [np.asarray(c, dtype=complex) for c in list(num) + list(den)]
     if radiation_dir is not None:
         arrs += [np.asarray(c, dtype=complex) for c in radiation_dir]
     b = np.broadcast_arrays(*arrs)
-    shape = b[0].shape
     flat = [x.ravel() for x in b]
     nn = len(num)
     nd = len(den)
@@ -250,32 +307,52 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e
     for x in flat:
         if not np.all(np.isfinite(x)):
             raise ValueError("coefficients must be finite")
-    Npts = C.shape[0]
-    out = np.zeros(Npts, dtype=complex)
-    close_up = xi_f >= 0
-    sgn = (2j * np.pi) if close_up else (-2j * np.pi)
-    # group rows by their exact degree
-    nz = C != 0
-    degs = np.where(nz.any(axis=1), nd - 1 - np.argmax(nz[:, ::-1], axis=1), -1)
-    ndeg_rows = np.where((Nm != 0).any(axis=1), Nm.shape[1] - 1 - np.argmax((Nm != 0)[:, ::-1], axis=1), -1)
+    return _FloatRows(Nm, C, Rd, b[0].shape)
+
+
+def _row_degrees(M):
+    """Exact degree of each row of coefficients (−1 for a zero row)."""
+    nz = M != 0
+    return np.where(nz.any(axis=1), M.shape[1] - 1 - np.argmax(nz[:, ::-1], axis=1), -1)
+
+
+def _residue_integral_float(num, den, xi_f, radiation_dir, rtol, maxprec):
+    """Float mode of :func:`residue_integral`: rows grouped by exact degree of den, each group
+    by the float residue core, points over ``rtol`` recomputed in precision mode."""
+    rtol = check_rtol(rtol)
+    fallback_digits = digits_for_rtol(rtol)
+    rows = _float_rows(num, den, radiation_dir)
+    out = np.zeros(rows.den.shape[0], dtype=complex)
+    degs = _row_degrees(rows.den)
+    ndeg_rows = _row_degrees(rows.num)
     for d in np.unique(degs):
         idx = np.nonzero(degs == d)[0]
         if d < 1:
             raise ValueError("den has degree < 1")
         if np.any(ndeg_rows[idx] > d - 2) and not (xi_f != 0 and np.all(ndeg_rows[idx] <= d - 1)):
             raise ValueError("deg num too large for deg den: the integral does not converge")
-        Cd = C[idx, :d + 1]
-        S, r_, _m, _c, _, _R = float_core(Cd, np.abs(Cd), Nm[idx], float(xi_f), close_up,
-                                           radiation_dir=None if Rd is None else Rd[idx, :d + 1])
-        out[idx] = sgn * S
-        # points whose estimate exceeds rtol: precision mode with the float coefficients as exact
-        for i in idx[~(r_ <= rtol)]:
-            FLEXIBILITY_STATS.fallback_points += 1
-            v = residue_integral(
-                [gauss_binary(x) for x in Nm[i]], [gauss_binary(x) for x in C[i, :d + 1]], xi_f,
-                digits=fallback_digits, maxprec=maxprec,
-                radiation_dir=None if Rd is None else [gauss_binary(x) for x in Rd[i, :d + 1]])
-            out[i] = complex(v.mid())
-    if shape == ():
+        out[idx] = _residue_group_float(rows, idx, d, xi_f, rtol, fallback_digits, maxprec)
+    if rows.shape == ():
         return complex(out[0])
-    return out.reshape(shape)
+    return out.reshape(rows.shape)
+
+
+def _residue_group_float(rows, idx, d, xi_f, rtol, fallback_digits, maxprec):
+    """The integrals of the rows ``idx`` (den of exact degree ``d``) in float64; rows whose
+    estimate exceeds ``rtol`` in precision mode with the float coefficients read as exact."""
+    close_up = xi_f >= 0
+    sgn = (2j * np.pi) if close_up else (-2j * np.pi)
+    Cd = rows.den[idx, :d + 1]
+    Rd = rows.direction
+    S, r_, _m, _c, _, _R = float_core(Cd, np.abs(Cd), rows.num[idx], float(xi_f), close_up,
+                                      radiation_dir=None if Rd is None else Rd[idx, :d + 1])
+    vals = sgn * S
+    for j in np.nonzero(~(r_ <= rtol))[0]:
+        i = idx[j]
+        FLEXIBILITY_STATS.fallback_points += 1
+        v = residue_integral(
+            [gauss_binary(x) for x in rows.num[i]], [gauss_binary(x) for x in rows.den[i, :d + 1]], xi_f,
+            digits=fallback_digits, maxprec=maxprec,
+            radiation_dir=None if Rd is None else [gauss_binary(x) for x in Rd[i, :d + 1]])
+        vals[j] = complex(v.mid())
+    return vals

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from fractions import Fraction
+import dataclasses
 
 import numpy as np
 
@@ -365,53 +366,13 @@ def flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol, 
     """
     Npts = q_arr.size
     FLEXIBILITY_STATS.float_points += Npts
-    want_q = derivative in (True, "both")
-    want_a = derivative == "both"
-    K = np.zeros(Npts, dtype=complex)
-    dKq = np.zeros(Npts, dtype=complex) if want_q else None
-    dKa = np.zeros(Npts, dtype=complex) if want_a else None
-    rel = np.full(Npts, np.inf)
-    rel_final = np.full(Npts, np.inf)
-    margin = np.zeros((Npts, 2))
-    cancel = np.ones(Npts)
-    tier = np.zeros(Npts, dtype=np.int8)
-    close_up = xi >= 0
-    xif = float(xi)
-    sgn = (2j * np.pi) if close_up else (-2j * np.pi)
-    roots64 = {}
-
-    def store(gi, S, r_, ex, first):
-        K[gi] = sgn * S
-        j = 0
-        if want_q:
-            dKq[gi] = sgn * ex[j]
-            j += 1
-        if want_a:
-            dKa[gi] = sgn * ex[j]
-        rel_final[gi] = r_
-
-    for gnum, (idx, af) in enumerate(_alpha_groups(model, alpha_arr)):
+    batch = _Batch(model, q_arr, alpha_arr, float(xi), xi >= 0, derivative, radiation, rtol)
+    out = _BatchOutputs.empty(Npts, batch.want_q, batch.want_a)
+    for idx, af in _alpha_groups(model, alpha_arr):
         if idx.size == 0:
             continue
-        S, r_, m_, c_, ex, R = group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up,
-                                           want_q, want_a, radiation, rtol=rtol)
-        store(idx, S, r_, ex, True)
-        rel[idx] = r_
-        margin[idx] = m_
-        cancel[idx] = c_
-        tier[idx] = 1
-        # tier 2: longdouble for the rows that failed (seeded by their float64 roots)
-        bad = np.nonzero(~(r_ <= rtol) & np.isfinite(R).all(axis=1))[0]
-        if bad.size and HAVE_LD:
-            sub = idx[bad]
-            S2, r2, m2, c2, ex2, _R2 = group_eval(model, sub, af, q_arr, alpha_arr, xif, close_up,
-                                                   want_q, want_a, radiation, dtype=np.clongdouble,
-                                                   R0=R[bad], rtol=rtol)
-            good = r2 <= rtol
-            store(sub[good], S2[good], r2[good], [e[good] for e in ex2], False)
-            tier[sub[good]] = 2
-            FLEXIBILITY_STATS.longdouble_points += int(bad.size)
-    fb = ~(rel_final <= rtol)
+        batch.run_group(out, idx, af)
+    fb = ~(out.rel_final <= rtol)
     nfb = int(np.count_nonzero(fb))
     if nfb:
         FLEXIBILITY_STATS.fallback_points += nfb
@@ -420,22 +381,107 @@ def flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol, 
             from tqdm import tqdm
             it = tqdm(it, desc="flexibility fallback", leave=False)
         for i in it:
-            af = Fraction(float(alpha_arr[i]))
-            qc = complex(q_arr[i])
-            qg = GaussianRational(Fraction(qc.real), Fraction(qc.imag))
-            res = flexibility_balls(model, af, qg, Fraction(xif), fallback_digits,
-                                         derivative, radiation, maxprec)
-            if isinstance(res, tuple):
-                K[i] = complex(res[0].mid())
-                if want_q:
-                    dKq[i] = complex(res[1].mid())
-                if want_a:
-                    dKa[i] = complex(res[2].mid())
-            else:
-                K[i] = complex(res.mid())
-            tier[i] = 3
-            rel_final[i] = 10.0 ** -fallback_digits
-    info = FlexibilityInfo(rel_error=rel_final, rel_error_float64=rel, fallback=fb,
-                           min_im_margin=margin[:, 0], min_separation=margin[:, 1], cancellation=cancel,
-                           fallback_digits=fallback_digits, tier=tier)
-    return K, dKq, dKa, info
+            batch.ball_fallback(out, i, fallback_digits, maxprec)
+    info = FlexibilityInfo(rel_error=out.rel_final, rel_error_float64=out.rel, fallback=fb,
+                           min_im_margin=out.margin[:, 0], min_separation=out.margin[:, 1],
+                           cancellation=out.cancel, fallback_digits=fallback_digits, tier=out.tier)
+    return out.K, out.dKq, out.dKa, info
+
+
+@dataclasses.dataclass(frozen=True)
+class _BatchOutputs:
+    """The per-point result arrays of :func:`flexibility_float`, filled in place tier by tier
+    (dKq / dKa are None when that derivative is not asked for)."""
+
+    K: np.ndarray
+    dKq: np.ndarray | None
+    dKa: np.ndarray | None
+    rel: np.ndarray          # float64 (tier 1) estimate
+    rel_final: np.ndarray    # estimate of the returned value
+    margin: np.ndarray       # (N, 2): min side margin, min separation
+    cancel: np.ndarray
+    tier: np.ndarray
+
+    @classmethod
+    def empty(cls, n: int, want_q: bool, want_a: bool) -> "_BatchOutputs":
+        """Arrays for ``n`` points before any tier has run."""
+        return cls(np.zeros(n, dtype=complex), np.zeros(n, dtype=complex) if want_q else None,
+                   np.zeros(n, dtype=complex) if want_a else None, np.full(n, np.inf),
+                   np.full(n, np.inf), np.zeros((n, 2)), np.ones(n), np.zeros(n, dtype=np.int8))
+
+    def store(self, gi, S, rel, ex, sgn):
+        """Values (2πi-signed residue sums) and their estimate at the points ``gi``."""
+        self.K[gi] = sgn * S
+        j = 0
+        if self.dKq is not None:
+            self.dKq[gi] = sgn * ex[j]
+            j += 1
+        if self.dKa is not None:
+            self.dKa[gi] = sgn * ex[j]
+        self.rel_final[gi] = rel
+
+
+@dataclasses.dataclass(frozen=True)
+class _Batch:
+    """The inputs of one :func:`flexibility_float` call shared by its α-groups."""
+
+    model: object
+    q: np.ndarray
+    alpha: np.ndarray
+    xi: float
+    close_up: bool
+    derivative: object       # False, True or "both"
+    radiation: bool
+    rtol: float
+
+    @property
+    def want_q(self) -> bool:
+        """Whether ∂K/∂q is asked for."""
+        return self.derivative in (True, "both")
+
+    @property
+    def want_a(self) -> bool:
+        """Whether ∂K/∂α is asked for."""
+        return self.derivative == "both"
+
+    def eval(self, idx, af, dtype=complex, R0=None):
+        """:func:`group_eval` on the points ``idx`` (exact α ``af`` or None)."""
+        return group_eval(self.model, idx, af, self.q, self.alpha, self.xi, self.close_up,
+                          self.want_q, self.want_a, self.radiation, dtype=dtype, R0=R0,
+                          rtol=self.rtol)
+
+    def run_group(self, out: _BatchOutputs, idx, af):
+        """Tier 1 (float64) on one α-group, tier 2 (longdouble, seeded) on its rows over rtol."""
+        sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
+        S, r_, m_, c_, ex, R = self.eval(idx, af)
+        out.store(idx, S, r_, ex, sgn)
+        out.rel[idx] = r_
+        out.margin[idx] = m_
+        out.cancel[idx] = c_
+        out.tier[idx] = 1
+        bad = np.nonzero(~(r_ <= self.rtol) & np.isfinite(R).all(axis=1))[0]
+        if bad.size and HAVE_LD:
+            sub = idx[bad]
+            S2, r2, _m2, _c2, ex2, _R2 = self.eval(sub, af, dtype=np.clongdouble, R0=R[bad])
+            good = r2 <= self.rtol
+            out.store(sub[good], S2[good], r2[good], [e[good] for e in ex2], sgn)
+            out.tier[sub[good]] = 2
+            FLEXIBILITY_STATS.longdouble_points += int(bad.size)
+
+    def ball_fallback(self, out: _BatchOutputs, i, digits, maxprec):
+        """Tier 3 at point ``i``: ball arithmetic at ``digits`` digits, midpoints stored in ``out``."""
+        af = Fraction(float(self.alpha[i]))
+        qc = complex(self.q[i])
+        qg = GaussianRational(Fraction(qc.real), Fraction(qc.imag))
+        res = flexibility_balls(self.model, af, qg, Fraction(self.xi), digits, self.derivative,
+                                self.radiation, maxprec)
+        if isinstance(res, tuple):
+            out.K[i] = complex(res[0].mid())
+            if self.want_q:
+                out.dKq[i] = complex(res[1].mid())
+            if self.want_a:
+                out.dKa[i] = complex(res[2].mid())
+        else:
+            out.K[i] = complex(res.mid())
+        out.tier[i] = 3
+        out.rel_final[i] = 10.0 ** -digits

@@ -121,6 +121,14 @@ def digits_for_rtol(rtol: float) -> int:
     return max(4, int(math.ceil(-math.log10(rtol))) + 3)
 
 
+def check_rtol(rtol) -> float:
+    """``rtol`` as a float in (0, 1), else ValueError."""
+    rtol = float(rtol)
+    if not (0 < rtol < 1):
+        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
+    return rtol
+
+
 def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tier=1,
                       maxprec=DEFAULT_MAXPREC) -> FlexibilityPoint:
     """K(ξ, q), ∂K/∂q, ∂K/∂α at ONE point (α, q), cheaply, with a real error bound (Eq. 37).
@@ -163,9 +171,7 @@ def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tie
     True
     """
     check_params(params)
-    rtol = float(rtol)
-    if not (0 < rtol < 1):
-        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
+    rtol = check_rtol(rtol)
     if min_tier not in (1, 2, 3):
         raise ValueError(f"min_tier must be 1, 2 or 3, got {min_tier!r}")
     af = float(exact_real(alpha, "alpha", nonnegative=True, binary_float=True))
@@ -173,48 +179,101 @@ def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tie
     qc = complex(q) if isinstance(q, (int, float, complex, np.number)) else complex(exact_complex(q, "q"))
     if not (math.isfinite(af) and math.isfinite(qc.real) and math.isfinite(qc.imag)):
         raise ValueError("alpha and q must be finite")
-    model = model_for(params)
-    close_up = xif >= 0
-    sgn = (2j * np.pi) if close_up else (-2j * np.pi)
-    idx = np.zeros(1, dtype=int)
-    q_arr, a_arr = np.array([qc]), np.array([af])
+    pt = _Point(model_for(params), af, qc, xif, rtol)
     R = None
     if min_tier <= 2:
-        tries = (None,) if seeds is None else (np.asarray(seeds, dtype=complex), None)
-        for seed in tries:
-            if xif == 0:
-                T = _point_terms(model, af, qc, seed)
-                if T is None:
-                    break
-                S, rel, _m, _c, ex = float_sums(T, close_up)
-                R = T["p"]
-            else:
-                S, rel, _m, _c, ex, R = group_eval(
-                    model, idx, None, q_arr, a_arr, xif, close_up, True, True, False,
-                    R0=None if seed is None else seed[None, :], rtol=rtol)
-            if min_tier == 1 and rel[0] <= rtol:
-                return FlexibilityPoint(complex(sgn * S[0]), complex(sgn * ex[0][0]),
-                                        complex(sgn * ex[1][0]), float(rel[0]), 1, R[0])
-            if not np.isfinite(R).all():
-                R = None
-            elif np.isfinite(rel[0]):
-                break  # a valid root set whose bound is just too weak: eigenvalues would not help
+        first = _float64_tier(pt, seeds, accept=min_tier == 1)
+        if first.point is not None:
+            return first.point
+        R = first.roots
         if HAVE_LD and R is not None and np.isfinite(R).all():
-            FLEXIBILITY_STATS.longdouble_points += 1
-            if xif == 0:
-                T = _point_terms(model, af, qc, R, dtype=np.clongdouble)
-                S, rel, _m, _c, ex = float_sums(T, close_up) if T is not None else (None, [np.inf], 0, 0, 0)
-            else:
-                S, rel, _m, _c, ex, _R2 = group_eval(model, idx, None, q_arr, a_arr, xif, close_up,
-                                                      True, True, False, dtype=np.clongdouble, R0=R,
-                                                      rtol=rtol)
-            if rel[0] <= rtol:
-                return FlexibilityPoint(complex(sgn * S[0]), complex(sgn * ex[0][0]),
-                                        complex(sgn * ex[1][0]), float(rel[0]), 2, R[0])
-    digits = digits_for_rtol(rtol)
-    qg = GaussianRational(Fraction(qc.real), Fraction(qc.imag))
-    K, Kq, Ka = flexibility_balls(model, Fraction(af), qg, Fraction(xif), digits, "both",
-                                       False, int(maxprec))
+            second = _longdouble_tier(pt, R)
+            if second is not None:
+                return second
+    return _ball_tier(pt, R, maxprec)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Point:
+    """The checked inputs of :func:`flexibility_point`: model, α and q as floats, ξ, rtol."""
+
+    model: object
+    af: float
+    q: complex
+    xi: float
+    rtol: float
+
+    @property
+    def close_up(self) -> bool:
+        """Whether the contour closes in the upper half p-plane (ξ ≥ 0)."""
+        return self.xi >= 0
+
+    def result(self, S, rel, ex, tier, R) -> FlexibilityPoint:
+        """A float tier's sums (length-1 arrays) as the FlexibilityPoint it returns."""
+        sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
+        return FlexibilityPoint(complex(sgn * S[0]), complex(sgn * ex[0][0]),
+                                complex(sgn * ex[1][0]), float(rel[0]), tier, R[0])
+
+    def group(self, R0, dtype=complex):
+        """:func:`group_eval` at this point alone (the path for ξ ≠ 0), with all derivatives."""
+        return group_eval(self.model, np.zeros(1, dtype=int), None, np.array([self.q]),
+                          np.array([self.af]), self.xi, self.close_up, True, True, False,
+                          dtype=dtype, R0=R0, rtol=self.rtol)
+
+
+@dataclasses.dataclass(frozen=True)
+class _Float64Outcome:
+    """What tier 1 gives: the accepted point (or None) and its last valid root set (or None)."""
+
+    point: FlexibilityPoint | None
+    roots: np.ndarray | None
+
+
+def _float64_tier(pt: _Point, seeds, accept: bool) -> _Float64Outcome:
+    """Tier 1 (float64): Newton from ``seeds`` if given, else (or if they fail) companion eigenvalues."""
+    R = None
+    tries = (None,) if seeds is None else (np.asarray(seeds, dtype=complex), None)
+    for seed in tries:
+        if pt.xi == 0:
+            T = _point_terms(pt.model, pt.af, pt.q, seed)
+            if T is None:
+                break
+            S, rel, _m, _c, ex = float_sums(T, pt.close_up)
+            R = T["p"]
+        else:
+            S, rel, _m, _c, ex, R = pt.group(None if seed is None else seed[None, :])
+        if accept and rel[0] <= pt.rtol:
+            return _Float64Outcome(pt.result(S, rel, ex, 1, R), R)
+        if not np.isfinite(R).all():
+            R = None
+        elif np.isfinite(rel[0]):
+            break  # a valid root set whose bound is just too weak: eigenvalues would not help
+    return _Float64Outcome(None, R)
+
+
+def _longdouble_tier(pt: _Point, R) -> FlexibilityPoint | None:
+    """Tier 2 (numpy longdouble) after the float64 roots ``R``; None if its estimate exceeds rtol."""
+    FLEXIBILITY_STATS.longdouble_points += 1
+    if pt.xi == 0:
+        # R is (1, n) here, so _point_terms does not take it as seeds (len(R) != n) and starts
+        # from companion eigenvalues again (behaviour kept as it was)
+        T = _point_terms(pt.model, pt.af, pt.q, R, dtype=np.clongdouble)
+        if T is None:
+            return None
+        S, rel, _m, _c, ex = float_sums(T, pt.close_up)
+    else:
+        S, rel, _m, _c, ex, _R2 = pt.group(R, dtype=np.clongdouble)
+    if rel[0] <= pt.rtol:
+        return pt.result(S, rel, ex, 2, R)
+    return None
+
+
+def _ball_tier(pt: _Point, R, maxprec) -> FlexibilityPoint:
+    """Tier 3 (ball arithmetic) at ``digits_for_rtol(rtol)`` digits; poles from the float tiers."""
+    digits = digits_for_rtol(pt.rtol)
+    qg = GaussianRational(Fraction(pt.q.real), Fraction(pt.q.imag))
+    K, Kq, Ka = flexibility_balls(pt.model, Fraction(pt.af), qg, Fraction(pt.xi), digits, "both",
+                                  False, int(maxprec))
     poles = R[0] if R is not None else None
     return FlexibilityPoint(complex(K.mid()), complex(Kq.mid()), complex(Ka.mid()),
                             10.0 ** -digits, 3, poles)
