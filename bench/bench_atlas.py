@@ -1,4 +1,4 @@
-"""Benchmark of the critical-velocity atlas (trackstab_exact.atlas) on dask.distributed.
+"""Benchmark of the critical-velocity atlas (trackstab_exact.parameter_atlas) on dask.distributed.
 
 * Force CV: points per second per worker (serial, in this process) and a 2,000-point atlas
   over (κp, κb) — Table 2's whole ranges, base Case 3 — on a 2-worker LocalCluster.
@@ -27,10 +27,10 @@ from pathlib import Path
 import numpy as np
 
 import trackstab_exact as ts
-from trackstab_exact.atlas import log_axis
-from trackstab_exact.atlas.axes import check_axes
-from trackstab_exact.atlas.plan import AtlasPlan, auto_chunks, compute_chunk
-from trackstab_exact.atlas.store import ChunkWriter, create_store
+from trackstab_exact.parameter_atlas import log_axis
+from trackstab_exact.parameter_atlas.axes import check_axes
+from trackstab_exact.parameter_atlas.plan import AtlasPlan, auto_chunks, compute_chunk
+from trackstab_exact.parameter_atlas.store import ChunkWriter, create_store
 
 WORKERS = 2
 BASE = ts.TrackParams.preset("case3")
@@ -138,7 +138,7 @@ def run():
 
     import dask
 
-    from trackstab_exact.atlas.run import WORKER_CONFIG
+    from trackstab_exact.parameter_atlas.run import WORKER_CONFIG
 
     t0 = time.perf_counter()
     config = dask.config.set(WORKER_CONFIG)  # as the atlas sets up its own LocalCluster
@@ -215,7 +215,7 @@ def run():
 
 def _atlas_row(what, ds, wall, t_start) -> dict:
     st = np.asarray(ds.status.values).ravel()
-    from trackstab_exact.atlas import STATUS_NAMES
+    from trackstab_exact.parameter_atlas import STATUS_NAMES
 
     counts = ", ".join(f"{STATUS_NAMES[c]} {int((st == c).sum())}" for c in sorted(set(st.tolist())))
     n = st.size

@@ -27,14 +27,14 @@ zarr = pytest.importorskip("zarr")
 from distributed import Client, LocalCluster  # noqa: E402
 
 import trackstab_exact as ts  # noqa: E402
-from trackstab_exact.atlas import (STATUS_NAMES, AtlasStoreError, linear_axis, log_axis,  # noqa: E402
+from trackstab_exact.parameter_atlas import (STATUS_NAMES, AtlasStoreError, linear_axis, log_axis,  # noqa: E402
                                    table2_axis)
-from trackstab_exact.atlas import axes as axes_mod  # noqa: E402
-from trackstab_exact.atlas import plan as plan_mod  # noqa: E402
-from trackstab_exact.atlas import point as point_mod  # noqa: E402
-from trackstab_exact.atlas.layout import variables_for  # noqa: E402
-from trackstab_exact.atlas.plan import AtlasPlan, auto_chunks, snake  # noqa: E402
-from trackstab_exact.atlas.point import (FAILED, INCOMPLETE, NO_INSTABILITY, OK, PAST_BUCKLING,  # noqa: E402
+from trackstab_exact.parameter_atlas import axes as axes_mod  # noqa: E402
+from trackstab_exact.parameter_atlas import plan as plan_mod  # noqa: E402
+from trackstab_exact.parameter_atlas import point as point_mod  # noqa: E402
+from trackstab_exact.parameter_atlas.layout import variables_for  # noqa: E402
+from trackstab_exact.parameter_atlas.plan import AtlasPlan, auto_chunks, snake  # noqa: E402
+from trackstab_exact.parameter_atlas.point import (FAILED, INCOMPLETE, NO_INSTABILITY, OK, PAST_BUCKLING,  # noqa: E402
                                          UNSTABLE_AT_START, compute_point)
 from trackstab_exact.instability import IncompleteResultError  # noqa: E402
 from trackstab_exact.cli import main  # noqa: E402

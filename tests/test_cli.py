@@ -41,3 +41,84 @@ def test_flexibility_precision_and_csv(tmp_path, capsys):
 def test_console_script_entry_point():
     r = subprocess.run([sys.executable, "-m", "trackstab_exact.cli", "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and "trackstab" in r.stdout
+
+
+# ------------------------------------------------------------------ names: the CLI speaks the API's words
+import trackstab_exact as ts  # noqa: E402
+from trackstab_exact.cli import commands  # noqa: E402
+
+#: the former names and the subcommand each is now an alias of
+FORMER_NAMES = {"resonances": "critical-velocities", "critical": "mass-critical-velocity",
+                "stability": "d-decomposition", "instability": "instability-lines"}
+
+
+def test_command_names_are_the_api_functions_they_call():
+    """A subcommand named like a public function calls that function (and the API it names exists)."""
+    seen = set()
+    for c in commands():
+        apis = [a.strip().removeprefix("ts.") for a in c.api.split(",")]
+        assert all(callable(getattr(ts, a)) for a in apis), c
+        word = c.name.replace("-", "_")
+        if callable(getattr(ts, word, None)):  # (ts.timeseries is a module, not a function)
+            assert apis[0] == word, c
+            seen.add(c.name)
+    assert {"critical-velocities", "mass-critical-velocity", "d-decomposition", "instability-lines",
+            "flexibility", "atlas"} <= seen
+
+
+def test_former_names_are_aliases_of_the_new_ones():
+    ap = build_parser()
+    sub = next(a for a in ap._actions if a.dest == "command")  # noqa: SLF001 - argparse's own parser table
+    for old, new in FORMER_NAMES.items():
+        assert sub.choices[old] is sub.choices[new], old
+    declared = {a: c.name for c in commands() for a in c.aliases}
+    assert declared == FORMER_NAMES
+
+
+def test_help_names_each_alias_as_the_former_name(capsys):
+    with pytest.raises(SystemExit):
+        main(["--help"])
+    out = " ".join(capsys.readouterr().out.split())
+    for old, new in FORMER_NAMES.items():
+        assert f"{new} ({old})" in out
+        assert f"alias: {old}, the former name" in out
+    for old, new in FORMER_NAMES.items():
+        with pytest.raises(SystemExit):
+            main([old, "--help"])
+        text = " ".join(capsys.readouterr().out.split())
+        assert f"`trackstab {old}` (its former name) still works" in text and f"trackstab {new} " in text
+
+
+@pytest.mark.parametrize("argv", [
+    ["--preset", "case1", "--digits", "12"],
+])
+def test_force_cvs_same_under_both_names(argv, capsys):
+    assert main(["critical-velocities", *argv]) == 0
+    new = capsys.readouterr().out
+    assert main(["resonances", *argv]) == 0
+    assert capsys.readouterr().out == new and "CV1" in new
+
+
+def test_mass_cv_same_under_both_names(capsys):
+    argv = ["--preset", "case4", "--damping", "1e-3", "--eta-M", "60", "--digits", "8", "--alpha", "0.3", "0.6"]
+    assert main(["mass-critical-velocity", *argv]) == 0
+    new = capsys.readouterr().out
+    assert main(["critical", *argv]) == 0
+    assert capsys.readouterr().out == new and "alpha_cr = 0.4858986" in new
+
+
+def test_d_decomposition_same_under_both_names(tmp_path, capsys):
+    argv = ["--preset", "case3", "--damping", "0.01", "--alpha", "0.46369", "--eta-M", "60"]
+    assert main(["d-decomposition", *argv, "--csv", str(tmp_path / "new.csv")]) == 0
+    new = capsys.readouterr().out
+    assert main(["stability", *argv, "--csv", str(tmp_path / "old.csv")]) == 0
+    assert capsys.readouterr().out.replace("old.csv", "new.csv") == new and "verdict: STABLE" in new
+    text = (tmp_path / "new.csv").read_text()
+    assert text == (tmp_path / "old.csv").read_text() and text.startswith("q,Re_Z,Im_Z\n")
+    assert len(text.splitlines()) > 100
+
+
+def test_error_names_the_spelling_typed(capsys):
+    for name in ("d-decomposition", "stability"):
+        assert main([name, "--preset", "case3", "--alpha", "0.46369", "--eta-M", "60"]) == 2
+        assert capsys.readouterr().err.startswith(f"trackstab {name}: error:")

@@ -1,4 +1,4 @@
-"""Tests of the ``trackstab resonances`` subcommand."""
+"""Tests of the ``trackstab critical-velocities`` subcommand (alias: ``resonances``, its former name)."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ from trackstab_exact.cli import main
 
 def test_preset_table_csv_plot(tmp_path, capsys):
     out_csv, out_png = tmp_path / "r.csv", tmp_path / "r.png"
-    rc = main(["resonances", "--preset", "case3", "--digits", "20", "--csv", str(out_csv),
+    rc = main(["critical-velocities", "--preset", "case3", "--digits", "20", "--csv", str(out_csv),
                "--plot", str(out_png), "--modal"])
     assert rc == 0
     text = capsys.readouterr().out
@@ -26,7 +26,7 @@ def test_preset_table_csv_plot(tmp_path, capsys):
 
 
 def test_dimensionless_options(capsys):
-    rc = main(["resonances", "--mu-s", "3.8", "--mu-b", "16", "--kappa-p", "0.8", "--kappa-b", "1.8",
+    rc = main(["critical-velocities", "--mu-s", "3.8", "--mu-b", "16", "--kappa-p", "0.8", "--kappa-b", "1.8",
                "--eta-s", "0.7", "--digits", "12"])
     assert rc == 0
     out = capsys.readouterr().out

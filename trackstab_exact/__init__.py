@@ -35,7 +35,7 @@ from trackstab_exact.steady import (PseudocriticalAnalysis, PseudocriticalCandid
                                     winkler_steady_deflection)
 from trackstab_exact.finite_beam import (FiniteBeamModes, FiniteBeamResponse, finite_beam_field, finite_beam_modes,
                                          finite_beam_response)
-from trackstab_exact.atlas import (AtlasIncompleteError, AtlasStoreError, atlas, linear_axis, log_axis, open_atlas,
+from trackstab_exact.parameter_atlas import (AtlasIncompleteError, AtlasStoreError, atlas, linear_axis, log_axis, open_atlas,
                                    table2_axis)
 
 __version__ = "0.1.0"

@@ -121,8 +121,8 @@ _ELSEWHERE = {
     "OnStabilityBoundary": "trackstab_exact.instability",
     "IncompleteResultError": "trackstab_exact.instability",
     "CrossingNotCertified": "trackstab_exact.level_crossing",
-    "AtlasIncompleteError": "trackstab_exact.atlas.run",
-    "AtlasStoreError": "trackstab_exact.atlas.store",
+    "AtlasIncompleteError": "trackstab_exact.parameter_atlas.run",
+    "AtlasStoreError": "trackstab_exact.parameter_atlas.store",
 }
 
 

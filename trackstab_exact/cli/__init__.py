@@ -1,7 +1,12 @@
 """The ``trackstab`` command line (one console script, subcommands).
 
-Each subcommand lives in its own module ``trackstab_exact/cli/<name>.py`` defining
-``register(subparsers)``, which adds the subparser and sets ``func=handler(args) -> int``.
+Each subcommand lives in its own module ``trackstab_exact/cli/<name>.py`` defining ``COMMAND``
+(a :class:`~trackstab_exact.cli.common.Command`: its name, the API function it calls, its
+aliases) and ``register(subparsers)``, which adds the subparser and sets
+``func=handler(args) -> int``.  A subcommand is named with the API's word for what it computes
+(``critical-velocities`` calls ``ts.critical_velocities``, ``mass-critical-velocity`` calls
+``ts.mass_critical_velocity``, ``d-decomposition`` calls ``ts.d_decomposition``); the former
+names (``resonances``, ``critical``, ``stability``, ``instability``) are kept as aliases.
 The CLI uses only the public API (``trackstab_exact``'s top-level names).
 """
 
@@ -16,15 +21,24 @@ from trackstab_exact.cli.common import Parser, check_output_paths, cli_message
 
 # subcommand modules, in the order shown by --help
 SUBCOMMAND_MODULES = [
-    "resonances",
+    "critical_velocities",
     "flexibility",
-    "stability",
+    "d_decomposition",
     "timeseries",
-    "instability",
-    "critical",
+    "instability_lines",
+    "mass_critical_velocity",
     "reproduce",
     "atlas",
 ]
+
+
+def commands() -> list:
+    """The :class:`~trackstab_exact.cli.common.Command` of every subcommand, in --help order.
+
+    >>> [(c.name, c.aliases) for c in commands() if c.aliases][:2]
+    [('critical-velocities', ('resonances',)), ('d-decomposition', ('stability',))]
+    """
+    return [importlib.import_module(f"trackstab_exact.cli.{name}").COMMAND for name in SUBCOMMAND_MODULES]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -33,8 +47,11 @@ def build_parser() -> argparse.ArgumentParser:
         description="Stability of a mass moving on a beam on a three-layer viscoelastic foundation "
                     "(Dimitrovová & Mazilu, Materials 2024).",
         formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog="Examples:\n  trackstab resonances --preset case1 --digits 30\n"
-               "  trackstab resonances --mu-s 3.8 --mu-b 16 --kappa-p 0.8 --kappa-b 1.8 --eta-s 0.7\n",
+        epilog="Examples:\n  trackstab critical-velocities --preset case1 --digits 30\n"
+               "  trackstab mass-critical-velocity --preset case4 --damping 1e-6 --eta-M 60\n"
+               "  trackstab d-decomposition --preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60\n"
+               "Former names, kept as aliases: resonances = critical-velocities, critical = "
+               "mass-critical-velocity,\n  stability = d-decomposition, instability = instability-lines.\n",
     )
     sub = ap.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     for name in SUBCOMMAND_MODULES:

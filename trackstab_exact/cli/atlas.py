@@ -16,21 +16,23 @@ import time
 from collections import Counter
 
 import trackstab_exact as ts
-from trackstab_exact.atlas import AXIS_NAMES, STATUS_NAMES, linear_axis, log_axis, table2_axis
-from trackstab_exact.cli.common import _DIMLESS, _PHYS, NEGATIVE_NUMBER, add_params_options, params_from_args
+from trackstab_exact.cli.common import (DIMLESS_OPTIONS, NEGATIVE_NUMBER, PHYSICAL_OPTIONS, Command, add_command,
+                                        add_params_options, params_from_args)
+from trackstab_exact.parameter_atlas import AXIS_NAMES, STATUS_NAMES, linear_axis, log_axis, table2_axis
 
 #: a negative number, or a comma list of numbers starting with one (not an option to argparse)
 _NUMBER_LIST = re.compile(rf"^({NEGATIVE_NUMBER.pattern})$|^-[0-9.eE+\-/]+(,[-+0-9.eE/]+)+$")
 
-HELP = "critical-velocity atlas over a parameter grid (dask.distributed → Zarr): run | plot"
+COMMAND = Command("atlas", "ts.atlas, ts.open_atlas",
+                  "critical-velocity atlas over a parameter grid (dask.distributed → Zarr): run | plot")
+HELP = COMMAND.help
 
 _AXIS_HELP = ("NAME SPACING ...: 'NAME log LO HI N', 'NAME lin LO HI N', 'NAME values V1,V2,...' or "
               "'NAME table2 N' (Table 2's range); NAME in " + ", ".join(AXIS_NAMES))
 
 
 def register(subparsers) -> None:
-    ap = subparsers.add_parser("atlas", help=HELP, description=__doc__,
-                               formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap = add_command(subparsers, COMMAND, __doc__, [])
     sub = ap.add_subparsers(dest="atlas_command", metavar="ACTION")
     r = sub.add_parser(
         "run", help="compute (or resume) an atlas into a Zarr store", description=__doc__,
@@ -40,7 +42,7 @@ def register(subparsers) -> None:
                "  trackstab atlas run --preset case4 --axis kappa_b table2 40 --quantities force_cv "
                "--store fcv.zarr --scheduler tcp://head:8786\n")
     add_params_options(r)
-    r._negative_number_matcher = _NUMBER_LIST  # --axis eta_N values -0.3,0,0.3
+    r.read_as_numbers(_NUMBER_LIST)  # --axis eta_N values -0.3,0,0.3
     r.add_argument("--axis", nargs="+", action="append", required=True, metavar="ARG", help=_AXIS_HELP)
     r.add_argument("--eta-M", dest="eta_M_values", nargs="+", default=[], metavar="ETA_M",
                    help="mass ratios ηM for the mass CV / interval count")
@@ -116,12 +118,12 @@ def _command(args) -> str:
     words = ["trackstab", "atlas", "run"]
     if args.preset:
         words += ["--preset", args.preset]
-    for opt, dest, _ in _DIMLESS:
+    for opt, dest, _ in DIMLESS_OPTIONS:
         if getattr(args, dest, None) is not None:
             words += [f"--{opt}", getattr(args, dest)]
     if args.damping is not None:
         words += ["--damping", args.damping]
-    for n in _PHYS:
+    for n in PHYSICAL_OPTIONS:
         if getattr(args, f"phys_{n}", None) is not None:
             words += [f"--{n}", getattr(args, f"phys_{n}")]
     for a in args.axis:

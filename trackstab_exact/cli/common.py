@@ -1,24 +1,29 @@
-"""Options shared by the subcommands: the parameter set (preset, dimensionless or physical), the
-moving mass (ηM or kg), output files, velocities in physical units, and error messages in the
-command line's own words."""
+"""What the subcommands share: how a subcommand is registered (its name, the API function it
+calls and the former names it still answers to), the parameter set (preset, dimensionless or
+physical), the moving mass (ηM or kg), output files, velocities in physical units, and error
+messages in the command line's own words."""
 
 from __future__ import annotations
 
 import argparse
 import os
 import re
+from dataclasses import dataclass
 from fractions import Fraction
 
 import mpmath
 
 from trackstab_exact import TrackParams
-from trackstab_exact.params import _short
+from trackstab_exact.params import short_text
+from trackstab_exact.results import TableMixin
 
-_DIMLESS = [("mu-s", "mu_s", "μs"), ("mu-b", "mu_b", "μb"), ("kappa-p", "kappa_p", "κp"),
+#: (option, argument name, symbol) of the dimensionless parameters
+DIMLESS_OPTIONS = [("mu-s", "mu_s", "μs"), ("mu-b", "mu_b", "μb"), ("kappa-p", "kappa_p", "κp"),
             ("kappa-b", "kappa_b", "κb"), ("eta-s", "eta_s", "ηs"), ("eta-N", "eta_N", "ηN (compression +)"),
             ("eta-p", "eta_p", "ηp"), ("eta-b", "eta_b", "ηb"), ("eta-f", "eta_f", "ηf")]
-_PHYS = ["EI", "m", "m_s", "m_b", "k_p", "k_b", "k_f", "k_s", "c_p", "c_b", "c_f", "N"]
-_PHYS_HELP = {"EI": "bending stiffness of the rail [N m²]", "m": "rail mass per length [kg/m]",
+#: the physical inputs of TrackParams.from_physical (option --NAME, argument phys_NAME)
+PHYSICAL_OPTIONS = ["EI", "m", "m_s", "m_b", "k_p", "k_b", "k_f", "k_s", "c_p", "c_b", "c_f", "N"]
+PHYSICAL_HELP = {"EI": "bending stiffness of the rail [N m²]", "m": "rail mass per length [kg/m]",
               "m_s": "sleeper mass per length [kg/m]", "m_b": "ballast mass per length [kg/m]",
               "k_p": "pad stiffness per length [N/m²]", "k_b": "ballast stiffness per length [N/m²]",
               "k_f": "foundation stiffness per length [N/m²]", "k_s": "ballast shear stiffness [N]",
@@ -36,19 +41,56 @@ class Parser(argparse.ArgumentParser):
 
     def __init__(self, *args, **kwargs):
         super().__init__(*args, **kwargs)
-        self._negative_number_matcher = NEGATIVE_NUMBER
+        self.read_as_numbers(NEGATIVE_NUMBER)
+
+    def read_as_numbers(self, pattern: re.Pattern) -> None:
+        """Arguments matching ``pattern`` are values, never options (argparse's own hook)."""
+        self._negative_number_matcher = pattern
+
+
+# ------------------------------------------------------------------------------ subcommands
+@dataclass(frozen=True)
+class Command:
+    """One subcommand: its name (the API's word for what it computes), the public function(s) it
+    calls, a one-line help, and the former names it still answers to (aliases)."""
+
+    name: str
+    api: str
+    help: str
+    aliases: tuple = ()
+
+    def help_line(self) -> str:
+        """The line of ``trackstab --help``: what it computes, the API it calls, its aliases."""
+        alias = f"; alias: {', '.join(self.aliases)}, the former name" if self.aliases else ""
+        return f"{self.help} [{self.api}{alias}]"
+
+    def alias_note(self) -> str:
+        """A paragraph for the subcommand's own --help naming its aliases (empty without)."""
+        if not self.aliases:
+            return ""
+        names = " and ".join(f"`trackstab {a}`" for a in self.aliases)
+        return (f"\n\n`trackstab {self.name}` calls {self.api}. {names} (its former name) still works: an "
+                "alias of this command.")
+
+
+def add_command(subparsers, command: Command, description: str, examples: list) -> argparse.ArgumentParser:
+    """Add ``command`` (and its aliases) to ``subparsers``: help, description and examples."""
+    epilog = "Examples:\n" + "".join(f"  trackstab {command.name} {e}\n" for e in examples) if examples else None
+    return subparsers.add_parser(command.name, aliases=list(command.aliases), help=command.help_line(),
+                                 description=description + command.alias_note(),
+                                 formatter_class=argparse.RawDescriptionHelpFormatter, epilog=epilog)
 
 
 def add_params_options(ap: argparse.ArgumentParser) -> None:
     g = ap.add_argument_group("parameters (a preset, dimensionless values, or physical units)")
     g.add_argument("--preset", help=f"named parameter set: {', '.join(TrackParams.preset_names())}")
-    for opt, dest, sym in _DIMLESS:
+    for opt, dest, sym in DIMLESS_OPTIONS:
         g.add_argument(f"--{opt}", dest=dest, help=f"{sym} (overrides the preset)")
     g.add_argument("--damping", help="set ηp = ηb = ηf to this value")
     ph = ap.add_argument_group("physical units (SI; EI, m, m_s, m_b, k_p, k_b, k_f all needed; "
                                "velocities are then also printed in m/s and km/h)")
-    for name in _PHYS:
-        ph.add_argument(f"--{name}", dest=f"phys_{name}", metavar=name.upper(), help=_PHYS_HELP[name])
+    for name in PHYSICAL_OPTIONS:
+        ph.add_argument(f"--{name}", dest=f"phys_{name}", metavar=name.upper(), help=PHYSICAL_HELP[name])
 
 
 def add_mass_options(ap: argparse.ArgumentParser, *, required: bool = True) -> None:
@@ -61,9 +103,9 @@ def add_mass_options(ap: argparse.ArgumentParser, *, required: bool = True) -> N
 
 def params_from_args(args) -> tuple[TrackParams, object]:
     """(params, scaling) where scaling is a PhysicalScaling when physical units were given."""
-    phys = {n: getattr(args, f"phys_{n}") for n in _PHYS if getattr(args, f"phys_{n}", None) is not None}
+    phys = {n: getattr(args, f"phys_{n}") for n in PHYSICAL_OPTIONS if getattr(args, f"phys_{n}", None) is not None}
     scaling = None
-    changes = {d: getattr(args, d) for _, d, _ in _DIMLESS if getattr(args, d, None) is not None}
+    changes = {d: getattr(args, d) for _, d, _ in DIMLESS_OPTIONS if getattr(args, d, None) is not None}
     if phys:
         if getattr(args, "preset", None):
             raise ValueError(f"--preset {args.preset} and physical units (--{', --'.join(phys)}) exclude "
@@ -85,12 +127,12 @@ def params_from_args(args) -> tuple[TrackParams, object]:
     elif getattr(args, "preset", None):
         P = TrackParams.preset(args.preset)
     else:
-        needed = [d for _, d, _ in _DIMLESS[:4] if getattr(args, d) is None]
+        needed = [d for _, d, _ in DIMLESS_OPTIONS[:4] if getattr(args, d) is None]
         if needed:
             raise ValueError("give --preset NAME, the dimensionless parameters "
                              f"(missing: {', '.join('--' + n.replace('_', '-') for n in needed)}), "
                              "or physical units")
-        P = TrackParams(**{d: getattr(args, d) for _, d, _ in _DIMLESS[:4]})
+        P = TrackParams(**{d: getattr(args, d) for _, d, _ in DIMLESS_OPTIONS[:4]})
     if changes:
         P = P.with_(**changes)
     if getattr(args, "damping", None) is not None:
@@ -110,7 +152,7 @@ def eta_M_from_args(args, scaling) -> str:
     text = mpmath.nstr(eta, 15)
     m = dict(scaling.inputs)["m"]
     print(f"moving mass M = {args.mass_kg} kg → ηM = M·χ/m = {args.mass_kg} × {mpmath.nstr(scaling.chi, 10)} 1/m "
-          f"/ {_short(m)} kg/m = {mpmath.nstr(eta, 10)}")
+          f"/ {short_text(m)} kg/m = {mpmath.nstr(eta, 10)}")
     return text
 
 
@@ -145,6 +187,27 @@ def print_scaling(scaling) -> None:
 
 
 # ------------------------------------------------------------------------------ output files
+@dataclass(frozen=True)
+class RecordTable(TableMixin):
+    """Rows (dicts with the same keys) written as the results write theirs (``to_csv``)."""
+
+    rows: tuple
+    #: the header of an empty table
+    empty_columns: tuple = ()
+
+    def to_records(self) -> list[dict]:
+        return [dict(r) for r in self.rows]
+
+    def write_csv(self, path) -> None:
+        """The rows as CSV (every digit a value holds); a header only when there are none."""
+        if self.rows:
+            self.to_csv(path)
+        else:
+            with open(path, "w") as fh:
+                fh.write(",".join(self.empty_columns) + "\n")
+        print(f"wrote {path}")
+
+
 def check_output_paths(args) -> None:
     """Refuse at once (before a long computation) an output file that cannot be written."""
     for opt in ("csv", "plot"):

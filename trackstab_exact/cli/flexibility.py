@@ -1,27 +1,24 @@
-"""``trackstab flexibility``: the equivalent flexibility K(ξ, q) of Eq. 37 by residues."""
+"""``trackstab flexibility``: the equivalent flexibility K(ξ, q) of Eq. 37 by residues, as
+:func:`trackstab_exact.flexibility` computes it (float, or certified to ``--digits``)."""
 
 from __future__ import annotations
-
-import argparse
 
 import numpy as np
 
 import trackstab_exact as ts
-from trackstab_exact._numbers import to_complex_fraction, to_fraction
-from trackstab_exact.cli.common import add_params_options, params_from_args, print_scaling, velocity_text
-from trackstab_exact.results import format_table
+from trackstab_exact.cli.common import (Command, RecordTable, add_command, add_params_options, params_from_args,
+                                        print_scaling, velocity_text)
+from trackstab_exact.core.numbers import to_complex_fraction, to_fraction
 
-HELP = "equivalent flexibility K(xi, q) by residues (float or certified precision)"
+COMMAND = Command("flexibility", "ts.flexibility",
+                  "equivalent flexibility K(xi, q) by residues (float or certified precision)")
+HELP = COMMAND.help
 
 
 def register(subparsers) -> None:
-    ap = subparsers.add_parser(
-        "flexibility", help=HELP, description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog="Examples:\n"
-               "  trackstab flexibility --preset case4 --damping 1e-6 --alpha 0.4517 --q 0.05 --digits 30\n"
-               "  trackstab flexibility --preset case3 --damping 0.01 --alpha 0.46 --q-range 0.001 2 2000 "
-               "--plot K.png --csv K.csv\n")
+    ap = add_command(subparsers, COMMAND, __doc__, [
+        "--preset case4 --damping 1e-6 --alpha 0.4517 --q 0.05 --digits 30",
+        "--preset case3 --damping 0.01 --alpha 0.46 --q-range 0.001 2 2000 --plot K.png --csv K.csv"])
     add_params_options(ap)
     ap.add_argument("--alpha", required=True, help="velocity ratio α")
     g = ap.add_mutually_exclusive_group(required=True)
@@ -69,41 +66,19 @@ def run(args) -> int:
     alpha = to_fraction(args.alpha, "--alpha")
     to_fraction(args.xi, "--xi")
     qs = _qvalues(args)
-    rows = []
     extra = {} if args.maxprec is None else {"maxprec": args.maxprec}
     if args.digits is None:
-        qa = np.asarray([complex(x) if not isinstance(x, str) else float(to_fraction(x, "--q")) for x in qs],
-                        dtype=complex)
-        K = ts.flexibility(params, float(alpha), qa if qa.size > 1 else qa[0], float(to_fraction(args.xi, "--xi")),
-                           radiation=args.radiation, **extra)
-        K = np.atleast_1d(np.asarray(K))
-        for qv, kv in zip(qa, K):
-            rows.append({"q": qv.real if qv.imag == 0 else qv, "Re K": float(kv.real), "Im K": float(kv.imag)})
+        rows = _float_rows(params, alpha, qs, args, extra)
     else:
-        for qv in qs:
-            k = ts.flexibility(params, args.alpha, qv, args.xi, digits=args.digits, radiation=args.radiation,
-                               **extra)
-            qshow = qv if isinstance(qv, str) else complex(qv)
-            rows.append({"q": qshow, "Re K": k.real.str(args.digits, radius=False),
-                         "Im K": k.imag.str(args.digits, radius=False),
-                         "radius": f"{max(float(k.real.rad()), float(k.imag.rad())):.2e}"})
+        rows = _certified_rows(params, qs, args, extra)
     v = velocity_text(alpha, scaling)
     at = f"α = {args.alpha}" + (f" ({v})" if v else "")
     if len(rows) <= 50:
-        print(format_table(rows, f"K(ξ={args.xi}, q) for {params} at {at}"))
+        print(ts.format_table(rows, f"K(ξ={args.xi}, q) for {params} at {at}"))
     else:
         print(f"{len(rows)} values of K(ξ={args.xi}, q) at {at} (use --csv to save them)")
     if args.csv:
-        import csv
-
-        from trackstab_exact.results import _csv_cell
-
-        with open(args.csv, "w", newline="") as fh:
-            w = csv.DictWriter(fh, fieldnames=list(rows[0]), lineterminator="\n")
-            w.writeheader()
-            for r in rows:
-                w.writerow({k: _csv_cell(x) for k, x in r.items()})
-        print(f"wrote {args.csv}")
+        RecordTable(tuple(rows)).write_csv(args.csv)
     if args.plot:
         from trackstab_exact import plotting
 
@@ -113,3 +88,26 @@ def run(args) -> int:
         fig.savefig(args.plot, dpi=150)
         print(f"wrote {args.plot}")
     return 0
+
+
+def _float_rows(params, alpha, qs, args, extra) -> list[dict]:
+    """Rows q, Re K, Im K of the float path (all q in one batch)."""
+    qa = np.asarray([complex(x) if not isinstance(x, str) else float(to_fraction(x, "--q")) for x in qs],
+                    dtype=complex)
+    K = ts.flexibility(params, float(alpha), qa if qa.size > 1 else qa[0], float(to_fraction(args.xi, "--xi")),
+                       radiation=args.radiation, **extra)
+    K = np.atleast_1d(np.asarray(K))
+    return [{"q": qv.real if qv.imag == 0 else qv, "Re K": float(kv.real), "Im K": float(kv.imag)}
+            for qv, kv in zip(qa, K)]
+
+
+def _certified_rows(params, qs, args, extra) -> list[dict]:
+    """Rows q, Re K, Im K (to --digits) and the ball's radius, one certified evaluation per q."""
+    rows = []
+    for qv in qs:
+        k = ts.flexibility(params, args.alpha, qv, args.xi, digits=args.digits, radiation=args.radiation, **extra)
+        qshow = qv if isinstance(qv, str) else complex(qv)
+        rows.append({"q": qshow, "Re K": k.real.str(args.digits, radius=False),
+                     "Im K": k.imag.str(args.digits, radius=False),
+                     "radius": f"{max(float(k.real.rad()), float(k.imag.rad())):.2e}"})
+    return rows

@@ -1,21 +1,21 @@
-"""``trackstab reproduce FIG``: draw one of the paper's figures into the current folder."""
+"""``trackstab reproduce FIG``: draw one of the paper's figures into the current folder, as
+:func:`trackstab_exact.reproduce_figure` draws it."""
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import trackstab_exact as ts
+from trackstab_exact.cli.common import Command, add_command
 from trackstab_exact.figures import describe_figure
 
-HELP = "reproduce a figure of the paper (PNG, PDF and CSV data) into the current folder"
+COMMAND = Command("reproduce", "ts.reproduce_figure",
+                  "reproduce a figure of the paper (PNG, PDF and CSV data) into the current folder")
+HELP = COMMAND.help
 
 
 def register(subparsers) -> None:
-    ap = subparsers.add_parser(
-        "reproduce", help=HELP, description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog="Examples:\n  trackstab reproduce 19 --fast\n  trackstab reproduce 21 --out figs/\n"
-               "  trackstab reproduce --list\n")
+    ap = add_command(subparsers, COMMAND, __doc__, ["19 --fast", "21 --out figs/", "--list"])
     ap.add_argument("fig", nargs="?", help="figure number (e.g. 19) or name (dispersion, finite_beam)")
     ap.add_argument("--fast", action="store_true", help="reduced resolution (well under a minute)")
     ap.add_argument("--out", default=".", help="output folder (default: the current folder)")

@@ -1,24 +1,28 @@
-"""``trackstab instability``: instability lines of a moving mass in the α–ηM plane (Secs. 3.2,
-5.2–5.4; Figs. 6, 7, 13–19): a CSV of the branches and a plot with the CV/FCV lines.
-With physical units the α columns are also given as velocities in m/s and km/h."""
+"""``trackstab instability-lines``: instability lines of a moving mass in the α–ηM plane (Secs.
+3.2, 5.2–5.4; Figs. 6, 7, 13–19), as :func:`trackstab_exact.instability_lines` traces them: a CSV
+of the branches and a plot with the CV/FCV lines.  With physical units the α columns are also
+given as velocities in m/s and km/h."""
 
 from __future__ import annotations
 
-import argparse
-
 import trackstab_exact as ts
-from trackstab_exact.cli.common import add_params_options, params_from_args, print_scaling, velocity_text, with_units
+from trackstab_exact.cli.common import (Command, RecordTable, add_command, add_params_options, params_from_args,
+                                        print_scaling, velocity_text, with_units)
+from trackstab_exact.results import add_velocity_columns
 
-HELP = "instability lines (branches in the α–ηM plane) of a moving mass, Figs. 6–7, 13–19"
+COMMAND = Command("instability-lines", "ts.instability_lines",
+                  "instability lines (branches in the α–ηM plane) of a moving mass, Figs. 6–7, 13–19",
+                  aliases=("instability",))
+HELP = COMMAND.help
+
+#: the CSV columns (the header of an empty result)
+CSV_COLUMNS = ("branch", "alpha", "q", "eta_M", "sign_dImK_dq")
 
 
 def register(subparsers) -> None:
-    ap = subparsers.add_parser(
-        "instability", help=HELP, description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog="Examples:\n  trackstab instability --preset case4 --damping 1e-6 --alpha 0.25 0.8 "
-               "--eta-max 1e4 --csv lines.csv --plot lines.png\n"
-               "  trackstab instability --preset track --alpha 0.5 1.5 --eta-max 1000\n")
+    ap = add_command(subparsers, COMMAND, __doc__, [
+        "--preset case4 --damping 1e-6 --alpha 0.25 0.8 --eta-max 1e4 --csv lines.csv --plot lines.png",
+        "--preset track --alpha 0.5 1.5 --eta-max 1000"])
     add_params_options(ap)
     ap.add_argument("--alpha", nargs=2, metavar=("LO", "HI"), default=["0.25", "0.8"],
                     help="α-window (default 0.25 0.8)")
@@ -47,30 +51,25 @@ def run(args) -> int:
     print(f"{lines.n_branches} branches ({lines.n_closed} closed) in {window}, "
           f"0 < ηM ≤ {args.eta_max}; {len(lines.slices)} slices, {lines.unmatched} unmatched crossings")
     if args.csv:
-        import csv
-
-        from trackstab_exact.results import _csv_cell, add_velocity_columns
-
         rows = lines.sample_records()
         if scaling is not None:
             rows = add_velocity_columns(rows, scaling)
-        with open(args.csv, "w", newline="") as fh:
-            fields = list(rows[0]) if rows else ["branch", "alpha", "q", "eta_M", "sign_dImK_dq"]
-            w = csv.DictWriter(fh, fieldnames=fields, lineterminator="\n")
-            w.writeheader()
-            for r in rows:
-                w.writerow({k: _csv_cell(v) for k, v in r.items()})
-        print(f"wrote {args.csv}")
+        RecordTable(tuple(rows), CSV_COLUMNS).write_csv(args.csv)
     if args.plot:
-        from trackstab_exact import plotting
-
-        res = None
-        if not args.no_resonances:
-            try:
-                res = ts.critical_velocities(params.undamped_copy(), digits=15)
-            except ts.ResonanceCountError:
-                res = None
-        fig = plotting.plot_instability_lines(lines, res)
-        fig.savefig(args.plot, dpi=150)
-        print(f"wrote {args.plot}")
+        _plot(lines, params, args)
     return 0
+
+
+def _plot(lines, params, args) -> None:
+    """The α–ηM plot with the moving-force CV/FCV lines (unless --no-resonances) into --plot."""
+    from trackstab_exact import plotting
+
+    res = None
+    if not args.no_resonances:
+        try:
+            res = ts.critical_velocities(params.undamped_copy(), digits=15)
+        except ts.ResonanceCountError:
+            res = None
+    fig = plotting.plot_instability_lines(lines, res)
+    fig.savefig(args.plot, dpi=150)
+    print(f"wrote {args.plot}")

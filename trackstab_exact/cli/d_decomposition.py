@@ -1,33 +1,34 @@
-"""``trackstab stability``: the Green's-function stability verdict at (α, ηM) by D-decomposition.
+"""``trackstab d-decomposition``: the Green's-function stability verdict at (α, ηM) by
+D-decomposition, as :func:`trackstab_exact.d_decomposition` computes it.
 
 Counts the roots of Z(α, q̄) = 1 with Re q̄ > 0 (Eq. 98; Im q < 0, growth e^{iqτ}) from the
 winding of the curve Z(α, ±iq) around (1, 0), optionally with a contact spring κc; draws the
-D-decomposition diagram (like Figs. 3, 4, 20), finds the stability limit between two α, or
-tabulates the growth rate of the critical root against κc.  With physical units the
+D-decomposition diagram (like Figs. 3, 4, 20), finds the stability limit between two α
+(:func:`trackstab_exact.green_stability_limit`), or tabulates the growth rate of the critical
+root against κc (:func:`trackstab_exact.contact_growth_rates`).  With physical units the
 velocities are also given in m/s and km/h, and the mass may be given in kg (``--mass``).
+
+(The argument-principle verdict of the mass–beam model is :func:`trackstab_exact.stability`.)
 """
 
 from __future__ import annotations
 
-import argparse
-
 import trackstab_exact as ts
-from trackstab_exact.cli.common import (add_mass_options, add_params_options, eta_M_from_args, params_from_args,
-                                        print_scaling, velocity_text, with_units)
+from trackstab_exact.cli.common import (Command, RecordTable, add_command, add_mass_options, add_params_options,
+                                        eta_M_from_args, params_from_args, print_scaling, velocity_text, with_units)
 
-HELP = "stability verdict at (alpha, eta_M) by D-decomposition (Green's function method)"
+COMMAND = Command("d-decomposition", "ts.d_decomposition",
+                  "stability verdict at (alpha, eta_M) by D-decomposition (Green's function method)",
+                  aliases=("stability",))
+HELP = COMMAND.help
 
 
 def register(subparsers) -> None:
-    ap = subparsers.add_parser(
-        "stability", help=HELP, description=__doc__,
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog="Examples:\n"
-               "  trackstab stability --preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60 --plot dd.png\n"
-               "  trackstab stability --preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60 --kappa-c 94.25049\n"
-               "  trackstab stability --preset case4 --damping 1e-6 --alpha 0.4517 --eta-M 60 --limit 0.4518\n"
-               "  trackstab stability --preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60 "
-               "--growth 94.25049 9425.049\n")
+    ap = add_command(subparsers, COMMAND, __doc__, [
+        "--preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60 --plot dd.png",
+        "--preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60 --kappa-c 94.25049",
+        "--preset case4 --damping 1e-6 --alpha 0.4517 --eta-M 60 --limit 0.4518",
+        "--preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60 --growth 94.25049 9425.049"])
     add_params_options(ap)
     ap.add_argument("--alpha", required=True, help="velocity ratio α")
     add_mass_options(ap)
@@ -60,28 +61,27 @@ def run(args) -> int:
         print(with_units(ts.contact_growth_rates(params, args.alpha, args.eta_M, args.growth, q0=res.closest_q),
                          scaling))
     if args.csv:
-        import csv
-
         q, z = res.curve
-        with open(args.csv, "w", newline="") as fh:
-            w = csv.writer(fh)
-            w.writerow(["q", "Re_Z", "Im_Z"])
-            for qv, zv in zip(q, z):
-                w.writerow([f"{qv:.12g}", f"{zv.real:.15g}", f"{zv.imag:.15g}"])
-        print(f"wrote {args.csv}")
+        RecordTable(tuple({"q": f"{qv:.12g}", "Re_Z": f"{zv.real:.15g}", "Im_Z": f"{zv.imag:.15g}"}
+                          for qv, zv in zip(q, z)), ("q", "Re_Z", "Im_Z")).write_csv(args.csv)
     if args.plot:
-        import matplotlib
-
-        matplotlib.use("Agg")
-        import matplotlib.pyplot as plt
-
-        from trackstab_exact import plotting
-
-        fig, axs = plt.subplots(1, 2, figsize=(10, 4.6), layout="constrained")
-        plotting.plot_d_decomposition(res, axs[0])
-        plotting.plot_d_decomposition(res, axs[1], zoom="auto", legend=False,
-                                      title=f"near (1, 0): closest distance {res.closest_distance:.3g}")
-        fig.savefig(args.plot, dpi=150)
-        plt.close(fig)
-        print(f"wrote {args.plot}")
+        _plot(res, args.plot)
     return 0
+
+
+def _plot(res, path) -> None:
+    """The whole D-decomposition curve and its zoom at (1, 0), side by side, into ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from trackstab_exact import plotting
+
+    fig, axs = plt.subplots(1, 2, figsize=(10, 4.6), layout="constrained")
+    plotting.plot_d_decomposition(res, axs[0])
+    plotting.plot_d_decomposition(res, axs[1], zoom="auto", legend=False,
+                                  title=f"near (1, 0): closest distance {res.closest_distance:.3g}")
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
+    print(f"wrote {path}")

@@ -14,8 +14,8 @@ from fractions import Fraction
 
 import mpmath
 
-from trackstab_exact._numbers import to_fraction
-from trackstab_exact.params import TABLE2_RANGES, TrackParams, _fmt
+from trackstab_exact.core.numbers import to_fraction
+from trackstab_exact.params import TABLE2_RANGES, TrackParams, exact_text
 
 __all__ = ["AXIS_NAMES", "Axis", "linear_axis", "log_axis", "table2_axis", "check_axes", "point_params"]
 
@@ -47,7 +47,7 @@ class Axis:
         return "linear"
 
     def exact_strings(self) -> list:
-        return [_fmt(v) for v in self.values]
+        return [exact_text(v) for v in self.values]
 
 
 def linear_axis(lo, hi, n: int) -> tuple:
@@ -60,7 +60,7 @@ def linear_axis(lo, hi, n: int) -> tuple:
     if n == 1:
         return (lo,)
     if not lo < hi:
-        raise ValueError(f"linear_axis needs lo < hi, got lo = {_fmt(lo)}, hi = {_fmt(hi)}")
+        raise ValueError(f"linear_axis needs lo < hi, got lo = {exact_text(lo)}, hi = {exact_text(hi)}")
     return tuple(lo + (hi - lo) * k / (n - 1) for k in range(n))
 
 
@@ -75,11 +75,11 @@ def log_axis(lo, hi, n: int, *, digits: int = 12) -> tuple:
     """
     lo, hi, n = to_fraction(lo, "lo"), to_fraction(hi, "hi"), _check_n(n)
     if lo <= 0 or hi <= 0:
-        raise ValueError(f"log_axis needs lo, hi > 0, got lo = {_fmt(lo)}, hi = {_fmt(hi)}")
+        raise ValueError(f"log_axis needs lo, hi > 0, got lo = {exact_text(lo)}, hi = {exact_text(hi)}")
     if n == 1:
         return (lo,)
     if not lo < hi:
-        raise ValueError(f"log_axis needs lo < hi, got lo = {_fmt(lo)}, hi = {_fmt(hi)}")
+        raise ValueError(f"log_axis needs lo < hi, got lo = {exact_text(lo)}, hi = {exact_text(hi)}")
     out = [lo]
     with mpmath.workdps(digits + 10):
         a = mpmath.mpf(lo.numerator) / lo.denominator
@@ -160,10 +160,10 @@ def check_axes(base: TrackParams, axes) -> tuple:
             try:
                 point_params(base, (name,), (f,))
             except ValueError as e:
-                raise ValueError(f"axis {name!r}: value {_fmt(f)} is outside the physical domain: {e}") from None
+                raise ValueError(f"axis {name!r}: value {exact_text(f)} is outside the physical domain: {e}") from None
             vals.append(f)
         if any(not a < b for a, b in zip(vals, vals[1:])):
             raise ValueError(f"axis {name!r}: values must be strictly increasing, got "
-                             f"{[_fmt(v) for v in vals]}")
+                             f"{[exact_text(v) for v in vals]}")
         out.append(Axis(name, tuple(vals)))
     return tuple(out)

@@ -20,9 +20,9 @@ from pathlib import Path
 
 import numpy as np
 
-from trackstab_exact.atlas.axes import SYMBOLS
-from trackstab_exact.atlas.plan import AtlasPlan, ChunkResult
-from trackstab_exact.atlas.point import NOT_COMPUTED
+from trackstab_exact.parameter_atlas.axes import SYMBOLS
+from trackstab_exact.parameter_atlas.plan import AtlasPlan, ChunkResult
+from trackstab_exact.parameter_atlas.point import NOT_COMPUTED
 
 __all__ = ["AtlasStoreError", "SETTINGS_ATTR", "read_settings", "check_settings", "create_store",
            "done_chunks", "ChunkWriter", "update_attrs", "open_atlas", "store_label"]

@@ -28,10 +28,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from trackstab_exact.atlas.axes import point_params
-from trackstab_exact.atlas.layout import STR, variables_for
-from trackstab_exact.atlas.point import compute_point
-from trackstab_exact.params import TrackParams, _fmt
+from trackstab_exact.parameter_atlas.axes import point_params
+from trackstab_exact.parameter_atlas.layout import STR, variables_for
+from trackstab_exact.parameter_atlas.point import compute_point
+from trackstab_exact.params import TrackParams, exact_text
 
 __all__ = ["AtlasPlan", "ChunkResult", "compute_chunk", "auto_chunks", "snake"]
 
@@ -135,10 +135,10 @@ class AtlasPlan:
         return {
             "base": repr(self.base),
             "axes": {a.name: a.exact_strings() for a in self.axes},
-            "eta_M": [_fmt(e) for e in self.eta_M],
+            "eta_M": [exact_text(e) for e in self.eta_M],
             "quantities": list(self.quantities),
             "digits": self.digits,
-            "alpha_range": [_fmt(x) for x in self.alpha_range],
+            "alpha_range": [exact_text(x) for x in self.alpha_range],
             "chunks": list(self.chunk_shape),
             "v_ref_mps": None if self.v_ref is None else repr(self.v_ref),
         }

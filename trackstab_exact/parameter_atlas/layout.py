@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from trackstab_exact.atlas.point import STATUS_NAMES
+from trackstab_exact.parameter_atlas.point import STATUS_NAMES
 
 __all__ = ["Var", "VARIABLES", "STR", "variables_for", "describe_variables", "status_attrs"]
 

@@ -12,13 +12,13 @@ import sys
 import time
 from fractions import Fraction
 
-from trackstab_exact._numbers import real_arg, real_range, to_fraction
-from trackstab_exact.atlas.axes import check_axes
-from trackstab_exact.atlas.plan import AtlasPlan, auto_chunks, compute_chunk
-from trackstab_exact.atlas.point import QUANTITIES, STATUS_NAMES
-from trackstab_exact.atlas.store import (SETTINGS_ATTR, ChunkWriter, check_settings, create_store, done_chunks,
-                                         open_atlas, read_settings, store_label, update_attrs)
-from trackstab_exact.params import PhysicalScaling, TrackParams, _fmt
+from trackstab_exact.core.numbers import real_arg, real_range, to_fraction
+from trackstab_exact.parameter_atlas.axes import check_axes
+from trackstab_exact.parameter_atlas.plan import AtlasPlan, auto_chunks, compute_chunk
+from trackstab_exact.parameter_atlas.point import QUANTITIES, STATUS_NAMES
+from trackstab_exact.parameter_atlas.store import (SETTINGS_ATTR, ChunkWriter, check_settings, create_store,
+                                                   done_chunks, open_atlas, read_settings, store_label, update_attrs)
+from trackstab_exact.params import PhysicalScaling, TrackParams, exact_text
 
 __all__ = ["atlas", "AtlasIncompleteError"]
 
@@ -88,7 +88,7 @@ def _eta_M(eta_M, quantities) -> tuple:
                          "quantities=('force_cv',)")
     vals = tuple(real_arg(e, "eta_M", positive=True) for e in eta_M)
     if any(not a < b for a, b in zip(vals, vals[1:])):
-        raise ValueError(f"eta_M values must be strictly increasing, got {[_fmt(v) for v in vals]}")
+        raise ValueError(f"eta_M values must be strictly increasing, got {[exact_text(v) for v in vals]}")
     return vals
 
 
@@ -101,7 +101,8 @@ def _check_damped(base: TrackParams, axes: tuple, quantities: tuple) -> None:
             raise ValueError("the mass CV and the intervals need damping > 0: the damping axis starts at 0")
     elif not all(e > 0 for e in base.damping):
         raise ValueError(f"the mass CV and the intervals need damping > 0 (ηp, ηb, ηf), got "
-                         f"{', '.join(_fmt(e) for e in base.damping)}: give a damping (e.g. 1e-4) or a damping axis")
+                         f"{', '.join(exact_text(e) for e in base.damping)}: give a damping (e.g. 1e-4) or a "
+                         "damping axis")
 
 
 def _digits(digits) -> int:
@@ -133,9 +134,10 @@ def _chunks(chunks, dims: tuple, shape: tuple, quantities, n_eta) -> tuple:
 
 def _call_text(base, axes, damping, eta_M, quantities, digits, chunks, alpha_range) -> str:
     ax = ", ".join(f"{a.name!r}: [{', '.join(a.exact_strings())}]" for a in axes)
-    return (f"trackstab_exact.atlas({base!r}, {{{ax}}}, damping={damping!r}, eta_M={[_fmt(e) for e in eta_M]}, "
+    etas = [exact_text(e) for e in eta_M]
+    return (f"trackstab_exact.atlas({base!r}, {{{ax}}}, damping={damping!r}, eta_M={etas}, "
             f"quantities={quantities}, digits={digits}, chunks={chunks!r}, "
-            f"alpha_range=({_fmt(alpha_range[0])}, {_fmt(alpha_range[1])}))")
+            f"alpha_range=({exact_text(alpha_range[0])}, {exact_text(alpha_range[1])}))")
 
 
 def _cpu_count() -> int:
@@ -245,7 +247,7 @@ def atlas(base, axes, *, damping, eta_M=(), quantities=("force_cv", "mass_cv"), 
         Correct digits of every critical velocity.
     chunks : int, mapping or sequence, optional
         Points per task along each axis (default: about 20 s of work per chunk, see
-        :func:`~trackstab_exact.atlas.plan.auto_chunks`; on a rerun the store's).
+        :func:`~trackstab_exact.parameter_atlas.plan.auto_chunks`; on a rerun the store's).
     progress : bool
         A progress bar (points) and a line saying how many chunks were already in the store.
     alpha_range : (lo, hi)
@@ -257,7 +259,7 @@ def atlas(base, axes, *, damping, eta_M=(), quantities=("force_cv", "mass_cv"), 
     -------
     xarray.Dataset
         Dimensions: the axes (and ``eta_M``); data variables listed by
-        :func:`~trackstab_exact.atlas.layout.describe_variables` (``force_cv``, ``mass_cv``,
+        :func:`~trackstab_exact.parameter_atlas.layout.describe_variables` (``force_cv``, ``mass_cv``,
         ``status``, ``error`` …); provenance in ``attrs``.  Read from the store (values on
         access) or, with ``store=None``, in memory.
 
@@ -265,7 +267,7 @@ def atlas(base, axes, *, damping, eta_M=(), quantities=("force_cv", "mass_cv"), 
     ------
     ValueError
         Bad input (unknown axis, empty axis, a value outside the physical domain, …) or a store
-        made with other settings (:class:`~trackstab_exact.atlas.store.AtlasStoreError`);
+        made with other settings (:class:`~trackstab_exact.parameter_atlas.store.AtlasStoreError`);
         nothing is written then.
     AtlasIncompleteError
         Some chunks were lost (their workers died repeatedly); the others are stored.
@@ -285,33 +287,70 @@ def atlas(base, axes, *, damping, eta_M=(), quantities=("force_cv", "mass_cv"), 
     array([0.41..., 0.44...])
     """
     _require_extra()
-    t_start = _now()
     plan = _make_plan(base, axes, damping, eta_M, quantities, digits, chunks, alpha_range)
     _check_client(client, workers)
     command = _command or _call_text(plan.base if not isinstance(base, TrackParams) else base, plan.axes,
                                      damping, plan.eta_M, plan.quantities, plan.digits, chunks, plan.alpha_range)
+    cluster = ClusterSettings(client, workers, progress, _on_chunk)
+    return _compute_atlas(plan, store, cluster, command, chunks_given=chunks is not None, damping=damping)
+
+
+@dataclasses.dataclass
+class ClusterSettings:
+    """Where and how the chunks run: a client (None: a LocalCluster of ``workers`` processes), the
+    progress bar, and a callback after each stored chunk (tests)."""
+
+    client: object = None
+    workers: int | None = None
+    progress: bool = True
+    on_chunk: object = None
+
+
+@dataclasses.dataclass
+class AtlasRun:
+    """The record of one call on a store (one entry of the store's ``runs`` attribute)."""
+
+    start: str
+    command: str
+    chunks_skipped: int = 0
+    chunks_computed: int = 0
+    chunks_lost: int = 0
+    scheduler: str | None = None
+    workers: int | None = None
+    end: str | None = None
+    #: (chunk id, exception) of every chunk whose workers kept dying; not stored
+    lost: list = dataclasses.field(default_factory=list, repr=False)
+
+    def record(self) -> dict:
+        """The JSON-ready entry of the store's ``runs`` attribute."""
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "lost"}
+
+
+def _compute_atlas(plan: AtlasPlan, store, cluster: ClusterSettings, command: str, *, chunks_given: bool,
+                   damping):
+    """Open (or create) the store, compute the chunks it lacks, record the run, return the Dataset."""
+    t_start = _now()
     in_memory = store is None
     if in_memory:
         import zarr
 
         store = zarr.storage.MemoryStore()
-    plan, done = _open_store(store, plan, chunks is not None, damping, command, t_start)
+    plan, done = _open_store(store, plan, chunks_given, damping, command, t_start)
     todo = [cid for cid in plan.chunk_ids() if cid not in done]
-    if done and progress:
+    if done and cluster.progress:
         _say(f"atlas: {len(done)} of {plan.n_chunks} chunks already in {store_label(store)} (skipped); "
              f"computing {len(todo)}")
-    run = {"start": t_start, "command": command, "chunks_skipped": len(done), "chunks_computed": 0,
-           "chunks_lost": 0, "scheduler": None, "workers": None}
-    lost = []
+    run = AtlasRun(start=t_start, command=command, chunks_skipped=len(done))
     try:
         if todo:
-            _run_chunks(plan, store, todo, done, client, workers, progress, run, lost, _on_chunk)
+            with contextlib.ExitStack() as stack:
+                _run_on_cluster(plan, store, todo, done, cluster, run, stack)
     finally:
-        run["end"] = _now()
+        run.end = _now()
         _record_run(store, plan, run)
-    if lost:
-        cid, e = lost[0]
-        raise AtlasIncompleteError(f"{len(lost)} of {plan.n_chunks} chunks could not be computed (first: chunk "
+    if run.lost:
+        cid, e = run.lost[0]
+        raise AtlasIncompleteError(f"{len(run.lost)} of {plan.n_chunks} chunks could not be computed (first: chunk "
                                    f"{cid}: {type(e).__name__}: {e}); the others are in "
                                    f"{store_label(store)} — rerun the same call to compute the missing ones")
     ds = open_atlas(store)
@@ -366,7 +405,7 @@ def _attrs(plan: AtlasPlan, settings: dict, damping, command: str, t_start: str)
         "title": "trackstab_exact critical-velocity atlas",
         "trackstab_exact_version": _version(),
         "digits": plan.digits,
-        "damping": "base" if damping is None else _fmt(to_fraction(damping)),
+        "damping": "base" if damping is None else exact_text(to_fraction(damping)),
         "base_params": repr(plan.base),
         "eta_M": json.dumps(settings["eta_M"]),
         "alpha_range": json.dumps(settings["alpha_range"]),
@@ -385,40 +424,39 @@ def _attrs(plan: AtlasPlan, settings: dict, damping, command: str, t_start: str)
     }
 
 
-def _record_run(store, plan: AtlasPlan, run: dict) -> None:
+def _record_run(store, plan: AtlasPlan, run: AtlasRun) -> None:
     import zarr
 
     g = zarr.open_group(store, mode="r")
-    runs = json.loads(g.attrs.get("runs", "[]")) + [run]
+    runs = json.loads(g.attrs.get("runs", "[]")) + [run.record()]
     complete = len(done_chunks(store, plan)) == plan.n_chunks
-    update_attrs(store, {"runs": json.dumps(runs), "end_time": run["end"], "complete": complete,
-                         "last_run_chunks_computed": run["chunks_computed"],
-                         "last_run_chunks_skipped": run["chunks_skipped"]})
+    update_attrs(store, {"runs": json.dumps(runs), "end_time": run.end, "complete": complete,
+                         "last_run_chunks_computed": run.chunks_computed,
+                         "last_run_chunks_skipped": run.chunks_skipped})
 
 
-def _run_chunks(plan, store, todo, done, client, workers, progress, run, lost, on_chunk) -> None:
-    with contextlib.ExitStack() as stack:
-        _run_on_cluster(plan, store, todo, done, client, workers, progress, run, lost, on_chunk, stack)
+def _submit_chunks(client, plan: AtlasPlan, todo) -> list:
+    """One task per chunk, in ``todo``'s order (earlier ones first), the plan scattered once."""
+    plan_f = client.scatter(plan, broadcast=True, hash=False)
+    token = f"{time.time_ns():x}"
+    return [client.submit(compute_chunk, plan_f, cid, key=f"atlas-{token}-{'-'.join(map(str, cid))}",
+                          priority=-order, pure=False) for order, cid in enumerate(todo)]
 
 
-def _run_on_cluster(plan, store, todo, done, client, workers, progress, run, lost, on_chunk, stack) -> None:
+def _run_on_cluster(plan, store, todo, done, settings: ClusterSettings, run: AtlasRun, stack) -> None:
     from distributed import as_completed
     from tqdm.auto import tqdm
 
-    client, cluster, own = _connect(client, workers, stack)
+    client, cluster, own = _connect(settings.client, settings.workers, stack)
     futures = []
     bar = None
     try:
         _check_threads(client)
-        run["scheduler"] = client.scheduler.address
-        run["workers"] = len(client.nthreads())
-        plan_f = client.scatter(plan, broadcast=True, hash=False)
-        token = f"{time.time_ns():x}"
-        for order, cid in enumerate(todo):
-            futures.append(client.submit(compute_chunk, plan_f, cid, key=f"atlas-{token}-{'-'.join(map(str, cid))}",
-                                         priority=-order, pure=False))
+        run.scheduler = client.scheduler.address
+        run.workers = len(client.nthreads())
+        futures = _submit_chunks(client, plan, todo)
         done_pts = sum(math.prod(plan.region_shape(c)) for c in done)
-        bar = tqdm(total=plan.n_points, initial=done_pts, unit="pt", desc="atlas", disable=not progress,
+        bar = tqdm(total=plan.n_points, initial=done_pts, unit="pt", desc="atlas", disable=not settings.progress,
                    dynamic_ncols=True)
         cid_of = {f.key: cid for f, cid in zip(futures, todo)}
         writer = ChunkWriter(store, plan)
@@ -427,16 +465,16 @@ def _run_on_cluster(plan, store, todo, done, client, workers, progress, run, los
             try:
                 res = fut.result()
             except Exception as e:  # the chunk's workers kept dying (KilledWorker) or the task broke
-                lost.append((cid, e))
-                run["chunks_lost"] += 1
+                run.lost.append((cid, e))
+                run.chunks_lost += 1
                 continue
             finally:
                 fut.release()
             writer.write(res)
-            run["chunks_computed"] += 1
+            run.chunks_computed += 1
             bar.update(math.prod(plan.region_shape(cid)))
-            if on_chunk is not None:
-                on_chunk(cid, client)
+            if settings.on_chunk is not None:
+                settings.on_chunk(cid, client)
     finally:
         if bar is not None:
             bar.close()

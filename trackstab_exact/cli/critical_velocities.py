@@ -1,26 +1,27 @@
-"""``trackstab resonances``: exact critical velocities of a moving force (Sec. 3.3, Table 3)."""
+"""``trackstab critical-velocities``: exact critical velocities of a moving force (Sec. 3.3,
+Table 3), as :func:`trackstab_exact.critical_velocities` computes them — the resonances CV/FCV of
+the undamped steady state."""
 
 from __future__ import annotations
 
-import argparse
 import sys
 
 import mpmath
 
 import trackstab_exact as ts
-from trackstab_exact.cli.common import add_params_options, params_from_args
+from trackstab_exact.cli.common import Command, add_command, add_params_options, params_from_args
 
-HELP = "exact critical velocities (CV/FCV) of a moving force, Sec. 3.3 / Table 3"
+COMMAND = Command("critical-velocities", "ts.critical_velocities",
+                  "exact critical velocities (CV/FCV) of a moving force, Sec. 3.3 / Table 3",
+                  aliases=("resonances",))
+HELP = COMMAND.help
 
 
 def register(subparsers) -> None:
-    ap = subparsers.add_parser(
-        "resonances", help=HELP, description=__doc__ + "\n\nDamping options are accepted but ignored "
-        "(the resonances are those of the undamped steady state).",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-        epilog="Examples:\n  trackstab resonances --preset case1 --digits 30\n"
-               "  trackstab resonances --mu-s 3.8 --mu-b 16 --kappa-p 0.8 --kappa-b 1.8 --eta-s 0.7 "
-               "--plot disp.png\n")
+    ap = add_command(subparsers, COMMAND, __doc__ + "\n\nDamping options are accepted but ignored "
+                     "(the resonances are those of the undamped steady state).",
+                     ["--preset case1 --digits 30",
+                      "--mu-s 3.8 --mu-b 16 --kappa-p 0.8 --kappa-b 1.8 --eta-s 0.7 --plot disp.png"])
     add_params_options(ap)
     ap.add_argument("--digits", type=int, default=30, help="significant digits of α and p (default 30)")
     ap.add_argument("--csv", metavar="FILE", help="also write the table as CSV")
@@ -35,7 +36,7 @@ def run(args) -> int:
     try:
         table = ts.critical_velocities(params, digits=args.digits)
     except ts.ResonanceCountError as e:
-        print(f"trackstab resonances: {e}", file=sys.stderr)
+        print(f"trackstab {args.command}: {e}", file=sys.stderr)
         return 3
     if scaling is not None:
         table = table.with_scaling(scaling)

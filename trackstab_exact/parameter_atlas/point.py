@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 from trackstab_exact.instability import IncompleteResultError, mass_critical_velocity, unstable_intervals
-from trackstab_exact.params import TrackParams, _fmt
+from trackstab_exact.params import TrackParams, exact_text
 from trackstab_exact.resonance import critical_velocities, static_stability_limit_ok
 
 __all__ = ["STATUS_NAMES", "OK", "NO_INSTABILITY", "UNSTABLE_AT_START", "PAST_BUCKLING", "INCOMPLETE", "FAILED",
@@ -159,7 +159,7 @@ def _mass_record(status: int, m, error: str = "") -> MassCV:
 
 
 def mass_cv_at(params: TrackParams, eta_M: Fraction, alpha_range: tuple, digits: int) -> MassCV:
-    tag = f"[eta_M={_fmt(eta_M)}]"
+    tag = f"[eta_M={exact_text(eta_M)}]"
     try:
         m = mass_critical_velocity(params, eta_M, alpha_range, digits=digits, executor="serial",
                                    progress=False)
@@ -181,7 +181,7 @@ def mass_cv_at(params: TrackParams, eta_M: Fraction, alpha_range: tuple, digits:
 
 
 def intervals_at(params: TrackParams, eta_M: Fraction, alpha_range: tuple, digits: int) -> IntervalCount:
-    tag = f"[eta_M={_fmt(eta_M)}]"
+    tag = f"[eta_M={exact_text(eta_M)}]"
     try:
         iv = unstable_intervals(params, eta_M, alpha_range, digits=digits, executor="serial", progress=False)
     except Exception as e:

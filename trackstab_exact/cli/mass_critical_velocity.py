@@ -1,0 +1,55 @@
+"""``trackstab mass-critical-velocity``: critical velocity of a moving mass ηM (Sec. 3.2), as
+:func:`trackstab_exact.mass_critical_velocity` computes it — the lowest α at which the motion
+becomes unstable, to any number of digits — and, with ``--intervals``, every unstable α-interval
+(:func:`trackstab_exact.unstable_intervals`).  With physical units the velocities are also given
+in m/s and km/h, and the mass may be given in kg (``--mass``)."""
+
+from __future__ import annotations
+
+import mpmath
+
+import trackstab_exact as ts
+from trackstab_exact.cli.common import (Command, add_command, add_mass_options, add_params_options, eta_M_from_args,
+                                        params_from_args, print_scaling, velocity_text, with_units)
+
+COMMAND = Command("mass-critical-velocity", "ts.mass_critical_velocity",
+                  "critical velocity of a moving mass for a given ηM (lowest unstable α), Sec. 3.2",
+                  aliases=("critical",))
+HELP = COMMAND.help
+
+
+def register(subparsers) -> None:
+    ap = add_command(subparsers, COMMAND, __doc__, [
+        "--preset case4 --damping 1e-6 --eta-M 60 --digits 15",
+        "--preset case3 --damping 0.01 --eta-M 60 --alpha 0.3 0.6 --intervals",
+        "--EI 6.4e6 --m 60 --m_s 228 --m_b 960 --k_p 48e6 --k_b 108e6 --k_f 60e6 --damping 0.01 --mass 3600 "
+        "--alpha 0.05 1"])
+    add_params_options(ap)
+    add_mass_options(ap)
+    ap.add_argument("--alpha", nargs=2, metavar=("LO", "HI"), default=["0.05", "5"],
+                    help="searched α-range (default 0.05 5)")
+    ap.add_argument("--digits", type=int, default=15, help="correct digits of the result (default 15)")
+    ap.add_argument("--intervals", action="store_true",
+                    help="also list every unstable α-interval in the range (traces the whole range)")
+    ap.add_argument("--csv", metavar="FILE", help="write the intervals (with --intervals) or the result")
+    ap.set_defaults(func=run)
+
+
+def run(args) -> int:
+    params, scaling = params_from_args(args)
+    print_scaling(scaling)
+    eta_M = eta_M_from_args(args, scaling)
+    r = ts.mass_critical_velocity(params, eta_M, tuple(args.alpha), digits=args.digits)
+    print(with_units(r, scaling))
+    v = velocity_text(r.alpha, scaling, min(args.digits, 15))
+    print(f"alpha_cr = {mpmath.nstr(r.alpha, args.digits)}" + (f"  ({v})" if v else ""))
+    written = r
+    if args.intervals:
+        written = ts.unstable_intervals(params, eta_M, tuple(args.alpha), digits=args.digits, progress=False)
+        print(with_units(written, scaling))
+        if not written.checked:
+            print("warning: the argument principle disagreed with the branch count somewhere")
+    if args.csv:
+        with_units(written, scaling).to_csv(args.csv)
+        print(f"wrote {args.csv}")
+    return 0
