@@ -28,15 +28,14 @@ from distributed import Client, LocalCluster  # noqa: E402
 
 import trackstab_exact as ts  # noqa: E402
 from trackstab_exact.parameter_atlas import (STATUS_NAMES, AtlasStoreError, linear_axis, log_axis,  # noqa: E402
-                                   table2_axis)
+                                             table2_axis)
 from trackstab_exact.parameter_atlas import axes as axes_mod  # noqa: E402
 from trackstab_exact.parameter_atlas import plan as plan_mod  # noqa: E402
 from trackstab_exact.parameter_atlas import point as point_mod  # noqa: E402
 from trackstab_exact.parameter_atlas.layout import variables_for  # noqa: E402
 from trackstab_exact.parameter_atlas.plan import AtlasPlan, auto_chunks, snake  # noqa: E402
-from trackstab_exact.parameter_atlas.point import (FAILED, INCOMPLETE, NO_INSTABILITY, OK, PAST_BUCKLING,  # noqa: E402
-                                         UNSTABLE_AT_START, compute_point)
-from trackstab_exact.instability import IncompleteResultError  # noqa: E402
+from trackstab_exact.parameter_atlas.point import (FAILED, INCOMPLETE, NO_INSTABILITY, OK,  # noqa: E402
+                                                   PAST_BUCKLING, UNSTABLE_AT_START, compute_point)
 from trackstab_exact.cli import main  # noqa: E402
 
 CASE4 = ts.TrackParams.preset("case4")
@@ -76,6 +75,30 @@ def _same(a, b, names):
 
 
 # --------------------------------------------------------------------------- helpers, plan
+def test_no_function_shadows_the_package():
+    """``ts.atlas`` is the function; its package is ``trackstab_exact.parameter_atlas`` (issue 14)."""
+    import importlib
+    import inspect
+
+    pkg = importlib.import_module("trackstab_exact.parameter_atlas")
+    assert inspect.isfunction(ts.atlas) and ts.atlas is pkg.atlas
+    for name in ("open_atlas", "linear_axis", "log_axis", "table2_axis", "AtlasStoreError", "AtlasIncompleteError"):
+        assert getattr(ts, name) is getattr(pkg, name), name
+    with pytest.raises(ModuleNotFoundError):
+        importlib.import_module("trackstab_exact.atlas")
+
+
+def test_run_record_is_what_the_store_keeps():
+    from trackstab_exact.parameter_atlas.run import AtlasRun
+
+    r = AtlasRun(start="t0", command="c", chunks_skipped=2)
+    r.lost.append(((0, 0), RuntimeError("gone")))
+    rec = r.record()
+    assert list(rec) == ["start", "command", "chunks_skipped", "chunks_computed", "chunks_lost", "scheduler",
+                         "workers", "end"]
+    assert rec["chunks_skipped"] == 2 and "lost" not in rec and json.loads(json.dumps(rec)) == rec
+
+
 def test_module_doctests():
     for mod in (axes_mod, plan_mod):
         r = doctest.testmod(mod)
@@ -156,13 +179,13 @@ def test_incomplete_answers_are_kept_and_marked(monkeypatch):
     assert 0 < r.mass[0].alpha_err < 1e-20 and r.intervals[0].n == 1
 
     def stalled(*a, **k):
-        raise IncompleteResultError("the onset was found, but a trace stalled (test)", whole)
+        raise ts.IncompleteResultError("the onset was found, but a trace stalled (test)", whole)
     monkeypatch.setattr(point_mod, "mass_critical_velocity", stalled)
     m = compute_point(P, ("mass_cv",), (F(10),), MASS_RANGE, 12).mass[0]
     assert m.status == INCOMPLETE and m.alpha == float(whole.alpha) and "a trace stalled (test)" in m.error
 
     def stalled_no_onset(*a, **k):
-        raise IncompleteResultError("no instability found, but a trace stalled (test)")
+        raise ts.IncompleteResultError("no instability found, but a trace stalled (test)")
     monkeypatch.setattr(point_mod, "mass_critical_velocity", stalled_no_onset)
     r = compute_point(P, ("force_cv", "mass_cv"), (F(10),), MASS_RANGE, 12)
     assert r.mass[0].status == INCOMPLETE and math.isnan(r.mass[0].alpha) and r.status == INCOMPLETE

@@ -122,3 +122,24 @@ def test_error_names_the_spelling_typed(capsys):
     for name in ("d-decomposition", "stability"):
         assert main([name, "--preset", "case3", "--alpha", "0.46369", "--eta-M", "60"]) == 2
         assert capsys.readouterr().err.startswith(f"trackstab {name}: error:")
+
+
+def test_cli_doctests():
+    import doctest
+
+    import trackstab_exact.cli as cli
+
+    res = doctest.testmod(cli)
+    assert res.attempted > 0 and res.failed == 0
+
+
+def test_record_table_csv_has_every_digit_and_a_header_when_empty(tmp_path, capsys):
+    from fractions import Fraction
+
+    from trackstab_exact.cli.common import RecordTable
+
+    RecordTable(({"q": 0.1, "K": Fraction(1, 3)},)).write_csv(tmp_path / "a.csv")
+    assert (tmp_path / "a.csv").read_text().splitlines() == ["q,K", "0.1,0." + "3" * 30]
+    RecordTable((), ("q", "K")).write_csv(tmp_path / "b.csv")
+    assert (tmp_path / "b.csv").read_text() == "q,K\n"
+    assert capsys.readouterr().out.count("wrote") == 2

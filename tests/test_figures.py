@@ -173,8 +173,40 @@ def test_each_figure_has_its_own_description(capsys):
     assert any(line.split(None, 1)[0] == "19" and line.split(None, 1)[1] == lines_[19] for line in out)
 
 
+def test_figure_settings_are_named_fields():
+    """The figures table names every setting (no 8-field positional rows): a positional row is refused."""
+    spec = fig_13_19.FIGURES["fig_19"]
+    with pytest.raises(TypeError):
+        fig_13_19.LinesFigure(spec.name, spec.title, spec.case, spec.params, spec.levels, spec.window, spec.top,
+                              spec.step)
+    assert fig_13_19.LinesFigure(**dataclasses.asdict(spec) | {"params": spec.params}) == spec
+    assert all(name == f.name for name, f in fig_13_19.FIGURES.items())
+
+
+def test_low_damping_tables_are_records_of_the_paper_values():
+    from trackstab_exact import paper_values as pv
+    from trackstab_exact.figures import low_damping as ld
+
+    assert set(ld.CHECKS) == {17, 18, 19} and all(dataclasses.is_dataclass(c) for c in ld.CHECKS.values())
+    assert ld.CHECKS[19].dampings == ("1e-6",) and ld.CHECKS[17].fast_eta_M == (6000,)
+    lim = ld.PAPER_LIMITS[19]
+    assert (lim.eta_M, lim.stable, lim.unstable, lim.alpha) == (pv.CASE4_LIMIT["eta_M"], pv.CASE4_LIMIT["stable"],
+                                                               pv.CASE4_LIMIT["unstable"], pv.CASE4_LIMIT["alpha"])
+    assert ld.PAPER_LIMITS[18].alpha is None and ld.PAPER_LIMITS[18].stable == pv.CASE3_STABILITY["stable"]
+
+
+@pytest.mark.parametrize("draw", [plotting.plot_instability_lines, plotting.plot_qm])
+def test_line_plots_refuse_an_unknown_legend_place(draw, lines):
+    with pytest.raises(ValueError, match="legend must be"):
+        draw(lines, legend="above")
+    for place in ("below", "inside", False):
+        fig = draw(lines, legend=place)
+        assert (fig.axes[0].get_legend() is None) == (place is False)
+        matplotlib.pyplot.close(fig)
+
+
 @pytest.mark.parametrize("module", ["trackstab_exact.plotting.instability", "trackstab_exact.figures",
-                                    "trackstab_exact.figures.fig_13_19"])
+                                    "trackstab_exact.figures.fig_13_19", "trackstab_exact.figures.low_damping"])
 def test_docstring_examples(module):
     import doctest
     import importlib

@@ -27,7 +27,6 @@ from matplotlib.figure import Figure
 
 import trackstab_exact as ts
 from trackstab_exact import plotting
-from trackstab_exact.cache import cached_call
 from trackstab_exact.paper_values import CASE4_LIMIT, LOW_DAMPING_BRANCHES, TABLE3_PCV
 
 __all__ = ["LinesFigure", "FIGURES", "FAST", "figure_spec", "compute_lines", "level_intervals",
@@ -37,9 +36,10 @@ TRACK = ts.TrackParams.preset("track")
 TRACK_DAMPINGS = (None, "1e-4", "1e-5", "1e-6")  # None: the track's own damping
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class LinesFigure:
-    """The settings of one instability-line figure (one source for ``make`` and the notebooks).
+    """The settings of one instability-line figure (one source for ``make`` and the notebooks);
+    every field is given by name.
 
     ``levels`` are damping values (None: the parameter set's own damping); ``window`` the
     α-window, ``top`` the ηM top, ``step`` the slice spacing; ``panels``: one panel per level
@@ -87,32 +87,35 @@ def _case(name):
 
 _LOW = {"case3": LOW_DAMPING_BRANCHES["case3"], "case4": LOW_DAMPING_BRANCHES["case4"]}
 
-FIGURES = {
-    "fig_06": LinesFigure("fig_06", "track (Sec. 5.2), κp = 0.8", "track", TRACK, TRACK_DAMPINGS,
-                          ("0.3", "2.0"), 1e3, "0.01", log=False, inset=("0.97", "1.1", "0", "300")),
-    "fig_07": LinesFigure("fig_07", "track (Sec. 5.2), κp = 8", "track", TRACK.with_(kappa_p=8),
-                          TRACK_DAMPINGS, ("0.3", "2.5"), 1e3, "0.01", inset=("1.0", "1.6")),
-    "fig_08": LinesFigure("fig_08", "track with κp = 8 (Sec. 5.2), with the real mass-induced frequencies q_M",
-                          "track", TRACK.with_(kappa_p=8), TRACK_DAMPINGS, ("0.3", "2.5"), 1e3, "0.01", qm=True),
-    "fig_13": LinesFigure("fig_13", "Case 1 of Table 3", "case1", _case("case1"), ("0.1", "0.05", "1e-4", "1e-10"),
-                          ("0.1", "5.0"), 1e3, "0.01", qm=True),
-    "fig_14": LinesFigure("fig_14", "Case 2 of Table 3", "case2", _case("case2"), ("0.1", "0.05", "1e-4", "1e-10"),
-                          ("0.1", "3.0"), 1e3, "0.01", qm=True),
-    "fig_15": LinesFigure("fig_15", "Case 3 of Table 3", "case3", _case("case3"),
-                          ("0.1", "0.05", "0.01", "1e-4", "1e-10"), ("0.3", "0.74"), 1e3, "0.005",
-                          inset=("0.43", "0.5")),
-    "fig_16": LinesFigure("fig_16", "Case 4 of Table 3", "case4", _case("case4"),
-                          ("0.1", "0.05", "0.01", "1e-4", "1e-10"), ("0.25", "0.6"), 1e3, "0.005",
-                          inset=("0.43", "0.475")),
-    "fig_17": LinesFigure("fig_17", "Case 1 at low damping: the sudden jump of the critical velocity", "case1",
-                          _case("case1"), ("1e-4", "1e-10"), ("0.14", "0.63"), 1e5, "0.005", panels=True,
-                          inset=("0.145", "0.165")),
-    "fig_18": LinesFigure("fig_18", "Case 3 at low damping", "case3", _case("case3"), ("1e-4", "1e-5", "1e-10"),
-                          ("0.25", "0.8"), 1e4, "0.005", panels=True, inset=("0.43", "0.5"), paper=_LOW["case3"]),
-    "fig_19": LinesFigure("fig_19", "Case 4 at low damping", "case4", _case("case4"), ("1e-4", "1e-6", "1e-10"),
-                          ("0.25", "0.8"), 1e4, "0.005", panels=True, inset=("0.43", "0.475"),
-                          level=("1e-6", CASE4_LIMIT["eta_M"]), paper=_LOW["case4"]),
-}
+FIGURES = {f.name: f for f in (
+    LinesFigure(name="fig_06", title="track (Sec. 5.2), κp = 0.8", case="track", params=TRACK,
+                levels=TRACK_DAMPINGS, window=("0.3", "2.0"), top=1e3, step="0.01", log=False,
+                inset=("0.97", "1.1", "0", "300")),
+    LinesFigure(name="fig_07", title="track (Sec. 5.2), κp = 8", case="track", params=TRACK.with_(kappa_p=8),
+                levels=TRACK_DAMPINGS, window=("0.3", "2.5"), top=1e3, step="0.01", inset=("1.0", "1.6")),
+    LinesFigure(name="fig_08", title="track with κp = 8 (Sec. 5.2), with the real mass-induced frequencies q_M",
+                case="track", params=TRACK.with_(kappa_p=8), levels=TRACK_DAMPINGS, window=("0.3", "2.5"),
+                top=1e3, step="0.01", qm=True),
+    LinesFigure(name="fig_13", title="Case 1 of Table 3", case="case1", params=_case("case1"),
+                levels=("0.1", "0.05", "1e-4", "1e-10"), window=("0.1", "5.0"), top=1e3, step="0.01", qm=True),
+    LinesFigure(name="fig_14", title="Case 2 of Table 3", case="case2", params=_case("case2"),
+                levels=("0.1", "0.05", "1e-4", "1e-10"), window=("0.1", "3.0"), top=1e3, step="0.01", qm=True),
+    LinesFigure(name="fig_15", title="Case 3 of Table 3", case="case3", params=_case("case3"),
+                levels=("0.1", "0.05", "0.01", "1e-4", "1e-10"), window=("0.3", "0.74"), top=1e3, step="0.005",
+                inset=("0.43", "0.5")),
+    LinesFigure(name="fig_16", title="Case 4 of Table 3", case="case4", params=_case("case4"),
+                levels=("0.1", "0.05", "0.01", "1e-4", "1e-10"), window=("0.25", "0.6"), top=1e3, step="0.005",
+                inset=("0.43", "0.475")),
+    LinesFigure(name="fig_17", title="Case 1 at low damping: the sudden jump of the critical velocity",
+                case="case1", params=_case("case1"), levels=("1e-4", "1e-10"), window=("0.14", "0.63"), top=1e5,
+                step="0.005", panels=True, inset=("0.145", "0.165")),
+    LinesFigure(name="fig_18", title="Case 3 at low damping", case="case3", params=_case("case3"),
+                levels=("1e-4", "1e-5", "1e-10"), window=("0.25", "0.8"), top=1e4, step="0.005", panels=True,
+                inset=("0.43", "0.5"), paper=_LOW["case3"]),
+    LinesFigure(name="fig_19", title="Case 4 at low damping", case="case4", params=_case("case4"),
+                levels=("1e-4", "1e-6", "1e-10"), window=("0.25", "0.8"), top=1e4, step="0.005", panels=True,
+                inset=("0.43", "0.475"), level=("1e-6", CASE4_LIMIT["eta_M"]), paper=_LOW["case4"]),
+)}
 
 #: narrowed settings for ``fast=True`` (no 1e-10 level, a window around the critical velocities)
 FAST = {
@@ -171,7 +174,7 @@ def figure_spec(fig, fast: bool = False) -> LinesFigure:
 
 def compute_lines(spec: LinesFigure, *, progress: bool = False) -> list:
     """The instability lines of every damping level of ``spec`` (cached)."""
-    return [cached_call(ts.instability_lines, spec.damped(eta), spec.window, spec.top, slice_step=spec.step,
+    return [ts.cached_call(ts.instability_lines, spec.damped(eta), spec.window, spec.top, slice_step=spec.step,
                         progress=progress) for eta in spec.levels]
 
 
@@ -181,7 +184,7 @@ def level_intervals(spec: LinesFigure, *, progress: bool = False):
     if spec.level is None:
         return None
     eta, eta_M = spec.level
-    return cached_call(ts.unstable_intervals, spec.damped(eta), eta_M, spec.window, digits=20,
+    return ts.cached_call(ts.unstable_intervals, spec.damped(eta), eta_M, spec.window, digits=20,
                        slice_step=spec.step, progress=progress)
 
 

@@ -28,12 +28,11 @@ from fractions import Fraction
 import mpmath
 
 import trackstab_exact as ts
-from trackstab_exact.cache import cached_call
 from trackstab_exact.figures import fig_13_19
 from trackstab_exact.paper_values import CASE3_STABILITY, CASE4_LIMIT
-from trackstab_exact.results import TableMixin, format_table
+from trackstab_exact.results import TableMixin
 
-__all__ = ["LowDampingStudy", "StudyTable", "low_damping_study"]
+__all__ = ["LowDampingStudy", "StudyTable", "CriticalVelocityChecks", "PaperLimit", "low_damping_study"]
 
 #: the full α-range of the critical-velocity search (the paper's Sec. 5.5 search)
 CV_RANGE = ("0.05", "5")
@@ -41,21 +40,46 @@ CV_RANGE = ("0.05", "5")
 #: digits of the interval ends (20: the paper's 15-digit limit can be seen to be truncated or rounded)
 INTERVAL_DIGITS = 20
 
+@dataclass(frozen=True)
+class CriticalVelocityChecks:
+    """The (damping, ηM) pairs at which a study computes the critical velocity of the moving mass:
+    every level of ``dampings`` with every ``eta_M``; in fast mode the subsets ``fast_*``."""
+
+    dampings: tuple
+    eta_M: tuple
+    fast_dampings: tuple
+    fast_eta_M: tuple
+
+
+@dataclass(frozen=True)
+class PaperLimit:
+    """A stability limit the paper states (Sec. 5.5): at ``damping`` and ``eta_M`` the motion is
+    stable at α = ``stable`` and unstable at ``unstable``; ``alpha``: the limit the paper prints
+    (None where it gives only the bracket)."""
+
+    damping: str
+    eta_M: object
+    stable: object
+    unstable: object
+    alpha: str | None = None
+
+    @classmethod
+    def from_paper(cls, damping: str, values: dict) -> "PaperLimit":
+        """From an entry of :mod:`trackstab_exact.paper_values` (keys eta_M, stable, unstable[, alpha])."""
+        return cls(damping, values["eta_M"], values["stable"], values["unstable"], values.get("alpha"))
+
+
 #: per figure: damping levels of the critical-velocity checks, their ηM, and the fast subset
 CHECKS = {
-    17: {"dampings": ("1e-4", "1e-10"), "eta_M": (60, 600, 6000), "fast_dampings": ("1e-4",),
-         "fast_eta_M": (6000,)},
-    18: {"dampings": ("0.01",), "eta_M": (60, 600, 6000), "fast_dampings": ("0.01",), "fast_eta_M": (60,)},
-    19: {"dampings": ("1e-6",), "eta_M": (60, 600, 6000), "fast_dampings": ("1e-6",), "fast_eta_M": (60,)},
+    17: CriticalVelocityChecks(dampings=("1e-4", "1e-10"), eta_M=(60, 600, 6000), fast_dampings=("1e-4",),
+                               fast_eta_M=(6000,)),
+    18: CriticalVelocityChecks(dampings=("0.01",), eta_M=(60, 600, 6000), fast_dampings=("0.01",), fast_eta_M=(60,)),
+    19: CriticalVelocityChecks(dampings=("1e-6",), eta_M=(60, 600, 6000), fast_dampings=("1e-6",), fast_eta_M=(60,)),
 }
 
 #: the paper's stability limits (Sec. 5.5) that a study can set next to ours
-PAPER_LIMITS = {
-    18: {"damping": "0.01", "eta_M": CASE3_STABILITY["eta_M"], "stable": CASE3_STABILITY["stable"],
-         "unstable": CASE3_STABILITY["unstable"], "alpha": None},
-    19: {"damping": "1e-6", "eta_M": CASE4_LIMIT["eta_M"], "stable": CASE4_LIMIT["stable"],
-         "unstable": CASE4_LIMIT["unstable"], "alpha": CASE4_LIMIT["alpha"]},
-}
+PAPER_LIMITS = {18: PaperLimit.from_paper("0.01", CASE3_STABILITY),
+                19: PaperLimit.from_paper("1e-6", CASE4_LIMIT)}
 
 
 @dataclass(frozen=True)
@@ -70,7 +94,7 @@ class StudyTable(TableMixin):
         return [dict(r) for r in self.rows]
 
     def __str__(self):
-        text = format_table(self.to_records(), self.title)
+        text = ts.format_table(self.to_records(), self.title)
         return "\n".join([text, *self.notes])
 
     def __len__(self):
@@ -116,12 +140,12 @@ class LowDampingStudy:
     @property
     def check_dampings(self) -> tuple:
         c = CHECKS[self.figure_number]
-        return c["fast_dampings"] if self.fast else c["dampings"]
+        return c.fast_dampings if self.fast else c.dampings
 
     @property
     def check_eta_M(self) -> tuple:
         c = CHECKS[self.figure_number]
-        return c["fast_eta_M"] if self.fast else c["eta_M"]
+        return c.fast_eta_M if self.fast else c.eta_M
 
     def settings(self) -> StudyTable:
         """What is computed: the case, damping levels, windows and the mode."""
@@ -193,7 +217,7 @@ class LowDampingStudy:
         top = self.spec.top * float(factor)
         for eta in levels:
             L = self._lines[eta]
-            hi = cached_call(ts.instability_lines, self.spec.damped(eta), self.spec.window, top,
+            hi = ts.cached_call(ts.instability_lines, self.spec.damped(eta), self.spec.window, top,
                              slice_step=self.spec.step, progress=False)
             new = [b for b in hi.branches if b.closed]
             rows.append({"damping": eta, f"branches (ηM ≤ {self.spec.top:g})": L.n_branches,
@@ -214,7 +238,7 @@ class LowDampingStudy:
             for eM in self.check_eta_M:
                 row = {"damping": eta, "ηM": eM}
                 try:
-                    cv = cached_call(ts.mass_critical_velocity, self.spec.damped(eta), eM, self.cv_range,
+                    cv = ts.cached_call(ts.mass_critical_velocity, self.spec.damped(eta), eM, self.cv_range,
                                      digits=digits)
                     row.update({"critical α": _fmt(cv.alpha, digits), "proven error": f"{cv.alpha_err:.1e}",
                                 "q_M": _fmt(cv.q, digits), "unstable roots above": cv.unstable_components,
@@ -230,7 +254,7 @@ class LowDampingStudy:
     @functools.cached_property
     def _intervals(self):
         eta, eM = self.check_dampings[0], self.check_eta_M[0]
-        return cached_call(ts.unstable_intervals, self.spec.damped(eta), eM, self.cv_range, digits=INTERVAL_DIGITS,
+        return ts.cached_call(ts.unstable_intervals, self.spec.damped(eta), eM, self.cv_range, digits=INTERVAL_DIGITS,
                            slice_step=self.spec.step, progress=False)
 
     def intervals(self):
@@ -245,31 +269,32 @@ class LowDampingStudy:
         if ref is None:
             return StudyTable("The paper's stability limit", (), ("The paper states no limit for this case.",))
         lo, hi = (Fraction(x) for x in self.cv_range)
-        if not lo < ref["stable"] < ref["unstable"] < hi:
+        if not lo < ref.stable < ref.unstable < hi:
             return StudyTable("The paper's stability limit", (),
                               (f"The paper's limit lies outside the searched range [{lo}, {hi}].",))
-        P = self.spec.damped(ref["damping"])
-        iv = cached_call(ts.unstable_intervals, P, ref["eta_M"], self.cv_range, digits=INTERVAL_DIGITS,
-                         slice_step=self.spec.step, progress=False)
-        stable, unstable = _mp(ref["stable"]), _mp(ref["unstable"])
+        iv = ts.cached_call(ts.unstable_intervals, self.spec.damped(ref.damping), ref.eta_M, self.cv_range,
+                            digits=INTERVAL_DIGITS, slice_step=self.spec.step, progress=False)
+        stable, unstable = _mp(ref.stable), _mp(ref.unstable)
         starts = [x for x in iv.intervals if stable <= _mp(x.alpha_lo) <= unstable]
-        paper = ref["alpha"] or f"between {_fmt(ref['stable'])} (stable) and {_fmt(ref['unstable'])} (unstable)"
-        if not starts:
-            ours, agree = "no interval starts there", False
-        else:
-            a = starts[0].alpha_lo
-            ours = _fmt(a, 20)
-            # the paper prints 15 digits: agreement when they are ours, truncated or rounded
-            agree = (ours[:len(ref["alpha"])] == ref["alpha"] or _fmt(a, 15) == ref["alpha"]) if ref["alpha"] \
-                else True
+        paper = ref.alpha or f"between {_fmt(ref.stable)} (stable) and {_fmt(ref.unstable)} (unstable)"
+        ours = _fmt(starts[0].alpha_lo, 20) if starts else "no interval starts there"
         below = [x for x in iv.intervals if _mp(x.alpha_hi) <= stable]
         notes = []
         if below:
             notes.append(f"{len(below)} unstable interval(s) lie below the paper's limit (first: "
                          f"[{_fmt(below[0].alpha_lo)}, {_fmt(below[0].alpha_hi)}]); see docs/errata.md.")
-        row = {"damping": ref["damping"], "ηM": ref["eta_M"], "the paper": paper,
+        agree = _agrees_with_paper(ref, starts[0].alpha_lo) if starts else False
+        row = {"damping": ref.damping, "ηM": ref.eta_M, "the paper": paper,
                "ours (20 digits): start of the unstable interval": ours, "agree": "yes" if agree else "NO"}
         return StudyTable("The paper's stability limit (Sec. 5.5) and ours", (row,), tuple(notes))
+
+
+def _agrees_with_paper(ref: PaperLimit, alpha) -> bool:
+    """Our limit ``alpha`` against the paper's printed 15 digits: agreement when they are ours,
+    truncated or rounded (a bracket without a printed α: the interval starting in it agrees)."""
+    if not ref.alpha:
+        return True
+    return _fmt(alpha, 20)[:len(ref.alpha)] == ref.alpha or _fmt(alpha, 15) == ref.alpha
 
 
 def low_damping_study(fig, *, fast: bool = False) -> LowDampingStudy:
@@ -278,7 +303,7 @@ def low_damping_study(fig, *, fast: bool = False) -> LowDampingStudy:
     >>> s = low_damping_study(19, fast=True)
     >>> s.spec.levels, s.cv_range
     (('1e-4', '1e-6'), ('0.43', '0.48'))
-    >>> "not comparable" in str(s.settings())
+    >>> "are not compared with them" in str(s.settings())   # fast mode says so
     True
     """
     return LowDampingStudy(int(str(fig).lower().removeprefix("fig").removeprefix("_")), fast=bool(fast))

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from trackstab_exact.params import PRESETS, TrackParams
+import trackstab_exact as ts
 
 __all__ = ["plot_atlas", "select_slice"]
 
@@ -94,7 +94,7 @@ def _case_points(ds, x, y):
     same place share one label ("Cases 3, 4")."""
     out = []
     for name in _CASES:
-        P = TrackParams.preset(name)
+        P = ts.TrackParams.preset(name)
         try:
             xv = float(getattr(P, x))
             yv = float(getattr(P, y)) if y is not None else None

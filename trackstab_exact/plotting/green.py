@@ -5,18 +5,18 @@ from __future__ import annotations
 
 import numpy as np
 
-from trackstab_exact.green import DDecomposition, GreenKernel, GreenTimeSeries
+import trackstab_exact as ts
 
 __all__ = ["plot_d_decomposition", "plot_green_series", "plot_green_kernel"]
 
 
-def _zoom_box(res: DDecomposition):
+def _zoom_box(res: ts.DDecomposition):
     """A window around (1, 0) that shows how the curve passes the point."""
     d = max(res.closest_distance, 1e-12)
     return 8 * d
 
 
-def plot_d_decomposition(res: DDecomposition, ax=None, *, zoom=None, shifted: bool = True, title=None,
+def plot_d_decomposition(res: ts.DDecomposition, ax=None, *, zoom=None, shifted: bool = True, title=None,
                          legend: bool = True):
     """The D-decomposition diagram of Sec. 4.1: the curve (Re Z(α, ±iq), Im Z(α, ±iq)).
 
@@ -81,7 +81,7 @@ def plot_green_series(series, ax=None, *, labels=None, sam=None, sam_label="SAM"
     """
     import matplotlib.pyplot as plt
 
-    if isinstance(series, GreenTimeSeries):
+    if isinstance(series, ts.GreenTimeSeries):
         series = [series]
     if ax is None:
         _, ax = plt.subplots(figsize=(8, 3.6), layout="constrained")
@@ -100,7 +100,7 @@ def plot_green_series(series, ax=None, *, labels=None, sam=None, sam_label="SAM"
     return ax
 
 
-def plot_green_kernel(kernel: GreenKernel, ax=None, *, tau_max=None):
+def plot_green_kernel(kernel: ts.GreenKernel, ax=None, *, tau_max=None):
     """The beam's time-domain Green's function at the mass g_w(τ) (Eq. 112) with √τ/(4√π)."""
     import matplotlib.pyplot as plt
 

@@ -11,12 +11,14 @@ optional level ηM is drawn with its unstable α-intervals shaded (from :func:`u
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from matplotlib.artist import Artist
 from matplotlib.text import Text
 from matplotlib.ticker import MaxNLocator
 
-from trackstab_exact.instability import InstabilityLines
+import trackstab_exact as ts
 
 __all__ = ["plot_instability_lines", "plot_qm", "branch_description", "damping_label"]
 
@@ -39,10 +41,10 @@ _INTERVAL_COLOR = "crimson"
 
 
 def _levels(lines):
-    if isinstance(lines, InstabilityLines):
+    if isinstance(lines, ts.InstabilityLines):
         return [lines]
     levels = list(lines)
-    if not levels or not all(isinstance(L, InstabilityLines) for L in levels):
+    if not levels or not all(isinstance(L, ts.InstabilityLines) for L in levels):
         raise ValueError("lines must be an InstabilityLines or a sequence of them")
     return levels
 
@@ -373,25 +375,11 @@ def plot_instability_lines(lines, resonances=None, *, pcv=(), labels=None, ax=No
     matplotlib.figure.Figure
         The inset, if any, is in ``ax.child_axes`` (gid ``"zoom-inset"``).
     """
-    import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
 
-    levels = _levels(lines)
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7.5, 5.6), layout="constrained")
-    else:
-        fig = ax.figure
-    colors = _branch_colors(levels, color_by)
-    handles, texts = _draw_branches(ax, levels, colors, "eta_M", mark_closed)
-    if labels is not None and len(levels) > 1:
-        texts[:len(levels)] = [f"{labels[i]}: {_count_words(len(L.branches), L.n_closed)}"
-                               for i, L in enumerate(levels)]
-    marks = _vertical_lines(ax, resonances, pcv)
-    lo, hi = alpha_range if alpha_range is not None else (float(levels[0].alpha_range[0]),
-                                                          float(levels[0].alpha_range[1]))
-    lo, hi = float(lo), float(hi)
-    ax.set_xlim(lo, hi)
+    fr = _LinesFrame.draw(lines, resonances, pcv, labels, ax, alpha_range, color_by, "eta_M", mark_closed)
+    ax, levels = fr.ax, fr.levels
     top = float(eta_M_max) if eta_M_max is not None else float(levels[0].eta_M_max)
     if log:
         ax.set_yscale("log")
@@ -402,26 +390,69 @@ def plot_instability_lines(lines, resonances=None, *, pcv=(), labels=None, ax=No
     if level is not None:
         level = float(level)
         _draw_level(ax, level, bounds)
-        handles.append(Line2D([], [], color="k", ls="--", lw=0.9))
-        texts.append(_interval_words(level, bounds))
+        fr.handles.append(Line2D([], [], color="k", ls="--", lw=0.9))
+        fr.texts.append(_interval_words(level, bounds))
         if bounds:
-            handles.append(Patch(color=_INTERVAL_COLOR, alpha=0.35))
-            texts.append("unstable α-interval (▼ marks one too narrow to see)")
-    _label_lines(ax, marks, lo, hi)
+            fr.handles.append(Patch(color=_INTERVAL_COLOR, alpha=0.35))
+            fr.texts.append("unstable α-interval (▼ marks one too narrow to see)")
+    _label_lines(ax, fr.marks, fr.lo, fr.hi)
     if inset is not None:
-        _add_inset(ax, levels, colors, inset, marks, log, top, level, bounds, mark_closed, inset_bounds)
-    ax.set_xlabel("velocity ratio α")
+        _add_inset(ax, levels, fr.colors, inset, fr.marks, log, top, level, bounds, mark_closed, inset_bounds)
     ax.set_ylabel("mass ratio ηM" + (" (log scale)" if log else ""))
-    if legend == "below":
-        ax.legend(handles, texts, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13),
-                  ncol=2 if len(texts) > 8 else 1, frameon=False)
-    elif legend == "inside":
-        ax.legend(handles, texts, fontsize=7, loc="lower left")
-    elif legend:
-        raise ValueError(f"legend must be 'below', 'inside' or False, not {legend!r}")
-    if title:
-        ax.set_title(title, pad=30, fontsize=9)
-    return fig
+    fr.finish(legend, "lower left", title)
+    return fr.fig
+
+
+@dataclass
+class _LinesFrame:
+    """What both line plots share: the axes with the branches drawn, their legend entries, the
+    vertical resonance lines and the α-window."""
+
+    fig: object
+    ax: object
+    levels: list
+    colors: list
+    handles: list
+    texts: list
+    marks: list
+    lo: float
+    hi: float
+
+    @classmethod
+    def draw(cls, lines, resonances, pcv, labels, ax, alpha_range, color_by, ordinate, mark_closed):
+        """New axes (or ``ax``) with every branch of ``lines`` against α (``ordinate``: ``"eta_M"``
+        or ``"q"``), the resonance lines, and the α-window set."""
+        import matplotlib.pyplot as plt
+
+        levels = _levels(lines)
+        if ax is None:
+            fig, ax = plt.subplots(figsize=(7.5, 5.6), layout="constrained")
+        else:
+            fig = ax.figure
+        colors = _branch_colors(levels, color_by)
+        handles, texts = _draw_branches(ax, levels, colors, ordinate, mark_closed)
+        if labels is not None and len(levels) > 1:
+            texts[:len(levels)] = [f"{labels[i]}: {_count_words(len(L.branches), L.n_closed)}"
+                                   for i, L in enumerate(levels)]
+        marks = _vertical_lines(ax, resonances, pcv)
+        lo, hi = alpha_range if alpha_range is not None else (float(levels[0].alpha_range[0]),
+                                                              float(levels[0].alpha_range[1]))
+        ax.set_xlim(float(lo), float(hi))
+        return cls(fig, ax, levels, colors, handles, texts, marks, float(lo), float(hi))
+
+    def finish(self, legend, inside_loc: str, title) -> None:
+        """The α label, the legend ("below" the axes, "inside" at ``inside_loc``, or False) and
+        the title."""
+        self.ax.set_xlabel("velocity ratio α")
+        if legend == "below":
+            self.ax.legend(self.handles, self.texts, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13),
+                           ncol=2 if len(self.texts) > 8 else 1, frameon=False)
+        elif legend == "inside":
+            self.ax.legend(self.handles, self.texts, fontsize=7, loc=inside_loc)
+        elif legend:
+            raise ValueError(f"legend must be 'below', 'inside' or False, not {legend!r}")
+        if title:
+            self.ax.set_title(title, pad=30, fontsize=9)
 
 
 def plot_qm(lines, resonances=None, *, pcv=(), labels=None, ax=None, alpha_range=None, log=True,
@@ -432,32 +463,10 @@ def plot_qm(lines, resonances=None, *, pcv=(), labels=None, ax=None, alpha_range
     point (where a root of π − 2ηM q² K crosses the real axis).  Colours match those of
     :func:`plot_instability_lines` for the same ``lines``.
     """
-    import matplotlib.pyplot as plt
-
-    levels = _levels(lines)
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(7.5, 5.6), layout="constrained")
-    else:
-        fig = ax.figure
-    colors = _branch_colors(levels, color_by)
-    handles, texts = _draw_branches(ax, levels, colors, "q", True)
-    if labels is not None and len(levels) > 1:
-        texts[:len(levels)] = [f"{labels[i]}: {_count_words(len(L.branches), L.n_closed)}"
-                               for i, L in enumerate(levels)]
-    marks = _vertical_lines(ax, resonances, pcv)
-    lo, hi = alpha_range if alpha_range is not None else (float(levels[0].alpha_range[0]),
-                                                          float(levels[0].alpha_range[1]))
-    ax.set_xlim(float(lo), float(hi))
+    fr = _LinesFrame.draw(lines, resonances, pcv, labels, ax, alpha_range, color_by, "q", True)
     if log:
-        ax.set_yscale("log")
-    _label_lines(ax, marks, float(lo), float(hi))
-    ax.set_xlabel("velocity ratio α")
-    ax.set_ylabel("real mass-induced frequency q_M" + (" (log scale)" if log else ""))
-    if legend == "below":
-        ax.legend(handles, texts, fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.13),
-                  ncol=2 if len(texts) > 8 else 1, frameon=False)
-    elif legend == "inside":
-        ax.legend(handles, texts, fontsize=7, loc="best")
-    if title:
-        ax.set_title(title, pad=30, fontsize=9)
-    return fig
+        fr.ax.set_yscale("log")
+    _label_lines(fr.ax, fr.marks, fr.lo, fr.hi)
+    fr.ax.set_ylabel("real mass-induced frequency q_M" + (" (log scale)" if log else ""))
+    fr.finish(legend, "best", title)
+    return fr.fig

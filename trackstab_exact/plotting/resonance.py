@@ -2,20 +2,35 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
-from trackstab_exact.params import TrackParams
-from trackstab_exact.resonance import (ResonanceTable, alpha_branches, critical_velocities,
-                                       dispersion_branches)
+import trackstab_exact as ts
 
 __all__ = ["plot_dispersion"]
 
 _BRANCH_COLORS = ("tab:blue", "tab:green", "tab:purple")
-_KIND_STYLE = {"CV": dict(color="tab:red", marker="o", mfc="tab:red"),
-               "FCV": dict(color="tab:orange", marker="s", mfc="white")}
 
 
-def plot_dispersion(params: TrackParams, table: ResonanceTable | None = None, *, p_max=None,
+@dataclass(frozen=True)
+class MarkerStyle:
+    """How a resonance of one kind is marked: colour, marker and its face colour."""
+
+    color: str
+    marker: str
+    mfc: str
+
+    def plot(self, ax, x, y, ms=6, **kw):
+        """One marker at (x, y)."""
+        return ax.plot([x], [y], ls="none", ms=ms, marker=self.marker, color=self.color, mfc=self.mfc, **kw)
+
+
+#: CV filled circles, FCV open squares
+KIND_STYLE = {"CV": MarkerStyle("tab:red", "o", "tab:red"), "FCV": MarkerStyle("tab:orange", "s", "white")}
+
+
+def plot_dispersion(params: ts.TrackParams, table: ts.ResonanceTable | None = None, *, p_max=None,
                     n: int = 1200, log: bool | None = None, fig=None, title: str | None = None):
     """Two-panel dispersion diagram: ϖ_k(p) with the tangent lines ϖ = α p, and α_k(p) = ϖ_k/p.
 
@@ -45,7 +60,7 @@ def plot_dispersion(params: TrackParams, table: ResonanceTable | None = None, *,
     import matplotlib.pyplot as plt
 
     if table is None:
-        table = critical_velocities(params, digits=15)
+        table = ts.critical_velocities(params, digits=15)
     ps_res = [float(r.p) for r in table]
     al_res = [float(r.alpha) for r in table]
     if p_max is None:
@@ -53,56 +68,69 @@ def plot_dispersion(params: TrackParams, table: ResonanceTable | None = None, *,
     if log is None:
         log = bool(al_res) and max(al_res) > 4 * min(al_res)
     p = np.geomspace(p_max / 200, p_max, n) if log else np.linspace(p_max / n, p_max, n)
-    w = dispersion_branches(params, p)
-    a = alpha_branches(params, p)
+    w = ts.dispersion_branches(params, p)
+    a = ts.alpha_branches(params, p)
     if fig is None:
         fig = plt.figure(figsize=(11, 4.4), layout="constrained")
     ax1, ax2 = fig.subplots(1, 2)
-
-    w_top = 1.35 * max([al * pp for al, pp in zip(al_res, ps_res)] + [float(np.nanmax(w[:, 1]))])
     for k in range(3):
         ax1.plot(p, w[:, k], color=_BRANCH_COLORS[k], lw=1.6, label=f"ϖ$_{k + 1}$(p)")
         ax2.plot(p, a[:, k], color=_BRANCH_COLORS[k], lw=1.6, label=f"α$_{k + 1}$(p) = ϖ$_{k + 1}$/p")
-    seen = set()
-    for i, (r, al, pp) in enumerate(zip(table, al_res, ps_res)):
-        st = _KIND_STYLE[r.kind]
-        lab = r.kind if r.kind not in seen else None
-        seen.add(r.kind)
-        ax1.plot([p[0], p_max], [al * p[0], al * p_max], color=st["color"], lw=0.8, ls="--", alpha=0.8)
-        ax1.plot([pp], [al * pp], ls="none", ms=6, marker=st["marker"], color=st["color"],
-                 mfc=st["mfc"], label=lab)
-        ax2.plot([pp], [al], ls="none", ms=6, marker=st["marker"], color=st["color"], mfc=st["mfc"],
-                 label=lab)
-        ax2.annotate(f"{r.label} {al:.3f}", (pp, al), textcoords="offset points",
-                     xytext=(6, 5 if i % 2 == 0 else -11),
-                     fontsize=8, color=st["color"])
-    if log:
-        ax1.set_xscale("log")
-        ax1.set_yscale("log")
-        ax1.set_xlim(p[0], p_max)
-        ax1.set_ylim(max(float(np.nanmin(w[:, 0])), 1e-3 * w_top) / 1.5, w_top)
-        ax2.set_yscale("log")
-    else:
-        ax1.set_xlim(0, p_max)
-        ax1.set_ylim(0, w_top)
-    ax1.set_xlabel("wavenumber p")
-    ax1.set_ylabel("natural frequency ϖ")
-    ax1.set_title("(a) dispersion branches, tangent lines ϖ = α p")
-    ax1.legend(fontsize=8, loc="upper left")
-    a_top = 1.6 * max(al_res, default=1.0)
-    ax2.set_xlim(0 if not log else p[0], p_max)
-    ax2.set_ylim(0 if not log else min(al_res) / 3, a_top)
-    if log:
-        ax2.set_xscale("log")
-    ax2.set_xlabel("wavenumber p")
-    ax2.set_ylabel("velocity ratio α")
-    ax2.set_title("(b) α$_k$(p): minima CV, maxima FCV")
-    ax2.legend(fontsize=8, loc="best")
-    for ax in (ax1, ax2):
-        ax.grid(alpha=0.3)
+    _mark_resonances(ax1, ax2, table, p[0], p_max)
+    w_top = 1.35 * max([al * pp for al, pp in zip(al_res, ps_res)] + [float(np.nanmax(w[:, 1]))])
+    _dress_frequency_axes(ax1, p[0], p_max, log, max(float(np.nanmin(w[:, 0])), 1e-3 * w_top) / 1.5, w_top)
+    _dress_alpha_axes(ax2, p[0], p_max, log, al_res)
     _zoom_closest_pair(ax2, params, table, al_res, ps_res, log)
     fig.suptitle(title if title is not None else f"Dispersion diagram, {params}", fontsize=9)
     return fig
+
+
+def _mark_resonances(ax1, ax2, table, p_lo: float, p_max: float) -> None:
+    """Each resonance: its tangent line ϖ = α p and tangency point (left), its stationary point of
+    α_k(p), labelled as in Table 3 (right); one legend entry per kind."""
+    seen = set()
+    for i, r in enumerate(table):
+        al, pp = float(r.alpha), float(r.p)
+        st = KIND_STYLE[r.kind]
+        lab = r.kind if r.kind not in seen else None
+        seen.add(r.kind)
+        ax1.plot([p_lo, p_max], [al * p_lo, al * p_max], color=st.color, lw=0.8, ls="--", alpha=0.8)
+        st.plot(ax1, pp, al * pp, label=lab)
+        st.plot(ax2, pp, al, label=lab)
+        ax2.annotate(f"{r.label} {al:.3f}", (pp, al), textcoords="offset points",
+                     xytext=(6, 5 if i % 2 == 0 else -11), fontsize=8, color=st.color)
+
+
+def _dress_frequency_axes(ax, p_lo, p_max, log, w_lo_log, w_top) -> None:
+    """Scales, limits, labels and legend of panel (a), ϖ against p."""
+    if log:
+        ax.set_xscale("log")
+        ax.set_yscale("log")
+        ax.set_xlim(p_lo, p_max)
+        ax.set_ylim(w_lo_log, w_top)
+    else:
+        ax.set_xlim(0, p_max)
+        ax.set_ylim(0, w_top)
+    ax.set_xlabel("wavenumber p")
+    ax.set_ylabel("natural frequency ϖ")
+    ax.set_title("(a) dispersion branches, tangent lines ϖ = α p")
+    ax.legend(fontsize=8, loc="upper left")
+    ax.grid(alpha=0.3)
+
+
+def _dress_alpha_axes(ax, p_lo, p_max, log, al_res) -> None:
+    """Scales, limits, labels and legend of panel (b), α_k(p)."""
+    if log:
+        ax.set_yscale("log")
+    ax.set_xlim(0 if not log else p_lo, p_max)
+    ax.set_ylim(0 if not log else min(al_res) / 3, 1.6 * max(al_res, default=1.0))
+    if log:
+        ax.set_xscale("log")
+    ax.set_xlabel("wavenumber p")
+    ax.set_ylabel("velocity ratio α")
+    ax.set_title("(b) α$_k$(p): minima CV, maxima FCV")
+    ax.legend(fontsize=8, loc="best")
+    ax.grid(alpha=0.3)
 
 
 def _zoom_closest_pair(ax, params, table, al_res, ps_res, log):
@@ -128,14 +156,11 @@ def _zoom_closest_pair(ax, params, table, al_res, ps_res, log):
     da = max(abs(al_res[i] - al_res[j]), 1e-6 * ac) * 4
     ins = ax.inset_axes([0.52, 0.42, 0.45, 0.33])
     pz = np.linspace(pc - dp, pc + dp, 400)
-    az = alpha_branches(params, pz)
+    az = ts.alpha_branches(params, pz)
     for k in range(3):
         ins.plot(pz, az[:, k], color=_BRANCH_COLORS[k], lw=1.2)
     for idx in (i, j):
-        r = table[idx]
-        st = _KIND_STYLE[r.kind]
-        ins.plot([ps_res[idx]], [al_res[idx]], ls="none", ms=5, marker=st["marker"], color=st["color"],
-                 mfc=st["mfc"])
+        KIND_STYLE[table[idx].kind].plot(ins, ps_res[idx], al_res[idx], ms=5)
     ins.set_xlim(pc - dp, pc + dp)
     ins.set_ylim(ac - da, ac + da)
     ins.tick_params(labelsize=6)

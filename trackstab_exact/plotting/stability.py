@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+import trackstab_exact as ts
+
 __all__ = ["plot_stability"]
 
 
@@ -22,19 +24,16 @@ def plot_stability(verdict, ax=None, *, n: int = 4000, q_max: float | None = Non
     """
     import matplotlib.pyplot as plt
 
-    from trackstab_exact.flexibility import flexibility
-    from trackstab_exact.instability import instability_points
-
     a, e = float(verdict.alpha), float(verdict.eta_M)
     q_hi = 20.0 if q_max is None else float(q_max)
     parts = [np.geomspace(1e-4, q_hi, n)]
     width = max(1e-7, 50 * float(max(verdict.params.damping)))
-    for p in instability_points(verdict.params, verdict.alpha):
+    for p in ts.instability_points(verdict.params, verdict.alpha):
         qk = float(p.q)
         parts.append(qk * (1 + width * np.sinh(np.linspace(-6, 6, 600)) / np.sinh(6)))
     q = np.unique(np.concatenate(parts))
     q = q[q > 0]
-    K = np.asarray(flexibility(verdict.params, a, q), dtype=complex)
+    K = np.asarray(ts.flexibility(verdict.params, a, q), dtype=complex)
     f = np.pi - 2 * e * q * q * K
     if ax is None:
         fig, ax = plt.subplots(figsize=(6, 5), layout="constrained")

@@ -4,8 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from trackstab_exact.finite_beam import FiniteBeamResponse
-from trackstab_exact.steady import PseudocriticalAnalysis, SteadySweep
+import trackstab_exact as ts
 
 __all__ = ["plot_parametric", "plot_parametric_family", "plot_finite_beam_response", "plot_finite_beam_growth"]
 
@@ -14,7 +13,7 @@ _LINE = {"CV": dict(color="0.3", ls="-", lw=0.9), "FCV": dict(color="tab:orange"
          "PCV": dict(color="tab:green", ls=":", lw=1.2)}
 
 
-def _auto_ylim(sweep: SteadySweep, sel):
+def _auto_ylim(sweep: ts.SteadySweep, sel):
     ys = np.concatenate([np.abs(sweep.curve(c)[sel]) for c, _, _ in _CURVES])
     ys = ys[np.isfinite(ys)]
     if ys.size == 0:
@@ -23,7 +22,7 @@ def _auto_ylim(sweep: SteadySweep, sel):
     return (-top, top)
 
 
-def plot_parametric(sweep: SteadySweep, analysis: PseudocriticalAnalysis | None = None, *, ax=None,
+def plot_parametric(sweep: ts.SteadySweep, analysis: ts.PseudocriticalAnalysis | None = None, *, ax=None,
                     xlim=None, ylim=None, title: str | None = None, labels: bool = True):
     """max_ξ w̃, min_ξ w̃ and w̃(0) against α, with CV / FCV / PCV lines (Figs. 9–12).
 
@@ -108,7 +107,7 @@ def plot_parametric_family(sweeps, labels, *, markers=None, fig=None, title: str
     return fig
 
 
-def plot_finite_beam_response(response: FiniteBeamResponse, steady_value=None, *, ax=None, title=None):
+def plot_finite_beam_response(response: ts.FiniteBeamResponse, steady_value=None, *, ax=None, title=None):
     """Deflection at the moving point of the finite beam against the load position, with the
     infinite-beam steady value w̃(0) (Sec. 3.4 validation)."""
     import matplotlib.pyplot as plt
