@@ -66,13 +66,17 @@ def test_command_names_are_the_api_functions_they_call():
             "flexibility", "atlas"} <= seen
 
 
-def test_former_names_are_aliases_of_the_new_ones():
-    ap = build_parser()
-    sub = next(a for a in ap._actions if a.dest == "command")  # noqa: SLF001 - argparse's own parser table
-    for old, new in FORMER_NAMES.items():
-        assert sub.choices[old] is sub.choices[new], old
+def test_former_names_are_aliases_of_the_new_ones(capsys):
+    """The same parser answers to both names: ``OLD --help`` prints exactly ``NEW --help``."""
     declared = {a: c.name for c in commands() for a in c.aliases}
     assert declared == FORMER_NAMES
+    for old, new in FORMER_NAMES.items():
+        helps = []
+        for name in (old, new):
+            with pytest.raises(SystemExit):
+                main([name, "--help"])
+            helps.append(capsys.readouterr().out)
+        assert helps[0] == helps[1] and helps[0].startswith(f"usage: trackstab {new} "), old
 
 
 def test_help_names_each_alias_as_the_former_name(capsys):
