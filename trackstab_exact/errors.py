@@ -1,13 +1,10 @@
 """Every error and warning class of the package, in one place.
 
-The classes defined here are the ones the numerical core, the guards and the resonance stage
-raise.  The others still live in their stage; ``trackstab_exact.errors.<Name>`` already gives the
-same class object for them (a lazy re-export, identity kept), and moving one here is a one-line
-change in its stage: cut the class into this file, delete its row from ``_ELSEWHERE`` below and
-import it back (``from trackstab_exact.errors import PoleOnRealAxisError``).
+Each stage imports the classes it raises from here (``from trackstab_exact.errors import
+PoleOnRealAxisError``); the package top re-exports the public ones.
 
 ==========================  ===========================  ==============================================
-class                       base                         raised when / defined in
+class                       base                         raised when
 ==========================  ===========================  ==============================================
 PrecisionNotReached         Exception                    internal signal: an attempt at one working
                                                          precision could not decide; retry higher
@@ -27,8 +24,8 @@ OnStabilityBoundary         ValueError                   the characteristic func
 IncompleteResultError       RuntimeError                 a result would rest on an unresolved piece
                                                          (``partial``: the result as far as it goes)
 CrossingNotCertified        ArithmeticError              the Krawczyk test of a level crossing failed
-AtlasIncompleteError        RuntimeError                 atlas/run.py (to move here)
-AtlasStoreError             ValueError                   atlas/store.py (to move here)
+AtlasIncompleteError        RuntimeError                 atlas chunks failed (rerun resumes)
+AtlasStoreError             ValueError                   the store holds another atlas
 ==========================  ===========================  ==============================================
 
 (The ball path of K and the exact resonance route raise the internal signal
@@ -42,8 +39,6 @@ True
 """
 
 from __future__ import annotations
-
-import importlib
 
 __all__ = [
     "PrecisionNotReached",
@@ -145,14 +140,10 @@ class CrossingNotCertified(ArithmeticError):
     exactly one crossing (a near-tangency of the level and the branch, or a failed Newton)."""
 
 
-#: error classes still defined in their stage: name → module (lazy re-export, same object)
-_ELSEWHERE = {
-    "AtlasIncompleteError": "trackstab_exact.atlas.run",
-    "AtlasStoreError": "trackstab_exact.atlas.store",
-}
+class AtlasIncompleteError(RuntimeError):
+    """Some chunks of an atlas could not be computed (their workers kept dying); the rest is in
+    the store.  Rerunning the same call on the same store computes only the missing chunks."""
 
 
-def __getattr__(name):
-    if name in _ELSEWHERE:
-        return getattr(importlib.import_module(_ELSEWHERE[name]), name)
-    raise AttributeError(f"module 'trackstab_exact.errors' has no attribute {name!r}")
+class AtlasStoreError(ValueError):
+    """The store exists but was made with other settings, or is not an atlas store."""

@@ -20,9 +20,10 @@ from pathlib import Path
 
 import numpy as np
 
-from trackstab_exact.atlas.axes import SYMBOLS
-from trackstab_exact.atlas.plan import AtlasPlan, ChunkResult
-from trackstab_exact.atlas.point import NOT_COMPUTED
+from trackstab_exact.parameter_atlas.axes import SYMBOLS
+from trackstab_exact.parameter_atlas.plan import AtlasPlan, ChunkResult
+from trackstab_exact.parameter_atlas.point import NOT_COMPUTED
+from trackstab_exact.errors import AtlasStoreError
 
 __all__ = ["AtlasStoreError", "SETTINGS_ATTR", "read_settings", "check_settings", "create_store",
            "done_chunks", "ChunkWriter", "update_attrs", "open_atlas", "store_label"]
@@ -30,9 +31,6 @@ __all__ = ["AtlasStoreError", "SETTINGS_ATTR", "read_settings", "check_settings"
 SETTINGS_ATTR = "trackstab_atlas_settings"
 ZARR_FORMAT = 2
 
-
-class AtlasStoreError(ValueError):
-    """The store exists but was made with other settings, or is not an atlas store."""
 
 
 def store_label(store) -> str:
