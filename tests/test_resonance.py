@@ -299,7 +299,3 @@ def test_complex_double_roots_hold_the_resonances():
     for (a2, p2), res in zip(real, table):
         assert abs(a2 - float(res.alpha) ** 2) < 1e-12 * a2
         assert abs(p2 - float(res.p) ** 2) < 1e-12 * p2
-    # the former private view (kept until steady.py switches) describes the same sources
-    legacy = rs._build_system(P)
-    assert [k for k, _ in legacy.sources] == [type(s).__name__.replace("Source", "").lower()
-                                              for s in rs.resonance_system(P).sources]

@@ -47,7 +47,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from trackstab_exact.core.checks import check_params, positive
+from trackstab_exact.core.checks import check_params, check_rtol, positive
 from trackstab_exact.core.numbers import to_fraction
 from trackstab_exact.guards import require_damped
 from trackstab_exact.errors import AccuracyWarning
@@ -200,9 +200,7 @@ def sam_time_series(params, alpha, eta_M, taus, a=DEFAULT_A, q_max=DEFAULT_Q_MAX
     params = check_params(params)
     require_damped(params, "sam_time_series")
     a_, qr, wts = _grid(a, q_max, dq)
-    rtol = float(rtol)
-    if not 0 < rtol < 1:
-        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
+    rtol = check_rtol(rtol)
     t = np.asarray(taus, dtype=float)
     if not np.all(np.isfinite(t)) or np.any(t < 0):
         raise ValueError("taus must be finite and >= 0")

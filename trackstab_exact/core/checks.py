@@ -34,7 +34,7 @@ from fractions import Fraction
 from trackstab_exact.core.numbers import real_arg
 from trackstab_exact.params import TrackParams
 
-__all__ = ["DIGITS_CAP", "check_params", "check_digits", "positive", "check_alpha"]
+__all__ = ["DIGITS_CAP", "check_params", "check_digits", "check_rtol", "positive", "check_alpha"]
 
 #: the largest number of significant digits any function accepts
 DIGITS_CAP = 5000
@@ -81,3 +81,11 @@ def check_alpha(alpha, name: str = "alpha", *, maximum=None, where: str = "", hi
         raise ValueError(f"{name} = {float(a):g} is above the supported α ≤ {maximum}{place}"
                          + (f"; {hint}" if hint else ""))
     return a
+
+
+def check_rtol(rtol) -> float:
+    """A relative tolerance as a float in (0, 1) (ValueError naming ``rtol`` otherwise)."""
+    rtol = float(rtol)
+    if not 0 < rtol < 1:
+        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
+    return rtol

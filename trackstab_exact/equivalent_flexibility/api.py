@@ -13,14 +13,14 @@ from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import certified
 
-from trackstab_exact.core.checks import check_digits, check_params
+from trackstab_exact.core.checks import check_digits, check_params, check_rtol
 from .args import exact_complex, exact_real, gauss_binary
 from .ball import CAP_HINT, acb_from_gauss, acb_ok, flexibility_balls, residue_terms_ball, roots_and_sides
 from trackstab_exact.core.precision import bits_for_digits, escalate
 from trackstab_exact.errors import PrecisionNotReached
 from .float_batch import flexibility_float, float_core
 from .model import DEFAULT_MAXPREC, model_for
-from .point import check_rtol, digits_for_rtol
+from .point import digits_for_rtol
 from .values import FLEXIBILITY_STATS, FlexibilityValues
 
 

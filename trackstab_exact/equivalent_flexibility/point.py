@@ -10,7 +10,7 @@ import numpy as np
 
 from trackstab_exact.core.numbers import GaussianRational
 
-from trackstab_exact.core.checks import check_params
+from trackstab_exact.core.checks import check_params, check_rtol
 from .args import exact_complex, exact_real
 from .ball import flexibility_balls
 from .float_batch import float_sums, group_eval, residue_terms_float
@@ -120,13 +120,6 @@ def digits_for_rtol(rtol: float) -> int:
     """Digits of the ball-arithmetic tier for a relative tolerance ``rtol``."""
     return max(4, int(math.ceil(-math.log10(rtol))) + 3)
 
-
-def check_rtol(rtol) -> float:
-    """``rtol`` as a float in (0, 1), else ValueError."""
-    rtol = float(rtol)
-    if not (0 < rtol < 1):
-        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
-    return rtol
 
 
 def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tier=1,
@@ -255,9 +248,9 @@ def _longdouble_tier(pt: _Point, R) -> FlexibilityPoint | None:
     """Tier 2 (numpy longdouble) after the float64 roots ``R``; None if its estimate exceeds rtol."""
     FLEXIBILITY_STATS.longdouble_points += 1
     if pt.xi == 0:
-        # R is (1, n) here, so _point_terms does not take it as seeds (len(R) != n) and starts
-        # from companion eigenvalues again (behaviour kept as it was)
-        T = _point_terms(pt.model, pt.af, pt.q, R, dtype=np.clongdouble)
+        # seeded by the float64 roots (R is (1, n): its row); was R itself, which the seed check
+        # refused, so tier 2 recomputed the companion eigenvalues
+        T = _point_terms(pt.model, pt.af, pt.q, R[0], dtype=np.clongdouble)
         if T is None:
             return None
         S, rel, _m, _c, ex = float_sums(T, pt.close_up)

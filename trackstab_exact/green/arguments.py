@@ -10,7 +10,7 @@ import numpy as np
 from trackstab_exact.core.checks import positive
 from trackstab_exact.core.numbers import to_complex_fraction
 
-__all__ = ["contact_stiffness", "check_rtol", "complex_array"]
+__all__ = ["contact_stiffness", "complex_array"]
 
 
 def contact_stiffness(kappa_c) -> Fraction | None:
@@ -19,13 +19,6 @@ def contact_stiffness(kappa_c) -> Fraction | None:
         return None
     return positive(kappa_c, "kappa_c")
 
-
-def check_rtol(rtol) -> float:
-    """A relative tolerance in (0, 1)."""
-    rtol = float(rtol)
-    if not 0 < rtol < 1:
-        raise ValueError(f"rtol must be in (0, 1), got {rtol!r}")
-    return rtol
 
 
 def complex_array(x, name) -> np.ndarray:

@@ -20,7 +20,7 @@ from fractions import Fraction
 import numpy as np
 
 from trackstab_exact.core.checks import check_alpha, check_params, positive
-from trackstab_exact.green.arguments import check_rtol
+from trackstab_exact.core.checks import check_rtol
 from trackstab_exact.green.kernel import GreenKernel, green_kernel
 from trackstab_exact.green.pathsampling import lagrange4
 from trackstab_exact.green.stepping import ContactProblem, step_series

@@ -45,7 +45,8 @@ from trackstab_exact.core.checks import check_alpha, check_digits, check_params,
 from trackstab_exact.core.numbers import GaussianRational, to_acb, to_arb, to_complex_fraction
 from trackstab_exact.core.polyroots import continued_roots, horner, horner_derivs
 from trackstab_exact.core.precision import PrecisionNotReached, bits_for_digits, escalate, workprec
-from trackstab_exact.green.arguments import check_rtol, complex_array, contact_stiffness
+from trackstab_exact.core.checks import check_rtol
+from trackstab_exact.green.arguments import complex_array, contact_stiffness
 from trackstab_exact.green.model import GreenModel, green_model
 from trackstab_exact.params import TrackParams
 

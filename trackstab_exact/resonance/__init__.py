@@ -77,7 +77,6 @@ at a CV and the opposite sign at an FCV.
 
 from __future__ import annotations
 
-from types import SimpleNamespace
 
 from trackstab_exact.errors import DegenerateResonanceError, ResonanceCountError
 from trackstab_exact.resonance.algebra import to_fmpz_poly
@@ -110,24 +109,3 @@ __all__ = [
     "complex_double_roots",
     "to_fmpz_poly",
 ]
-
-# ---- the former private seams, kept until steady.py calls complex_double_roots (issue 14)
-_to_fmpz_poly = to_fmpz_poly
-_check_structure = check_resonance_structure
-
-
-def _legacy_source(src) -> tuple:
-    if isinstance(src, GenericSource):
-        return "generic", (src.g, src.u, src.v)
-    if isinstance(src, FieldSource):
-        return "field", (src.g, src.G)
-    return "rational", (src.r, src.G)
-
-
-def _build_system(params, *, force_field_gcd: bool = False):
-    """The former ``_System`` view (``sources`` as (kind, data) tuples) for steady.py; use
-    :func:`resonance_system` or :func:`complex_double_roots`."""
-    S = resonance_system(params, force_field_gcd=force_field_gcd)
-    return SimpleNamespace(params=S.params, X=S.X, dX=S.dX, ddX=S.ddX,
-                           sources=[_legacy_source(s) for s in S.sources],
-                           factor_info=[(f.degree, f.multiplicity, f.role) for f in S.factors])
