@@ -45,7 +45,7 @@ import flint
 
 from trackstab_exact.errors import PrecisionCapReached, PrecisionNotReached
 
-__all__ = ["GUARD_BITS", "PRECISION_CAP", "bits_for_digits", "precision_cap", "workprec", "escalate",
+__all__ = ["GUARD_BITS", "PRECISION_CAP", "bits_for_digits", "precision_cap", "cap_for", "workprec", "escalate",
            "PrecisionNotReached", "PrecisionCapReached"]
 
 T = TypeVar("T")
@@ -74,6 +74,15 @@ def precision_cap(digits: int | None = None) -> int:
     if digits is None:
         return PRECISION_CAP
     return max(PRECISION_CAP, 64 * int(digits) + 4096)
+
+
+def cap_for(maxprec: int | None, digits: int | None) -> int:
+    """The cap in bits of a request: ``maxprec`` when given, else :func:`precision_cap` ``(digits)``.
+
+    >>> cap_for(None, 30), cap_for(None, 1000), cap_for(512, 30)
+    (8192, 68096, 512)
+    """
+    return precision_cap(digits) if maxprec is None else int(maxprec)
 
 
 def workprec(bits: int):

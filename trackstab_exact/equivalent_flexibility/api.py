@@ -1,4 +1,5 @@
-"""The public evaluators: flexibility (Eq. 37, vectorized, float tiers or ball arithmetic) and residue_integral (the general residue integral of a rational function of p)."""
+"""The public evaluators: flexibility (Eq. 37, vectorized, float tiers or ball arithmetic) and
+residue_integral (the general residue integral of a rational function of p)."""
 
 from __future__ import annotations
 
@@ -16,16 +17,16 @@ from trackstab_exact.results import certified
 from trackstab_exact.core.checks import check_digits, check_params, check_rtol
 from .args import exact_complex, exact_real, gauss_binary
 from .ball import CAP_HINT, acb_from_gauss, acb_ok, flexibility_balls, residue_terms_ball, roots_and_sides
-from trackstab_exact.core.precision import bits_for_digits, escalate
+from trackstab_exact.core.precision import bits_for_digits, cap_for, escalate
 from trackstab_exact.errors import PrecisionNotReached
 from .float_batch import flexibility_float, float_core
-from .model import DEFAULT_MAXPREC, model_for
+from .model import model_for
 from .point import digits_for_rtol
 from .values import FLEXIBILITY_STATS, FlexibilityValues
 
 
 def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiation=False,
-                progress=None, rtol=1e-10, return_info=False, maxprec=DEFAULT_MAXPREC):
+                progress=None, rtol=1e-10, return_info=False, maxprec=None):
     """Equivalent flexibility K(ξ, q) of Eq. 37 by residues (Eqs. 36–38, 43).
 
     Parameters
@@ -56,8 +57,10 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
         recomputed in precision mode (``fallback_digits`` = digits of rtol + 3).
     return_info : bool
         Float mode: also return a :class:`FlexibilityInfo`.
-    maxprec : int
-        Cap of the working precision (bits) in precision mode.
+    maxprec : int, optional
+        Cap of the working precision (bits); default
+        :func:`~trackstab_exact.core.precision.precision_cap` ``(digits)``,
+        max(8192, 64·digits + 4096).
 
     Notes
     -----
@@ -72,7 +75,8 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
     xi_f = exact_real(xi, "xi", binary_float=digits is None)
     model = model_for(params)
     if digits is not None:
-        ev = _BallEvaluator(model, xi_f, check_digits(digits), derivative, radiation, int(maxprec))
+        digits = check_digits(digits)
+        ev = _BallEvaluator(model, xi_f, digits, derivative, radiation, cap_for(maxprec, digits))
         return ev.values(alpha, q, progress)
     return _float_mode(params, model, alpha, q, xi_f, derivative=derivative, radiation=radiation,
                        rtol=rtol, return_info=return_info, maxprec=maxprec, progress=progress)
@@ -145,7 +149,7 @@ def _float_mode(params, model, alpha, q, xi_f, *, derivative, radiation, rtol, r
     A, Q = np.broadcast_arrays(_float_alpha(alpha), _float_q(q))
     shape = Q.shape
     K, dKq, dKa, info = flexibility_float(model, A.ravel(), Q.ravel(), float(xi_f), derivative,
-                                          radiation, rtol, fallback_digits, int(maxprec), progress)
+                                          radiation, rtol, fallback_digits, cap_for(maxprec, fallback_digits), progress)
 
     def shaped(x):
         if scalar_out:
@@ -185,7 +189,7 @@ def _balls(res, digits):
 
 
 def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e-10,
-                     maxprec=DEFAULT_MAXPREC):
+                     maxprec=None):
     """∫_{−∞}^{∞} num(p)/den(p) e^{ipξ} dp by residues at the zeros of ``den``.
 
     Parameters
@@ -215,7 +219,8 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e
     if len(den) < 2:
         raise ValueError("den must have degree >= 1")
     if digits is not None:
-        return _residue_integral_ball(num, den, xi_f, check_digits(digits), radiation_dir, int(maxprec))
+        digits = check_digits(digits)
+        return _residue_integral_ball(num, den, xi_f, digits, radiation_dir, cap_for(maxprec, digits))
     return _residue_integral_float(num, den, xi_f, radiation_dir, rtol, maxprec)
 
 
@@ -320,6 +325,7 @@ def _residue_integral_float(num, den, xi_f, radiation_dir, rtol, maxprec):
     """Float mode of :func:`residue_integral`: rows grouped by exact degree of den, each group
     by the float residue core, points over ``rtol`` recomputed in precision mode."""
     rtol = check_rtol(rtol)
+    maxprec = cap_for(maxprec, digits_for_rtol(rtol))
     fallback_digits = digits_for_rtol(rtol)
     rows = _float_rows(num, den, radiation_dir)
     out = np.zeros(rows.den.shape[0], dtype=complex)

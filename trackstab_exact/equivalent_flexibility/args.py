@@ -1,4 +1,5 @@
-"""Argument checks and exact readings of the evaluators' inputs (α, ξ, q as exact binary or rational numbers)."""
+"""Argument checks and exact readings of the evaluators' inputs (α, ξ, q as exact binary or
+rational numbers)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,6 @@
-"""K in ball arithmetic (python-flint arb/acb): certified pole enclosures (Krawczyk / Newton on balls), the radiation side of real poles, residue sums, precision raised until the requested digits hold; flexibility_box (enclosures over a box)."""
+"""K in ball arithmetic (python-flint arb/acb): certified pole enclosures (Krawczyk / Newton on
+balls), the radiation side of real poles, residue sums, precision raised until the requested
+digits hold; flexibility_box (enclosures over a box)."""
 
 from __future__ import annotations
 

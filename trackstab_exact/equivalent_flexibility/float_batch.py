@@ -1,4 +1,6 @@
-"""The vectorized float tiers of K (float64, then longdouble): residue terms with a-posteriori error bounds, the second basis x = p − q/α, chunked evaluation of many (α, q) points, fallback to ball arithmetic."""
+"""The vectorized float tiers of K (float64, then longdouble): residue terms with a-posteriori
+error bounds, the second basis x = p − q/α, chunked evaluation of many (α, q) points, fallback
+to ball arithmetic."""
 
 from __future__ import annotations
 

@@ -1,4 +1,6 @@
-"""Float polynomial kernels of the float tiers: power tables, row-wise Horner with derivatives, companion-matrix roots, Newton polish, root continuation along sorted points, root error bounds and separations."""
+"""Float polynomial kernels of the float tiers: power tables, row-wise Horner with derivatives,
+companion-matrix roots, Newton polish, root continuation along sorted points, root error bounds
+and separations."""
 
 from __future__ import annotations
 

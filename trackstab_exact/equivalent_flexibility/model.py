@@ -1,4 +1,5 @@
-"""The polynomials of K for one parameter set: exact and float tables of d3, d2 and their derivatives in (q, α), per-α coefficient caches (the model every evaluator reads)."""
+"""The polynomials of K for one parameter set: exact and float tables of d3, d2 and their
+derivatives in (q, α), per-α coefficient caches (the model every evaluator reads)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""The single-point path flexibility_point: K, ∂K/∂q, ∂K/∂α at one (α, q) from stacked dense tables, with the float tiers' error bounds and the ball fallback."""
+"""The single-point path flexibility_point: K, ∂K/∂q, ∂K/∂α at one (α, q) from stacked dense
+tables, with the float tiers' error bounds and the ball fallback."""
 
 from __future__ import annotations
 
@@ -11,11 +12,12 @@ import numpy as np
 from trackstab_exact.core.numbers import GaussianRational
 
 from trackstab_exact.core.checks import check_params, check_rtol
+from trackstab_exact.core.precision import cap_for
 from .args import exact_complex, exact_real
 from .ball import flexibility_balls
 from .float_batch import float_sums, group_eval, residue_terms_float
 from .float_roots import companion_roots, powers, root_error, separation
-from .model import DEFAULT_MAXPREC, EPS, EPS_LD, HAVE_LD, POLY_NAMES, model_for
+from .model import EPS, EPS_LD, HAVE_LD, POLY_NAMES, model_for
 from .values import FLEXIBILITY_STATS, FlexibilityPoint
 
 
@@ -123,7 +125,7 @@ def digits_for_rtol(rtol: float) -> int:
 
 
 def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tier=1,
-                      maxprec=DEFAULT_MAXPREC) -> FlexibilityPoint:
+                      maxprec=None) -> FlexibilityPoint:
     """K(ξ, q), ∂K/∂q, ∂K/∂α at ONE point (α, q), cheaply, with a real error bound (Eq. 37).
 
     The single-point path of :func:`flexibility` for continuations that need thousands of
@@ -266,7 +268,7 @@ def _ball_tier(pt: _Point, R, maxprec) -> FlexibilityPoint:
     digits = digits_for_rtol(pt.rtol)
     qg = GaussianRational(Fraction(pt.q.real), Fraction(pt.q.imag))
     K, Kq, Ka = flexibility_balls(pt.model, Fraction(pt.af), qg, Fraction(pt.xi), digits, "both",
-                                  False, int(maxprec))
+                                  False, cap_for(maxprec, digits))
     poles = R[0] if R is not None else None
     return FlexibilityPoint(complex(K.mid()), complex(Kq.mid()), complex(Ka.mid()),
                             10.0 ** -digits, 3, poles)

@@ -1,4 +1,5 @@
-"""What the evaluators of K return: FlexibilityValues / FlexibilityInfo (vectorized), FlexibilityPoint (one point), and the evaluation counters FLEXIBILITY_STATS."""
+"""What the evaluators of K return: FlexibilityValues / FlexibilityInfo (vectorized),
+FlexibilityPoint (one point), and the evaluation counters FLEXIBILITY_STATS."""
 
 from __future__ import annotations
 

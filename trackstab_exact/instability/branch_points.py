@@ -1,4 +1,5 @@
-"""Branch points q_b(α) of K(0, q) (zeros of Disc_p d3) and the singular frequencies (their real parts): exact undamped roots moved to the damped model by Newton on d3 = ∂d3/∂p = 0."""
+"""Branch points q_b(α) of K(0, q) (zeros of Disc_p d3) and the singular frequencies (their real
+parts): exact undamped roots moved to the damped model by Newton on d3 = ∂d3/∂p = 0."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Continuation of a branch of Im K(0, q) = 0 in (α, q): branch-point tracking, adapted coordinates, predictor/corrector with error-bounded values of K that escalate to balls."""
+"""Continuation of a branch of Im K(0, q) = 0 in (α, q): branch-point tracking, adapted
+coordinates, predictor/corrector with error-bounded values of K that escalate to balls."""
 
 from __future__ import annotations
 

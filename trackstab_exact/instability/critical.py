@@ -1,4 +1,5 @@
-"""The critical velocity of a moving mass (mass_critical_velocity): the lowest certified onset of instability, searched upward in chunks."""
+"""The critical velocity of a moving mass (mass_critical_velocity): the lowest certified onset of
+instability, searched upward in chunks."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Crossings of a level ηM by the traced branches: bracketed on the samples, solved on the slices or along the chord, certified by a Krawczyk test (level_crossing)."""
+"""Crossings of a level ηM by the traced branches: bracketed on the samples, solved on the slices
+or along the chord, certified by a Krawczyk test (level_crossing)."""
 
 from __future__ import annotations
 

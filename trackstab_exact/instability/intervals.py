@@ -1,4 +1,5 @@
-"""Intervals of instability of a mass ηM: the certified crossings of the level ηM by the traced branches, N between them (branch formula = argument principle = crossing directions)."""
+"""Intervals of instability of a mass ηM: the certified crossings of the level ηM by the traced
+branches, N between them (branch formula = argument principle = crossing directions)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Instability lines: branches joined from the slice scans by continuation (instability_lines, InstabilityLines, InstabilityBranch, UnresolvedPiece)."""
+"""Instability lines: branches joined from the slice scans by continuation (instability_lines,
+InstabilityLines, InstabilityBranch, UnresolvedPiece)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Instability points of one slice as results (InstabilityPoint(s), instability_points), optionally polished in ball arithmetic."""
+"""Instability points of one slice as results (InstabilityPoint(s), instability_points), optionally
+polished in ball arithmetic."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""The complete slice scan at one α: every real q > 0 with Im K(0, q) = 0 (grid from the branch points, Hermite error bounds, certified signs, tail check, Newton refinement of the roots)."""
+"""The complete slice scan at one α: every real q > 0 with Im K(0, q) = 0 (grid from the branch
+points, Hermite error bounds, certified signs, tail check, Newton refinement of the roots)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,5 @@
-"""Tolerances, sampling factors and the supported range of the instability analysis (one place for every constant)."""
+"""Tolerances, sampling factors and the supported range of the instability analysis (one place for
+every constant)."""
 
 from __future__ import annotations
 

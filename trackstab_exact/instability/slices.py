@@ -1,4 +1,5 @@
-"""Which α get a complete slice scan: the seeding grid, ladders down to the cores of singular-frequency crossings, near-miss slices; the slice jobs and where they run."""
+"""Which α get a complete slice scan: the seeding grid, ladders down to the cores of singular-
+frequency crossings, near-miss slices; the slice jobs and where they run."""
 
 from __future__ import annotations
 
