@@ -21,6 +21,7 @@ from reference_values import CASE3_STABILITY, CASE4_LIMIT, FIG21
 from strategies import track_params
 import trackstab_exact as ts
 from trackstab_exact import TrackParams, flexibility
+from trackstab_exact.errors import PrecisionCapReached
 from trackstab_exact.green.ddecomposition import feature_width
 from trackstab_exact.green.model import green_model
 from trackstab_exact.green.sums import float_sums
@@ -337,6 +338,18 @@ def test_bad_arguments_misc():
         ts.green_sum(CASE3, A3, complex("nan"))
     with pytest.raises(ValueError):
         ts.green_sum("case3", A3, 1j)
+
+
+def test_green_sum_precision_cap_grows_with_digits():
+    """The cap is core.precision.precision_cap(digits): 1300 digits used to start above the former
+    fixed 4096-bit cap and fail with a message beginning "None (maxprec 4096 bits reached …)"."""
+    s = ts.green_sum(CASE3, A3, 0.3j, digits=1300)
+    assert s.is_finite() and s.rel_accuracy_bits() >= 1300 * math.log2(10)
+    with pytest.raises(PrecisionCapReached) as info:
+        ts.green_sum(TrackParams.preset("case3"), A3, 0.3j, digits=20)   # undamped: root on the axis
+    msg = str(info.value)
+    assert "20 digits" in msg and "8192 bits" in msg and "imaginary axis" in msg
+    assert not msg.startswith("None")
 
 
 # ------------------------------------------------------------------ CLI

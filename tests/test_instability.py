@@ -155,6 +155,14 @@ def test_case4_limit_all_15_digits_and_precision_convergence():
     assert abs(a1 - float(res[50].alpha)) < 1e-12
 
 
+@pytest.mark.parametrize("digits", [0, -1, 2.5, 15.0, "15", 4986])
+def test_certify_level_crossing_checks_digits(digits):
+    """digits is checked first (core.checks.check_digits, at most 5000 − 15 since the work runs at
+    digits + 15): digits = 0 used to fail deep inside with "alpha must be a ball of positive numbers"."""
+    with pytest.raises(ValueError, match=r"^digits must be an integer between 1 and 4985"):
+        certify_level_crossing(CASE4, 60, 0.4517, 0.1, digits=digits)
+
+
 def test_case3_stability_reference():
     eM = CASE3_STABILITY["eta_M"]
     assert ts.stability(CASE3, CASE3_STABILITY["stable"], eM) == 0

@@ -113,6 +113,21 @@ def test_digits_100_vs_modal_100():
     assert agree["labels_agree"] and agree["digits"] >= 95
 
 
+@pytest.mark.parametrize("digits", [4400, 5000])
+def test_digits_beyond_python_int_str_limit(digits):
+    """Digits 4300 … 5000 are accepted and work: the decimal rounding does not go through str()
+    of big ints (Python's 4300-digit limit raised "Exceeds the limit" there).  The result is
+    checked against a 4250-digit run: the two certified balls must overlap."""
+    P = TrackParams.preset("case4")
+    lo, hi = ts.critical_velocities(P, 4250), ts.critical_velocities(P, digits)
+    assert len(lo) == len(hi) >= 1
+    with mpmath.workprec(20000):
+        for a, b in zip(lo.resonances, hi.resonances):
+            assert 0 < b.alpha_err < mpmath.mpf(10) ** -(digits - 1) * b.alpha
+            assert abs(a.alpha - b.alpha) <= a.alpha_err + b.alpha_err
+            assert abs(a.p - b.p) <= a.p_err + b.p_err
+
+
 def test_fallback_number_field_gcd_agrees():
     for name in ("track", "case1", "case4"):
         P = TrackParams.preset(name)

@@ -339,6 +339,19 @@ def test_candidates_precision():
     assert abs(complex(a) - (0.40386338620305179 + 2.2862616482038669e-5j)) < 1e-12
 
 
+def test_candidates_beyond_python_int_str_limit():
+    """digits = 5000 (accepted by check_digits) works: the ball midpoints are read into mpmath
+    from their binary mantissa, not a 5000-digit string (Python's 4300-digit limit)."""
+    P = TrackParams.preset("case2")
+    hi = pseudocritical_candidates(P, digits=5000)
+    lo = pseudocritical_candidates(P, digits=1000)
+    assert len(hi) == len(lo) == 2
+    with mpmath.workprec(17000):
+        for a, b in zip(lo, hi):
+            assert abs(a.alpha - b.alpha) < mpmath.mpf(10) ** -990
+            assert mpmath.mpf(10) ** -4990 < abs(b.alpha.imag)     # not rounded to 1000 digits
+
+
 def test_candidates_exclude_the_shear_asymptote_pair():
     """Track (ηs = 0.7): three near-real complex roots, the one near √(ηs/μb) excluded."""
     P = TrackParams.preset("track")

@@ -31,6 +31,7 @@ from fractions import Fraction
 import flint
 import mpmath
 
+from trackstab_exact.core.checks import DIGITS_CAP, check_digits
 from trackstab_exact.core.numbers import arb_mid_fraction as _arb_to_fraction
 from trackstab_exact.core.precision import bits_for_digits as _bits
 from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
@@ -41,6 +42,8 @@ from trackstab_exact.errors import CrossingNotCertified
 __all__ = ["LevelCrossing", "certify_level_crossing", "level_newton_float",
            "CrossingNotCertified"]
 
+#: digits beyond the requested ones at which the crossing is computed and certified
+_EXTRA_DIGITS = 15
 
 
 def _mpf(x):
@@ -183,9 +186,13 @@ def certify_level_crossing(params, eta_M, alpha, q, *, digits=15) -> LevelCrossi
     ------
     CrossingNotCertified
         When no box could be proved (the level is tangent to the branch there, or Newton fails).
+    ValueError
+        ``digits`` is not an integer in 1 … 4985 (the work runs at ``digits + 15``, and
+        :func:`~trackstab_exact.equivalent_flexibility.flexibility` accepts at most 5000).
     """
+    digits = check_digits(digits, cap=DIGITS_CAP - _EXTRA_DIGITS)
     eta = Fraction(eta_M) if not isinstance(eta_M, Fraction) else eta_M
-    wd = int(digits) + 15
+    wd = digits + _EXTRA_DIGITS
     prec = _bits(wd) + 32
     with workprec(prec):
         a, qx, _step = _ball_newton(params, eta, Fraction(alpha), Fraction(q), wd)
@@ -194,7 +201,7 @@ def certify_level_crossing(params, eta_M, alpha, q, *, digits=15) -> LevelCrossi
         K = flexibility(params, a, qx, digits=wd)
         Fx = flint.arb.pi() - eta2 * flint.acb(flint.arb(_fmpq(qx))) ** 2 * K
         for k in range(8):
-            rel = Fraction(1, 10 ** (int(digits) + 6 - 2 * k))
+            rel = Fraction(1, 10 ** (digits + 6 - 2 * k))
             res = _krawczyk(params, eta2, a, qx, Fx, rel, prec)
             if res is None:
                 continue

@@ -7,6 +7,7 @@ the requested digits, every kind and branch is decided and all α-enclosures are
 
 from __future__ import annotations
 
+import math
 from fractions import Fraction
 
 import flint
@@ -145,7 +146,9 @@ def _label(S: ResonanceSystem, P_arb: tuple, a0, x0) -> tuple[int, str]:
 
 def _round_sig(v: Fraction, digits: int) -> tuple[int, int]:
     """(n, e) with v ≈ n·10^e rounded half-even, 10^(digits−1) ≤ n < 10^digits (v > 0)."""
-    e10 = len(str(v.numerator)) - len(str(v.denominator))
+    # a first guess of ⌊log10 v⌋ from the bit lengths (no str(): Python refuses to print ints of
+    # more than 4300 digits), corrected by the two loops below
+    e10 = int((v.numerator.bit_length() - v.denominator.bit_length()) * math.log10(2))
     while Fraction(10) ** e10 > v:
         e10 -= 1
     while Fraction(10) ** (e10 + 1) <= v:
@@ -157,6 +160,17 @@ def _round_sig(v: Fraction, digits: int) -> tuple[int, int]:
         sh -= 1
         n = round(v * Fraction(10) ** sh)
     return n, -sh
+
+
+def _decimal_to_mpf(n: int, e: int, bits: int) -> mpmath.mpf:
+    """n·10^e rounded to nearest at ``bits`` bits, as ``mpmath.mpf("{n}e{e}")`` would give it,
+    but without the decimal string (Python refuses int↔str conversions beyond 4300 digits)."""
+    if e >= 0:
+        raw = mpmath.libmp.from_int(n * 10 ** e, bits, "n")
+    else:
+        raw = mpmath.libmp.from_rational(n, 10 ** -e, bits, "n")
+    with mpmath.workprec(bits):
+        return mpmath.mpf(raw)
 
 
 def _certified_decimal(x: flint.arb, digits: int):
@@ -173,8 +187,7 @@ def _certified_decimal(x: flint.arb, digits: int):
     if (nl, el) != (nh, eh):
         return None
     bits = bits_for_digits(digits) - GUARD_BITS + 10
-    with mpmath.workprec(bits):
-        val = mpmath.mpf(f"{nl}e{el}")
+    val = _decimal_to_mpf(nl, el, bits)
     man, exp = val.man_exp
     vf = Fraction(int(man)) * Fraction(2) ** int(exp)   # the binary value actually returned
     err = max(hi - vf, vf - lo)

@@ -170,13 +170,18 @@ def _follow(roots, cur: complex, t: Fraction) -> complex:
     return cur
 
 
-def _candidate(r, pb, digits) -> PseudocriticalCandidate:
+def _mid_mpc(z) -> mpmath.mpc:
+    """The midpoint of the acb ``z`` as an mpmath mpc at mpmath's working precision, read from
+    its binary mantissa and exponent (a decimal string would hit Python's 4300-digit limit on
+    int↔str conversion for ``digits`` > ~4300)."""
+    re_, im_ = (mpmath.mpf(tuple(int(v) for v in part.mid().man_exp())) for part in (z.real, z.imag))
+    return mpmath.mpc(re_, im_)
+
+
+def _candidate(r, pb) -> PseudocriticalCandidate:
     """α = √ᾱ and p = √p̄ (Re p > 0) from the balls ᾱ, p̄, with the window Re α ∓ 3|Im α|."""
-    a = mpmath.sqrt(mpmath.mpc(r.real.mid().str(digits + 5, radius=False),
-                               r.imag.mid().str(digits + 5, radius=False)))
-    pbm = mpmath.mpc(pb.real.mid().str(digits + 5, radius=False),
-                     pb.imag.mid().str(digits + 5, radius=False))
-    p = mpmath.sqrt(pbm)
+    a = mpmath.sqrt(_mid_mpc(r))
+    p = mpmath.sqrt(_mid_mpc(pb))
     if p.real < 0:
         p = -p
     w = WINDOW_FACTOR * abs(float(a.imag))
@@ -236,6 +241,6 @@ def pseudocritical_candidates(params: TrackParams, *, digits: int = 15) -> list:
             rc = complex(r.mid())
             if any(abs(rc - z) <= 1e-6 * abs(z) for z in skip):
                 continue
-            out.append(_candidate(r, pb, digits))
+            out.append(_candidate(r, pb))
     out.sort(key=lambda c: c.alpha_re)
     return out
