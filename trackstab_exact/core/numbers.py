@@ -29,6 +29,8 @@ __all__ = [
     "shown",
     "fraction_to_fmpq",
     "arb_mid_fraction",
+    "arb_mid_mpf",
+    "acb_mid_mpc",
     "arb_fraction_bounds",
 ]
 
@@ -247,6 +249,27 @@ def arb_mid_fraction(x) -> Fraction:
     Fraction(3, 8)
     """
     return _dyadic(*x.mid().man_exp())
+
+
+def arb_mid_mpf(x, *, exact: bool = False):
+    """The midpoint of an arb as an mpmath number, read from its binary mantissa and exponent (no
+    decimal string, so no limit on the digits): rounded to mpmath's working precision, or with
+    ``exact`` at the precision it needs.
+
+    >>> arb_mid_mpf(flint.arb(1) / 3) == mpmath.mpf(1) / 3
+    True
+    """
+    m, e = x.mid().man_exp()
+    m, e = int(m), int(e)
+    if exact:
+        with mpmath.workprec(max(53, m.bit_length() + 8)):
+            return mpmath.ldexp(mpmath.mpf(m), e)
+    return mpmath.ldexp(mpmath.mpf(m), e)
+
+
+def acb_mid_mpc(z, *, exact: bool = False):
+    """The midpoint of an acb as an mpmath mpc (as :func:`arb_mid_mpf`, part by part)."""
+    return mpmath.mpc(arb_mid_mpf(z.real, exact=exact), arb_mid_mpf(z.imag, exact=exact))
 
 
 def arb_fraction_bounds(x) -> tuple[Fraction, Fraction]:

@@ -45,7 +45,7 @@ import flint
 
 from trackstab_exact.errors import PrecisionCapReached, PrecisionNotReached
 
-__all__ = ["GUARD_BITS", "PRECISION_CAP", "bits_for_digits", "precision_cap", "cap_for", "workprec", "escalate",
+__all__ = ["GUARD_BITS", "PRECISION_CAP", "bits_for_digits", "precision_cap", "cap_for", "digits_for_rtol", "workprec", "escalate",
            "PrecisionNotReached", "PrecisionCapReached"]
 
 T = TypeVar("T")
@@ -74,6 +74,15 @@ def precision_cap(digits: int | None = None) -> int:
     if digits is None:
         return PRECISION_CAP
     return max(PRECISION_CAP, 64 * int(digits) + 4096)
+
+
+def digits_for_rtol(rtol: float) -> int:
+    """Digits of a ball-arithmetic fallback for a relative tolerance ``rtol`` (3 guard digits).
+
+    >>> digits_for_rtol(1e-10)
+    13
+    """
+    return max(4, int(math.ceil(-math.log10(rtol))) + 3)
 
 
 def cap_for(maxprec: int | None, digits: int | None) -> int:

@@ -17,11 +17,10 @@ from trackstab_exact.results import certified
 from trackstab_exact.core.checks import check_digits, check_params, check_rtol
 from .args import exact_complex, exact_real, gauss_binary
 from .ball import CAP_HINT, acb_from_gauss, acb_ok, flexibility_balls, residue_terms_ball, roots_and_sides
-from trackstab_exact.core.precision import bits_for_digits, cap_for, escalate
+from trackstab_exact.core.precision import bits_for_digits, cap_for, digits_for_rtol, escalate
 from trackstab_exact.errors import PrecisionNotReached
 from .float_batch import flexibility_float, float_core
 from .model import model_for
-from .point import digits_for_rtol
 from .values import FLEXIBILITY_STATS, FlexibilityValues
 
 

@@ -12,7 +12,7 @@ import numpy as np
 from trackstab_exact.core.numbers import GaussianRational
 
 from trackstab_exact.core.checks import check_params, check_rtol
-from trackstab_exact.core.precision import cap_for
+from trackstab_exact.core.precision import cap_for, digits_for_rtol
 from .args import exact_complex, exact_real
 from .ball import flexibility_balls
 from .float_batch import float_sums, group_eval, residue_terms_float
@@ -116,11 +116,6 @@ def _point_terms(model, af: float, q: complex, seeds=None, dtype=complex):
          for k, v in T.items()}
     T.update(up=(R.imag > 0)[None], amb=(~(margin >= 4))[None])
     return T
-
-
-def digits_for_rtol(rtol: float) -> int:
-    """Digits of the ball-arithmetic tier for a relative tolerance ``rtol``."""
-    return max(4, int(math.ceil(-math.log10(rtol))) + 3)
 
 
 

@@ -34,18 +34,16 @@ contact spring κc between mass and beam the characteristic equation becomes
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import flint
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact.core.checks import check_alpha, check_digits, check_params, positive
+from trackstab_exact.core.checks import check_alpha, check_digits, check_params, check_rtol, positive
 from trackstab_exact.core.numbers import GaussianRational, to_acb, to_arb, to_complex_fraction
 from trackstab_exact.core.polyroots import continued_roots, horner, horner_derivs
-from trackstab_exact.core.precision import PrecisionNotReached, bits_for_digits, escalate, workprec
-from trackstab_exact.core.checks import check_rtol
+from trackstab_exact.core.precision import PrecisionNotReached, bits_for_digits, digits_for_rtol, escalate, workprec
 from trackstab_exact.green.arguments import complex_array, contact_stiffness
 from trackstab_exact.green.model import GreenModel, green_model
 from trackstab_exact.params import TrackParams
@@ -162,7 +160,7 @@ def recompute_doubtful(params, a_ex, qbar, S, err, tol):
     bad = ~(err <= tol)
     if bad.any():
         tmin = float(np.min(np.broadcast_to(tol, err.shape)[bad]))
-        fd = max(4, int(math.ceil(-math.log10(max(tmin, 1e-30)))) + 3)
+        fd = digits_for_rtol(max(tmin, 1e-30))
         for i in np.nonzero(bad)[0]:
             S[i] = complex(ball_sum(params, a_ex, to_complex_fraction(complex(qbar[i]), "qbar"), fd))
             err[i] = 10.0 ** (-fd)

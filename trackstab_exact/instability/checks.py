@@ -12,6 +12,7 @@ from .settings import ALPHA_MAX, DAMPING_RANGE
 
 #: the digits rule is the core's (an integer in [1, DIGITS_CAP])
 check_digits = core_checks.check_digits
+DIGITS_CAP = core_checks.DIGITS_CAP
 
 _WHERE = "the instability analysis"
 

@@ -29,10 +29,10 @@ from dataclasses import dataclass
 from fractions import Fraction
 
 import flint
-import mpmath
 
 from trackstab_exact.core.checks import DIGITS_CAP, check_digits
 from trackstab_exact.core.numbers import arb_mid_fraction as _arb_to_fraction
+from trackstab_exact.core.numbers import arb_mid_mpf
 from trackstab_exact.core.precision import bits_for_digits as _bits
 from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.core.precision import workprec
@@ -44,14 +44,6 @@ __all__ = ["LevelCrossing", "certify_level_crossing", "level_newton_float",
 
 #: digits beyond the requested ones at which the crossing is computed and certified
 _EXTRA_DIGITS = 15
-
-
-def _mpf(x):
-    """The midpoint of an arb as an mpmath number, exactly (at the precision it needs)."""
-    m, e = x.mid().man_exp()
-    m, e = int(m), int(e)
-    with mpmath.workprec(max(53, m.bit_length() + 8)):
-        return mpmath.ldexp(mpmath.mpf(m), e)
 
 
 @dataclass(frozen=True)
@@ -215,7 +207,7 @@ def certify_level_crossing(params, eta_M, alpha, q, *, digits=15) -> LevelCrossi
                 raise CrossingNotCertified(
                     f"the crossing at α ≈ {float(a):.15g} is certified but its direction is not decided")
             dN = 2 if slope < 0 else -2
-            am, qm = _mpf(Ka_), _mpf(Kq_)
+            am, qm = arb_mid_mpf(Ka_, exact=True), arb_mid_mpf(Kq_, exact=True)
             return LevelCrossing(am, qm, float(Ka_.rad()) * (1 + 1e-12), float(Kq_.rad()) * (1 + 1e-12), dN,
                                  "Krawczyk (interval Newton) in (α, q): exactly one zero of "
                                  "π − 2ηM q²K(0, q; α) in the box; ball arithmetic (python-flint)")

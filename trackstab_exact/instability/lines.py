@@ -16,7 +16,7 @@ from trackstab_exact.params import TrackParams
 from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import TableMixin
 
-from .checks import check_alpha_range, check_params
+from .checks import DIGITS_CAP, check_alpha_range, check_digits, check_params
 from .continuation import TraceSample, Tracer
 from .crossings import LevelEvent, dedupe_events, open_asymptotic_ends, solve_level_crossing
 from trackstab_exact.errors import IncompleteResultError
@@ -320,8 +320,7 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
     step = real_arg(slice_step, "slice_step", positive=True)
     gf = float(grid_factor)
     cap = float(real_arg(eta_cap_factor, "eta_cap_factor", positive=True))
-    if digits is not None and int(digits) < 1:
-        raise ValueError(f"digits must be a positive integer, got {digits}")
+    digits = check_digits(digits, allow_none=True, cap=DIGITS_CAP - 10)  # samples polished at digits + 10
     ratio = float(real_arg(ladder_ratio, "ladder_ratio", positive=True))
     if not ratio > 1:
         raise ValueError(f"ladder_ratio must be > 1, got {ladder_ratio}")
@@ -357,7 +356,7 @@ def _lines_from_slices(params, lo, hi, emax, data, cap, digits=None, progress=Fa
                 unresolved.append(UnresolvedPiece(float(s_end.alpha), float(s_end.q),
                                                   float(s_end.eta_M), end))
         if digits is not None:
-            S = _polish_samples(params, S, int(digits))
+            S = _polish_samples(params, S, digits)
         branches.extend(_clip_curve(S, c.ends, c.end_alpha, c.closed, emax))
     branches.sort(key=lambda b: (b.alpha_min, b.eta_M_min))
     tracer = joiner.tracer

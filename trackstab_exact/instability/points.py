@@ -15,23 +15,14 @@ from trackstab_exact.core.numbers import arb_mid_fraction as _arb_to_fraction
 from trackstab_exact.core.precision import bits_for_digits as _bits
 from trackstab_exact.core.precision import workprec
 from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
-from trackstab_exact.core.numbers import real_arg
+from trackstab_exact.core.numbers import acb_mid_mpc, arb_mid_mpf, real_arg
 from trackstab_exact.equivalent_flexibility import flexibility
 from trackstab_exact.params import TrackParams
 from trackstab_exact.results import TableMixin
 
-from .checks import check_alpha, check_params
+from .checks import DIGITS_CAP, check_alpha, check_digits, check_params
 from .scan import SliceScan, refine_roots, scan_slice
 from .settings import GRID_FACTOR, SCAN_RTOL
-
-
-def _mpf_from_arb(x):
-    m, e = x.mid().man_exp()
-    return mpmath.ldexp(mpmath.mpf(int(m)), int(e))
-
-
-def _mpc_from_acb(z):
-    return mpmath.mpc(_mpf_from_arb(z.real), _mpf_from_arb(z.imag))
 
 
 @dataclass(frozen=True)
@@ -100,8 +91,8 @@ def polish_point(params, alpha: Fraction, q0: float, digits: int) -> Instability
         eta = flint.arb.pi() / (2 * qa * qa * K.real)
         with mpmath.workdps(wd):
             qm = mpmath.mpf(q.numerator) / q.denominator
-            em = _mpf_from_arb(eta)
-            Km = _mpc_from_acb(K)
+            em = arb_mid_mpf(eta)
+            Km = acb_mid_mpc(K)
     pf = _point_from_values(alpha, float(q), complex(K.mid()), complex(Kq.mid()), complex(Ka.mid()))
     sgn = 1 if Kq.imag > 0 else (-1 if Kq.imag < 0 else 0)
     return InstabilityPoint(alpha, qm, Km, em, sgn, pf.dq_dalpha, pf.deta_M_dalpha)
@@ -191,10 +182,7 @@ def instability_points(params, alpha, *, digits=None, grid_factor=GRID_FACTOR) -
     """
     params = check_params(params)
     a = check_alpha(alpha)
-    if digits is not None:
-        digits = int(digits)
-        if digits < 1:
-            raise ValueError(f"digits must be a positive integer, got {digits}")
+    digits = check_digits(digits, allow_none=True, cap=DIGITS_CAP - 10)  # polished at digits + 10
     gf = float(grid_factor)
     if not 0 < gf <= 0.5:
         raise ValueError(f"grid_factor must be in (0, 0.5], got {grid_factor!r}")

@@ -23,6 +23,7 @@ import numpy as np
 
 from trackstab_exact import _generated as gen
 from trackstab_exact.core.checks import check_digits, check_params
+from trackstab_exact.core.numbers import acb_mid_mpc
 from trackstab_exact.core.precision import bits_for_digits
 from trackstab_exact.params import TrackParams
 from trackstab_exact.resonance import complex_double_roots
@@ -170,18 +171,10 @@ def _follow(roots, cur: complex, t: Fraction) -> complex:
     return cur
 
 
-def _mid_mpc(z) -> mpmath.mpc:
-    """The midpoint of the acb ``z`` as an mpmath mpc at mpmath's working precision, read from
-    its binary mantissa and exponent (a decimal string would hit Python's 4300-digit limit on
-    int↔str conversion for ``digits`` > ~4300)."""
-    re_, im_ = (mpmath.mpf(tuple(int(v) for v in part.mid().man_exp())) for part in (z.real, z.imag))
-    return mpmath.mpc(re_, im_)
-
-
 def _candidate(r, pb) -> PseudocriticalCandidate:
     """α = √ᾱ and p = √p̄ (Re p > 0) from the balls ᾱ, p̄, with the window Re α ∓ 3|Im α|."""
-    a = mpmath.sqrt(_mid_mpc(r))
-    p = mpmath.sqrt(_mid_mpc(pb))
+    a = mpmath.sqrt(acb_mid_mpc(r))
+    p = mpmath.sqrt(acb_mid_mpc(pb))
     if p.real < 0:
         p = -p
     w = WINDOW_FACTOR * abs(float(a.imag))
