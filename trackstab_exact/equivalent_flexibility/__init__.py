@@ -61,7 +61,7 @@ mode reads float α, q as their exact binary values (the fallback evaluates at t
 damping η, K varies on a q-scale ~η, so the float input itself limits the meaningful digits to
 about ε|q|/η (the result is still K at the binary q to ``rtol``).
 
-Identities (tested in ``tests/test_flexibility.py``)
+Identities (tested in ``tests/equivalent_flexibility/test_flexibility.py``)
 ----------------------------------------------------
 * K(0, −q) = conj K(0, q) for real q (d3(−p̄; −q) = conj d3(p; q)).
 * q = 0 is the steady state: 4 ηC K(0, 0)/π is the deflection under the moving force; for α → 0,

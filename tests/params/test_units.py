@@ -86,7 +86,7 @@ def test_stability_and_d_decomposition_to_physical():
 
 def test_readme_physical_units_block_runs():
     """The README's physical-units example runs as printed."""
-    text = (Path(__file__).resolve().parents[1] / "README.md").read_text()
+    text = (Path(__file__).resolve().parents[2] / "README.md").read_text()
     block = next(b for b in re.findall(r"```python\n(.*?)```", text, re.S) if "from_physical" in b)
     exec(compile("import trackstab_exact as ts\n" + block, "README.md", "exec"), {})
 

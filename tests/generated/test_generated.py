@@ -22,7 +22,7 @@ from strategies import small_rationals, track_params
 from trackstab_exact import GaussianRational as G
 from trackstab_exact import TrackParams, polynomials as gen
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 Ii = G(0, 1)
 
 

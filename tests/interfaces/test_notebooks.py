@@ -23,7 +23,7 @@ pytest.importorskip("nbconvert")
 
 from trackstab_exact.figures.low_damping import LowDampingStudy, low_damping_study  # noqa: E402
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 NOTEBOOKS = sorted((ROOT / "notebooks").glob("*.ipynb"))
 
 
