@@ -23,17 +23,6 @@ from .checks import check_alpha, check_params
 from .settings import EPS64
 
 
-def _float_params(params: TrackParams):
-    return params.as_tuple(float)
-
-
-def _coeff_matrix(fun, q, alpha, P):
-    """Coefficients (ascending p) of a generated polynomial at an array of complex q: (n, N)."""
-    q = np.asarray(q, dtype=complex)
-    c = fun(q, alpha, *P, I=1j)
-    return np.array([np.broadcast_to(np.asarray(ci, dtype=complex), q.shape) for ci in c])
-
-
 @functools.lru_cache(maxsize=64)
 def _undamped_d3_mpoly(params: TrackParams):
     """The undamped d3 as an exact polynomial in (p, q, a) (python-flint)."""
@@ -115,41 +104,6 @@ def _closest_pair_mean(r) -> complex:
     d = np.abs(r[:, None] - r[None, :]) + np.eye(len(r)) * 1e300
     i, j = np.unravel_index(np.argmin(d), d.shape)
     return complex(0.5 * (r[i] + r[j]))
-
-
-def _bp_newton(Pf, alpha_f, p, q, iters=40, rtol=1e-12):
-    """Newton on d3 = ∂d3/∂p = 0 in (p, q) (vectorized); returns (p, q, converged)."""
-    p = np.array(p, dtype=complex).ravel()
-    q = np.array(q, dtype=complex).ravel()
-    ok = np.zeros(p.shape, bool)
-    act = np.arange(p.size)
-    for _ in range(iters):
-        if act.size == 0:
-            break
-        pa, qa = p[act], q[act]
-        c = _coeff_matrix(gen.d3, qa, alpha_f, Pf)
-        cq = _coeff_matrix(gen.d3_dq, qa, alpha_f, Pf)
-        c1 = derivative_coeffs(c.T).T
-        c2 = derivative_coeffs(c1.T).T
-        cq1 = derivative_coeffs(cq.T).T
-        F1 = horner(c.T, pa)
-        F2 = horner(c1.T, pa)
-        F2p = horner(c2.T, pa)
-        F1q = horner(cq.T, pa)
-        F2q = horner(cq1.T, pa)
-        det = F2 * F2q - F1q * F2p
-        with np.errstate(all="ignore"):
-            dp = (F1 * F2q - F1q * F2) / det
-            dq = (F2 * F2 - F2p * F1) / det
-        bad = ~np.isfinite(dp) | ~np.isfinite(dq)
-        dp = np.where(bad, 0, dp)
-        dq = np.where(bad, 0, dq)
-        p[act] = pa - dp
-        q[act] = qa - dq
-        done = (np.abs(dq) <= rtol * np.maximum(np.abs(qa), 1e-300)) & ~bad
-        ok[act[done]] = True
-        act = act[~done & ~bad]
-    return p, q, ok
 
 
 def d3_table(params: TrackParams) -> np.ndarray:

@@ -3,9 +3,11 @@ damped parameters inside the supported damping range (``DAMPING_RANGE``), α up 
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from fractions import Fraction
 
 from trackstab_exact.core import checks as core_checks
+from trackstab_exact.core.numbers import real_arg, real_range
 from trackstab_exact.params import TrackParams
 
 from .settings import ALPHA_MAX, DAMPING_RANGE
@@ -45,3 +47,23 @@ def check_alpha_range(lo, hi):
     if hi > ALPHA_MAX:
         raise ValueError(f"alpha_range ends at {float(hi):g}, above the supported α ≤ {ALPHA_MAX} of "
                          f"{_WHERE}")
+
+
+@dataclass(frozen=True)
+class MassSearch:
+    """The checked arguments of a search for the instability of a mass ηM in an α-range."""
+
+    params: TrackParams
+    eta_M: Fraction
+    lo: Fraction
+    hi: Fraction
+    digits: int
+
+
+def check_mass_search(params, eta_M, alpha_range, digits) -> MassSearch:
+    """The arguments of :func:`mass_critical_velocity` / :func:`unstable_intervals`, checked."""
+    params = check_params(params)
+    e = real_arg(eta_M, "eta_M", positive=True)
+    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
+    check_alpha_range(lo, hi)
+    return MassSearch(params, e, lo, hi, check_digits(digits))

@@ -11,13 +11,12 @@ import mpmath
 
 from trackstab_exact.core.jobs import shutdown_pool
 from trackstab_exact.core.numbers import real_arg
-from trackstab_exact.core.numbers import real_range
 from trackstab_exact.errors import IncompleteResultError
 from trackstab_exact.params import TrackParams
 from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import TableMixin
 
-from .checks import check_alpha_range, check_digits, check_params
+from .checks import check_mass_search
 from .intervals import events_and_intervals
 from .lines import instability_lines
 from .slices import local_pool
@@ -99,12 +98,9 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
     IncompleteResultError
         See ``strict``.
     """
-    params = check_params(params)
+    a = check_mass_search(params, eta_M, alpha_range, digits)
+    params, e, lo, hi, digits = a.params, a.eta_M, a.lo, a.hi, a.digits
     progress = _resolve_progress(progress)
-    e = real_arg(eta_M, "eta_M", positive=True)
-    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
-    check_alpha_range(lo, hi)
-    digits = check_digits(digits)
     width = real_arg(chunk, "chunk", positive=True)
     own = local_pool(params, lo) if executor is None else None
     try:

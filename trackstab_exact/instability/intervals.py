@@ -10,8 +10,6 @@ import math
 
 import mpmath
 
-from trackstab_exact.core.numbers import real_arg
-from trackstab_exact.core.numbers import real_range
 from .level_crossing import CrossingNotCertified
 from .level_crossing import certify_level_crossing
 from trackstab_exact.params import TrackParams
@@ -19,7 +17,7 @@ from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import TableMixin
 
 from .argument import OnStabilityBoundary, stability_by_argument
-from .checks import check_alpha_range, check_digits, check_params
+from .checks import check_mass_search
 from .crossings import level_events
 from trackstab_exact.errors import IncompleteResultError
 from .lines import instability_lines
@@ -183,12 +181,9 @@ def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digit
     ``strict=True`` raises :class:`IncompleteResultError` when a trace could not be resolved or
     the counts disagree; otherwise the result says so (``complete`` / ``checked``).
     """
-    params = check_params(params)
+    a = check_mass_search(params, eta_M, alpha_range, digits)
+    params, e, lo, hi, digits = a.params, a.eta_M, a.lo, a.hi, a.digits
     progress = _resolve_progress(progress)
-    e = real_arg(eta_M, "eta_M", positive=True)
-    lo, hi = real_range(alpha_range, "alpha_range", positive=True)
-    check_alpha_range(lo, hi)
-    digits = check_digits(digits)
     lines = instability_lines(params, (lo, hi), e, executor=executor, progress=progress,
                               slice_step=slice_step)
     ivs, bad, _ev, _cr = events_and_intervals(params, e, lo, hi, lines, digits)
