@@ -34,6 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -90,6 +91,8 @@ class FiniteBeamModes(TableMixin):
     p: np.ndarray = field(repr=False)
     omega: np.ndarray = field(repr=False)
     shapes: np.ndarray = field(repr=False)
+
+    guarantee: ClassVar[str] = "none: float roots of the modal cubic at each p_n"
 
     table_title = "Finite-beam modes (first rows)"
 
@@ -248,6 +251,9 @@ class FiniteBeamResponse(TableMixin):
     u_s: np.ndarray = field(repr=False)
     u_b: np.ndarray = field(repr=False)
     n_modes: int = 0
+
+    guarantee: ClassVar[str] = ("none: closed-form Duhamel modal sums in float, truncated at p_max with no "
+                                "truncation estimate")
 
     table_title = "Finite-beam response at the moving point"
 

@@ -14,6 +14,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 from fractions import Fraction
 
 import mpmath
@@ -322,6 +323,9 @@ class PhysicalScaling:
     chi: mpmath.mpf
     v_ref: mpmath.mpf
     inputs: tuple = field(default=(), compare=False, repr=False)
+
+    guarantee: ClassVar[str] = ("none: ηs, ηN and the η's rounded to digits, χ and v_ref mpmath values at "
+                                "digits + 10 (the other ratios exact)")
 
     def __iter__(self):
         return iter((self.params, self.chi, self.v_ref))

@@ -497,6 +497,13 @@ class StabilityVerdict(int):
     def verdict(self) -> str:
         return "stable" if self.stable else "unstable"
 
+    @property
+    def guarantee(self) -> str:
+        """What the count rests on, a-posteriori by either method (docs/precision.md)."""
+        how = ("the crossings 0 < ηM_k < ηM of the error-bounded instability_points scan" if self.method == "branches"
+               else "the argument principle on error-bounded samples of π − 2ηM q²K (not an enclosure)")
+        return f"a-posteriori: N from {how}"
+
     table_title = "stability of the moving mass (N = number of q_M with Im q_M < 0)"
 
     def to_records(self) -> list[dict]:
@@ -572,6 +579,8 @@ class CertifiedBall(flint.acb):
     (results of arithmetic are plain ``acb``).  ``digits`` is the number of significant digits
     its radius guarantees (what ``print`` shows).
     """
+
+    guarantee = "certified: an Arb ball that contains the true value, printed to the digits its radius certifies"
 
     def __init__(self, value, digits: int | None = None):
         super().__init__(value)  # an exact copy of the ball (midpoint and radius)

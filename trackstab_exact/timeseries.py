@@ -44,6 +44,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -109,6 +110,9 @@ class SamTimeSeries(ArrayResult, TableMixin):
     ``rtol``, ``error_alias`` (first alias e^{−2πa/dq}, or inf when τ_max ≥ 2π/dq),
     ``error_truncation`` (tail bound relative to ``w_scale``), ``ok`` (both ≤ rtol).
     """
+
+    guarantee: ClassVar[str] = ("a-posteriori: alias, causality and tail bounds (error_alias, "
+                                "error_truncation, ok); K from flexibility float mode to its rtol")
 
     def _n_records(self) -> int:
         return int(self.size)
@@ -243,6 +247,9 @@ class SamConvergence(TableMixin):
     taus: np.ndarray = field(repr=False)
     rows: tuple
     final_value: float
+
+    guarantee: ClassVar[str] = ("convergence check: RMS differences between the series of several "
+                                "(a, q_max, dq); no bound")
 
     table_title = "semi-analytical series: convergence in a, q_max, dq"
 

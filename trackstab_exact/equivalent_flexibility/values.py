@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 import dataclasses
+from typing import ClassVar
 
 import numpy as np
 
@@ -70,6 +71,9 @@ class FlexibilityInfo:
     fallback_digits: int
     tier: np.ndarray = None
 
+    guarantee: ClassVar[str] = ("a-posteriori: rel_error is each point's error estimate from its own "
+                                "evaluation (at tier 3 the radius of a ball)")
+
     @property
     def n_fallback(self) -> int:
         return int(np.count_nonzero(self.fallback))
@@ -81,6 +85,9 @@ class FlexibilityValues(ArrayResult, TableMixin):
     ``to_csv()``) and plots (:meth:`plot`).  ``values`` is the bare array; arithmetic and numpy
     functions give plain arrays, as before.
     """
+
+    guarantee: ClassVar[str] = ("a-posteriori: each value's estimated relative error is at most rtol "
+                                "(float64, longdouble or ball tier per point; see FlexibilityInfo)")
 
     def _columns(self):
         m = self._meta

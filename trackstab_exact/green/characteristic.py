@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import ClassVar
 from fractions import Fraction
 
 import numpy as np
@@ -144,6 +145,9 @@ class StabilityLimit(TableMixin):
     digits: int
     eta_M: Fraction
 
+    guarantee: ClassVar[str] = ("convergence check: secant on Im q_M(α) = 0 (Green's route, float); "
+                                "alpha_err and digits are an estimate, not a bound")
+
     table_title = "stability limit (Im q_M = 0), Green's route (float; digits estimated)"
 
     def __iter__(self):
@@ -234,6 +238,9 @@ class GrowthRateTable(TableMixin):
     kappa_c: tuple
     roots: tuple
     rigid_root: complex
+
+    guarantee: ClassVar[str] = ("convergence check: float secant roots of the characteristic equation, "
+                                "continued in κc; no error bound")
 
     table_title = "critical root of 1 − Z(α, iq) − ηM q²/κc = 0 (growth e^{−Im q τ})"
 

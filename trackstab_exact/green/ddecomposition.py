@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 from fractions import Fraction
 
 import numpy as np
@@ -65,6 +66,10 @@ class DDecomposition(TableMixin):
     closest_q: float
     closest_distance: float
     asymptotic_ratio: complex
+
+    guarantee: ClassVar[str] = ("convergence check: unstable_roots counts the winding of adaptive samples "
+                                "of Z (each a-posteriori to rtol); right when the resolution conditions "
+                                "of d_decomposition hold")
 
     table_title = "D-decomposition (Eq. 98): roots of Z(α, q̄) = 1 with Re q̄ > 0"
 

@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 from fractions import Fraction
 
 import numpy as np
@@ -56,6 +57,9 @@ class GreenKernel:
     n_fft: int
     evaluations: int
     G0: float
+
+    guarantee: ClassVar[str] = ("a-posteriori: G_w sampled to rtol (every 64th point, refined where a cubic "
+                                "interpolant misses); the BDF2 discretisation itself has no estimate")
 
 
 def _g_sing(t):

@@ -66,6 +66,14 @@ class GreenTimeSeries(TableMixin):
     rtol: float | None = None
 
     @property
+    def guarantee(self) -> str:
+        """A-posteriori when the Δτ check ran (``dtau_error``), else none."""
+        if self.dtau_error is None:
+            return "none: the Δτ check was not run (check=False); no estimate of the time-stepping error"
+        return ("a-posteriori: Richardson check against the series at 2Δτ (dtau_error; dtau_needed "
+                "when it exceeds rtol)")
+
+    @property
     def table_title(self) -> str:  # type: ignore[override]
         kc = "rigid" if self.kappa_c is None else short_text(self.kappa_c)
         acc = ""

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 
 import numpy as np
 
@@ -23,6 +24,9 @@ class Classification(TableMixin):
     failed: tuple
     details: tuple
     boundaries: tuple
+
+    guarantee: ClassVar[str] = ("none: a structural check of traced lines against the resonances (the "
+                                "lines keep their own a-posteriori status)")
 
     table_title = "classification (Sec. 5.3)"
 

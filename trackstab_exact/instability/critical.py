@@ -4,6 +4,7 @@ instability, searched upward in chunks."""
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import ClassVar
 from fractions import Fraction
 import math
 
@@ -65,6 +66,10 @@ class MassCriticalVelocity(TableMixin):
     certificate: str = ""
     complete: bool = False
     completeness: str = ""
+
+    guarantee: ClassVar[str] = ("a-posteriori: the crossing is certified (Krawczyk box: alpha_err, q_err, "
+                                "certificate), that none lies below it rests on slice scans and "
+                                "continuation (completeness, complete)")
 
     table_title = "critical velocity of the moving mass"
 

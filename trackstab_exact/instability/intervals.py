@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from dataclasses import field
+from typing import ClassVar
 from fractions import Fraction
 import math
 
@@ -37,6 +38,9 @@ class UnstableInterval:
     lo_err: float = 0.0
     hi_err: float = 0.0
 
+    guarantee: ClassVar[str] = ("certified: each end within lo_err / hi_err (Krawczyk boxes; an end of the "
+                                "searched range is exact); N as checked by UnstableIntervals")
+
 
 @dataclass(frozen=True)
 class UnstableIntervals(TableMixin):
@@ -46,7 +50,8 @@ class UnstableIntervals(TableMixin):
     inside every interval was confirmed by the argument principle (:func:`stability`) and every
     jump of N equals the certified direction of its crossing (±2); ``complete`` is True when
     the instability lines behind it have no unresolved piece (see ``unresolved``);
-    ``guarantee`` says what the ends and the counts rest on.
+    ``guarantee`` says what the ends and the counts rest on; it starts with the kind of the
+    whole result (a-posteriori, docs/precision.md).
     """
 
     params: TrackParams
@@ -59,6 +64,16 @@ class UnstableIntervals(TableMixin):
     complete: bool = True
     unresolved: tuple = ()
     guarantee: str = ""
+
+    #: the kind of the whole result, put before the text the search gives (``guarantee``)
+    _KIND: ClassVar[str] = ("a-posteriori: the list rests on slice scans and continuation, its ends are "
+                            "certified")
+
+    def __post_init__(self):
+        if not self.guarantee.startswith(("certified", "a-posteriori", "convergence check", "none")):
+            text = f"{self._KIND}; {self.guarantee}" if self.guarantee else \
+                "none: no guarantee recorded (not made by unstable_intervals)"
+            object.__setattr__(self, "guarantee", text)
 
     table_title = "unstable α-intervals"
 

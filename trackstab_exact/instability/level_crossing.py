@@ -60,7 +60,8 @@ class LevelCrossing:
         Change of the number of unstable frequencies N when α increases through the crossing
         (+2: a root enters the lower half plane; −2: it leaves), decided in ball arithmetic.
     guarantee : str
-        What was proved, and how.
+        What was proved, and how (a Krawczyk certificate, kind "certified" in docs/precision.md;
+        the text, copied into :attr:`MassCriticalVelocity.certificate`, starts with "Krawczyk").
     """
 
     alpha: object

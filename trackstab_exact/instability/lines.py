@@ -5,6 +5,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from dataclasses import field
+from typing import ClassVar
 from fractions import Fraction
 import math
 
@@ -58,6 +59,9 @@ class InstabilityBranch:
     end_alpha: tuple
     end_brackets: tuple = field(default=(None, None), repr=False, compare=False)
 
+    guarantee: ClassVar[str] = ("convergence check: samples of a predictor–corrector continuation on "
+                                "error-bounded K; no bound on each sample")
+
     @property
     def alpha_min(self) -> float:
         return float(np.min(self.alpha))
@@ -84,6 +88,8 @@ class UnresolvedPiece:
     q: float
     eta_M: float
     reason: str
+
+    guarantee: ClassVar[str] = "none: a float position where a trace stalled, reported as not known beyond"
 
 
 @dataclass(frozen=True)
@@ -112,6 +118,10 @@ class InstabilityLines(TableMixin):
     evaluation_tiers: tuple = ()
     unmatched_at: tuple = ()  # (slice α, crossing q, nearest scanned q) of each unmatched crossing
     added_at: tuple = ()  # (slice α, q): verified zeros a trace found on a slice its scan missed
+
+    guarantee: ClassVar[str] = ("a-posteriori: complete slice scans joined by continuation with "
+                                "error-bounded K (no proof between slices); complete and unresolved say "
+                                "what is missing")
 
     @property
     def complete(self) -> bool:

@@ -4,6 +4,7 @@ polished in ball arithmetic."""
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import ClassVar
 from fractions import Fraction
 import math
 
@@ -54,6 +55,9 @@ class InstabilityPoint:
     sign: int
     dq_dalpha: float
     deta_M_dalpha: float
+
+    guarantee: ClassVar[str] = ("convergence check: q from Newton on error-bounded K (float, ~1e-12; with "
+                                "digits, ball Newton to a step ≤ 10^-(digits+4)); no enclosure")
 
     @property
     def physical(self) -> bool:
@@ -115,6 +119,10 @@ class InstabilityPoints(TableMixin):
     n_samples: int
     near_misses: tuple = ()
     digits: int | None = None
+
+    guarantee: ClassVar[str] = ("a-posteriori: every crossing, by the scan's completeness argument "
+                                "(error-bounded K on an adapted grid, Hermite bound, undecided signs in "
+                                "balls, free-beam tail above q_max); each point a convergence check")
 
     table_title = "instability points (Im K(0, q) = 0)"
 

@@ -43,6 +43,14 @@ class Resonance:
     p_err: mpmath.mpf | None = None
 
     @property
+    def guarantee(self) -> str:
+        """Certified (exact route, with error bounds) or a convergence check (modal route)."""
+        if self.alpha_err is None:
+            return "convergence check: modal route (grid scan refined in mpmath), no error bound"
+        return ("certified: alpha and p within alpha_err and p_err of the true values (Arb enclosures "
+                "of the roots of an exact resultant)")
+
+    @property
     def label(self) -> str:
         """The paper's label: ``CV1``, ``CV2``, ``CV3`` (subscript = branch) or ``FCV``."""
         return f"CV{self.branch}" if self.kind == "CV" else "FCV"
@@ -81,6 +89,15 @@ class ResonanceTable(TableMixin):
     method: str
     prec: int
     scaling: object = field(default=None, compare=False)
+
+    @property
+    def guarantee(self) -> str:
+        """What ``method`` implies (the precision contract, docs/precision.md)."""
+        if self.method == "exact":
+            return ("certified: every α and p correctly rounded to digits (Arb enclosures of the roots "
+                    "of an exact resultant)")
+        return ("convergence check: log grid scan of the dispersion branches refined in mpmath at "
+                "digits + 15; not certified (the cross-check)")
 
     def __len__(self):
         return len(self.resonances)

@@ -15,6 +15,7 @@ from __future__ import annotations
 import math
 import warnings
 from dataclasses import dataclass
+from typing import ClassVar
 from fractions import Fraction
 
 import flint
@@ -52,6 +53,9 @@ class PseudocriticalCandidate:
     alpha: mpmath.mpc
     p: mpmath.mpc
     window: tuple
+
+    guarantee: ClassVar[str] = ("none: midpoints of Arb root enclosures at bits_for_digits(digits + 5), "
+                                "rounded without checking that the radius supports digits")
 
     @property
     def alpha_re(self) -> float:

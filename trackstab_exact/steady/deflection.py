@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import flint
 import numpy as np
@@ -265,6 +266,8 @@ class SteadyShape(TableMixin):
     w: np.ndarray = field(repr=False)
     u_s: np.ndarray = field(repr=False)
     u_b: np.ndarray = field(repr=False)
+
+    guarantee: ClassVar[str] = "a-posteriori: each value by residue_integral in float mode, to its rtol"
 
     table_title = "Steady-state deflection shapes"
 

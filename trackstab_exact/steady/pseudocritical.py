@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import ClassVar, NamedTuple
 
 import numpy as np
 
@@ -85,6 +85,15 @@ class PseudocriticalVelocity:
     damping: tuple
     candidate: complex | None = None
 
+    @property
+    def guarantee(self) -> str:
+        """Certified resonance (CV, FCV) or a grid convergence check (PCV)."""
+        if self.kind in ("CV", "FCV"):
+            return ("certified: alpha is the resonance of critical_velocities (as a float); the extremes "
+                    "alpha_max, alpha_min, alpha_active are a grid convergence check")
+        return ("convergence check: extremes located on α-grids of step, refine and refine/10 "
+                "(ambiguous, spread)")
+
 
 @dataclass(frozen=True, eq=False)
 class PseudocriticalAnalysis(TableMixin):
@@ -108,6 +117,9 @@ class PseudocriticalAnalysis(TableMixin):
     other_extremes: tuple = ()
     step: float = 1e-3
     refine: float = 1e-4
+
+    guarantee: ClassVar[str] = ("convergence check: extremes located on α-grids of step, refine and "
+                                "refine/10; the CV and FCV resonances inside are certified")
 
     def __len__(self):
         return len(self.items)

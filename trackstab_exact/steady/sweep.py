@@ -10,6 +10,7 @@ representation.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import ClassVar
 
 import numpy as np
 
@@ -55,6 +56,9 @@ class SteadySweep(TableMixin):
     w_active: np.ndarray = field(repr=False)
     tail: np.ndarray = field(repr=False)
     layer: str = "beam"
+
+    guarantee: ClassVar[str] = ("a-posteriori: extremes over a ξ-grid of the exponential-sum form, tail "
+                                "bounds what lies beyond it (verify=True re-checks them to 1e-7)")
 
     table_title = "Steady-state parametric analysis"
 
