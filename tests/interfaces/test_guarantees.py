@@ -121,16 +121,7 @@ def check_states_kind(cls, instances=None):
 
 
 def _params():
-    out = []
-    for cls in exported_result_classes() + list(NOT_EXPORTED):
-        marks = ()
-        if cls.__name__ == "LevelCrossing":
-            marks = pytest.mark.xfail(
-                strict=True, raises=AssertionError,
-                reason="its field is the text certify_level_crossing writes ('Krawczyk …'), copied into "
-                       "MassCriticalVelocity.certificate and the atlas; prefixing it needs a change there")
-        out.append(pytest.param(cls, marks=marks, id=cls.__name__))
-    return out
+    return [pytest.param(cls, id=cls.__name__) for cls in exported_result_classes() + list(NOT_EXPORTED)]
 
 
 @pytest.mark.parametrize("cls", _params())

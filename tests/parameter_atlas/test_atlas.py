@@ -175,7 +175,7 @@ def test_incomplete_answers_are_kept_and_marked(monkeypatch):
     P = CASE4.with_damping("0.1")
     whole = ts.mass_critical_velocity(P, 10, MASS_RANGE, digits=12)
     r = compute_point(P, ("mass_cv", "intervals"), (F(10),), MASS_RANGE, 12)
-    assert r.status == OK and r.mass[0].guarantee.startswith("Krawczyk") and r.mass[0].completeness
+    assert r.status == OK and "Krawczyk" in r.mass[0].guarantee and r.mass[0].completeness
     assert 0 < r.mass[0].alpha_err < 1e-20 and r.intervals[0].n == 1
 
     def stalled(*a, **k):

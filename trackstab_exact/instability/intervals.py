@@ -65,16 +65,6 @@ class UnstableIntervals(TableMixin):
     unresolved: tuple = ()
     guarantee: str = ""
 
-    #: the kind of the whole result, put before the text the search gives (``guarantee``)
-    _KIND: ClassVar[str] = ("a-posteriori: the list rests on slice scans and continuation, its ends are "
-                            "certified")
-
-    def __post_init__(self):
-        if not self.guarantee.startswith(("certified", "a-posteriori", "convergence check", "none")):
-            text = f"{self._KIND}; {self.guarantee}" if self.guarantee else \
-                "none: no guarantee recorded (not made by unstable_intervals)"
-            object.__setattr__(self, "guarantee", text)
-
     table_title = "unstable α-intervals"
 
     def __len__(self):

@@ -210,7 +210,7 @@ def certify_level_crossing(params, eta_M, alpha, q, *, digits=15) -> LevelCrossi
             dN = 2 if slope < 0 else -2
             am, qm = arb_mid_mpf(Ka_, exact=True), arb_mid_mpf(Kq_, exact=True)
             return LevelCrossing(am, qm, float(Ka_.rad()) * (1 + 1e-12), float(Kq_.rad()) * (1 + 1e-12), dN,
-                                 "Krawczyk (interval Newton) in (α, q): exactly one zero of "
+                                 "certified: Krawczyk (interval Newton) in (α, q): exactly one zero of "
                                  "π − 2ηM q²K(0, q; α) in the box; ball arithmetic (python-flint)")
     raise CrossingNotCertified(
         f"Krawczyk test failed near α ≈ {float(a):.15g}, q ≈ {float(qx):.15g} (ηM = {float(eta)}): "

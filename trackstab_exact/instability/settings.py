@@ -82,6 +82,7 @@ MAX_CORE_WIDTH = 1e-2
 
 
 GUARANTEE_INTERVALS = (
+    "a-posteriori: the list rests on slice scans and continuation, its ends are certified; "
     "ends: Krawczyk boxes of π − 2ηM q²K(0, q; α) = 0 (ball arithmetic); N: branch formula on the "
     "traced lines = argument principle at each interval's midpoint = sum of the certified "
     "crossing directions; completeness: complete scans on the slices (seeding grid, ladders down "
