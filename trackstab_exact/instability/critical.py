@@ -81,7 +81,7 @@ class MassCriticalVelocity(TableMixin):
 
 
 def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digits=15,
-                           executor="serial", progress=None, slice_step="0.01",
+                           executor=None, progress=None, slice_step="0.01",
                            chunk="0.1", strict=True) -> MassCriticalVelocity:
     """The lowest α at which a mass ηM moving on the track becomes unstable (Sec. 3.2).
 
@@ -95,6 +95,11 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
     With ``strict=True`` (default) a search that rests on an unresolved trace below the answer
     raises :class:`IncompleteResultError` (its ``partial`` holds the result as far as it goes);
     with ``strict=False`` the result is returned with ``complete=False``.
+
+    The slice scans run on ``executor``: None (default) a process pool on this machine's cores,
+    forked from a process that has built the parameter set's tables (one core: in this
+    process); "serial" in this process; or any ``concurrent.futures``-style executor (see
+    :func:`instability_lines`).  The result does not depend on it.
 
     Raises
     ------
