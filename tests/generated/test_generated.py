@@ -258,6 +258,7 @@ def test_number_types_agree():
                                       flint.arb(flint.fmpq(ex.im.numerator, ex.im.denominator))))
 
 
+@pytest.mark.slow  # the same check as `make derive-check`, which .ci/run runs before the tests
 def test_generated_header_and_derive_check(tmp_path):
     """`make derive-check` in miniature: regenerating writes exactly the committed bytes."""
     env = {"PYTHONHASHSEED": "0", "PATH": "/usr/bin:/bin"}

@@ -312,6 +312,7 @@ def _stored_points(store) -> int:
         return -1
 
 
+@pytest.mark.slow  # a whole CLI atlas run killed and resumed (~15 s)
 def test_killed_client_process_resumes(tmp_path):
     psutil = pytest.importorskip("psutil")
     store = tmp_path / "kc.zarr"
