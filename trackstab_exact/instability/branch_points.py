@@ -15,6 +15,7 @@ from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.core.polyroots import derivative_coeffs, horner
 from trackstab_exact.core.precision import workprec
 from trackstab_exact.equivalent_flexibility.float_roots import companion_roots
+from trackstab_exact.equivalent_flexibility import flexibility_point
 from trackstab_exact.equivalent_flexibility.model import model_for
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
@@ -104,6 +105,14 @@ def _closest_pair_mean(r) -> complex:
     d = np.abs(r[:, None] - r[None, :]) + np.eye(len(r)) * 1e300
     i, j = np.unravel_index(np.argmin(d), d.shape)
     return complex(0.5 * (r[i] + r[j]))
+
+
+def prepare_tables(params: TrackParams) -> None:
+    """Build the per-parameter-set tables of the slice scans once (the exact undamped discriminant,
+    the dense d3 table, the single-point tables of K), e.g. before forking workers that inherit them."""
+    _undamped_disc_mpoly(params)
+    d3_table(params)
+    flexibility_point(params, 0.5, 0.5)
 
 
 def d3_table(params: TrackParams) -> np.ndarray:

@@ -112,7 +112,7 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
     params, e, lo, hi, digits = a.params, a.eta_M, a.lo, a.hi, a.digits
     progress = _resolve_progress(progress)
     width = real_arg(chunk, "chunk", positive=True)
-    own = local_pool(params, lo) if executor is None else None
+    own = local_pool(params) if executor is None else None
     try:
         return _mass_critical_search(params, e, lo, hi, digits, width, own or executor, progress,
                                      slice_step, strict)

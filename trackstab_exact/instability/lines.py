@@ -334,7 +334,7 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
     ratio = float(real_arg(ladder_ratio, "ladder_ratio", positive=True))
     if not ratio > 1:
         raise ValueError(f"ladder_ratio must be > 1, got {ladder_ratio}")
-    own = local_pool(params, lo) if executor is None else None
+    own = local_pool(params) if executor is None else None
     try:
         data = all_slices(params, lo, hi, step, gf, ratio, own or executor, progress)
     finally:

@@ -13,10 +13,10 @@ from trackstab_exact.equivalent_flexibility import flexibility
 
 from trackstab_exact.core.jobs import run_jobs
 
-from .branch_points import bp_newton_table, branch_points_full, d3_table, bp_distance
+from .branch_points import bp_distance, bp_newton_table, branch_points_full, d3_table, prepare_tables
 from .points import points_from_scan
 from .scan import scan_slice
-from .settings import GRID_FACTOR, LADDER_RATIO, SCAN_RTOL, MAX_CORE_WIDTH
+from .settings import LADDER_RATIO, MAX_CORE_WIDTH, SCAN_RTOL
 
 
 @dataclass(frozen=True)
@@ -66,16 +66,16 @@ def _slice_job(args) -> _SliceData:
                       tuple(complex(z) for z in bp), float(scan.q_max))
 
 
-def local_pool(params, alpha):
+def local_pool(params):
     """A process pool on this machine's cores ("serial" on one core), its workers forked from a
-    process that has built the tables of ``params`` (one slice scan at ``alpha``), so that no
-    worker builds them again."""
+    process that has built the tables of ``params`` (:func:`prepare_tables`), so that no worker
+    builds them again."""
     import concurrent.futures as cf
     import os
     n = min(os.cpu_count() or 1, 8)
     if n < 2:
         return "serial"
-    _slice_job((params, Fraction(alpha), GRID_FACTOR))
+    prepare_tables(params)
     return cf.ProcessPoolExecutor(max_workers=n)
 
 
