@@ -40,8 +40,9 @@ def det3(A):
             + A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]))
 
 
-def matrix_eq33(P: TrackParams, p, q, alpha):
-    """Independent transcription of Eqs. 27–33 (signs from the PDEs, Eqs. 16–18), s = q − αp."""
+def operators_eq27(P: TrackParams, p, q, alpha):
+    """Independent transcription of the operators D1 … D6 of Eqs. 27–32 (signs from the PDEs,
+    Eqs. 16–18), s = q − αp."""
     s = q - alpha * p
     D1 = p**4 - 4 * s**2 - 4 * P.eta_N * p**2
     D2 = P.kappa_p + 2 * Ii * P.eta_p * s
@@ -49,6 +50,12 @@ def matrix_eq33(P: TrackParams, p, q, alpha):
     D4 = P.kappa_b + 2 * Ii * P.eta_b * s
     D5 = -P.mu_b * s**2 + P.eta_s * p**2
     D6 = 1 + 2 * Ii * P.eta_f * s
+    return D1, D2, D3, D4, D5, D6
+
+
+def matrix_eq33(P: TrackParams, p, q, alpha):
+    """The 3×3 system of Eq. 33 from the operators of :func:`operators_eq27`."""
+    D1, D2, D3, D4, D5, D6 = operators_eq27(P, p, q, alpha)
     return [[D1 + 4 * D2, -4 * D2, 0], [-D2, D2 + D3 + D4, -D4], [0, -D4, D4 + D5 + D6]]
 
 
@@ -62,13 +69,7 @@ def test_d3_d2_equal_direct_determinant(P, p, q, alpha):
     minor = A[1][1] * A[2][2] - A[1][2] * A[2][1]
     assert peval(gen.d2(q, alpha, *P.as_tuple()), p) == minor
     # the expanded formula (Eq. 33 by the first row): d3 = D1 d2 + 4 D2 [D3 (D4+D5+D6) + D4 (D5+D6)]
-    s = q - alpha * p
-    D1 = p**4 - 4 * s**2 - 4 * P.eta_N * p**2
-    D2 = P.kappa_p + 2 * Ii * P.eta_p * s
-    D3 = -P.mu_s * s**2
-    D4 = P.kappa_b + 2 * Ii * P.eta_b * s
-    D5 = -P.mu_b * s**2 + P.eta_s * p**2
-    D6 = 1 + 2 * Ii * P.eta_f * s
+    D1, D2, D3, D4, D5, D6 = operators_eq27(P, p, q, alpha)
     assert det3(A) == D1 * minor + 4 * D2 * (D3 * (D4 + D5 + D6) + D4 * (D5 + D6))
 
 

@@ -1,6 +1,5 @@
-"""Running pure work items on an executor: in this process ("serial"), on a local process pool,
-or on any ``concurrent.futures``-style executor (a dask.distributed ``Client.get_executor()``
-works the same way: only ``submit`` and ``concurrent.futures.as_completed`` are used).  Use
+"""Running pure work items: in this process ("serial"), or on any ``concurrent.futures``-style
+executor (a dask.distributed ``Client.get_executor()`` works the same way: only ``submit`` and ``concurrent.futures.as_completed`` are used).  Use
 processes, not threads: python-flint's working precision is process-global."""
 
 from __future__ import annotations
@@ -15,8 +14,8 @@ def shutdown_pool(pool):
 
 
 def run_jobs(fn, items, executor, progress, desc):
-    """Map ``fn`` over ``items`` with an Executor (None: a local process pool; "serial": here), with a
-    tqdm bar when ``progress``; results in the order of ``items``."""
+    """Map ``fn`` over ``items``: here (``executor`` None or "serial") or on an Executor (the
+    caller owns it), with a tqdm bar when ``progress``; results in the order of ``items``."""
     items = list(items)
     if not items:
         return []
@@ -25,19 +24,14 @@ def run_jobs(fn, items, executor, progress, desc):
         from tqdm import tqdm
         bar = tqdm(total=len(items), desc=desc, leave=False)
     out = [None] * len(items)
-    own = None
     try:
-        if executor == "serial" or (executor is None and len(items) < 4):
+        if executor is None or executor == "serial":
             for i, it in enumerate(items):
                 out[i] = fn(it)
                 if bar:
                     bar.update(1)
             return out
         import concurrent.futures as cf
-        if executor is None:
-            import os
-            own = cf.ProcessPoolExecutor(max_workers=max(1, min(os.cpu_count() or 1, 8)))
-            executor = own
         futs = {executor.submit(fn, it): i for i, it in enumerate(items)}
         for f in cf.as_completed(futs):
             out[futs[f]] = f.result()
@@ -45,7 +39,5 @@ def run_jobs(fn, items, executor, progress, desc):
                 bar.update(1)
         return out
     finally:
-        if own is not None:
-            own.shutdown()
         if bar:
             bar.close()

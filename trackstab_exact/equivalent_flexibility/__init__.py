@@ -84,7 +84,6 @@ from .point import flexibility_point
 from .ball import flexibility_box
 from .values import FLEXIBILITY_STATS, FlexibilityInfo, FlexibilityPoint, FlexibilityValues
 from trackstab_exact.errors import PoleOnRealAxisError
-from .model import DEFAULT_MAXPREC
 from trackstab_exact.core.precision import workprec as working_precision
 
 __all__ = [
@@ -97,6 +96,5 @@ __all__ = [
     "FlexibilityPoint",
     "FlexibilityValues",
     "PoleOnRealAxisError",
-    "DEFAULT_MAXPREC",
     "working_precision",
 ]

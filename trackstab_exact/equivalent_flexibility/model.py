@@ -18,7 +18,7 @@ from trackstab_exact import polynomials as gen
 from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.params import TrackParams
 
-from trackstab_exact.core.precision import PRECISION_CAP, workprec
+from trackstab_exact.core.precision import workprec
 
 
 EPS = np.finfo(float).eps
@@ -31,8 +31,6 @@ EPS_LD = float(np.finfo(np.longdouble).eps)
 HAVE_LD = EPS_LD < 1e-17
 
 
-#: default cap of the working precision in precision mode (bits)
-DEFAULT_MAXPREC = PRECISION_CAP
 
 
 POLY_NAMES = ("d3", "d2", "d3_dq", "d2_dq", "d3_dalpha", "d2_dalpha")

@@ -35,7 +35,7 @@ class _PointStack:
     nqa3: int          # nq + na of the d3 table (its evaluation error bound)
 
 
-def _point_stack(model, dtype=complex) -> _PointStack:
+def point_stack(model, dtype=complex) -> _PointStack:
     key = ("_point_stack", np.dtype(dtype).str)
     st = model._dense.get(key)
     if st is not None:
@@ -77,7 +77,7 @@ def _point_terms(model, af: float, q: complex, seeds=None, dtype=complex):
     (one Newton step, up to three more while the residual exceeds 20nε·scale), the same error
     bounds (:func:`root_error`, :func:`residue_terms_float`).  None if the leading
     coefficient vanishes in floating point."""
-    st = _point_stack(model, dtype)
+    st = point_stack(model, dtype)
     n = st.n
     eps = EPS if np.dtype(dtype) == np.dtype(complex) else EPS_LD
     Vq = powers(np.array([q], dtype=dtype), st.T.shape[1] - 1)[0]

@@ -15,7 +15,7 @@ from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.core.polyroots import derivative_coeffs, horner
 from trackstab_exact.core.precision import workprec
 from trackstab_exact.equivalent_flexibility.float_roots import companion_roots
-from trackstab_exact.equivalent_flexibility import flexibility_point
+from trackstab_exact.equivalent_flexibility.point import point_stack
 from trackstab_exact.equivalent_flexibility.model import model_for
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
@@ -112,7 +112,7 @@ def prepare_tables(params: TrackParams) -> None:
     the dense d3 table, the single-point tables of K), e.g. before forking workers that inherit them."""
     _undamped_disc_mpoly(params)
     d3_table(params)
-    flexibility_point(params, 0.5, 0.5)
+    point_stack(model_for(params))
 
 
 def d3_table(params: TrackParams) -> np.ndarray:
