@@ -109,9 +109,16 @@ def require_static_stability(params: TrackParams) -> TrackParams:
     Cached per parameter set (TrackParams is hashable), so calling it on every public entry
     costs a dictionary look-up.
     """
+    if params is _LAST_STABLE[0]:  # (the single-point calls of a continuation: no hashing)
+        return params
     if not _statically_stable(params):
         raise BucklingError(buckling_message(params))
+    _LAST_STABLE[0] = params
     return params
+
+
+#: the parameter set last found statically stable, by identity
+_LAST_STABLE = [None]
 
 
 def require_damped(params: TrackParams, what: str) -> None:

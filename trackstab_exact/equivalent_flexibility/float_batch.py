@@ -14,6 +14,7 @@ from trackstab_exact.core.numbers import GaussianRational
 from trackstab_exact.core.polyroots import horner
 
 from .ball import flexibility_balls
+from .error_formulas import derivative_residue, pole_sensitivity, pole_shift, residue_error, residue_slope, sum_relative_error
 from .float_roots import SMALL_BATCH, companion_roots, continued_roots, horner_cols, horner_d, powers, root_quality, small_powers
 from .model import EPS, EPS_LD, HAVE_LD
 from .values import FLEXIBILITY_STATS, FlexibilityInfo
@@ -89,22 +90,20 @@ def residue_terms_float(p, err, sep, D1, D2, N0, N1, scale, nscale, ex_vals, xi,
 
     ``ex_vals``: per parameter (∂d3(p), ∂d3'(p), ∂d2(p)); the error of a derivative term is its
     size times the sensitivity err·(3/sep + |d3''/d3'| + |ξ| + 1) to the pole position."""
-    absD1 = np.abs(D1)
     with np.errstate(all="ignore"):
         r = N0 / D1
         E = np.exp(1j * xi * p) if xi != 0 else None
         t = r if E is None else r * E
-        dr = (N1 * D1 - N0 * D2) / (D1 * D1)
+        dr = residue_slope(N0, N1, D1, D2)
         dt = dr if E is None else dr * E + (1j * xi) * t
         aE = 1.0 if E is None else np.abs(E)
-        terr = np.abs(dt) * err + 4 * n * eps * (nscale / absD1 + np.abs(N0) * scale / absD1 ** 2) * aE
+        terr = residue_error(dt, err, N0, D1, scale, nscale, aE, n, eps)
         gs, gerrs = [], []
         if ex_vals:
-            D1sq = D1 * D1
-            sens = err * (3.0 / sep + np.abs(D2 / D1) + abs(xi) + 1.0)
+            sens = pole_sensitivity(err, sep, D1, D2, xi)
         for Dp, dDv, Np in ex_vals:
-            dp = -Dp / D1
-            g = (Np + N1 * dp) / D1 - N0 * (dDv + D2 * dp) / D1sq
+            dp = pole_shift(Dp, D1)
+            g = derivative_residue(Np, N1, N0, D1, D2, dDv, dp)
             if E is not None:
                 g = g * E + t * (1j * xi) * dp
             gs.append(g)
@@ -158,7 +157,7 @@ def float_sums(T, close_up):
     with np.errstate(all="ignore"):
         tsum = np.abs(t).sum(axis=1)
         cancel = tsum / absS
-        rel = (terr.sum(axis=1) + 4 * n * eps * tsum) / absS
+        rel = sum_relative_error(terr.sum(axis=1), tsum, S, n, eps)
     rel = np.where(np.isfinite(rel), rel, np.inf)
     rel = np.where(bad, np.inf, rel)
     extra_sums = []
@@ -167,7 +166,7 @@ def float_sums(T, close_up):
         gerr = np.where(sel, gerr, 0)
         G = g.sum(axis=1)
         with np.errstate(all="ignore"):
-            grel = (gerr.sum(axis=1) + 4 * n * eps * np.abs(g).sum(axis=1)) / np.abs(G)
+            grel = sum_relative_error(gerr.sum(axis=1), np.abs(g).sum(axis=1), G, n, eps)
         grel = np.where(np.isfinite(grel), grel, np.inf)
         rel = np.maximum(rel, grel)
         extra_sums.append(G)

@@ -9,6 +9,7 @@ import numpy as np
 from trackstab_exact.core.polyroots import companion_roots as core_companion_roots
 from trackstab_exact.core.polyroots import horner, horner_derivs, newton_polish, power_table
 
+from .error_formulas import root_error_bound
 from .model import EPS
 from .values import FLEXIBILITY_STATS
 
@@ -131,5 +132,5 @@ def root_quality(C, Cabs, R, eps=EPS, max_extra=3):
 def root_error(f, D1, scale, n, eps):
     """First-order error bound of a root p: (|f(p)| + 2nε Σ c̄_j |p|^j) / |f'(p)| (inf if undefined)."""
     with np.errstate(all="ignore"):
-        err = (2 * n * eps * scale + np.abs(f)) / np.abs(D1)
+        err = root_error_bound(f, D1, scale, n, eps)
     return np.where(np.isfinite(err), err, np.inf)

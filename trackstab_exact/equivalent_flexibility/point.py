@@ -14,6 +14,7 @@ from trackstab_exact.core.numbers import GaussianRational
 from trackstab_exact.core.checks import check_params, check_rtol
 from trackstab_exact.core.precision import cap_for, digits_for_rtol
 from .args import exact_complex, exact_real
+from . import point_kernel
 from .ball import flexibility_balls
 from .float_batch import float_sums, group_eval, residue_terms_float
 from .float_roots import companion_roots, powers, root_error, separation
@@ -224,7 +225,12 @@ def _float64_tier(pt: _Point, seeds, accept: bool) -> _Float64Outcome:
     R = None
     tries = (None,) if seeds is None else (np.asarray(seeds, dtype=complex), None)
     for seed in tries:
-        if pt.xi == 0:
+        if pt.xi == 0 and point_kernel.AVAILABLE:
+            out = _compiled_terms(pt, seed)
+            if out is None:
+                break
+            S, rel, ex, R = out
+        elif pt.xi == 0:
             T = _point_terms(pt.model, pt.af, pt.q, seed)
             if T is None:
                 break
@@ -239,6 +245,20 @@ def _float64_tier(pt: _Point, seeds, accept: bool) -> _Float64Outcome:
         elif np.isfinite(rel[0]):
             break  # a valid root set whose bound is just too weak: eigenvalues would not help
     return _Float64Outcome(None, R)
+
+
+def _compiled_terms(pt: _Point, seed):
+    """Tier 1 at ξ = 0 through the compiled kernel (:mod:`.point_kernel`): the sums as
+    :func:`float_sums` gives them for :func:`_point_terms` (length-1 arrays), or None."""
+    st = point_stack(pt.model)
+    if seed is not None and not (len(seed) == st.n and np.all(np.isfinite(seed))):
+        seed = None
+    r = point_kernel.point_float64(st, pt.af, pt.q, seed, EPS, pt.close_up,
+                                   lambda c: companion_roots(c[None, :])[0])
+    if r is None:
+        return None
+    S, Gq, Ga, rel, R = r
+    return np.array([S]), np.array([rel]), (np.array([Gq]), np.array([Ga])), R[None, :]
 
 
 def _longdouble_tier(pt: _Point, R) -> FlexibilityPoint | None:

@@ -15,6 +15,7 @@ from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.core.polyroots import derivative_coeffs, horner
 from trackstab_exact.core.precision import workprec
 from trackstab_exact.equivalent_flexibility.float_roots import companion_roots
+from trackstab_exact.equivalent_flexibility import point_kernel
 from trackstab_exact.equivalent_flexibility.point import point_stack
 from trackstab_exact.equivalent_flexibility.model import model_for
 from trackstab_exact.guards import require_static_stability
@@ -109,10 +110,11 @@ def _closest_pair_mean(r) -> complex:
 
 def prepare_tables(params: TrackParams) -> None:
     """Build the per-parameter-set tables of the slice scans once (the exact undamped discriminant,
-    the dense d3 table, the single-point tables of K), e.g. before forking workers that inherit them."""
+    the dense d3 table, the single-point tables of K, the compiled single-point kernel), e.g. before forking workers that inherit them."""
     _undamped_disc_mpoly(params)
     d3_table(params)
     point_stack(model_for(params))
+    point_kernel.warm()
 
 
 def d3_table(params: TrackParams) -> np.ndarray:

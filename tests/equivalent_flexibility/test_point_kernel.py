@@ -1,0 +1,97 @@
+"""The compiled float64 single-point tier (point_kernel) against the numpy path it compiles
+(_point_terms + float_sums): same values to rounding, same error estimates, same poles, same
+refusals; and the shared error formulas on arrays and scalars."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from strategies import track_params
+import trackstab_exact as ts
+from trackstab_exact.equivalent_flexibility import error_formulas as ef
+from trackstab_exact.equivalent_flexibility import point_kernel
+from trackstab_exact.equivalent_flexibility.float_batch import float_sums
+from trackstab_exact.equivalent_flexibility.float_roots import companion_roots
+from trackstab_exact.equivalent_flexibility.model import EPS, model_for
+from trackstab_exact.equivalent_flexibility.point import _point_terms, point_stack
+
+pytestmark = pytest.mark.skipif(not point_kernel.AVAILABLE, reason="numba not available")
+
+
+def _both(P, alpha, q, seeds=None):
+    m = model_for(P)
+    T = _point_terms(m, alpha, complex(q), seeds)
+    k = point_kernel.point_float64(point_stack(m), alpha, complex(q), seeds, EPS, True,
+                                   lambda c: companion_roots(c[None, :])[0])
+    return T, k
+
+
+def _agree(T, k):
+    assert (T is None) == (k is None)
+    if T is None:
+        return
+    S, rel, _m, _c, ex = float_sums(T, True)
+    kS, kGq, kGa, krel, kR = k
+    R = T["p"][0]
+    assert np.allclose(kR, R, rtol=1e-9, atol=1e-12 * np.abs(R).max())
+    if not math.isfinite(rel[0]):
+        # undecided in one path: the other must not claim a usable bound either
+        assert not krel <= 1e-6
+        return
+    assert math.isfinite(krel) and 0.5 <= krel / rel[0] <= 2
+    for a, b in ((kS, S[0]), (kGq, ex[0][0]), (kGa, ex[1][0])):
+        assert abs(a - b) <= 4 * rel[0] * abs(b) + 1e-300
+
+
+@given(track_params(damping=(1e-10, 1e-1), allow_buckled=False), st.floats(0.05, 5),
+       st.floats(1e-4, 5))
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+def test_kernel_matches_numpy_point_path(P, alpha, q):
+    """Unseeded (companion eigenvalues) and seeded by the numpy path's poles."""
+    T, k = _both(P, alpha, q)
+    _agree(T, k)
+    if T is not None and np.isfinite(T["p"]).all():
+        T2, k2 = _both(P, alpha, q, seeds=T["p"][0])
+        _agree(T2, k2)
+
+
+@pytest.mark.parametrize("case, eta, alpha, q", [
+    ("case1", "1e-10", 0.1546, 0.005968679),   # next to a singular frequency: float64 too weak
+    ("case4", "1e-6", 0.4517, 0.05),
+    ("case3", "1e-4", 0.3, 1.7),
+])
+def test_kernel_matches_numpy_at_paper_points(case, eta, alpha, q):
+    P = ts.TrackParams.preset(case).with_damping(eta)
+    _agree(*_both(P, alpha, q))
+
+
+def test_flexibility_point_uses_kernel_and_matches_balls():
+    """flexibility_point's tier 1 (compiled) agrees with ball arithmetic to its stated bound."""
+    from fractions import Fraction
+    P = ts.TrackParams.preset("case4").with_damping("1e-6")
+    v = ts.flexibility_point(P, 0.4517, 0.05)
+    assert v.tier == 1 and v.rel_error < 1e-10
+    ref = ts.flexibility(P, Fraction(0.4517), Fraction(0.05), digits=20, derivative="both")
+    for x, b in zip((v.K, v.Kq, v.Ka), ref):
+        assert abs(x - complex(b.mid())) <= 2 * v.rel_error * abs(complex(b.mid()))
+
+
+@given(st.complex_numbers(min_magnitude=1e-3, max_magnitude=1e3),
+       st.complex_numbers(min_magnitude=1e-3, max_magnitude=1e3),
+       st.floats(1e-3, 1e3))
+def test_error_formulas_same_on_arrays_and_scalars(f, D1, scale):
+    """One source: the formulas give the same numbers (to the rounding of |z|, which numpy and
+    Python compute differently) elementwise on arrays, on scalars and compiled."""
+    a = ef.root_error_bound(np.array([f, f]), np.array([D1, D1]), np.array([scale, scale]), 8, EPS)
+    b = ef.root_error_bound(f, D1, scale, 8, EPS)
+    c = point_kernel._root_error_bound(f, D1, scale, 8, EPS)
+    assert a[0] == a[1] and abs(a[0] - b) <= 4 * EPS * b and abs(c - b) <= 4 * EPS * b
+    r = ef.residue_error(np.array([D1]), np.array([scale]), np.array([f]), np.array([D1]),
+                         np.array([scale]), np.array([scale]), 1.0, 8, EPS)
+    s = ef.residue_error(D1, scale, f, D1, scale, scale, 1.0, 8, EPS)
+    assert abs(r[0] - s) <= 8 * EPS * s
