@@ -6,7 +6,8 @@ to 1.5× within minutes, so only interleaved runs compare codes).
 Each tree (a checkout of the repository; NEW_TREE defaults to this one) is imported in its own
 subprocess with ``PYTHONPATH=<tree>``; per round both trees run: the mass critical velocity of
 Case 4 at damping 1e-6 (ηM = 60, 15 digits, serial and with the default executor when the tree
-has one) and the instability lines of Case 4 over [0.25, 0.8] at 1e-4 / 1e-6 / 1e-10 (serial).
+has one) and the instability lines of Case 4 over [0.25, 0.8] at 1e-4 / 1e-6 / 1e-10 (serial, then with
+the default executor).
 Wall seconds are printed per round, with the load average.
 """
 
@@ -27,9 +28,10 @@ def t(f):
     w = time.perf_counter(); f(); return round(time.perf_counter() - w, 2)
 out["massCV 1e-6 serial"] = t(lambda: ts.mass_critical_velocity(P4.with_damping("1e-6"), 60, digits=15, executor="serial"))
 out["massCV 1e-6 default"] = t(lambda: ts.mass_critical_velocity(P4.with_damping("1e-6"), 60, digits=15))
-for eta in ("1e-4", "1e-6", "1e-10"):
-    out[f"lines {eta}"] = t(lambda: ts.instability_lines(P4.with_damping(eta), ("0.25", "0.8"), 1e4,
-                                                         executor="serial", progress=False))
+for ex in ("serial", None):
+    for eta in ("1e-4", "1e-6", "1e-10"):
+        out[f"lines {eta} {ex or 'default'}"] = t(lambda: ts.instability_lines(
+            P4.with_damping(eta), ("0.25", "0.8"), 1e4, executor=ex, progress=False))
 print(json.dumps(out))
 '''
 
