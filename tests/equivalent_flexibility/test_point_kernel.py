@@ -38,7 +38,8 @@ def _agree(T, k):
     S, rel, _m, _c, ex = float_sums(T, True)
     kS, kGq, kGa, krel, kR = k
     R = T["p"][0]
-    assert np.allclose(kR, R, rtol=1e-9, atol=1e-12 * np.abs(R).max())
+    # the same poles, to within their error bounds (both are within err of the exact pole)
+    assert np.all(np.abs(kR - R) <= 2 * T["err"][0] + 1e-13 * np.abs(R).max())
     if not math.isfinite(rel[0]):
         # undecided in one path: the other must not claim a usable bound either
         assert not krel <= 1e-6
@@ -89,6 +90,7 @@ def test_error_formulas_same_on_arrays_and_scalars(f, D1, scale):
     Python compute differently) elementwise on arrays, on scalars and compiled."""
     a = ef.root_error_bound(np.array([f, f]), np.array([D1, D1]), np.array([scale, scale]), 8, EPS)
     b = ef.root_error_bound(f, D1, scale, 8, EPS)
+    point_kernel.compile_kernel()
     c = point_kernel._root_error_bound(f, D1, scale, 8, EPS)
     assert a[0] == a[1] and abs(a[0] - b) <= 4 * EPS * b and abs(c - b) <= 4 * EPS * b
     r = ef.residue_error(np.array([D1]), np.array([scale]), np.array([f]), np.array([D1]),

@@ -14,9 +14,11 @@ from trackstab_exact.core.numbers import GaussianRational
 from trackstab_exact.core.polyroots import horner
 
 from .ball import flexibility_balls
+from . import point_kernel
 from .error_formulas import derivative_residue, pole_sensitivity, pole_shift, residue_error, residue_slope, sum_relative_error
 from .float_roots import SMALL_BATCH, companion_roots, continued_roots, horner_cols, horner_d, powers, root_quality, small_powers
 from .model import EPS, EPS_LD, HAVE_LD
+from .stack import point_stack
 from .values import FLEXIBILITY_STATS, FlexibilityInfo
 
 
@@ -248,6 +250,18 @@ def _point_powers(model, q, a, dtype):
 _CHUNK = 8192
 
 
+def exact_p_degree(model, af) -> int:
+    """The exact degree of d3 in p at the exact α ``af`` (the table's degree when ``af`` is None):
+    lower at α = 0 and where μb α² = ηs."""
+    if af is None:
+        return len(model.tables["d3"]) - 1
+    polys = model.alpha_polys("d3", af)
+    deg = len(polys) - 1
+    while deg >= 0 and not polys[deg]:
+        deg -= 1
+    return deg
+
+
 def group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a, radiation,
                 dtype=complex, R0=None, rtol=1e-10, dual_basis=True):
     """Float evaluation of one group of points (equal exact p-degree of d3), in chunks.
@@ -259,13 +273,7 @@ def group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a, 
     M = idx.size
     qg = q_arr[idx].astype(complex)
     ag = alpha_arr[idx].astype(float)
-    if af is not None:
-        polys = model.alpha_polys("d3", af)
-        deg = len(polys) - 1
-        while deg >= 0 and not polys[deg]:
-            deg -= 1
-    else:
-        deg = len(model.tables["d3"]) - 1
+    deg = exact_p_degree(model, af)
     nex = int(want_q) + int(want_a)
     S = np.zeros(M, dtype=complex)
     rel = np.full(M, np.inf)
@@ -451,8 +459,36 @@ class _Batch:
                           self.want_q, self.want_a, self.radiation, dtype=dtype, R0=R0,
                           rtol=self.rtol)
 
+    def compiled_rows(self, out: _BatchOutputs, idx, af):
+        """Tier 1 at one exact α (ξ = 0, damped, full p-degree) through the compiled kernel
+        (:func:`~trackstab_exact.equivalent_flexibility.point_kernel.rows_float64`): the rows whose
+        estimate is within rtol are stored; returns the others (for the numpy tiers)."""
+        if not (point_kernel.AVAILABLE and af is not None and self.xi == 0
+                and not self.model.params.undamped):
+            return idx
+        st = point_stack(self.model)
+        if exact_p_degree(self.model, af) != st.n:
+            return idx
+        qg = self.q[idx].astype(complex)
+        order = np.lexsort((qg.imag, qg.real))
+        rv = point_kernel.rows_float64(st, float(af), qg[order], EPS, self.close_up, companion_roots)
+        good = rv.evaluated & (rv.rel <= self.rtol)
+        gi = idx[order[good]]
+        sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
+        out.store(gi, rv.acc[good, 0], rv.rel[good], [rv.acc[good, 1], rv.acc[good, 2]], sgn)
+        out.rel[gi] = rv.rel[good]
+        out.margin[gi] = rv.diag[good, :2]
+        out.cancel[gi] = rv.diag[good, 2]
+        out.tier[gi] = 1
+        FLEXIBILITY_STATS.compiled_points += int(gi.size)
+        return np.sort(idx[order[~good]])
+
     def run_group(self, out: _BatchOutputs, idx, af):
-        """Tier 1 (float64) on one α-group, tier 2 (longdouble, seeded) on its rows over rtol."""
+        """Tier 1 (float64; compiled where it applies) on one α-group, tier 2 (longdouble,
+        seeded) on its rows over rtol."""
+        idx = self.compiled_rows(out, idx, af)
+        if idx.size == 0:
+            return
         sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
         S, r_, m_, c_, ex, R = self.eval(idx, af)
         out.store(idx, S, r_, ex, sgn)

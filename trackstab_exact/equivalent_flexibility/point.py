@@ -18,57 +18,9 @@ from . import point_kernel
 from .ball import flexibility_balls
 from .float_batch import float_sums, group_eval, residue_terms_float
 from .float_roots import companion_roots, powers, root_error, separation
-from .model import EPS, EPS_LD, HAVE_LD, POLY_NAMES, model_for
+from .model import EPS, EPS_LD, HAVE_LD, model_for
+from .stack import point_stack
 from .values import FLEXIBILITY_STATS, FlexibilityPoint
-
-
-@dataclasses.dataclass(frozen=True)
-class _PointStack:
-    """The dense tables of the six polynomials stacked for single-point evaluation: one
-    contraction gives every coefficient at (q, α), one matrix product the columns
-    [d3, d3', d3'', d2, d2', ∂q d3, ∂q d3', ∂q d2, ∂α d3, ∂α d3', ∂α d2] (ascending in p)."""
-
-    T: np.ndarray      # (L, NQ, NA) complex
-    A3: np.ndarray     # |d3 table| (n+1, NQ, NA)
-    D: np.ndarray      # (11 (n+1), L) real selection/derivative map
-    n: int
-    m: int             # degree of d2
-    nqa3: int          # nq + na of the d3 table (its evaluation error bound)
-
-
-def point_stack(model, dtype=complex) -> _PointStack:
-    key = ("_point_stack", np.dtype(dtype).str)
-    st = model._dense.get(key)
-    if st is not None:
-        return st
-    tabs = [model.dense(name, dtype) for name in POLY_NAMES]
-    NQ = max(t.shape[1] for t in tabs)
-    NA = max(t.shape[2] for t in tabs)
-    offs = np.cumsum([0] + [t.shape[0] for t in tabs])
-    T = np.zeros((offs[-1], NQ, NA), dtype=dtype)
-    for o, t in zip(offs, tabs):
-        T[o:o + t.shape[0], :t.shape[1], :t.shape[2]] = t
-    n = tabs[0].shape[0] - 1
-    m = tabs[1].shape[0] - 1
-    A3 = np.zeros((n + 1, NQ, NA), dtype=np.abs(tabs[0]).dtype)
-    A3[:, :tabs[0].shape[1], :tabs[0].shape[2]] = np.abs(tabs[0])
-    D = np.zeros((11, n + 1, offs[-1]))
-
-    def put(col, poly, der):
-        o, size = offs[poly], tabs[poly].shape[0]
-        for k in range(der, size):
-            fac = 1
-            for j in range(der):
-                fac *= k - j
-            D[col, k - der, o + k] = fac
-
-    for col, (poly, der) in enumerate(((0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (2, 0), (2, 1),
-                                       (3, 0), (4, 0), (4, 1), (5, 0))):
-        put(col, poly, der)
-    st = _PointStack(T, A3, D.reshape(11 * (n + 1), -1).astype(np.abs(tabs[0]).dtype), n, m,
-                     tabs[0].shape[1] + tabs[0].shape[2])
-    model._dense[key] = st
-    return st
 
 
 def _point_terms(model, af: float, q: complex, seeds=None, dtype=complex):

@@ -24,6 +24,7 @@ class _Stats:
     longdouble_points: int = 0
     shifted_points: int = 0
     eig_points: int = 0
+    compiled_points: int = 0
     precision_calls: int = 0
 
     def reset(self):

@@ -1,0 +1,64 @@
+"""The dense (q, α) tables of the six polynomials of K stacked for single-point evaluation (read
+by the single-point path, its compiled kernel and the kernel's rows at one α)."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+
+from .model import POLY_NAMES
+
+
+@dataclasses.dataclass(frozen=True)
+class PointStack:
+    """The dense tables of the six polynomials stacked for single-point evaluation: one
+    contraction gives every coefficient at (q, α), one matrix product the columns
+    [d3, d3', d3'', d2, d2', ∂q d3, ∂q d3', ∂q d2, ∂α d3, ∂α d3', ∂α d2] (ascending in p)."""
+
+    T: np.ndarray      # (L, NQ, NA) complex
+    A3: np.ndarray     # |d3 table| (n+1, NQ, NA)
+    D: np.ndarray      # (11 (n+1), L) real selection/derivative map
+    n: int
+    m: int             # degree of d2
+    nqa3: int          # nq + na of the d3 table (its evaluation error bound)
+    dl: np.ndarray     # (11 (n+1),) the one coefficient each row of D selects (-1: none) …
+    df: np.ndarray     # … and its factor (the compact D of the compiled kernel)
+
+
+def point_stack(model, dtype=complex) -> PointStack:
+    key = ("_point_stack", np.dtype(dtype).str)
+    st = model._dense.get(key)
+    if st is not None:
+        return st
+    tabs = [model.dense(name, dtype) for name in POLY_NAMES]
+    NQ = max(t.shape[1] for t in tabs)
+    NA = max(t.shape[2] for t in tabs)
+    offs = np.cumsum([0] + [t.shape[0] for t in tabs])
+    T = np.zeros((offs[-1], NQ, NA), dtype=dtype)
+    for o, t in zip(offs, tabs):
+        T[o:o + t.shape[0], :t.shape[1], :t.shape[2]] = t
+    n = tabs[0].shape[0] - 1
+    m = tabs[1].shape[0] - 1
+    A3 = np.zeros((n + 1, NQ, NA), dtype=np.abs(tabs[0]).dtype)
+    A3[:, :tabs[0].shape[1], :tabs[0].shape[2]] = np.abs(tabs[0])
+    D = np.zeros((11, n + 1, offs[-1]))
+
+    def put(col, poly, der):
+        o, size = offs[poly], tabs[poly].shape[0]
+        for k in range(der, size):
+            fac = 1
+            for j in range(der):
+                fac *= k - j
+            D[col, k - der, o + k] = fac
+
+    for col, (poly, der) in enumerate(((0, 0), (0, 1), (0, 2), (1, 0), (1, 1), (2, 0), (2, 1),
+                                       (3, 0), (4, 0), (4, 1), (5, 0))):
+        put(col, poly, der)
+    D = D.reshape(11 * (n + 1), -1)
+    dl = np.where(D.any(axis=1), np.argmax(D != 0, axis=1), -1).astype(np.int64)
+    df = D[np.arange(D.shape[0]), np.maximum(dl, 0)] * (dl >= 0)
+    st = PointStack(T, A3, D.astype(np.abs(tabs[0]).dtype), n, m,
+                     tabs[0].shape[1] + tabs[0].shape[2], dl, df.astype(float))
+    model._dense[key] = st
+    return st
