@@ -18,7 +18,7 @@ from . import point_kernel
 from .error_formulas import derivative_residue, pole_sensitivity, pole_shift, residue_error, residue_slope, sum_relative_error
 from .float_roots import SMALL_BATCH, companion_roots, continued_roots, horner_cols, horner_d, powers, root_quality, small_powers
 from .model import EPS, EPS_LD, HAVE_LD
-from .stack import point_stack
+from .stack import alpha_stack, point_stack
 from .values import FLEXIBILITY_STATS, FlexibilityInfo
 
 
@@ -461,43 +461,54 @@ class _Batch:
 
     def compiled_rows(self, out: _BatchOutputs, idx, af):
         """Tier 1 at one exact α (ξ = 0, damped, full p-degree) through the compiled kernel
-        (:func:`~trackstab_exact.equivalent_flexibility.point_kernel.rows_float64`): the rows whose
-        estimate is within rtol are stored; returns the others (for the numpy tiers)."""
-        if not (point_kernel.AVAILABLE and af is not None and self.xi == 0
+        (:func:`~trackstab_exact.equivalent_flexibility.point_kernel.rows_float64`, both bases):
+        its rows are stored as the numpy float64 tier stores them.  Returns (the rows it could
+        not evaluate, the evaluated ones, their poles)."""
+        none = np.zeros(0, dtype=int)
+        if not (point_kernel.AVAILABLE and af is not None and af != 0 and self.xi == 0
                 and not self.model.params.undamped):
-            return idx
+            return idx, none, None
         st = point_stack(self.model)
         if exact_p_degree(self.model, af) != st.n:
-            return idx
+            return idx, none, None
         qg = self.q[idx].astype(complex)
         order = np.lexsort((qg.imag, qg.real))
-        rv = point_kernel.rows_float64(st, float(af), qg[order], EPS, self.close_up, companion_roots)
-        good = rv.evaluated & (rv.rel <= self.rtol)
-        gi = idx[order[good]]
+        qs = qg[order]
+        rv = point_kernel.rows_float64(st, alpha_stack(self.model, af), alpha_stack(self.model, af, True),
+                                     qs, qs / float(af), EPS, self.close_up, self.rtol, companion_roots)
+        ev = rv.evaluated
+        gi = idx[order[ev]]
         sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
-        out.store(gi, rv.acc[good, 0], rv.rel[good], [rv.acc[good, 1], rv.acc[good, 2]], sgn)
-        out.rel[gi] = rv.rel[good]
-        out.margin[gi] = rv.diag[good, :2]
-        out.cancel[gi] = rv.diag[good, 2]
+        out.store(gi, rv.acc[ev, 0], rv.rel[ev], [rv.acc[ev, 1], rv.acc[ev, 2]], sgn)
+        out.rel[gi] = rv.rel[ev]
+        out.margin[gi] = rv.diag[ev, :2]
+        out.cancel[gi] = rv.diag[ev, 2]
         out.tier[gi] = 1
         FLEXIBILITY_STATS.compiled_points += int(gi.size)
-        return np.sort(idx[order[~good]])
+        return np.sort(idx[order[~ev]]), gi, rv.R[ev]
 
     def run_group(self, out: _BatchOutputs, idx, af):
         """Tier 1 (float64; compiled where it applies) on one α-group, tier 2 (longdouble,
         seeded) on its rows over rtol."""
-        idx = self.compiled_rows(out, idx, af)
-        if idx.size == 0:
+        rest, done, Rd = self.compiled_rows(out, idx, af)
+        if done.size:
+            self.longdouble(out, done, af, Rd)
+        if rest.size == 0:
             return
         sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
-        S, r_, m_, c_, ex, R = self.eval(idx, af)
-        out.store(idx, S, r_, ex, sgn)
-        out.rel[idx] = r_
-        out.margin[idx] = m_
-        out.cancel[idx] = c_
-        out.tier[idx] = 1
-        bad = np.nonzero(~(r_ <= self.rtol) & np.isfinite(R).all(axis=1))[0]
+        S, r_, m_, c_, ex, R = self.eval(rest, af)
+        out.store(rest, S, r_, ex, sgn)
+        out.rel[rest] = r_
+        out.margin[rest] = m_
+        out.cancel[rest] = c_
+        out.tier[rest] = 1
+        self.longdouble(out, rest, af, R)
+
+    def longdouble(self, out: _BatchOutputs, idx, af, R):
+        """Tier 2 on the rows of ``idx`` whose float64 estimate exceeds rtol (R: their poles)."""
+        bad = np.nonzero(~(out.rel[idx] <= self.rtol) & np.isfinite(R).all(axis=1))[0]
         if bad.size and HAVE_LD:
+            sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
             sub = idx[bad]
             S2, r2, _m2, _c2, ex2, _R2 = self.eval(sub, af, dtype=np.clongdouble, R0=R[bad])
             good = r2 <= self.rtol

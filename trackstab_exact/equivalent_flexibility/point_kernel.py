@@ -1,20 +1,27 @@
-"""The float64 single-point tier of K compiled (numba): the computation of
+"""The float64 tier of K compiled (numba), at single points and at the rows of one α (ξ = 0).
+
+Single points (:func:`point_float64`, for ``flexibility_point``): the computation of
 :func:`~trackstab_exact.equivalent_flexibility.point._point_terms` followed by
-:func:`~trackstab_exact.equivalent_flexibility.float_batch.float_sums` at ξ = 0, in one call of
-~15 µs instead of ~0.4 ms of numpy calls.
+:func:`~trackstab_exact.equivalent_flexibility.float_batch.float_sums`, in one call of ~15 µs
+instead of ~0.4 ms of numpy calls.  Rows (:func:`rows_float64`, for the float mode's groups of
+one exact α): what :func:`~trackstab_exact.equivalent_flexibility.float_batch.group_eval` does
+for such a group — the exactly rounded per-α tables, roots continued along the sorted rows with
+companion-eigenvalue anchors, rows whose root set is broken recomputed from their own
+eigenvalues, the second basis x = p − q/α where the estimate exceeds rtol (per pole the better
+of the two, ``_combine_terms``' rule).
 
 Same steps, same error formulas (:mod:`.error_formulas`, compiled from the one source): the
-coefficients of the six polynomials at (q, α) from the stacked dense tables, the bound of |d3's
-coefficients| plus their evaluation error, the Newton polish of the seeded poles (one step, up
-to three more while a residual exceeds 20nε·scale), the root error bounds and separations, the
-residue terms of K, ∂K/∂q, ∂K/∂α on the closing side and their relative error, which is infinite
-when a pole is not finite, two poles are closer than 50 times their bounds, or a side is not
-decided (|Im p| < 4 err).  ``tests/equivalent_flexibility/test_point_kernel.py`` checks it against
-the numpy path.
+coefficients of the six polynomials at (q, α), the bound of |d3's coefficients| plus their
+evaluation error, the Newton polish of the seeded poles (one step, up to three more while a
+residual exceeds 20nε·scale), the root error bounds and separations, the residue terms of K,
+∂K/∂q, ∂K/∂α on the closing side and their relative error, which is infinite when a pole is not
+finite, two poles are closer than 50 times their bounds, or a side is not decided
+(|Im p| < 4 err).  ``tests/equivalent_flexibility/test_point_kernel.py`` checks both against the
+numpy path.
 
 numba is a dependency; without it (or with ``TRACKSTAB_NO_JIT=1`` in the environment) the numpy
 path runs, with the same results to rounding.  The first call in a new installation compiles
-(a few seconds), then loads from a cache on disk (:func:`_cache_dir`).
+(several seconds), then loads from a cache on disk (:func:`_cache_dir`).
 """
 
 from __future__ import annotations
@@ -29,6 +36,7 @@ import os
 import numpy as np
 
 from . import error_formulas as ef
+from .stack import AlphaStack
 
 #: whether the compiled kernel is used (numba installed and ``TRACKSTAB_NO_JIT`` not set); numba
 #: itself is imported at the first use (:func:`compile_kernel`), not with the package
@@ -64,8 +72,8 @@ _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "pole_shift",
              "derivative_residue", "pole_sensitivity", "sum_relative_error")
 
 
-_STEPS = ("_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_sums", "_point",
-          "_kernel", "_rows", "_d3_rows")
+_STEPS = ("_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_terms", "_combine",
+          "_sum_terms", "_basis", "_point", "_kernel", "_d3_rows", "_row", "_rows")
 
 
 @functools.lru_cache(maxsize=None)
@@ -191,108 +199,124 @@ def _values_at_poles(M, Ca3, R, n, m):
 
 
 
-def _sums(Y, scale, nscale, R, n, eps, close_up):
-    """The residue sums of K, ∂K/∂q, ∂K/∂α over the closing side (ξ = 0), their relative error
-    (float_sums' rule: infinite if a pole is not finite, too close to another or undecided) and
-    float_sums' diagnostics: (acc, rel, min |Im p|/err, min sep/err, Σ|t|/|S|, broken); broken:
-    some root is not well separated (sep ≤ 50 err) or not accurate (err ≥ 1e-8 |p|), the rule by
-    which the numpy path recomputes a continued row from eigenvalues."""
+def _terms(Y, scale, nscale, R, u, n, eps):
+    """Per-pole terms in the variable x = p − u (u = 0: p itself; u = q/α: the second basis):
+    the poles p = R + u, their error bounds (plus 2ε(|u| + |p|) for the shift), separations, the
+    residues t of K and g of ∂K/∂q, ∂K/∂α with their error bounds (residue_terms_float's
+    formulas), and whether the root set is broken (some sep ≤ 50 err or err ≥ 1e-8 |x|: the rule
+    by which the numpy path recomputes a continued row from eigenvalues)."""
+    p = R + u
+    err = np.full(n, math.inf)
+    sep = np.full(n, math.inf)
+    t = np.full(n, complex(math.nan, math.nan))
+    terr = np.full(n, math.inf)
+    g = np.full((2, n), complex(math.nan, math.nan))
+    gerr = np.full((2, n), math.inf)
+    broken = False
+    for r in range(n):
+        x = R[r]
+        for s in range(n):
+            if s != r:
+                sep[r] = min(sep[r], abs(x - R[s]))
+        D1, D2, N0, N1 = Y[r, 1], Y[r, 2], Y[r, 3], Y[r, 4]
+        if D1 == 0:  # a double pole in floating point: no error bound (numba raises on /0j)
+            broken = True
+            continue
+        e = _root_error_bound(Y[r, 0], D1, scale[r], n, eps)
+        if not math.isfinite(e):
+            e = math.inf
+        if not (sep[r] > 50 * e and e < 1e-8 * abs(x)):
+            broken = True
+        if u != 0:
+            e = e + 2 * eps * (abs(u) + abs(p[r]))
+        err[r] = e
+        t[r] = N0 / D1
+        terr[r] = _residue_error(_residue_slope(N0, N1, D1, D2), e, N0, D1, scale[r], nscale[r],
+                                 1.0, n, eps)
+        sens = _pole_sensitivity(e, sep[r], D1, D2, 0.0)
+        for k in range(2):
+            dp = _pole_shift(Y[r, 5 + 3 * k], D1)
+            g[k, r] = _derivative_residue(Y[r, 7 + 3 * k], N1, N0, D1, D2, Y[r, 6 + 3 * k], dp)
+            gerr[k, r] = abs(g[k, r]) * sens
+    return p, err, sep, t, terr, g, gerr, broken
+
+
+def _combine(A, B, n):
+    """Per pole, the second basis' terms ``B`` where they found the same pole with a smaller
+    error bound (``_combine_terms``' rule), into ``A`` (in place)."""
+    p1, e1, s1, t1, te1, g1, ge1 = A
+    p2, e2, s2, t2, te2, g2, ge2 = B
+    for r in range(n):
+        same = abs(p2[r] - p1[r]) <= 10 * (e1[r] + e2[r]) + 1e-12 * abs(p1[r])
+        if same and e2[r] < e1[r] and _finite_c(p2[r]):
+            p1[r], e1[r], s1[r], t1[r], te1[r] = p2[r], e2[r], s2[r], t2[r], te2[r]
+            for k in range(2):
+                g1[k, r], ge1[k, r] = g2[k, r], ge2[k, r]
+
+
+def _sum_terms(p, err, sep, t, terr, g, gerr, n, eps, close_up):
+    """float_sums at one point: the sums of K, ∂K/∂q, ∂K/∂α over the closing side (ξ = 0), their
+    relative error (infinite if a pole is not finite, too close to another or undecided) and the
+    diagnostics (acc, rel, min |Im p|/err, min sep/err, Σ|t|/|S|)."""
     acc = np.zeros(3, np.complex128)     # S, G_q, G_α
     err_sum = np.zeros(3)
     abs_sum = np.zeros(3)
     bad = False
-    broken = False          # the numpy path's rule for recomputing a row from eigenvalues
     mmin, smin = math.inf, math.inf
     for r in range(n):
-        x = R[r]
-        D1, D2, N0, N1 = Y[r, 1], Y[r, 2], Y[r, 3], Y[r, 4]
-        if D1 == 0:  # a double pole in floating point: no error bound (numba raises on /0j)
-            bad, broken, mmin, smin = True, True, 0.0, 0.0
-            continue
-        err = _root_error_bound(Y[r, 0], D1, scale[r], n, eps)
-        if not math.isfinite(err):
-            err = math.inf
-        sep = math.inf
-        for s in range(n):
-            if s != r:
-                sep = min(sep, abs(x - R[s]))
-        mk, sk = abs(x.imag) / err, sep / err
+        mk, sk = abs(p[r].imag) / err[r], sep[r] / err[r]
         mmin = min(mmin, mk if math.isfinite(mk) else 0.0)
         smin = min(smin, 0.0 if math.isnan(sk) else sk)
-        if not _finite_c(x) or sep < 50 * err or not (mk >= 4):
+        if not _finite_c(p[r]) or sep[r] < 50 * err[r] or not (mk >= 4):
             bad = True
-        if not (sep > 50 * err and err < 1e-8 * abs(x)):
-            broken = True
-        if (x.imag > 0) != close_up:
+        if (p[r].imag > 0) != close_up:
             continue
-        t = N0 / D1
-        acc[0] += t
-        abs_sum[0] += abs(t)
-        err_sum[0] += _residue_error(_residue_slope(N0, N1, D1, D2), err, N0, D1, scale[r],
-                                     nscale[r], 1.0, n, eps)
-        sens = _pole_sensitivity(err, sep, D1, D2, 0.0)
-        for e in range(2):
-            dp = _pole_shift(Y[r, 5 + 3 * e], D1)
-            g = _derivative_residue(Y[r, 7 + 3 * e], N1, N0, D1, D2, Y[r, 6 + 3 * e], dp)
-            acc[1 + e] += g
-            abs_sum[1 + e] += abs(g)
-            err_sum[1 + e] += abs(g) * sens
+        acc[0] += t[r]
+        abs_sum[0] += abs(t[r])
+        err_sum[0] += terr[r]
+        for k in range(2):
+            acc[1 + k] += g[k, r]
+            abs_sum[1 + k] += abs(g[k, r])
+            err_sum[1 + k] += gerr[k, r]
     rel = 0.0
     for e in range(3):
         x = _sum_relative_error(err_sum[e], abs_sum[e], acc[e], n, eps)
         rel = max(rel, x if math.isfinite(x) else math.inf)
-    return acc, (math.inf if bad else rel), mmin, smin, abs_sum[0] / abs(acc[0]), broken
+    return acc, (math.inf if bad else rel), mmin, smin, abs_sum[0] / abs(acc[0])
 
 
-def _point(Tq, A3q, dl, df, n, m, nqa3, q, seeds, eps, close_up):
-    """One point on the tables at α: (status, acc, rel, R, c, diag) with status 0: done;
-    1: the leading coefficient vanishes or a coefficient is not finite; 2: ``seeds`` is not a
-    root set (length ≠ n): ``c`` for the eigenvalues.  diag = (min margin, min sep/err, cancel,
-    1.0 if the root set is broken else 0.0)."""
-    c, Ca3, M = _coefficients_c(Tq, A3q, dl, df, n, nqa3, q, eps)
-    acc = np.zeros(3, np.complex128)
-    diag = (0.0, 0.0, 1.0, 1.0)
+def _basis(Tq, A3q, dl, df, n, m, nqa, q, start, u, eps):
+    """The terms (:func:`_terms`) at q in one basis (tables in x = p − u) from the start poles
+    ``start`` (in p); None when the leading coefficient vanishes or a coefficient is not finite.
+    Also returns the polished roots in x."""
+    c, Ca3, M = _coefficients_c(Tq, A3q, dl, df, n, nqa, q, eps)
     ok = c[n] != 0
     for k in range(c.shape[0]):
         ok = ok and _finite_c(c[k])
     if not ok:
-        return 1, acc, math.inf, seeds, c, diag
-    if seeds.shape[0] != n:
-        return 2, acc, math.inf, seeds, c, diag
-    R = seeds.copy()
+        return None
+    R = start - u
     _polish_c(M, Ca3, R, n, eps)
     Y, scale, nscale = _values_at_poles_c(M, Ca3, R, n, m)
-    acc, rel, mmin, smin, cancel, broken = _sums_c(Y, scale, nscale, R, n, eps, close_up)
-    return 0, acc, rel, R, c, (mmin, smin, cancel, 1.0 if broken else 0.0)
+    return _terms_c(Y, scale, nscale, R, u, n, eps), R
+
+
+def _point(Tq, A3q, dl, df, n, m, nqa3, q, seeds, eps, close_up):
+    """One point on the tables at α: (status, acc, rel, R) with status 0: done (R: the polished
+    poles); 1: the leading coefficient vanishes or a coefficient is not finite."""
+    acc = np.zeros(3, np.complex128)
+    r = _basis_c(Tq, A3q, dl, df, n, m, nqa3, q, seeds, 0j, eps)
+    if r is None:
+        return 1, acc, math.inf, seeds
+    (p, err, sep, t, terr, g, gerr, _broken), R = r
+    acc, rel, _mm, _sm, _ca = _sum_terms_c(p, err, sep, t, terr, g, gerr, n, eps, close_up)
+    return 0, acc, rel, R
 
 
 def _kernel(T, A3, dl, df, n, m, nqa3, af, q, seeds, eps, close_up):
-    """One point (α, q): :func:`_point` on the tables at α."""
+    """One point (α, q): :func:`_point` on the dense tables contracted at α."""
     Tq, A3q = _alpha_tables_c(T, A3, af)
-    status, acc, rel, R, c, _diag = _point_c(Tq, A3q, dl, df, n, m, nqa3, q, seeds, eps, close_up)
-    return status, acc, rel, (c if status else R)
-
-
-def _rows(Tq, A3q, dl, df, n, m, nqa3, q, seeds, own, eps, close_up, out):
-    """The rows of ``q`` with ``out``'s mask set, into ``out`` = (acc (N, 3), rel, diag (N, 3),
-    R (N, n), evaluated (N,), mask (N,)).  A row with ``own[i]`` starts from ``seeds[i]``, the
-    others from the poles of the last valid row before them (rel < inf; rows sorted so that
-    neighbours are close)."""
-    acc_o, rel_o, diag_o, R_o, ev_o, mask = out
-    R = seeds[0].copy()
-    for i in range(q.shape[0]):
-        if not mask[i]:
-            continue
-        start = seeds[i] if own[i] else R
-        status, acc, rel, Rt, _c, diag = _point_c(Tq, A3q, dl, df, n, m, nqa3, q[i], start, eps,
-                                                  close_up)
-        if status != 0:
-            continue
-        acc_o[i], rel_o[i], R_o[i], ev_o[i] = acc, rel, Rt, True
-        diag_o[i, 0], diag_o[i, 1], diag_o[i, 2], diag_o[i, 3] = diag
-        if diag[3] == 0.0:
-            R = Rt
-    return 0
+    return _point_c(Tq, A3q, dl, df, n, m, nqa3, q, seeds, eps, close_up)
 
 
 def _d3_rows(Tq, A3q, dl, df, n, nqa3, q, rows, eps):
@@ -304,16 +328,115 @@ def _d3_rows(Tq, A3q, dl, df, n, nqa3, q, rows, eps):
     return C
 
 
+#: rows between two companion-eigenvalue anchors
+ANCHOR_EVERY = 32
+
+
+def _row(A, B, dl, df, n, m, q, u, start, eps, close_up, rtol, dual):
+    """One row: (status, acc, rel, diag (4,), p, R in p): basis 1 from ``start``, then, if its
+    estimate exceeds rtol and ``dual``, the second basis (tables ``B``) from its poles."""
+    TqA, A3A, nqA = A
+    acc = np.zeros(3, np.complex128)
+    diag = np.zeros(4)
+    r1 = _basis_c(TqA, A3A, dl, df, n, m, nqA, q, start, 0j, eps)
+    if r1 is None:
+        return 1, acc, math.inf, diag, start, start
+    (p, err, sep, t, terr, g, gerr, broken), R = r1
+    terms = (p, err, sep, t, terr, g, gerr)
+    acc, rel, mm, sm, ca = _sum_terms_c(p, err, sep, t, terr, g, gerr, n, eps, close_up)
+    fin = True
+    for r in range(n):
+        fin = fin and _finite_c(p[r])
+    if dual and not (rel <= rtol) and fin:
+        TqB, A3B, nqB = B
+        r2 = _basis_c(TqB, A3B, dl, df, n, m, nqB, q, p, u, eps)
+        if r2 is not None:
+            (p2, e2, s2, t2, te2, g2, ge2, _b2), _R2 = r2
+            _combine_c(terms, (p2, e2, s2, t2, te2, g2, ge2), n)
+            acc, rel, mm, sm, ca = _sum_terms_c(p, err, sep, t, terr, g, gerr, n, eps, close_up)
+    diag[0], diag[1], diag[2], diag[3] = mm, sm, ca, 1.0 if broken else 0.0
+    return 0, acc, rel, diag, p, R
+
+
+def _rows(A, B, dl, df, n, m, q, u, seeds, own, eps, close_up, rtol, dual, out):
+    """The rows of ``q`` with ``out``'s mask set, into ``out`` = (acc (N, 3), rel, diag (N, 4),
+    p (N, n), evaluated (N,), mask (N,)).  A row with ``own[i]`` starts from ``seeds[i]``, the
+    others from the basis-1 poles of the last row before them whose root set is not broken."""
+    acc_o, rel_o, diag_o, p_o, ev_o, mask = out
+    R = seeds[0].copy()
+    for i in range(q.shape[0]):
+        if not mask[i]:
+            continue
+        start = seeds[i] if own[i] else R
+        status, acc, rel, diag, p, Rt = _row_c(A, B, dl, df, n, m, q[i], u[i], start, eps,
+                                               close_up, rtol, dual)
+        if status != 0:
+            continue
+        acc_o[i], rel_o[i], diag_o[i], p_o[i], ev_o[i] = acc, rel, diag, p, True
+        if diag[3] == 0.0:
+            R = Rt
+    return 0
+
+
+@dataclasses.dataclass(frozen=True)
+class RowValues:
+    """What :func:`rows_float64` gives per row: the residue sums (columns S, G_q, G_α; K = ±2πi S),
+    their relative error (inf where not evaluated or not valid), float_sums' diagnostics
+    (min |Im p|/err, min sep/err, Σ|t|/|S|, 1.0 where the basis-1 root set is broken), the poles,
+    and whether the row was evaluated."""
+
+    acc: np.ndarray
+    rel: np.ndarray
+    diag: np.ndarray
+    R: np.ndarray
+    evaluated: np.ndarray
+
+
+def rows_float64(st, A, B, q, u, eps: float, close_up: bool, rtol: float, eig) -> RowValues:
+    """The compiled float64 tier at the rows ``q`` of one α (ξ = 0; sort the rows so that
+    neighbours are close).  ``st``: the :class:`~.stack.PointStack` (selection map); ``A``, ``B``:
+    the :class:`~.stack.AlphaStack` of the α in p and in x = p − q/α (None: no second basis);
+    ``u`` = q/α; ``eig(C)``: the roots of the rows of C (ascending coefficients)."""
+    compile_kernel()
+    q = np.ascontiguousarray(q, dtype=np.complex128)
+    N, n = q.size, st.n
+    TA = (A.Tq, A.A3q, A.nq)
+    TB = TA if B is None else (B.Tq, B.A3q, B.nq)
+    u = np.ascontiguousarray(u, dtype=np.complex128)
+    out = (np.zeros((N, 3), np.complex128), np.full(N, math.inf), np.zeros((N, 4)),
+           np.full((N, n), complex(math.nan, math.nan)), np.zeros(N, np.bool_), np.ones(N, np.bool_))
+    args = (st.dl, st.df, n, st.m, q, u)
+    seeds = np.zeros((N, n), np.complex128)
+    own = np.zeros(N, np.bool_)
+    own[::ANCHOR_EVERY] = True
+    rows = np.nonzero(own)[0]
+    seeds[rows] = eig(_d3_rows_c(A.Tq, A.A3q, st.dl, st.df, n, A.nq, q, rows, eps))
+    _rows_c(TA, TB, *args, seeds, own, eps, bool(close_up), rtol, B is not None, out)
+    retry = np.nonzero(out[4] & (out[2][:, 3] != 0) & ~own)[0]
+    if retry.size:
+        seeds[retry] = eig(_d3_rows_c(A.Tq, A.A3q, st.dl, st.df, n, A.nq, q, retry, eps))
+        out[5][:] = False
+        out[5][retry] = True
+        own[:] = True
+        _rows_c(TA, TB, *args, seeds, own, eps, bool(close_up), rtol, B is not None, out)
+    return RowValues(out[0], out[1], out[2], out[3], out[4])
+
+
+def _warm_rows(st) -> None:
+    """Compile (or load) :func:`rows_float64` on the tiny tables ``st`` (see :func:`warm`)."""
+    A = AlphaStack(np.ascontiguousarray(st.T[:, :, 0]), np.ones((st.A3.shape[0], 1)), 1)
+    rows_float64(st, A, A, np.array([0.5 + 0j, 0.6 + 0j]), np.array([1 + 0j, 1.2 + 0j]),
+                 2.0 ** -52, True, 1e-6, lambda C: np.zeros((C.shape[0], st.n), np.complex128))
+
+
 #: the names the steps call, uncompiled until :func:`compile_kernel` replaces them
 _root_error_bound, _residue_slope, _residue_error = ef.root_error_bound, ef.residue_slope, ef.residue_error
 _pole_shift, _derivative_residue = ef.pole_shift, ef.derivative_residue
 _pole_sensitivity, _sum_relative_error = ef.pole_sensitivity, ef.sum_relative_error
 _finite_c, _coefficients_c, _polish_c = _finite, _coefficients, _polish
-_values_at_poles_c, _sums_c, _kernel_c = _values_at_poles, _sums, _kernel
-_alpha_tables_c, _point_c, _rows_c, _d3_rows_c = _alpha_tables, _point, _rows, _d3_rows
-
-
-_NO_SEEDS = np.zeros(0, np.complex128)
+_values_at_poles_c, _terms_c, _combine_c, _sum_terms_c = _values_at_poles, _terms, _combine, _sum_terms
+_basis_c, _point_c, _kernel_c = _basis, _point, _kernel
+_alpha_tables_c, _d3_rows_c, _row_c, _rows_c = _alpha_tables, _d3_rows, _row, _rows
 
 
 def point_float64(st, af: float, q: complex, seeds, eps: float, close_up: bool, eig):
@@ -324,62 +447,19 @@ def point_float64(st, af: float, q: complex, seeds, eps: float, close_up: bool, 
     ``c``, ascending).  Returns None when the leading coefficient of d3 vanishes in floating point,
     else (S, G_q, G_α, rel, R): the residue sums (K = ±2πi S) and the polished poles R (n,)."""
     compile_kernel()
-    R0 = _NO_SEEDS if seeds is None else np.ascontiguousarray(seeds, dtype=np.complex128)
-    args = (st.T, st.A3, st.dl, st.df, st.n, st.m, st.nqa3, float(af), complex(q))
-    status, acc, rel, out = _kernel_c(*args, R0, eps, bool(close_up))
-    if status == 2:
-        R0 = np.ascontiguousarray(eig(out[:st.n + 1]), dtype=np.complex128)
-        status, acc, rel, out = _kernel_c(*args, R0, eps, bool(close_up))
+    if seeds is None:
+        Tq, A3q = _alpha_tables_c(st.T, st.A3, float(af))
+        C = _d3_rows_c(Tq, A3q, st.dl, st.df, st.n, st.nqa3, np.array([complex(q)]),
+                       np.zeros(1, np.int64), eps)
+        if not (C[0, st.n] != 0 and np.isfinite(C).all()):
+            return None
+        seeds = eig(C[0])
+    R0 = np.ascontiguousarray(seeds, dtype=np.complex128)
+    status, acc, rel, R = _kernel_c(st.T, st.A3, st.dl, st.df, st.n, st.m, st.nqa3, float(af),
+                                    complex(q), R0, eps, bool(close_up))
     if status == 1:
         return None
-    return complex(acc[0]), complex(acc[1]), complex(acc[2]), float(rel), out
-
-
-#: rows between two companion-eigenvalue anchors of :func:`rows_float64`
-ANCHOR_EVERY = 32
-
-
-@dataclasses.dataclass(frozen=True)
-class RowValues:
-    """What :func:`rows_float64` gives per row: the residue sums (columns S, G_q, G_α; K = ±2πi S),
-    their relative error (inf where not evaluated or not valid), float_sums' diagnostics
-    (min |Im p|/err, min sep/err, Σ|t|/|S|, 1.0 where the root set is broken), the poles, and
-    whether the row was evaluated."""
-
-    acc: np.ndarray
-    rel: np.ndarray
-    diag: np.ndarray
-    R: np.ndarray
-    evaluated: np.ndarray
-
-
-def rows_float64(st, af: float, q, eps: float, close_up: bool, eig) -> RowValues:
-    """The compiled float64 tier at many points of one α (ξ = 0): the rows of ``q`` in the given
-    order (sort them so that neighbours are close); eigenvalues (``eig(C)``: the roots of the rows
-    of C, ascending coefficients) at every :data:`ANCHOR_EVERY`-th row, the rows between seeded
-    by the poles of the last valid row; the rows whose seeded set is not valid again from their
-    own eigenvalues (one batched call, as the numpy path recomputes such rows)."""
-    compile_kernel()
-    q = np.ascontiguousarray(q, dtype=np.complex128)
-    N, n = q.size, st.n
-    Tq, A3q = _alpha_tables_c(st.T, st.A3, float(af))
-    out = (np.zeros((N, 3), np.complex128), np.full(N, math.inf), np.zeros((N, 4)),
-           np.full((N, n), complex(math.nan, math.nan)), np.zeros(N, np.bool_), np.ones(N, np.bool_))
-    tables = (Tq, A3q, st.dl, st.df, n)
-    seeds = np.zeros((N, n), np.complex128)
-    own = np.zeros(N, np.bool_)
-    own[::ANCHOR_EVERY] = True      # eigenvalues at every ANCHOR_EVERY-th row
-    rows = np.nonzero(own)[0]
-    seeds[rows] = eig(_d3_rows_c(*tables, st.nqa3, q, rows, eps))
-    _rows_c(*tables, st.m, st.nqa3, q, seeds, own, eps, bool(close_up), out)
-    retry = np.nonzero(out[4] & (out[2][:, 3] != 0) & ~own)[0]
-    if retry.size:
-        seeds[retry] = eig(_d3_rows_c(*tables, st.nqa3, q, retry, eps))
-        out[5][:] = False
-        out[5][retry] = True
-        own[:] = True
-        _rows_c(*tables, st.m, st.nqa3, q, seeds, own, eps, bool(close_up), out)
-    return RowValues(out[0], out[1], out[2], out[3], out[4])
+    return complex(acc[0]), complex(acc[1]), complex(acc[2]), float(rel), R
 
 
 @dataclasses.dataclass(frozen=True)
@@ -403,6 +483,6 @@ def warm() -> None:
         dl = np.full(22, -1, np.int64)
         _kernel_c(T, np.ones((2, 1, 1)), dl, np.zeros(22), 1, 0, 2, 0.5, 0.5 + 0j,
                   np.zeros(1, np.complex128), 2.0 ** -52, True)
-        rows_float64(_WarmStack(T, np.ones((2, 1, 1)), dl, np.zeros(22), 1, 0, 2), 0.5,
-                     np.array([0.5 + 0j, 0.6 + 0j]), 2.0 ** -52, True,
-                     lambda C: np.zeros((C.shape[0], 1), np.complex128))
+        _d3_rows_c(T[:, :, 0], np.ones((2, 1)), dl, np.zeros(22), 1, 2, np.array([0.5 + 0j]),
+                   np.zeros(1, np.int64), 2.0 ** -52)
+        _warm_rows(_WarmStack(T, np.ones((2, 1, 1)), dl, np.zeros(22), 1, 0, 2))

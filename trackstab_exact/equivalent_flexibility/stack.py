@@ -62,3 +62,40 @@ def point_stack(model, dtype=complex) -> PointStack:
                      tabs[0].shape[1] + tabs[0].shape[2], dl, df.astype(float))
     model._dense[key] = st
     return st
+
+
+@dataclasses.dataclass(frozen=True)
+class AlphaStack:
+    """The six polynomials at one exact α stacked like :class:`PointStack` (same rows, same
+    selection map): coefficients as polynomials in q, in p or (``shifted``) in x = p − q/α, from
+    the exactly rounded per-α tables of the float mode.  ``nq``: q-terms of d3 (its evaluation
+    error bound, 4·nq·ε as in the float mode)."""
+
+    Tq: np.ndarray     # (L, NQ) complex
+    A3q: np.ndarray    # (n+1, NQ) |d3 coefficients|
+    nq: int
+
+
+def alpha_stack(model, alpha, shifted: bool = False) -> AlphaStack:
+    """:class:`AlphaStack` of ``model`` at the exact α (cached per α, the last 256)."""
+    key = ("_alpha_stack", alpha, shifted)
+    got = model._dense.get(key)
+    if got is not None:
+        return got
+    get = model.shifted_polys_float if shifted else model.alpha_polys_float
+    tabs = [get(name, alpha, complex) for name in POLY_NAMES]
+    NQ = max(t.shape[1] for t in tabs)
+    Tq = np.zeros((sum(t.shape[0] for t in tabs), NQ), dtype=complex)
+    o = 0
+    for t in tabs:
+        Tq[o:o + t.shape[0], :t.shape[1]] = t
+        o += t.shape[0]
+    A3q = np.zeros((tabs[0].shape[0], NQ))
+    A3q[:, :tabs[0].shape[1]] = np.abs(tabs[0])
+    st = AlphaStack(Tq, A3q, tabs[0].shape[1])
+    stale = [k for k in model._dense if isinstance(k, tuple) and k[:1] == ("_alpha_stack",)]
+    if len(stale) >= 256:
+        for k in stale:
+            del model._dense[k]
+    model._dense[key] = st
+    return st
