@@ -474,8 +474,11 @@ class _Batch:
         qg = self.q[idx].astype(complex)
         order = np.lexsort((qg.imag, qg.real))
         qs = qg[order]
-        rv = point_kernel.rows_float64(st, alpha_stack(self.model, af), alpha_stack(self.model, af, True),
-                                     qs, qs / float(af), EPS, self.close_up, self.rtol, companion_roots)
+        nsum = 1 + int(self.want_q) + int(self.want_a)
+        rv = point_kernel.rows_float64(st, alpha_stack(self.model, af, False, nsum),
+                                       lambda: alpha_stack(self.model, af, True, nsum), qs,
+                                       qs / float(af), EPS, self.close_up, self.rtol,
+                                       companion_roots, nsum)
         ev = rv.evaluated
         gi = idx[order[ev]]
         sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)

@@ -254,10 +254,11 @@ def _combine(A, B, n):
                 g1[k, r], ge1[k, r] = g2[k, r], ge2[k, r]
 
 
-def _sum_terms(p, err, sep, t, terr, g, gerr, n, eps, close_up):
+def _sum_terms(p, err, sep, t, terr, g, gerr, n, eps, close_up, nsum):
     """float_sums at one point: the sums of K, ∂K/∂q, ∂K/∂α over the closing side (ξ = 0), their
     relative error (infinite if a pole is not finite, too close to another or undecided) and the
-    diagnostics (acc, rel, min |Im p|/err, min sep/err, Σ|t|/|S|)."""
+    diagnostics (acc, rel, min |Im p|/err, min sep/err, Σ|t|/|S|); ``nsum``: how many of the
+    three sums the relative error covers (1: K; 2: and ∂K/∂q; 3: and ∂K/∂α — the ones asked for)."""
     acc = np.zeros(3, np.complex128)     # S, G_q, G_α
     err_sum = np.zeros(3)
     abs_sum = np.zeros(3)
@@ -279,7 +280,7 @@ def _sum_terms(p, err, sep, t, terr, g, gerr, n, eps, close_up):
             abs_sum[1 + k] += abs(g[k, r])
             err_sum[1 + k] += gerr[k, r]
     rel = 0.0
-    for e in range(3):
+    for e in range(nsum):
         x = _sum_relative_error(err_sum[e], abs_sum[e], acc[e], n, eps)
         rel = max(rel, x if math.isfinite(x) else math.inf)
     return acc, (math.inf if bad else rel), mmin, smin, abs_sum[0] / abs(acc[0])
@@ -309,7 +310,7 @@ def _point(Tq, A3q, dl, df, n, m, nqa3, q, seeds, eps, close_up):
     if r is None:
         return 1, acc, math.inf, seeds
     (p, err, sep, t, terr, g, gerr, _broken), R = r
-    acc, rel, _mm, _sm, _ca = _sum_terms_c(p, err, sep, t, terr, g, gerr, n, eps, close_up)
+    acc, rel, _mm, _sm, _ca = _sum_terms_c(p, err, sep, t, terr, g, gerr, n, eps, close_up, 3)
     return 0, acc, rel, R
 
 
@@ -332,7 +333,7 @@ def _d3_rows(Tq, A3q, dl, df, n, nqa3, q, rows, eps):
 ANCHOR_EVERY = 32
 
 
-def _row(A, B, dl, df, n, m, q, u, start, eps, close_up, rtol, dual):
+def _row(A, B, dl, df, n, m, q, u, start, eps, close_up, rtol, dual, nsum):
     """One row: (status, acc, rel, diag (4,), p, R in p): basis 1 from ``start``, then, if its
     estimate exceeds rtol and ``dual``, the second basis (tables ``B``) from its poles."""
     TqA, A3A, nqA = A
@@ -343,7 +344,8 @@ def _row(A, B, dl, df, n, m, q, u, start, eps, close_up, rtol, dual):
         return 1, acc, math.inf, diag, start, start
     (p, err, sep, t, terr, g, gerr, broken), R = r1
     terms = (p, err, sep, t, terr, g, gerr)
-    acc, rel, mm, sm, ca = _sum_terms_c(p, err, sep, t, terr, g, gerr, n, eps, close_up)
+    acc, rel, mm, sm, ca = _sum_terms_c(p, err, sep, t, terr, g, gerr, n, eps, close_up,
+                                           nsum)
     fin = True
     for r in range(n):
         fin = fin and _finite_c(p[r])
@@ -353,12 +355,13 @@ def _row(A, B, dl, df, n, m, q, u, start, eps, close_up, rtol, dual):
         if r2 is not None:
             (p2, e2, s2, t2, te2, g2, ge2, _b2), _R2 = r2
             _combine_c(terms, (p2, e2, s2, t2, te2, g2, ge2), n)
-            acc, rel, mm, sm, ca = _sum_terms_c(p, err, sep, t, terr, g, gerr, n, eps, close_up)
+            acc, rel, mm, sm, ca = _sum_terms_c(p, err, sep, t, terr, g, gerr, n, eps, close_up,
+                                           nsum)
     diag[0], diag[1], diag[2], diag[3] = mm, sm, ca, 1.0 if broken else 0.0
     return 0, acc, rel, diag, p, R
 
 
-def _rows(A, B, dl, df, n, m, q, u, seeds, own, eps, close_up, rtol, dual, out):
+def _rows(A, B, dl, df, n, m, q, u, seeds, own, eps, close_up, rtol, dual, nsum, out):
     """The rows of ``q`` with ``out``'s mask set, into ``out`` = (acc (N, 3), rel, diag (N, 4),
     p (N, n), evaluated (N,), mask (N,)).  A row with ``own[i]`` starts from ``seeds[i]``, the
     others from the basis-1 poles of the last row before them whose root set is not broken."""
@@ -369,7 +372,7 @@ def _rows(A, B, dl, df, n, m, q, u, seeds, own, eps, close_up, rtol, dual, out):
             continue
         start = seeds[i] if own[i] else R
         status, acc, rel, diag, p, Rt = _row_c(A, B, dl, df, n, m, q[i], u[i], start, eps,
-                                               close_up, rtol, dual)
+                                               close_up, rtol, dual, nsum)
         if status != 0:
             continue
         acc_o[i], rel_o[i], diag_o[i], p_o[i], ev_o[i] = acc, rel, diag, p, True
@@ -392,17 +395,19 @@ class RowValues:
     evaluated: np.ndarray
 
 
-def rows_float64(st, A, B, q, u, eps: float, close_up: bool, rtol: float, eig) -> RowValues:
+def rows_float64(st, A, shifted, q, u, eps: float, close_up: bool, rtol: float, eig,
+                 nsum: int = 3) -> RowValues:
     """The compiled float64 tier at the rows ``q`` of one α (ξ = 0; sort the rows so that
-    neighbours are close).  ``st``: the :class:`~.stack.PointStack` (selection map); ``A``, ``B``:
-    the :class:`~.stack.AlphaStack` of the α in p and in x = p − q/α (None: no second basis);
-    ``u`` = q/α; ``eig(C)``: the roots of the rows of C (ascending coefficients)."""
+    neighbours are close).  ``st``: the :class:`~.stack.PointStack` (selection map); ``A``: the
+    :class:`~.stack.AlphaStack` of the α in p; ``shifted()``: the one in x = p − q/α (built only
+    when some row needs the second basis; None: no second basis); ``u`` = q/α; ``eig(C)``: the
+    roots of the rows of C (ascending coefficients); ``nsum``: the sums whose error counts (1: K,
+    2: and ∂K/∂q, 3: and ∂K/∂α; the tables may leave the others zero)."""
     compile_kernel()
     q = np.ascontiguousarray(q, dtype=np.complex128)
+    u = np.ascontiguousarray(u, dtype=np.complex128)
     N, n = q.size, st.n
     TA = (A.Tq, A.A3q, A.nq)
-    TB = TA if B is None else (B.Tq, B.A3q, B.nq)
-    u = np.ascontiguousarray(u, dtype=np.complex128)
     out = (np.zeros((N, 3), np.complex128), np.full(N, math.inf), np.zeros((N, 4)),
            np.full((N, n), complex(math.nan, math.nan)), np.zeros(N, np.bool_), np.ones(N, np.bool_))
     args = (st.dl, st.df, n, st.m, q, u)
@@ -411,22 +416,35 @@ def rows_float64(st, A, B, q, u, eps: float, close_up: bool, rtol: float, eig) -
     own[::ANCHOR_EVERY] = True
     rows = np.nonzero(own)[0]
     seeds[rows] = eig(_d3_rows_c(A.Tq, A.A3q, st.dl, st.df, n, A.nq, q, rows, eps))
-    _rows_c(TA, TB, *args, seeds, own, eps, bool(close_up), rtol, B is not None, out)
+    _rows_c(TA, TA, *args, seeds, own, eps, bool(close_up), rtol, False, nsum, out)
     retry = np.nonzero(out[4] & (out[2][:, 3] != 0) & ~own)[0]
-    if retry.size:
+    own[:] = True
+    if retry.size:  # broken root sets: again from their own eigenvalues
         seeds[retry] = eig(_d3_rows_c(A.Tq, A.A3q, st.dl, st.df, n, A.nq, q, retry, eps))
-        out[5][:] = False
-        out[5][retry] = True
-        own[:] = True
-        _rows_c(TA, TB, *args, seeds, own, eps, bool(close_up), rtol, B is not None, out)
+        _pass(out, retry, lambda: _rows_c(TA, TA, *args, seeds, own, eps, bool(close_up), rtol,
+                                           False, nsum, out))
+    dual = np.nonzero(out[4] & ~(out[1] <= rtol) & np.isfinite(out[3]).all(axis=1))[0]
+    B = shifted() if dual.size else None
+    if B is not None:  # the second basis, from the poles found
+        seeds[dual] = out[3][dual]
+        TB = (B.Tq, B.A3q, B.nq)
+        _pass(out, dual, lambda: _rows_c(TA, TB, *args, seeds, own, eps, bool(close_up), rtol,
+                                          True, nsum, out))
     return RowValues(out[0], out[1], out[2], out[3], out[4])
+
+
+def _pass(out, rows, run):
+    """Run ``run`` on the rows ``rows`` only (``out``'s mask)."""
+    out[5][:] = False
+    out[5][rows] = True
+    run()
 
 
 def _warm_rows(st) -> None:
     """Compile (or load) :func:`rows_float64` on the tiny tables ``st`` (see :func:`warm`)."""
     A = AlphaStack(np.ascontiguousarray(st.T[:, :, 0]), np.ones((st.A3.shape[0], 1)), 1)
-    rows_float64(st, A, A, np.array([0.5 + 0j, 0.6 + 0j]), np.array([1 + 0j, 1.2 + 0j]),
-                 2.0 ** -52, True, 1e-6, lambda C: np.zeros((C.shape[0], st.n), np.complex128))
+    rows_float64(st, A, lambda: A, np.array([0.5 + 0j, 0.6 + 0j]), np.array([1 + 0j, 1.2 + 0j]),
+                 2.0 ** -52, True, 0.0, lambda C: np.zeros((C.shape[0], st.n), np.complex128))
 
 
 #: the names the steps call, uncompiled until :func:`compile_kernel` replaces them

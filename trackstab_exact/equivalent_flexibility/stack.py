@@ -76,21 +76,25 @@ class AlphaStack:
     nq: int
 
 
-def alpha_stack(model, alpha, shifted: bool = False) -> AlphaStack:
-    """:class:`AlphaStack` of ``model`` at the exact α (cached per α, the last 256)."""
-    key = ("_alpha_stack", alpha, shifted)
+def alpha_stack(model, alpha, shifted: bool = False, nsum: int = 3) -> AlphaStack:
+    """:class:`AlphaStack` of ``model`` at the exact α (cached per α, the last 256).  ``nsum``: 1
+    (K only), 2 (and ∂K/∂q) or 3 (and ∂K/∂α): the derivative tables not needed are left zero."""
+    key = ("_alpha_stack", alpha, shifted, nsum)
     got = model._dense.get(key)
     if got is not None:
         return got
     get = model.shifted_polys_float if shifted else model.alpha_polys_float
-    tabs = [get(name, alpha, complex) for name in POLY_NAMES]
+    needed = {"d3": 1, "d2": 1, "d3_dq": 2, "d2_dq": 2, "d3_dalpha": 3, "d2_dalpha": 3}
+    sizes = [model.dense(name).shape[0] for name in POLY_NAMES]
+    tabs = [get(name, alpha, complex) if needed[name] <= nsum else np.zeros((k, 1), complex)
+            for name, k in zip(POLY_NAMES, sizes)]
     NQ = max(t.shape[1] for t in tabs)
-    Tq = np.zeros((sum(t.shape[0] for t in tabs), NQ), dtype=complex)
+    Tq = np.zeros((sum(sizes), NQ), dtype=complex)
     o = 0
-    for t in tabs:
+    for t, k in zip(tabs, sizes):
         Tq[o:o + t.shape[0], :t.shape[1]] = t
-        o += t.shape[0]
-    A3q = np.zeros((tabs[0].shape[0], NQ))
+        o += k
+    A3q = np.zeros((sizes[0], NQ))
     A3q[:, :tabs[0].shape[1]] = np.abs(tabs[0])
     st = AlphaStack(Tq, A3q, tabs[0].shape[1])
     stale = [k for k in model._dense if isinstance(k, tuple) and k[:1] == ("_alpha_stack",)]
