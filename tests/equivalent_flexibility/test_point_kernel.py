@@ -97,3 +97,57 @@ def test_error_formulas_same_on_arrays_and_scalars(f, D1, scale):
                          np.array([scale]), np.array([scale]), 1.0, 8, EPS)
     s = ef.residue_error(D1, scale, f, D1, scale, scale, 1.0, 8, EPS)
     assert abs(r[0] - s) <= 8 * EPS * s
+
+
+# ----------------------------------------------------------------------------- rows at one α
+def _float_mode(P, alpha, q, derivative, jit):
+    """flexibility's float mode with the compiled rows on or off (the numpy tier 1)."""
+    saved = point_kernel.AVAILABLE
+    point_kernel.AVAILABLE = jit
+    try:
+        return ts.flexibility(P, alpha, q, derivative=derivative, rtol=1e-6, return_info=True)
+    finally:
+        point_kernel.AVAILABLE = saved
+
+
+@given(track_params(damping=(1e-10, 1e-1), allow_buckled=False), st.floats(0.05, 3),
+       st.sampled_from([False, True, "both"]))
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+def test_compiled_rows_match_numpy_float_mode(P, alpha, derivative):
+    """A slice of 400 real q at one α (the scans' use): compiled rows and the numpy tiers give
+    the same values to within their stated errors, comparable estimates and the same tiers."""
+    q = np.linspace(0, 4, 401)[1:]
+    a, ia = _float_mode(P, alpha, q, derivative, True)
+    b, ib = _float_mode(P, alpha, q, derivative, False)
+    a = a if isinstance(a, tuple) else (a,)
+    b = b if isinstance(b, tuple) else (b,)
+    # (+1e-10: the first-order estimate of a derivative term leaves out the rounding of the
+    # derivative polynomials; at the 1e-12 level it can be exceeded several times, in the numpy
+    # path as well — far below the rtol the callers use)
+    tol = 2 * np.maximum(ia.rel_error, ib.rel_error) + 1e-10
+    for x, y in zip(a, b):
+        assert np.all(np.abs(x - y) <= tol * np.abs(y) + 1e-300)
+    both = np.isfinite(ia.rel_error_float64) & np.isfinite(ib.rel_error_float64)
+    ratio = ia.rel_error_float64[both] / ib.rel_error_float64[both]
+    assert np.median(ratio) < 2 and np.median(ratio) > 0.5
+    assert np.mean(ia.tier == ib.tier) > 0.95
+
+
+def test_compiled_rows_second_basis_and_stats():
+    """Case 4 at damping 1e-10: rows whose poles cluster near p = q/α need the second basis (as
+    in the numpy path); the compiled rows count as compiled points, match the numpy tiers, and
+    are within the error they state of ball arithmetic at a few of those rows."""
+    from fractions import Fraction
+    from trackstab_exact.equivalent_flexibility import FLEXIBILITY_STATS
+    P = ts.TrackParams.preset("case4").with_damping("1e-10")
+    q = np.linspace(0, 2, 401)[1:]
+    FLEXIBILITY_STATS.reset()
+    (K, Kq), info = _float_mode(P, 0.4517, q, True, True)
+    assert FLEXIBILITY_STATS.compiled_points == 400 and FLEXIBILITY_STATS.shifted_points > 100
+    (K0, Kq0), info0 = _float_mode(P, 0.4517, q, True, False)
+    tol = 2 * np.maximum(info.rel_error, info0.rel_error) + 1e-10
+    assert np.all(np.abs(K - K0) <= tol * np.abs(K0)) and np.all(np.abs(Kq - Kq0) <= tol * np.abs(Kq0))
+    assert np.all(info.rel_error <= 1e-6)
+    for i in (150, 250, 399):
+        ref = ts.flexibility(P, Fraction(0.4517), Fraction(q[i]), digits=20)
+        assert abs(K[i] - complex(ref.mid())) <= 2 * info.rel_error[i] * abs(complex(ref.mid()))

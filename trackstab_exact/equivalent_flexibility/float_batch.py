@@ -488,6 +488,7 @@ class _Batch:
         out.cancel[gi] = rv.diag[ev, 2]
         out.tier[gi] = 1
         FLEXIBILITY_STATS.compiled_points += int(gi.size)
+        FLEXIBILITY_STATS.shifted_points += rv.shifted
         return np.sort(idx[order[~ev]]), gi, rv.R[ev]
 
     def run_group(self, out: _BatchOutputs, idx, af):

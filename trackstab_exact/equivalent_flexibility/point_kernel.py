@@ -106,18 +106,16 @@ def _alpha_tables(T, A3, af):
     Tq = np.zeros((L, NQ), np.complex128)
     A3q = np.zeros((A3.shape[0], NQ))
     aa = abs(af)
-    for i in range(NQ):
+    for i in range(NQ):  # Horner in α
         for l in range(L):
-            si, aj = 0j, 1.0
-            for j in range(NA):
-                si += T[l, i, j] * aj
-                aj *= af
+            si = T[l, i, NA - 1]
+            for j in range(NA - 2, -1, -1):
+                si = si * af + T[l, i, j]
             Tq[l, i] = si
         for k in range(A3.shape[0]):
-            si, aj = 0.0, 1.0
-            for j in range(NA):
-                si += A3[k, i, j] * aj
-                aj *= aa
+            si = A3[k, i, NA - 1]
+            for j in range(NA - 2, -1, -1):
+                si = si * aa + A3[k, i, j]
             A3q[k, i] = si
     return Tq, A3q
 
@@ -128,19 +126,17 @@ def _coefficients(Tq, A3q, dl, df, n, nqa3, q, eps):
     (row ``col·(n+1) + k`` of the selection/derivative map is ``df`` times coefficient ``dl``)."""
     L, NQ = Tq.shape
     c = np.zeros(L, np.complex128)
-    for l in range(L):
-        s, qi = 0j, 1.0 + 0j
-        for i in range(NQ):
-            s += Tq[l, i] * qi
-            qi *= q
+    for l in range(L):  # Horner in q (as the float mode)
+        s = Tq[l, NQ - 1]
+        for i in range(NQ - 2, -1, -1):
+            s = s * q + Tq[l, i]
         c[l] = s
     Ca3 = np.empty(n + 1)
     aq = abs(q)
     for k in range(n + 1):
-        s, qi = 0.0, 1.0
-        for i in range(NQ):
-            s += A3q[k, i] * qi
-            qi *= aq
+        s = A3q[k, NQ - 1]
+        for i in range(NQ - 2, -1, -1):
+            s = s * aq + A3q[k, i]
         Ca3[k] = abs(c[k]) + 4 * nqa3 * eps * s
     M = np.zeros((n + 1, 11), np.complex128)
     for col in range(11):
@@ -151,21 +147,20 @@ def _coefficients(Tq, A3q, dl, df, n, nqa3, q, eps):
     return c, Ca3, M
 
 
-def _polish(M, Ca3, R, n, eps):
-    """Newton on d3 from R (in place): one step, up to three more while some |d3(p)| exceeds
-    20nε·scale (as the numpy path)."""
+def _polish(M, Ca3, R, n, eps, iters):
+    """Newton on d3 from R (in place): one step, up to ``iters`` − 1 more while some |d3(p)|
+    exceeds 20nε·scale (the numpy paths: 4 at a point, 5 along continued rows)."""
     dz = np.empty(n, np.complex128)
-    for it in range(4):
+    for it in range(iters):
         done = True
-        for r in range(n):
-            x, f, fp, sc, p, pa = R[r], 0j, 0j, 0.0, 1.0 + 0j, 1.0
+        for r in range(n):  # Horner (as the numpy path's row-wise evaluation)
+            x = R[r]
             ax = abs(x)
-            for k in range(n + 1):
-                f += M[k, 0] * p
-                fp += M[k, 1] * p
-                sc += pa * Ca3[k]   # |p|^k (numpy: |p^k|, the same to rounding)
-                p *= x
-                pa *= ax
+            f, fp, sc = M[n, 0], M[n, 1], Ca3[n]
+            for k in range(n - 1, -1, -1):
+                f = f * x + M[k, 0]
+                fp = fp * x + M[k, 1]
+                sc = sc * ax + Ca3[k]
             if abs(f) > 20 * n * eps * sc:
                 done = False
             dz[r] = f / fp if fp != 0 else complex(math.nan, math.nan)  # (numba raises on /0j)
@@ -179,21 +174,25 @@ def _polish(M, Ca3, R, n, eps):
 
 
 def _values_at_poles(M, Ca3, R, n, m):
-    """Y (n, 11): the columns of M at the poles; scale, nscale: Σ c̄_k |p|^k of d3 and of d2."""
+    """Y (n, 11): the columns of M at the poles; scale, nscale: Σ c̄_k |p|^k of d3 and of d2
+    (all by Horner's rule)."""
     Y = np.zeros((n, 11), np.complex128)
     scale = np.zeros(n)
     nscale = np.zeros(n)
-    for r in range(n):
-        x, p, pa = R[r], 1.0 + 0j, 1.0
+    for r in range(n):  # Horner in each column
+        x = R[r]
         ax = abs(x)
-        for k in range(n + 1):
-            for col in range(11):
-                Y[r, col] += M[k, col] * p
-            scale[r] += pa * Ca3[k]
-            if k <= m:
-                nscale[r] += pa * abs(M[k, 3])
-            p *= x
-            pa *= ax
+        for col in range(11):
+            y = M[n, col]
+            for k in range(n - 1, -1, -1):
+                y = y * x + M[k, col]
+            Y[r, col] = y
+        sc, ns = Ca3[n], abs(M[m, 3]) if m <= n else 0.0
+        for k in range(n - 1, -1, -1):
+            sc = sc * ax + Ca3[k]
+        for k in range(m - 1, -1, -1):
+            ns = ns * ax + abs(M[k, 3])
+        scale[r], nscale[r] = sc, ns
     return Y, scale, nscale
 
 
@@ -286,7 +285,7 @@ def _sum_terms(p, err, sep, t, terr, g, gerr, n, eps, close_up, nsum):
     return acc, (math.inf if bad else rel), mmin, smin, abs_sum[0] / abs(acc[0])
 
 
-def _basis(Tq, A3q, dl, df, n, m, nqa, q, start, u, eps):
+def _basis(Tq, A3q, dl, df, n, m, nqa, q, start, u, eps, iters):
     """The terms (:func:`_terms`) at q in one basis (tables in x = p − u) from the start poles
     ``start`` (in p); None when the leading coefficient vanishes or a coefficient is not finite.
     Also returns the polished roots in x."""
@@ -297,7 +296,7 @@ def _basis(Tq, A3q, dl, df, n, m, nqa, q, start, u, eps):
     if not ok:
         return None
     R = start - u
-    _polish_c(M, Ca3, R, n, eps)
+    _polish_c(M, Ca3, R, n, eps, iters)
     Y, scale, nscale = _values_at_poles_c(M, Ca3, R, n, m)
     return _terms_c(Y, scale, nscale, R, u, n, eps), R
 
@@ -306,7 +305,7 @@ def _point(Tq, A3q, dl, df, n, m, nqa3, q, seeds, eps, close_up):
     """One point on the tables at α: (status, acc, rel, R) with status 0: done (R: the polished
     poles); 1: the leading coefficient vanishes or a coefficient is not finite."""
     acc = np.zeros(3, np.complex128)
-    r = _basis_c(Tq, A3q, dl, df, n, m, nqa3, q, seeds, 0j, eps)
+    r = _basis_c(Tq, A3q, dl, df, n, m, nqa3, q, seeds, 0j, eps, 4)
     if r is None:
         return 1, acc, math.inf, seeds
     (p, err, sep, t, terr, g, gerr, _broken), R = r
@@ -333,13 +332,18 @@ def _d3_rows(Tq, A3q, dl, df, n, nqa3, q, rows, eps):
 ANCHOR_EVERY = 32
 
 
+#: Newton steps at most on a continued row (the numpy path: one in the continuation, one and up
+#: to three more in root_quality)
+ROW_POLISH = 5
+
+
 def _row(A, B, dl, df, n, m, q, u, start, eps, close_up, rtol, dual, nsum):
     """One row: (status, acc, rel, diag (4,), p, R in p): basis 1 from ``start``, then, if its
     estimate exceeds rtol and ``dual``, the second basis (tables ``B``) from its poles."""
     TqA, A3A, nqA = A
     acc = np.zeros(3, np.complex128)
     diag = np.zeros(4)
-    r1 = _basis_c(TqA, A3A, dl, df, n, m, nqA, q, start, 0j, eps)
+    r1 = _basis_c(TqA, A3A, dl, df, n, m, nqA, q, start, 0j, eps, ROW_POLISH)
     if r1 is None:
         return 1, acc, math.inf, diag, start, start
     (p, err, sep, t, terr, g, gerr, broken), R = r1
@@ -351,7 +355,7 @@ def _row(A, B, dl, df, n, m, q, u, start, eps, close_up, rtol, dual, nsum):
         fin = fin and _finite_c(p[r])
     if dual and not (rel <= rtol) and fin:
         TqB, A3B, nqB = B
-        r2 = _basis_c(TqB, A3B, dl, df, n, m, nqB, q, p, u, eps)
+        r2 = _basis_c(TqB, A3B, dl, df, n, m, nqB, q, p, u, eps, ROW_POLISH)
         if r2 is not None:
             (p2, e2, s2, t2, te2, g2, ge2, _b2), _R2 = r2
             _combine_c(terms, (p2, e2, s2, t2, te2, g2, ge2), n)
@@ -393,6 +397,7 @@ class RowValues:
     diag: np.ndarray
     R: np.ndarray
     evaluated: np.ndarray
+    shifted: int = 0   # rows evaluated in the second basis too
 
 
 def rows_float64(st, A, shifted, q, u, eps: float, close_up: bool, rtol: float, eig,
@@ -430,7 +435,7 @@ def rows_float64(st, A, shifted, q, u, eps: float, close_up: bool, rtol: float, 
         TB = (B.Tq, B.A3q, B.nq)
         _pass(out, dual, lambda: _rows_c(TA, TB, *args, seeds, own, eps, bool(close_up), rtol,
                                           True, nsum, out))
-    return RowValues(out[0], out[1], out[2], out[3], out[4])
+    return RowValues(out[0], out[1], out[2], out[3], out[4], int(dual.size) if B is not None else 0)
 
 
 def _pass(out, rows, run):

@@ -142,7 +142,8 @@ def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, 
         b = min(hi, a + width)
         lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
                                   slice_step=slice_step)
-        ivs, bad, _ev, crossings = events_and_intervals(params, e, a, b, lines, digits)
+        ivs, bad, _ev, crossings = events_and_intervals(params, e, a, b, lines, digits,
+                                                        executor=executor)
         stats.slices += len(lines.slices)
         if ivs:
             first = ivs[0]

@@ -23,6 +23,8 @@ from .crossings import level_events
 from trackstab_exact.errors import IncompleteResultError
 from .lines import instability_lines
 from .settings import GUARANTEE_INTERVALS
+from .slices import local_pool
+from trackstab_exact.core.jobs import run_jobs, shutdown_pool
 
 
 @dataclass(frozen=True)
@@ -94,40 +96,49 @@ def _argument_count(params, alpha: float, e: float):
         return None
 
 
-def _interval_counts(params, e: float, cuts, lines, check: bool):
+def _argument_job(item):
+    """:func:`_argument_count` on a work item (params, α, e) (a pure function: any executor)."""
+    return _argument_count(*item)
+
+
+def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None):
     """N on each interval between consecutive cuts: the branch count, confirmed by the
     argument principle at the midpoint (``check``), and at both ends of the range (just inside
-    them: a level crossing missed in the first or last interval would show there).  Returns
+    them: a level crossing missed in the first or last interval would show there); the argument
+    counts run on ``executor`` (see :func:`~trackstab_exact.core.jobs.run_jobs`).  Returns
     (counts, first_bad): the lowest α from which a count disagrees (inf if none)."""
-    counts, bad = [], math.inf
-    for a0, a1 in zip(cuts[:-1], cuts[1:]):
-        mid = 0.5 * (a0 + a1)
-        N = lines.unstable_count(mid, e)
-        if check and a1 - a0 > 1e-15 * a1:
-            Na = _argument_count(params, mid, e)
-            if Na != N:
-                bad = min(bad, a0)
-                N = Na if Na is not None else N
-        counts.append(N)
-    if check:
-        if _argument_count(params, cuts[0] + 1e-9 * (cuts[1] - cuts[0]), e) != counts[0]:
-            bad = min(bad, cuts[0])
-        if _argument_count(params, cuts[-1] - 1e-9 * (cuts[-1] - cuts[-2]), e) != counts[-1]:
-            bad = min(bad, cuts[-2])
+    spans = list(zip(cuts[:-1], cuts[1:]))
+    counts = [lines.unstable_count(0.5 * (a0 + a1), e) for a0, a1 in spans]
+    if not check:
+        return counts, math.inf
+    at = [k for k, (a0, a1) in enumerate(spans) if a1 - a0 > 1e-15 * a1]
+    pts = [0.5 * (spans[k][0] + spans[k][1]) for k in at]
+    pts += [cuts[0] + 1e-9 * (cuts[1] - cuts[0]), cuts[-1] - 1e-9 * (cuts[-1] - cuts[-2])]
+    got = run_jobs(_argument_job, [(params, a, e) for a in pts], executor, False, "argument counts")
+    bad = math.inf
+    for k, Na in zip(at, got):
+        if Na != counts[k]:
+            bad = min(bad, cuts[k])
+            counts[k] = Na if Na is not None else counts[k]
+    if got[-2] != counts[0]:
+        bad = min(bad, cuts[0])
+    if got[-1] != counts[-1]:
+        bad = min(bad, cuts[-2])
     return counts, bad
 
 
-def events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=True):
+def events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=True, executor=None):
     """Level crossings ηM_k(α) = ηM on the traced branches → intervals of constant N.
 
     Every crossing that bounds an interval is certified (Krawczyk, :func:`certify_level_crossing`)
-    and its direction (±2) must equal the jump of N there.  Returns (intervals, first_bad,
+    and its direction (±2) must equal the jump of N there (the argument-principle counts run on
+    ``executor``).  Returns (intervals, first_bad,
     events, crossings): ``first_bad`` is the lowest α from which the counts or the crossing
     directions disagree (inf when everything agrees)."""
     e = float(eta_M)
     events, failed = level_events(params, e, lo, hi, lines)
     cuts = [float(lo)] + [ev.alpha for ev in events] + [float(hi)]
-    counts, bad = _interval_counts(params, e, cuts, lines, check)
+    counts, bad = _interval_counts(params, e, cuts, lines, check, executor)
     bad = min([bad] + failed)  # above an unsolved crossing nothing is known
     crossings = {}
 
@@ -189,9 +200,14 @@ def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digit
     a = check_mass_search(params, eta_M, alpha_range, digits)
     params, e, lo, hi, digits = a.params, a.eta_M, a.lo, a.hi, a.digits
     progress = _resolve_progress(progress)
-    lines = instability_lines(params, (lo, hi), e, executor=executor, progress=progress,
-                              slice_step=slice_step)
-    ivs, bad, _ev, _cr = events_and_intervals(params, e, lo, hi, lines, digits)
+    own = local_pool(params) if executor is None else None
+    try:
+        lines = instability_lines(params, (lo, hi), e, executor=own or executor, progress=progress,
+                                  slice_step=slice_step)
+        ivs, bad, _ev, _cr = events_and_intervals(params, e, lo, hi, lines, digits,
+                                                  executor=own or executor)
+    finally:
+        shutdown_pool(own)
     ok = bad == math.inf
     res = UnstableIntervals(params, e, (lo, hi), tuple(ivs), digits, ok, lines, lines.complete,
                             lines.unresolved, GUARANTEE_INTERVALS)
