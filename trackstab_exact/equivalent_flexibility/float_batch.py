@@ -246,6 +246,12 @@ def _point_powers(model, q, a, dtype):
     return powers(q.astype(dtype), nq - 1), powers(a.astype(dtype), na - 1)
 
 
+#: groups of at most this many rows go through the compiled kernel; larger ones through the
+#: vectorized numpy tier, which is faster per row there (bench: ~5 µs against ~8 µs a row at
+#: 10^4–10^5 rows; the kernel wins below a few thousand, where numpy's per-call costs dominate)
+COMPILED_ROWS_MAX = 4096
+
+
 #: rows per chunk in float mode (keeps temporaries in cache)
 _CHUNK = 8192
 
@@ -466,7 +472,7 @@ class _Batch:
         not evaluate, the evaluated ones, their poles)."""
         none = np.zeros(0, dtype=int)
         if not (point_kernel.AVAILABLE and af is not None and af != 0 and self.xi == 0
-                and not self.model.params.undamped):
+                and idx.size <= COMPILED_ROWS_MAX and not self.model.params.undamped):
             return idx, none, None
         st = point_stack(self.model)
         if exact_p_degree(self.model, af) != st.n:
