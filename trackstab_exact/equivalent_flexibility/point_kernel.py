@@ -98,8 +98,6 @@ def _finite(z):
     return math.isfinite(z.real) and math.isfinite(z.imag)
 
 
-
-
 def _alpha_tables(T, A3, af):
     """The stacked tables at α: Tq[l, i] = Σ_j T[l, i, j] α^j and A3q[k, i] = Σ_j |T_d3[k, i, j]| |α|^j."""
     L, NQ, NA = T.shape
@@ -171,8 +169,6 @@ def _polish(M, Ca3, R, n, eps, iters):
                 R[r] -= dz[r]
 
 
-
-
 def _values_at_poles(M, Ca3, R, n, m):
     """Y (n, 11): the columns of M at the poles; scale, nscale: Σ c̄_k |p|^k of d3 and of d2
     (all by Horner's rule)."""
@@ -194,8 +190,6 @@ def _values_at_poles(M, Ca3, R, n, m):
             ns = ns * ax + abs(M[k, 3])
         scale[r], nscale[r] = sc, ns
     return Y, scale, nscale
-
-
 
 
 def _terms(Y, scale, nscale, R, u, n, eps):
