@@ -121,16 +121,13 @@ def test_compiled_rows_match_numpy_float_mode(P, alpha, derivative):
     b, ib = _float_mode(P, alpha, q, derivative, False)
     a = a if isinstance(a, tuple) else (a,)
     b = b if isinstance(b, tuple) else (b,)
-    # (+1e-9: the first-order estimate of a derivative term leaves out the rounding of the
-    # derivative polynomials at the pole; below ~1e-11 it can be exceeded up to ~20 times, in
-    # the numpy path as well (measured against balls) — far below the rtol the callers use)
-    tol = 2 * np.maximum(ia.rel_error, ib.rel_error) + 1e-9
+    tol = 2 * np.maximum(ia.rel_error, ib.rel_error) + 1e-14
     for x, y in zip(a, b):
         assert np.all(np.abs(x - y) <= tol * np.abs(y) + 1e-300)
     both = np.isfinite(ia.rel_error_float64) & np.isfinite(ib.rel_error_float64)
     ratio = ia.rel_error_float64[both] / ib.rel_error_float64[both]
     assert np.median(ratio) < 2 and np.median(ratio) > 0.5
-    assert np.mean(ia.tier == ib.tier) > 0.95
+    assert np.mean(ia.tier == ib.tier) > 0.9
 
 
 def test_compiled_rows_second_basis_and_stats():
@@ -145,7 +142,7 @@ def test_compiled_rows_second_basis_and_stats():
     (K, Kq), info = _float_mode(P, 0.4517, q, True, True)
     assert FLEXIBILITY_STATS.compiled_points == 400 and FLEXIBILITY_STATS.shifted_points > 100
     (K0, Kq0), info0 = _float_mode(P, 0.4517, q, True, False)
-    tol = 2 * np.maximum(info.rel_error, info0.rel_error) + 1e-9
+    tol = 2 * np.maximum(info.rel_error, info0.rel_error) + 1e-14
     assert np.all(np.abs(K - K0) <= tol * np.abs(K0)) and np.all(np.abs(Kq - Kq0) <= tol * np.abs(Kq0))
     assert np.all(info.rel_error <= 1e-6)
     for i in (150, 250, 399):

@@ -43,6 +43,19 @@ def derivative_residue(Np, N1, N0, D1, D2, dDv, dp):
     return (Np + N1 * dp) / D1 - N0 * (dDv + D2 * dp) / (D1 * D1)
 
 
+def derivative_residue_size(Np, N1, N0, D1, D2, dDv, dp):
+    """The size of the parts of :func:`derivative_residue` (|∂θ d2| + |d2'·dp|)/|d3'| +
+    |d2| (|∂θ d3'| + |d3''·dp|)/|d3'|²: what its error scales with (the two parts can cancel, so
+    |the residue| itself can be far smaller)."""
+    return (abs(Np) + abs(N1 * dp)) / abs(D1) + abs(N0) * (abs(dDv) + abs(D2 * dp)) / abs(D1) ** 2
+
+
+def derivative_error(size, sens, n, eps):
+    """Error bound of a derivative term of this ``size``: its sensitivity to the pole position
+    (:func:`pole_sensitivity`) plus the rounding of its parts (4nε)."""
+    return size * (sens + 4 * n * eps)
+
+
 def pole_sensitivity(err, sep, D1, D2, xi):
     """Relative sensitivity of a derivative term to the pole position, times its error:
     err·(3/sep + |d3''/d3'| + |ξ| + 1)."""

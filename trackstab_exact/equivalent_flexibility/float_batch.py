@@ -15,7 +15,7 @@ from trackstab_exact.core.polyroots import horner
 
 from .ball import flexibility_balls
 from . import point_kernel
-from .error_formulas import derivative_residue, pole_sensitivity, pole_shift, residue_error, residue_slope, sum_relative_error
+from .error_formulas import derivative_error, derivative_residue, derivative_residue_size, pole_sensitivity, pole_shift, residue_error, residue_slope, sum_relative_error
 from .float_roots import SMALL_BATCH, companion_roots, continued_roots, horner_cols, horner_d, powers, root_quality, small_powers
 from .model import EPS, EPS_LD, HAVE_LD
 from .stack import alpha_stack, point_stack
@@ -90,8 +90,9 @@ def residue_terms_float(p, err, sep, D1, D2, N0, N1, scale, nscale, ex_vals, xi,
     """Residues d2/d3' e^{ipξ} at the poles, their parameter derivatives and error bounds (the
     formulas of the float mode, from the values of the polynomials at the poles).
 
-    ``ex_vals``: per parameter (∂d3(p), ∂d3'(p), ∂d2(p)); the error of a derivative term is its
-    size times the sensitivity err·(3/sep + |d3''/d3'| + |ξ| + 1) to the pole position."""
+    ``ex_vals``: per parameter (∂d3(p), ∂d3'(p), ∂d2(p)); the error of a derivative term is the
+    size of its parts (which can cancel) times the sensitivity err·(3/sep + |d3''/d3'| + |ξ| + 1)
+    to the pole position, plus their rounding."""
     with np.errstate(all="ignore"):
         r = N0 / D1
         E = np.exp(1j * xi * p) if xi != 0 else None
@@ -106,10 +107,12 @@ def residue_terms_float(p, err, sep, D1, D2, N0, N1, scale, nscale, ex_vals, xi,
         for Dp, dDv, Np in ex_vals:
             dp = pole_shift(Dp, D1)
             g = derivative_residue(Np, N1, N0, D1, D2, dDv, dp)
+            size = derivative_residue_size(Np, N1, N0, D1, D2, dDv, dp)
             if E is not None:
                 g = g * E + t * (1j * xi) * dp
+                size = size * aE + np.abs(t) * abs(xi) * np.abs(dp)
             gs.append(g)
-            gerrs.append(np.abs(g) * sens)
+            gerrs.append(derivative_error(size, sens, n, eps))
     return {"p": p, "err": err, "sep": sep, "t": t, "terr": terr, "g": gs, "gerr": gerrs, "n": n,
             "eps": eps}
 

@@ -69,7 +69,8 @@ def _jit(numba, f, cache_dir):
 
 
 _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "pole_shift",
-             "derivative_residue", "pole_sensitivity", "sum_relative_error")
+             "derivative_residue", "derivative_residue_size", "derivative_error",
+             "pole_sensitivity", "sum_relative_error")
 
 
 _STEPS = ("_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_terms", "_combine",
@@ -230,7 +231,8 @@ def _terms(Y, scale, nscale, R, u, n, eps):
         for k in range(2):
             dp = _pole_shift(Y[r, 5 + 3 * k], D1)
             g[k, r] = _derivative_residue(Y[r, 7 + 3 * k], N1, N0, D1, D2, Y[r, 6 + 3 * k], dp)
-            gerr[k, r] = abs(g[k, r]) * sens
+            size = _derivative_residue_size(Y[r, 7 + 3 * k], N1, N0, D1, D2, Y[r, 6 + 3 * k], dp)
+            gerr[k, r] = _derivative_error(size, sens, n, eps)
     return p, err, sep, t, terr, g, gerr, broken
 
 
@@ -449,6 +451,7 @@ def _warm_rows(st) -> None:
 #: the names the steps call, uncompiled until :func:`compile_kernel` replaces them
 _root_error_bound, _residue_slope, _residue_error = ef.root_error_bound, ef.residue_slope, ef.residue_error
 _pole_shift, _derivative_residue = ef.pole_shift, ef.derivative_residue
+_derivative_residue_size, _derivative_error = ef.derivative_residue_size, ef.derivative_error
 _pole_sensitivity, _sum_relative_error = ef.pole_sensitivity, ef.sum_relative_error
 _finite_c, _coefficients_c, _polish_c = _finite, _coefficients, _polish
 _values_at_poles_c, _terms_c, _combine_c, _sum_terms_c = _values_at_poles, _terms, _combine, _sum_terms
