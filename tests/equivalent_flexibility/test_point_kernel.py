@@ -31,22 +31,36 @@ def _both(P, alpha, q, seeds=None):
     return T, k
 
 
-def _agree(T, k):
+def _against_balls(P, alpha, q, vals, rel):
+    """Each value within twice its stated relative error of ball arithmetic."""
+    from fractions import Fraction
+    ref = ts.flexibility(P, Fraction(alpha), Fraction(q), digits=25, derivative="both")
+    for x, b in zip(vals, ref):
+        exact = complex(b.mid())
+        assert abs(x - exact) <= 2 * rel * abs(exact) + 1e-300
+
+
+def _agree(T, k, P, alpha, q):
+    """The kernel and the numpy point path: the same refusals, the same poles to within their
+    error bounds, values within their stated errors of each other; where only one of them
+    decides every pole (a margin or a separation at the threshold, which the rounding of the
+    two evaluation orders can put on either side), that one within its error of the balls."""
     assert (T is None) == (k is None)
     if T is None:
         return
     S, rel, _m, _c, ex = float_sums(T, True)
     kS, kGq, kGa, krel, kR = k
     R = T["p"][0]
-    # the same poles, to within their error bounds (both are within err of the exact pole)
     assert np.all(np.abs(kR - R) <= 2 * T["err"][0] + 1e-13 * np.abs(R).max())
-    if not math.isfinite(rel[0]):
-        # undecided in one path: the other must not claim a usable bound either
-        assert not krel <= 1e-6
-        return
-    assert math.isfinite(krel) and 0.5 <= krel / rel[0] <= 2
-    for a, b in ((kS, S[0]), (kGq, ex[0][0]), (kGa, ex[1][0])):
-        assert abs(a - b) <= 4 * rel[0] * abs(b) + 1e-300
+    numpy_vals = (2j * np.pi * S[0], 2j * np.pi * ex[0][0], 2j * np.pi * ex[1][0])
+    kernel_vals = (2j * np.pi * kS, 2j * np.pi * kGq, 2j * np.pi * kGa)
+    if math.isfinite(rel[0]) and math.isfinite(krel):
+        for a, b in zip(kernel_vals, numpy_vals):
+            assert abs(a - b) <= 2 * max(rel[0], krel) * abs(b) + 1e-300
+    elif math.isfinite(krel) and krel < 1e-3:
+        _against_balls(P, alpha, q, kernel_vals, krel)
+    elif math.isfinite(rel[0]) and rel[0] < 1e-3:
+        _against_balls(P, alpha, q, numpy_vals, rel[0])
 
 
 @given(track_params(damping=(1e-10, 1e-1), allow_buckled=False), st.floats(0.05, 5),
@@ -55,10 +69,10 @@ def _agree(T, k):
 def test_kernel_matches_numpy_point_path(P, alpha, q):
     """Unseeded (companion eigenvalues) and seeded by the numpy path's poles."""
     T, k = _both(P, alpha, q)
-    _agree(T, k)
+    _agree(T, k, P, alpha, q)
     if T is not None and np.isfinite(T["p"]).all():
         T2, k2 = _both(P, alpha, q, seeds=T["p"][0])
-        _agree(T2, k2)
+        _agree(T2, k2, P, alpha, q)
 
 
 @pytest.mark.parametrize("case, eta, alpha, q", [
@@ -68,7 +82,7 @@ def test_kernel_matches_numpy_point_path(P, alpha, q):
 ])
 def test_kernel_matches_numpy_at_paper_points(case, eta, alpha, q):
     P = ts.TrackParams.preset(case).with_damping(eta)
-    _agree(*_both(P, alpha, q))
+    _agree(*_both(P, alpha, q), P, alpha, q)
 
 
 def test_flexibility_point_uses_kernel_and_matches_balls():
