@@ -23,6 +23,11 @@ from .stack import point_stack
 from .values import FLEXIBILITY_STATS, FlexibilityPoint
 
 
+def valid_seeds(seeds, n: int) -> bool:
+    """Whether ``seeds`` can start the Newton polish of the n poles (n finite values)."""
+    return seeds is not None and len(seeds) == n and bool(np.all(np.isfinite(seeds)))
+
+
 def _point_terms(model, af: float, q: complex, seeds=None, dtype=complex):
     """The float residue terms (as :func:`_float_terms`) of K, ∂K/∂q, ∂K/∂α at ONE point, in
     float64 or (``dtype=np.clongdouble``, seeded) longdouble, with a handful of array
@@ -40,7 +45,7 @@ def _point_terms(model, af: float, q: complex, seeds=None, dtype=complex):
         return None
     Ca3 = np.abs(c[:n + 1]) + 4 * st.nqa3 * eps * ((st.A3 @ np.abs(Va)) @ np.abs(Vq))
     M = (st.D @ c).reshape(11, n + 1).T
-    if seeds is not None and len(seeds) == n and np.all(np.isfinite(seeds)):
+    if valid_seeds(seeds, n):
         R = np.array(seeds, dtype=dtype)
     else:
         R = companion_roots(c[None, :n + 1].astype(complex))[0].astype(dtype)
@@ -203,7 +208,7 @@ def _compiled_terms(pt: _Point, seed):
     """Tier 1 at ξ = 0 through the compiled kernel (:mod:`.point_kernel`): the sums as
     :func:`float_sums` gives them for :func:`_point_terms` (length-1 arrays), or None."""
     st = point_stack(pt.model)
-    if seed is not None and not (len(seed) == st.n and np.all(np.isfinite(seed))):
+    if not valid_seeds(seed, st.n):
         seed = None
     r = point_kernel.point_float64(st, pt.af, pt.q, seed, EPS, pt.close_up,
                                    lambda c: companion_roots(c[None, :])[0])

@@ -36,7 +36,7 @@ import os
 import numpy as np
 
 from . import error_formulas as ef
-from .stack import AlphaStack
+from .stack import AlphaStack, PointStack
 
 #: whether the compiled kernel is used (numba installed and ``TRACKSTAB_NO_JIT`` not set); numba
 #: itself is imported at the first use (:func:`compile_kernel`), not with the package
@@ -482,19 +482,6 @@ def point_float64(st, af: float, q: complex, seeds, eps: float, close_up: bool, 
     return complex(acc[0]), complex(acc[1]), complex(acc[2]), float(rel), R
 
 
-@dataclasses.dataclass(frozen=True)
-class _WarmStack:
-    """A tiny stand-in of the stacked tables (the fields the kernel reads) for :func:`warm`."""
-
-    T: np.ndarray
-    A3: np.ndarray
-    dl: np.ndarray
-    df: np.ndarray
-    n: int
-    m: int
-    nqa3: int
-
-
 def warm() -> None:
     """Compile (or load from the cache) the kernel now, e.g. before forking workers."""
     if compile_kernel():
@@ -505,4 +492,4 @@ def warm() -> None:
                   np.zeros(1, np.complex128), 2.0 ** -52, True)
         _d3_rows_c(T[:, :, 0], np.ones((2, 1)), dl, np.zeros(22), 1, 2, np.array([0.5 + 0j]),
                    np.zeros(1, np.int64), 2.0 ** -52)
-        _warm_rows(_WarmStack(T, np.ones((2, 1, 1)), dl, np.zeros(22), 1, 0, 2))
+        _warm_rows(PointStack(T, np.ones((2, 1, 1)), np.zeros((22, 2)), 1, 0, 2, dl, np.zeros(22)))
