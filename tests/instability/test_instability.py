@@ -8,6 +8,8 @@ precision (15, 30, 50 digits).
 
 from __future__ import annotations
 
+import importlib
+
 import math
 from fractions import Fraction
 
@@ -240,8 +242,12 @@ def test_lines_small_window_consistent():
 def test_lines_executor_and_progress(tmp_path):
     import concurrent.futures as cf
 
+    slices = importlib.import_module("trackstab_exact.instability.slices")
+    slices._SCANNED.clear()  # (scans are reused within a process: make both runs scan)
     with cf.ProcessPoolExecutor(2) as ex:  # (threads: python-flint precision is process-global)
         L1 = ts.instability_lines(CASE4, ("0.46", "0.48"), 1e4, executor=ex, progress=False)
+    assert len(slices._SCANNED) >= len(L1.slices)
+    slices._SCANNED.clear()
     L2 = ts.instability_lines(CASE4, ("0.46", "0.48"), 1e4, executor="serial", progress=False)
     assert L1.n_branches == L2.n_branches
     for b1, b2 in zip(L1, L2):

@@ -46,6 +46,12 @@ def _to_real_dtype(x, dtype):
         return dtype(arb(x).str(26, radius=False))
 
 
+def _dd_low(x, hi: float) -> float:
+    """The exact remainder x − hi of an fmpq x and its float64 rounding hi, rounded to float64."""
+    r = x - fmpq(*hi.as_integer_ratio())
+    return int(r.p) / int(r.q) if r != 0 else 0.0
+
+
 def _to_complex_dtype(re, im, dtype):
     if np.dtype(dtype) == np.dtype(complex):
         return complex(_to_real_dtype(re, float), _to_real_dtype(im, float))
@@ -124,6 +130,22 @@ class Model:
             self._dense[key] = A
         self._dense[(name, dtype)] = A
         return A
+
+    def dense_dd(self, name):
+        """The dense table of ``name`` as double-double: (hi, lo) complex arrays, hi the exact
+        coefficient rounded to float64, lo the exact remainder rounded (together within 2⁻¹⁰⁶ of
+        the coefficient, relatively), cached."""
+        key = (name, "dd")
+        got = self._dense.get(key)
+        if got is None:
+            hi = self.dense(name)
+            lo = np.zeros_like(hi)
+            for k, row in enumerate(self.tables[name]):
+                for (iq, ja), (re, im) in row.items():
+                    h = hi[k, iq, ja]
+                    lo[k, iq, ja] = complex(_dd_low(re, h.real), _dd_low(im, h.imag))
+            got = self._dense[key] = (hi, lo)
+        return got
 
     @functools.cached_property
     def dense_degrees(self):

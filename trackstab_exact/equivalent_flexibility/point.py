@@ -15,11 +15,12 @@ from trackstab_exact.core.checks import check_params, check_rtol
 from trackstab_exact.core.precision import cap_for, digits_for_rtol
 from .args import exact_complex, exact_real
 from . import point_kernel
+from . import point_kernel_dd
 from .ball import flexibility_balls
 from .float_batch import float_sums, group_eval, residue_terms_float
 from .float_roots import companion_roots, powers, root_error, separation
 from .model import EPS, EPS_LD, HAVE_LD, model_for
-from .stack import point_stack
+from .stack import point_stack, point_stack_dd
 from .values import FLEXIBILITY_STATS, FlexibilityPoint
 
 
@@ -85,7 +86,8 @@ def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tie
     sequential values at ever new α: the coefficients come from the dense (q, α) tables (no
     per-α exact work), the float machinery is the same as the vectorized float mode's (same
     root error bounds, margins and residue error estimate; small batches are evaluated through
-    power tables), and so are the fallback tiers: float64 → longdouble → ball arithmetic at
+    power tables), and so are the fallback tiers: float64 → double-double (compiled, at ξ = 0;
+    longdouble otherwise) → ball arithmetic at
     ``digits(rtol) + 3`` digits, each taken only when the previous tier's estimate exceeds
     ``rtol``.
 
@@ -134,8 +136,8 @@ def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tie
         if first.point is not None:
             return first.point
         R = first.roots
-        if HAVE_LD and R is not None and np.isfinite(R).all():
-            second = _longdouble_tier(pt, R)
+        if R is not None and np.isfinite(R).all():
+            second = _second_tier(pt, R)
             if second is not None:
                 return second
     return _ball_tier(pt, R, maxprec)
@@ -216,6 +218,24 @@ def _compiled_terms(pt: _Point, seed):
         return None
     S, Gq, Ga, rel, R = r
     return np.array([S]), np.array([rel]), (np.array([Gq]), np.array([Ga])), R[None, :]
+
+
+def _second_tier(pt: _Point, R) -> FlexibilityPoint | None:
+    """Tier 2 after the float64 roots ``R``: compiled double-double at ξ = 0, else numpy
+    longdouble (where it is wider than float64); None if its estimate exceeds rtol."""
+    if pt.xi == 0 and point_kernel.AVAILABLE and point_kernel_dd.compile_kernel():
+        return _double_double_tier(pt, R)
+    return _longdouble_tier(pt, R) if HAVE_LD else None
+
+
+def _double_double_tier(pt: _Point, R) -> FlexibilityPoint | None:
+    """Tier 2 (double-double, :mod:`.point_kernel_dd`) from the float64 roots ``R``."""
+    FLEXIBILITY_STATS.double_double_points += 1
+    r = point_kernel_dd.point_dd(point_stack_dd(pt.model), pt.af, pt.q, R[0], pt.close_up)
+    if r is None or not r[3] <= pt.rtol:
+        return None
+    S, Gq, Ga, rel, R2 = r
+    return pt.result(np.array([S]), np.array([rel]), (np.array([Gq]), np.array([Ga])), 2, R2[None, :])
 
 
 def _longdouble_tier(pt: _Point, R) -> FlexibilityPoint | None:

@@ -21,51 +21,24 @@ numpy path.
 
 numba is a dependency; without it (or with ``TRACKSTAB_NO_JIT=1`` in the environment) the numpy
 path runs, with the same results to rounding.  The first call in a new installation compiles
-(several seconds), then loads from a cache on disk (:func:`_cache_dir`).
+(several seconds), then loads from a cache on disk (:func:`trackstab_exact.core.jit.cache_dir`).
 """
 
 from __future__ import annotations
 
 import dataclasses
 import functools
-import hashlib
-import importlib.util
 import math
-import os
 
 import numpy as np
 
+from trackstab_exact.core import jit
 from . import error_formulas as ef
 from .stack import AlphaStack, PointStack
 
-#: whether the compiled kernel is used (numba installed and ``TRACKSTAB_NO_JIT`` not set); numba
-#: itself is imported at the first use (:func:`compile_kernel`), not with the package
-AVAILABLE = not os.environ.get("TRACKSTAB_NO_JIT") and importlib.util.find_spec("numba") is not None
-
-
-def _cache_dir(numba) -> str:
-    """Where the compiled code is cached: a directory named by a hash of this module, of the
-    error formulas it compiles and of the numba version (numba itself checks only the defining
-    file's time stamp, so a changed formula would otherwise load stale code)."""
-    h = hashlib.sha256(numba.__version__.encode())
-    for f in (ef.__file__, __file__):
-        with open(f, "rb") as fh:
-            h.update(fh.read())
-    base = os.environ.get("TRACKSTAB_NUMBA_CACHE") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"),
-        "trackstab_exact", "numba")
-    return os.path.join(base, h.hexdigest()[:16])
-
-
-def _jit(numba, f, cache_dir):
-    """f compiled (nopython, numpy's floating-point error model), cached in ``cache_dir``
-    (None: not cached)."""
-    saved = numba.config.CACHE_DIR
-    numba.config.CACHE_DIR = cache_dir or saved  # read once, when the dispatcher's cache is made
-    try:
-        return numba.njit(cache=cache_dir is not None, nogil=True, error_model="numpy")(f)
-    finally:
-        numba.config.CACHE_DIR = saved
+#: whether the compiled kernel is used (:data:`trackstab_exact.core.jit.AVAILABLE`; the tests
+#: switch it off here to run the numpy path)
+AVAILABLE = jit.AVAILABLE
 
 
 _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "pole_shift",
@@ -84,14 +57,13 @@ def compile_kernel() -> bool:
     the cache, at the first call.  False when the kernel is not :data:`AVAILABLE`."""
     if not AVAILABLE:
         return False
-    import numba
     g = globals()
     for name in _FORMULAS:
-        g["_" + name] = _jit(numba, getattr(ef, name), None)
-    g["_finite_c"] = _jit(numba, _finite, None)
-    cache = _cache_dir(numba)
+        g["_" + name] = jit.compiled(getattr(ef, name))
+    g["_finite_c"] = jit.compiled(_finite)
+    sources = (ef.__file__, __file__)
     for name in _STEPS:
-        g[name + "_c"] = _jit(numba, g[name], cache)
+        g[name + "_c"] = jit.compiled(g[name], sources)
     return True
 
 

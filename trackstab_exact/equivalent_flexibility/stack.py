@@ -65,6 +65,38 @@ def point_stack(model, dtype=complex) -> PointStack:
 
 
 @dataclasses.dataclass(frozen=True)
+class PointStackDD:
+    """:class:`PointStack`'s tables as double-double (T ≈ Th + Tl, the exact coefficients to
+    2⁻¹⁰⁶), for the double-double tier; the other fields as there."""
+
+    Th: np.ndarray
+    Tl: np.ndarray
+    A3: np.ndarray
+    n: int
+    m: int
+    nqa3: int
+    dl: np.ndarray
+    df: np.ndarray
+
+
+def point_stack_dd(model) -> PointStackDD:
+    st = model._dense.get("_point_stack_dd")
+    if st is not None:
+        return st
+    base = point_stack(model)
+    Th, Tl = np.zeros_like(base.T), np.zeros_like(base.T)
+    o = 0
+    for name in POLY_NAMES:
+        hi, lo = model.dense_dd(name)
+        Th[o:o + hi.shape[0], :hi.shape[1], :hi.shape[2]] = hi
+        Tl[o:o + hi.shape[0], :hi.shape[1], :hi.shape[2]] = lo
+        o += hi.shape[0]
+    st = PointStackDD(Th, Tl, base.A3, base.n, base.m, base.nqa3, base.dl, base.df)
+    model._dense["_point_stack_dd"] = st
+    return st
+
+
+@dataclasses.dataclass(frozen=True)
 class AlphaStack:
     """The six polynomials at one exact α stacked like :class:`PointStack` (same rows, same
     selection map): coefficients as polynomials in q, in p or (``shifted``) in x = p − q/α, from

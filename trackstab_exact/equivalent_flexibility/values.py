@@ -25,6 +25,7 @@ class _Stats:
     shifted_points: int = 0
     eig_points: int = 0
     compiled_points: int = 0
+    double_double_points: int = 0
     precision_calls: int = 0
 
     def reset(self):

@@ -12,17 +12,18 @@ import numpy as np
 
 from trackstab_exact import polynomials as gen
 from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
-from trackstab_exact.core.polyroots import derivative_coeffs, horner
 from trackstab_exact.core.precision import workprec
 from trackstab_exact.equivalent_flexibility.float_roots import companion_roots
-from trackstab_exact.equivalent_flexibility import point_kernel
+from trackstab_exact.equivalent_flexibility import point_kernel, point_kernel_dd
+from trackstab_exact.equivalent_flexibility.stack import point_stack_dd
 from trackstab_exact.equivalent_flexibility.point import point_stack
 from trackstab_exact.equivalent_flexibility.model import model_for
 from trackstab_exact.guards import require_static_stability
 from trackstab_exact.params import TrackParams
 
+from . import bp_newton as _bp_kernel
+from .bp_newton import bp_newton
 from .checks import check_alpha, check_params
-from .settings import EPS64
 
 
 @functools.lru_cache(maxsize=64)
@@ -110,11 +111,14 @@ def _closest_pair_mean(r) -> complex:
 
 def prepare_tables(params: TrackParams) -> None:
     """Build the per-parameter-set tables of the slice scans once (the exact undamped discriminant,
-    the dense d3 table, the single-point tables of K, the compiled single-point kernel), e.g. before forking workers that inherit them."""
+    the dense d3 table, the single-point tables of K, the compiled kernels), e.g. before forking workers that inherit them."""
     _undamped_disc_mpoly(params)
     d3_table(params)
     point_stack(model_for(params))
     point_kernel.warm()
+    point_kernel_dd.warm()
+    point_stack_dd(model_for(params))
+    _bp_kernel.warm()
 
 
 def d3_table(params: TrackParams) -> np.ndarray:
@@ -141,36 +145,9 @@ def _table_eval(T, q, a):
 
 
 def bp_newton_table(T, alpha_f, p, q, iters=30, rtol=1e-12):
-    """Newton on d3 = ∂d3/∂p = 0 in (p, q) using the dense table; also dq/dα at the solution."""
-    p = np.array(p, dtype=complex).ravel()
-    q = np.array(q, dtype=complex).ravel()
-    ok = np.zeros(p.shape, bool)
-    act = np.arange(p.size)
-    for _ in range(iters):
-        if act.size == 0:
-            break
-        pa, qa = p[act], q[act]
-        c, cq, _ca = _table_eval(T, qa, alpha_f)
-        c1 = derivative_coeffs(c.T).T
-        F1, F2, F2p = horner(c.T, pa), horner(c1.T, pa), horner(derivative_coeffs(c1.T), pa)
-        F1q, F2q = horner(cq.T, pa), horner(derivative_coeffs(cq.T), pa)
-        det = F2 * F2q - F1q * F2p
-        with np.errstate(all="ignore"):
-            dp = (F1 * F2q - F1q * F2) / det
-            dq = (F2 * F2 - F2p * F1) / det
-        bad = ~np.isfinite(dp) | ~np.isfinite(dq)
-        p[act] = pa - np.where(bad, 0, dp)
-        q[act] = qa - np.where(bad, 0, dq)
-        # converged: |dq| at rtol, or at the rounding floor of q (next to q = 0, where a branch
-        # point goes through the axis at a CV, rtol·|q| is below what float64 resolves)
-        floor = 16 * EPS64 * (np.abs(qa) + abs(alpha_f) * np.abs(pa))
-        done = (np.abs(dq) <= np.maximum(rtol * np.abs(qa), floor)) & ~bad
-        ok[act[done]] = True
-        act = act[~done & ~bad]
-    c, cq, ca = _table_eval(T, q, alpha_f)
-    with np.errstate(all="ignore"):
-        dqda = -horner(ca.T, p) / horner(cq.T, p)
-    return p, q, ok, dqda
+    """Newton on d3 = ∂d3/∂p = 0 in (p, q) using the dense table; also dq/dα at the solution
+    (:func:`~trackstab_exact.instability.bp_newton.bp_newton`)."""
+    return bp_newton(T, alpha_f, p, q, iters, rtol)
 
 
 @functools.lru_cache(maxsize=2048)

@@ -170,10 +170,18 @@ def _krawczyk(params, eta2, a: Fraction, q: Fraction, Fx, rel, prec):
     return (Xa, Xq), out, (Fa, Fq)
 
 
+def _box_exponents(wd: int):
+    """Relative box radii 10^-e tried by the Krawczyk test, smallest first: from just above the
+    working precision (10^-(wd-3); the image of a box shrinks with the square of its size, so
+    the smallest box that still holds the zero is the likeliest to pass, and where q ≪ α the
+    q-side of a larger box is too thin for the α-error that leaks into it) up to 10^-4."""
+    return range(wd - 3, 3, -2)
+
+
 def certify_level_crossing(params, eta_M, alpha, q, *, digits=15) -> LevelCrossing:
     """Prove that F(α, q) = π − 2ηM q² K(0, q; α) has exactly one zero near (alpha, q) and
-    enclose it (ball Newton at digits + 15, then a Krawczyk test in (α, q); see the module
-    docstring).
+    enclose it (ball Newton at digits + 15, then a Krawczyk test in (α, q) on boxes of growing
+    size, :func:`_box_exponents`; see the module docstring).
 
     Raises
     ------
@@ -193,8 +201,8 @@ def certify_level_crossing(params, eta_M, alpha, q, *, digits=15) -> LevelCrossi
         eta2 = 2 * flint.arb(_fmpq(eta))
         K = flexibility(params, a, qx, digits=wd)
         Fx = flint.arb.pi() - eta2 * flint.acb(flint.arb(_fmpq(qx))) ** 2 * K
-        for k in range(8):
-            rel = Fraction(1, 10 ** (digits + 6 - 2 * k))
+        for e in _box_exponents(wd):
+            rel = Fraction(1, 10 ** e)
             res = _krawczyk(params, eta2, a, qx, Fx, rel, prec)
             if res is None:
                 continue

@@ -230,23 +230,40 @@ def _ladder_alphas(specials, step, lo, hi, have, ratio=LADDER_RATIO):
     return sorted(a for a in set(res) if a not in have)
 
 
+#: complete slice scans made in this process, by (params, α, grid factor) — a pure function of
+#: them: a search that moves on in chunks (their common ends) or a second call on the same range
+#: takes them from here
+_SCANNED: dict = {}
+_SCANNED_MAX = 4096
+
+
+def _scans(params, alphas, gf, executor, progress, desc):
+    """The slice scans at ``alphas`` (:func:`_slice_job`), those not made before on ``executor``."""
+    have = {a: _SCANNED.get((params, a, gf)) for a in alphas}
+    todo = [a for a, d in have.items() if d is None]
+    for a, d in zip(todo, run_jobs(_slice_job, [(params, a, gf) for a in todo], executor,
+                                   progress, desc)):
+        have[a] = d
+    if len(_SCANNED) + len(todo) > _SCANNED_MAX:
+        _SCANNED.clear()
+    _SCANNED.update(((params, a, gf), have[a]) for a in todo)
+    return [have[a] for a in alphas]
+
+
 def all_slices(params, lo, hi, step, gf, ratio, executor, progress):
     """The complete slice scans of the lines: seeding slices every ``step``, ladders down to the
     cores of singular-frequency crossings, near-miss slices (up to three rounds)."""
     alphas = _slice_alphas(lo, hi, step)
-    data = run_jobs(_slice_job, [(params, a, gf) for a in alphas], executor, progress,
-                     "instability slices")
+    data = _scans(params, alphas, gf, executor, progress, "instability slices")
     data.sort(key=lambda d: d.alpha)
     special = _special_points(params, data, lo, hi)
     extra = _ladder_alphas(special, step, lo, hi, [d.alpha for d in data], ratio)
-    data += run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
-                      "crossing slices")
+    data += _scans(params, extra, gf, executor, progress, "crossing slices")
     for _ in range(3):
         data.sort(key=lambda d: d.alpha)
         extra = _near_miss_alphas(data, lo, hi)
         if not extra:
             break
-        data += run_jobs(_slice_job, [(params, a, gf) for a in extra], executor, progress,
-                          "near-miss slices")
+        data += _scans(params, extra, gf, executor, progress, "near-miss slices")
     data.sort(key=lambda d: d.alpha)
     return data

@@ -1,0 +1,68 @@
+"""Newton for the branch points (d3 = ∂d3/∂p = 0 in (p, q)): compiled and as plain Python (one
+source), the residual of the system at the solution in high precision, dq_b/dα against a central
+difference of q_b(α)."""
+
+from __future__ import annotations
+
+from fractions import Fraction
+import importlib
+
+import mpmath
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from strategies import track_params
+from trackstab_exact.core import jit
+from trackstab_exact.instability import bp_newton as bn
+
+bpm = importlib.import_module("trackstab_exact.instability.branch_points")
+
+
+def _starts(P, alpha):
+    """The undamped discriminant zeros near the positive axis and their double roots p."""
+    q0 = np.array(bpm._undamped_disc_roots(P, Fraction(alpha)), dtype=complex)
+    q0 = q0[(q0.real > 0) & (np.abs(q0.imag) < 0.5 * np.abs(q0))]
+    return bpm._double_root_ps(P, alpha, q0) if q0.size else q0, q0
+
+
+def _residual(T, alpha, p, q):
+    """|d3|, |∂p d3| at (p, q) on the table, relative to Σ|c_k||p|^k, in 40 digits."""
+    with mpmath.workdps(40):
+        p, q, a = mpmath.mpc(p), mpmath.mpc(q), mpmath.mpf(alpha)
+        c = [sum(mpmath.mpc(T[k, i, j]) * q ** i * a ** j for i in range(T.shape[1])
+                 for j in range(T.shape[2])) for k in range(T.shape[0])]
+        f = sum(ck * p ** k for k, ck in enumerate(c))
+        fp = sum(k * ck * p ** (k - 1) for k, ck in enumerate(c) if k)
+        scale = sum(abs(ck) * abs(p) ** k for k, ck in enumerate(c))
+        return float(abs(f) / scale), float(abs(fp) * (abs(p) + 1) / scale)
+
+
+@given(track_params(damping=(1e-10, 1e-1), allow_buckled=False), st.floats(0.05, 2.0))
+@settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+def test_branch_point_newton(P, alpha):
+    p0, q0 = _starts(P, alpha)
+    if not q0.size:
+        return
+    T = bpm.d3_table(P)
+    p, q, ok, dq = bn.bp_newton(T, alpha, p0, q0)
+    plain = np.zeros(p0.size, bool), np.zeros(p0.size, complex)
+    pp, qq = p0.astype(complex).copy(), q0.astype(complex).copy()
+    bn._newton(T, float(alpha), pp, qq, 30, 1e-12, bn.EPS64, *plain)  # run by Python
+    assert (plain[0] == ok).all()
+    assert np.allclose(qq[ok], q[ok], rtol=1e-11, atol=0)
+    for k in np.nonzero(ok)[0]:
+        r0, r1 = _residual(T, alpha, p[k], q[k])
+        assert r0 < 1e-12 and r1 < 1e-9
+        h = 1e-6 * alpha
+        _pa, qa, oka, _ = bn.bp_newton(T, alpha + h, [p[k]], [q[k] + dq[k] * h])
+        _pb, qb, okb, _ = bn.bp_newton(T, alpha - h, [p[k]], [q[k] - dq[k] * h])
+        if oka[0] and okb[0] and abs(q[k].imag) > 1e-3 * abs(q[k]):
+            fd = (qa[0] - qb[0]) / (2 * h)
+            assert abs(fd - dq[k]) <= 1e-4 * abs(dq[k]) + 1e-6
+
+
+@pytest.mark.skipif(not jit.AVAILABLE, reason="numba not available")
+def test_kernel_is_compiled():
+    assert bn._kernel() is not bn._newton and hasattr(bn._kernel(), "signatures")

@@ -1,0 +1,107 @@
+"""Newton on d3 = ∂d3/∂p = 0 in (p, q) at fixed α on the dense d3 table: branch points q_b (two
+poles p colliding) from nearby starts, and dq_b/dα there; one scalar loop per point, compiled
+(numba, :mod:`trackstab_exact.core.jit`) or, without numba, run as it is."""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from trackstab_exact.core import jit
+
+from .settings import EPS64
+
+
+def _coefficients(T, q, a, c, cq, ca):
+    """c_k = Σ_ij T[k, i, j] q^i α^j and its q- and α-derivatives (Horner in α, then in q)."""
+    K, NQ, NA = T.shape
+    for k in range(K):
+        s, sq, sa = 0j, 0j, 0j
+        for i in range(NQ - 1, -1, -1):
+            v, va = T[k, i, NA - 1], 0j
+            for j in range(NA - 2, -1, -1):
+                va = va * a + v
+                v = v * a + T[k, i, j]
+            sq = sq * q + s
+            s = s * q + v
+            sa = sa * q + va
+        c[k], cq[k], ca[k] = s, sq, sa
+
+
+def _at_pole(c, cq, x):
+    """d3, ∂p d3, ∂p² d3, ∂q d3, ∂q∂p d3 at p = x (Horner with derivatives)."""
+    f, f1, f2, g, g1 = 0j, 0j, 0j, 0j, 0j
+    for k in range(c.shape[0] - 1, -1, -1):
+        f2 = f2 * x + f1
+        f1 = f1 * x + f
+        f = f * x + c[k]
+        g1 = g1 * x + g
+        g = g * x + cq[k]
+    return f, f1, 2 * f2, g, g1
+
+
+def _finite(z):
+    return math.isfinite(z.real) and math.isfinite(z.imag)
+
+
+def _newton(T, a, p, q, iters, rtol, eps, ok, dqda):
+    """Newton from (p[r], q[r]) for every r, in place; ok[r]: |dq| reached rtol·|q| (or the
+    rounding floor of q, 16ε(|q| + α|p|)) before a step failed (singular Jacobian, non-finite
+    step); dqda[r] = −∂α d3 / ∂q d3 at the last point."""
+    K = T.shape[0]
+    c = np.zeros(K, np.complex128)
+    cq = np.zeros(K, np.complex128)
+    ca = np.zeros(K, np.complex128)
+    nan = complex(math.nan, math.nan)
+    for r in range(p.shape[0]):
+        for _ in range(iters):
+            pa, qa = p[r], q[r]
+            _coefficients(T, qa, a, c, cq, ca)
+            F1, F2, F2p, F1q, F2q = _at_pole(c, cq, pa)
+            det = F2 * F2q - F1q * F2p
+            if det == 0:  # (numba raises on a complex /0)
+                break
+            dp = (F1 * F2q - F1q * F2) / det
+            dq = (F2 * F2 - F2p * F1) / det
+            if not (_finite(dp) and _finite(dq)):
+                break
+            p[r], q[r] = pa - dp, qa - dq
+            if abs(dq) <= max(rtol * abs(qa), 16 * eps * (abs(qa) + abs(a) * abs(pa))):
+                ok[r] = True
+                break
+        _coefficients(T, q[r], a, c, cq, ca)
+        _f, _f1, _f2, Fq, _g1 = _at_pole(c, cq, p[r])
+        Fa = 0j
+        for k in range(K - 1, -1, -1):
+            Fa = Fa * p[r] + ca[k]
+        dqda[r] = -Fa / Fq if Fq != 0 else nan
+    return 0
+
+
+@functools.lru_cache(maxsize=None)
+def _kernel():
+    """:func:`_newton` compiled (its callees compiled into it), or itself without numba."""
+    if not jit.AVAILABLE:
+        return _newton
+    global _coefficients, _at_pole, _finite
+    _coefficients, _at_pole, _finite = (jit.compiled(f) for f in (_coefficients, _at_pole, _finite))
+    return jit.compiled(_newton, (__file__, jit.__file__))
+
+
+def bp_newton(T, alpha_f, p, q, iters=30, rtol=1e-12):
+    """Newton on d3 = ∂d3/∂p = 0 in (p, q) at α = ``alpha_f`` from the starts (p, q) (arrays):
+    (p, q, ok, dq/dα) at the solutions (``ok``: converged to rtol)."""
+    p = np.array(p, dtype=complex).ravel()
+    q = np.array(q, dtype=complex).ravel()
+    ok = np.zeros(p.shape, bool)
+    dqda = np.zeros(p.shape, complex)
+    T = np.ascontiguousarray(T, dtype=complex)
+    _kernel()(T, float(alpha_f), p, q, int(iters), float(rtol), EPS64, ok, dqda)
+    return p, q, ok, dqda
+
+
+def warm() -> None:
+    """Compile (or load from the cache) the kernel now, e.g. before forking workers."""
+    bp_newton(np.ones((3, 1, 1), complex), 0.5, [0.1j], [0.2j], iters=1)
