@@ -1,7 +1,7 @@
 """Benchmark of K(ξ, q) (trackstab_exact.equivalent_flexibility): evaluations per second.
 
 * float mode: arrays of 10⁴ and 10⁵ sorted q in [−5, 5] (one call each), per Table 3 case and
-  damping 1e-2 / 1e-10, with the tier counts (float64 / longdouble / precision fallback);
+  damping 1e-2 / 1e-10, with the tier counts (float64 / tier 2: double-double, or longdouble for ξ ≠ 0 / precision fallback);
 * precision mode at 20, 30 and 50 digits: a loop of scalar calls over exact q in [−2.5, 2.5];
 * the naive route: mpmath.polyroots (dps = 30) + residues d2/d3' in mpmath, for a ratio.
 
@@ -83,7 +83,7 @@ def bench_point():
                 _, w, c = _timed(walk)
                 rows.append({"case": case, "damping": eta, "rtol": f"{rtol:g}", "N": n,
                              "K/s wall": f"{n / w:,.0f}", "K/s cpu": f"{n / c:,.0f}", "float64": tiers[1],
-                             "longdouble": tiers[2], "balls": tiers[3]})
+                             "tier 2": tiers[2], "balls": tiers[3]})
     return rows
 
 

@@ -6,7 +6,7 @@
 2. Instability lines: Case 1 at 1e-10 over α ∈ [0.14, 0.63], ηM ≤ 1e5 (target < 3 min); Case 4
    at 1e-4, 1e-6, 1e-10 over [0.25, 0.8], ηM ≤ 1e4 (target < 10 s together), with branch counts,
    unresolved pieces and what the continuation's values of K cost per tier (float64,
-   longdouble, ball arithmetic).
+   double-double, ball arithmetic).
 3. One complete slice scan (``instability_points``) per damping level.
 
 Run alone with ``.venv/bin/python bench/run.py instability``.  Wall-clock numbers on whatever
@@ -57,7 +57,7 @@ def _lines_row(case, eta, window, emax):
     t1, t2, t3 = (L.evaluation_tiers + (0, 0, 0))[:3]
     return dt, {"case": case, "damping": eta, "window": f"[{window[0]}, {window[1]}]", "eta_M_max": f"{emax:g}",
                 "branches": L.n_branches, "closed": L.n_closed, "unresolved": len(L.unresolved),
-                "unmatched": L.unmatched, "slices": len(L.slices), "K float64": t1, "K longdouble": t2,
+                "unmatched": L.unmatched, "slices": len(L.slices), "K float64": t1, "K tier 2": t2,
                 "K balls (13 digits)": t3, "seconds": f"{dt:.1f}", "load": _load()}
 
 

@@ -34,7 +34,7 @@ import numpy as np
 
 from trackstab_exact.core import jit
 from . import error_formulas as ef
-from .stack import AlphaStack, PointStack
+from .stack import AlphaStack, tiny_point_stack
 
 #: whether the compiled kernel is used (:data:`trackstab_exact.core.jit.AVAILABLE`; the tests
 #: switch it off here to run the numpy path)
@@ -46,7 +46,7 @@ _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "pole_shift",
              "pole_sensitivity", "sum_relative_error")
 
 
-_STEPS = ("_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_terms", "_combine",
+_STEPS = ("_abs_alpha_table", "_coefficient_bounds", "_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_terms", "_combine",
           "_sum_terms", "_basis", "_point", "_kernel", "_d3_rows", "_row", "_rows")
 
 
@@ -75,20 +75,41 @@ def _alpha_tables(T, A3, af):
     """The stacked tables at α: Tq[l, i] = Σ_j T[l, i, j] α^j and A3q[k, i] = Σ_j |T_d3[k, i, j]| |α|^j."""
     L, NQ, NA = T.shape
     Tq = np.zeros((L, NQ), np.complex128)
-    A3q = np.zeros((A3.shape[0], NQ))
-    aa = abs(af)
     for i in range(NQ):  # Horner in α
         for l in range(L):
             si = T[l, i, NA - 1]
             for j in range(NA - 2, -1, -1):
                 si = si * af + T[l, i, j]
             Tq[l, i] = si
-        for k in range(A3.shape[0]):
+    return Tq, _abs_alpha_table_c(A3, af)
+
+
+def _abs_alpha_table(A3, af):
+    """A3q[k, i] = Σ_j |T_d3[k, i, j]| |α|^j (Horner in |α|)."""
+    K, NQ, NA = A3.shape
+    A3q = np.zeros((K, NQ))
+    aa = abs(af)
+    for i in range(NQ):
+        for k in range(K):
             si = A3[k, i, NA - 1]
             for j in range(NA - 2, -1, -1):
                 si = si * aa + A3[k, i, j]
             A3q[k, i] = si
-    return Tq, A3q
+    return A3q
+
+
+def _coefficient_bounds(A3q, c, n, nqa3, q, eps):
+    """Ca3[k] = |c_k| + 4·nqa3·ε Σ_i A3q[k, i] |q|^i: the d3 coefficients' magnitudes plus their
+    evaluation error bound (Horner's rounding over the q- and α-terms)."""
+    NQ = A3q.shape[1]
+    Ca3 = np.empty(n + 1)
+    aq = abs(q)
+    for k in range(n + 1):
+        s = A3q[k, NQ - 1]
+        for i in range(NQ - 2, -1, -1):
+            s = s * aq + A3q[k, i]
+        Ca3[k] = abs(c[k]) + 4 * nqa3 * eps * s
+    return Ca3
 
 
 def _coefficients(Tq, A3q, dl, df, n, nqa3, q, eps):
@@ -102,13 +123,7 @@ def _coefficients(Tq, A3q, dl, df, n, nqa3, q, eps):
         for i in range(NQ - 2, -1, -1):
             s = s * q + Tq[l, i]
         c[l] = s
-    Ca3 = np.empty(n + 1)
-    aq = abs(q)
-    for k in range(n + 1):
-        s = A3q[k, NQ - 1]
-        for i in range(NQ - 2, -1, -1):
-            s = s * aq + A3q[k, i]
-        Ca3[k] = abs(c[k]) + 4 * nqa3 * eps * s
+    Ca3 = _coefficient_bounds_c(A3q, c, n, nqa3, q, eps)
     M = np.zeros((n + 1, 11), np.complex128)
     for col in range(11):
         for k in range(n + 1):
@@ -426,6 +441,7 @@ _pole_shift, _derivative_residue = ef.pole_shift, ef.derivative_residue
 _derivative_residue_size, _derivative_error = ef.derivative_residue_size, ef.derivative_error
 _pole_sensitivity, _sum_relative_error = ef.pole_sensitivity, ef.sum_relative_error
 _finite_c, _coefficients_c, _polish_c = _finite, _coefficients, _polish
+_abs_alpha_table_c, _coefficient_bounds_c = _abs_alpha_table, _coefficient_bounds
 _values_at_poles_c, _terms_c, _combine_c, _sum_terms_c = _values_at_poles, _terms, _combine, _sum_terms
 _basis_c, _point_c, _kernel_c = _basis, _point, _kernel
 _alpha_tables_c, _d3_rows_c, _row_c, _rows_c = _alpha_tables, _d3_rows, _row, _rows
@@ -447,8 +463,13 @@ def point_float64(st, af: float, q: complex, seeds, eps: float, close_up: bool, 
             return None
         seeds = eig(C[0])
     R0 = np.ascontiguousarray(seeds, dtype=np.complex128)
-    status, acc, rel, R = _kernel_c(st.T, st.A3, st.dl, st.df, st.n, st.m, st.nqa3, float(af),
-                                    complex(q), R0, eps, bool(close_up))
+    return point_result(*_kernel_c(st.T, st.A3, st.dl, st.df, st.n, st.m, st.nqa3, float(af),
+                                   complex(q), R0, eps, bool(close_up)))
+
+
+def point_result(status, acc, rel, R):
+    """A compiled point's (status, sums (3,), rel, poles) as :func:`point_float64` returns it:
+    None for status 1 (a coefficient not usable), else (S, G_q, G_α, rel, R)."""
     if status == 1:
         return None
     return complex(acc[0]), complex(acc[1]), complex(acc[2]), float(rel), R
@@ -457,11 +478,6 @@ def point_float64(st, af: float, q: complex, seeds, eps: float, close_up: bool, 
 def warm() -> None:
     """Compile (or load from the cache) the kernel now, e.g. before forking workers."""
     if compile_kernel():
-        T = np.zeros((2, 1, 1), np.complex128)
-        T[1] = 1.0
-        dl = np.full(22, -1, np.int64)
-        _kernel_c(T, np.ones((2, 1, 1)), dl, np.zeros(22), 1, 0, 2, 0.5, 0.5 + 0j,
-                  np.zeros(1, np.complex128), 2.0 ** -52, True)
-        _d3_rows_c(T[:, :, 0], np.ones((2, 1)), dl, np.zeros(22), 1, 2, np.array([0.5 + 0j]),
-                   np.zeros(1, np.int64), 2.0 ** -52)
-        _warm_rows(PointStack(T, np.ones((2, 1, 1)), np.zeros((22, 2)), 1, 0, 2, dl, np.zeros(22)))
+        st = tiny_point_stack()
+        point_float64(st, 0.5, 0.5 + 0j, None, 2.0 ** -52, True, lambda c: np.zeros(1, np.complex128))
+        _warm_rows(st)

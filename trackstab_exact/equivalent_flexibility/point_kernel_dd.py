@@ -27,6 +27,9 @@ from trackstab_exact.core.double_double import (EPS_DD, c_abs, c_add, c_div, c_f
                                                  c_load, c_lo, c_mul, c_mul_d, c_of, c_sub,
                                                  c_value)
 from . import error_formulas as ef
+from . import point_kernel
+from .point_kernel import point_result
+from .stack import PointStackDD, tiny_point_stack
 
 #: Newton steps at most from the float64 poles (one, then more while a residual exceeds
 #: 20nε·scale: quadratic convergence takes float64 accuracy to double-double in one or two)
@@ -35,7 +38,7 @@ POLISH = 8
 
 def _alpha_tables(Th, Tl, A3, af):
     """The stacked tables at α (Horner in α): the coefficients in q as double-double (Qh, Ql)
-    and A3q[k, i] = Σ_j |T_d3[k, i, j]| |α|^j."""
+    and A3q (:func:`.point_kernel._abs_alpha_table`)."""
     L, NQ, NA = Th.shape
     Qh = np.zeros((L, NQ), np.complex128)
     Ql = np.zeros((L, NQ), np.complex128)
@@ -45,15 +48,7 @@ def _alpha_tables(Th, Tl, A3, af):
             for j in range(NA - 2, -1, -1):
                 s = c_add(c_mul_d(s, af), c_load(Th[l, i, j], Tl[l, i, j]))
             Qh[l, i], Ql[l, i] = c_hi(s), c_lo(s)
-    aa = abs(af)
-    A3q = np.zeros((A3.shape[0], NQ))
-    for k in range(A3.shape[0]):
-        for i in range(NQ):
-            si = A3[k, i, NA - 1]
-            for j in range(NA - 2, -1, -1):
-                si = si * aa + A3[k, i, j]
-            A3q[k, i] = si
-    return Qh, Ql, A3q
+    return Qh, Ql, _abs_alpha_table(A3, af)
 
 
 def _coefficients(Qh, Ql, A3q, dl, df, n, nqa3, q, eps):
@@ -72,13 +67,7 @@ def _coefficients(Qh, Ql, A3q, dl, df, n, nqa3, q, eps):
         ch[l], cl[l] = c_hi(s), c_lo(s)
         ok = ok and c_finite(s)
     ok = ok and ch[n] != 0
-    Ca3 = np.empty(n + 1)
-    aq = abs(q)
-    for k in range(n + 1):
-        s = A3q[k, NQ - 1]
-        for i in range(NQ - 2, -1, -1):
-            s = s * aq + A3q[k, i]
-        Ca3[k] = abs(ch[k]) + 4 * nqa3 * eps * s
+    Ca3 = _coefficient_bounds(A3q, ch, n, nqa3, q, eps)
     Mh = np.zeros((n + 1, 11), np.complex128)
     Ml = np.zeros((n + 1, 11), np.complex128)
     for col in range(11):
@@ -240,6 +229,7 @@ _derivative_residue_size, _derivative_error = ef.derivative_residue_size, ef.der
 _pole_sensitivity, _sum_relative_error = ef.pole_sensitivity, ef.sum_relative_error
 _alpha_tables_c, _coefficients_c, _polish_c, _terms_c, _point_c = (
     _alpha_tables, _coefficients, _polish, _terms, _point)
+_abs_alpha_table, _coefficient_bounds = point_kernel._abs_alpha_table, point_kernel._coefficient_bounds
 
 _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "derivative_residue_size",
              "derivative_error", "pole_sensitivity", "sum_relative_error")
@@ -252,13 +242,16 @@ def compile_kernel() -> bool:
     if not jit.AVAILABLE:
         return False
     g = globals()
+    point_kernel.compile_kernel()
+    g["_abs_alpha_table"] = point_kernel._abs_alpha_table_c  # (shared steps, compiled there)
+    g["_coefficient_bounds"] = point_kernel._coefficient_bounds_c
     dd.compile_functions()
     for name in dd.FUNCTIONS:  # the arithmetic, compiled into the steps
         if name in g:
             g[name] = getattr(dd, name)
     for name in _FORMULAS:
         g["_" + name] = jit.compiled(getattr(ef, name))
-    sources = (ef.__file__, dd.__file__, __file__)
+    sources = (ef.__file__, dd.__file__, point_kernel.__file__, __file__)
     for name in _STEPS:
         c = jit.compiled(g[name], sources)
         g[name] = c
@@ -273,19 +266,13 @@ def point_dd(tables, af: float, q: complex, seeds, close_up: bool):
     compile_kernel()
     st = tables
     R0 = np.ascontiguousarray(seeds, dtype=np.complex128)
-    status, acc, rel, R = _point_c(st.Th, st.Tl, st.A3, st.dl, st.df, st.n, st.m, st.nqa3,
-                                   float(af), complex(q), R0, EPS_DD, bool(close_up), POLISH)
-    if status == 1:
-        return None
-    return complex(acc[0]), complex(acc[1]), complex(acc[2]), float(rel), R
+    return point_result(*_point_c(st.Th, st.Tl, st.A3, st.dl, st.df, st.n, st.m, st.nqa3,
+                                  float(af), complex(q), R0, EPS_DD, bool(close_up), POLISH))
 
 
 def warm() -> None:
     """Compile (or load from the cache) the tier now, e.g. before forking workers."""
     if compile_kernel():
-        T = np.zeros((2, 1, 1), np.complex128)
-        T[1] = 1.0
-        dl = np.full(22, -1, np.int64)
-        dl[0], dl[1] = 0, 1
-        _point_c(T, T * 0, np.ones((2, 1, 1)), dl, np.ones(22), 1, 0, 2, 0.5, 0.5 + 0j,
-                 np.zeros(1, np.complex128), EPS_DD, True, 1)
+        st = tiny_point_stack()
+        point_dd(PointStackDD(st.T, st.T * 0, st.A3, st.n, st.m, st.nqa3, st.dl, st.df), 0.5,
+                 0.5 + 0j, np.zeros(1, np.complex128), True)

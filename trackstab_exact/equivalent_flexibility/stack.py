@@ -64,6 +64,15 @@ def point_stack(model, dtype=complex) -> PointStack:
     return st
 
 
+def tiny_point_stack() -> PointStack:
+    """A stack of one linear d3 = p (all else zero): what compiling the kernels on needs."""
+    T = np.zeros((2, 1, 1), np.complex128)
+    T[1] = 1.0
+    dl = np.full(22, -1, np.int64)
+    dl[0], dl[1] = 0, 1
+    return PointStack(T, np.ones((2, 1, 1)), np.zeros((22, 2)), 1, 0, 2, dl, np.ones(22))
+
+
 @dataclasses.dataclass(frozen=True)
 class PointStackDD:
     """:class:`PointStack`'s tables as double-double (T ≈ Th + Tl, the exact coefficients to

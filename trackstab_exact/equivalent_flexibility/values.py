@@ -139,7 +139,8 @@ class FlexibilityPoint:
         root error bounds, side and separation margins, residue errors, cancellation), or for
         tier 3 the radius of the ball result (10^-digits guaranteed).
     tier : int
-        1 float64, 2 numpy longdouble, 3 ball arithmetic (python-flint).
+        1 float64, 2 double-double (compiled, ξ = 0) or numpy longdouble, 3 ball arithmetic
+        (python-flint).
     poles : numpy array of complex
         The poles p_k (float), a seed for the next point of a continuation.
     """

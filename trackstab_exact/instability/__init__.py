@@ -67,8 +67,9 @@ there — an interval of instability 1.5e-8 wide for ηM = 60.  Three things res
    core out to the seeding step, so a complete scan meets the structure on every scale.
 2. *Error-bounded values of K.*  The continuation evaluates K, ∂K/∂q, ∂K/∂α with
    :func:`~trackstab_exact.equivalent_flexibility.flexibility_point` (float64 with a real a-posteriori bound,
-   else longdouble, else ball arithmetic); the corrector's tolerances follow that bound and the
-   resolution of the float coordinates (next to a core K changes by ~1e-6 per ulp of α).  A
+   else double-double, else ball arithmetic); the corrector's tolerances follow that bound and the
+   resolution of the float coordinates (next to a core K changes by ~1e-6 per ulp of α; one ulp
+   of q counts in both coordinates).  A
    trace that stalls is retried with tighter bounds, then with ball arithmetic only
    (``ESCALATION``).
 3. *No bridging.*  A trace that still cannot continue ends "stalled"; the end is reported in

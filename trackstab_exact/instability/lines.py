@@ -103,7 +103,7 @@ class InstabilityLines(TableMixin):
     pair of roots at the tip of a fold closer than the scan's grid); ``unresolved`` lists the
     ends where a trace stalled (:class:`UnresolvedPiece`).  The result is ``complete`` only when
     nothing is unmatched or unresolved.  ``evaluation_tiers`` counts the single-point values of
-    K the tracer used per tier (float64, longdouble, ball arithmetic).
+    K the tracer used per tier (float64, double-double or longdouble, ball arithmetic).
     """
 
     params: TrackParams
