@@ -39,6 +39,13 @@ def _residual(T, alpha, p, q):
         return float(abs(f) / scale), float(abs(fp) * (abs(p) + 1) / scale)
 
 
+def _central(T, alpha, p, q, dq, h):
+    """(q_b(α + h) − q_b(α − h)) / 2h by Newton from the first-order predictions (None if one fails)."""
+    _pa, qa, oka, _ = bn.bp_newton(T, alpha + h, [p], [q + dq * h])
+    _pb, qb, okb, _ = bn.bp_newton(T, alpha - h, [p], [q - dq * h])
+    return (qa[0] - qb[0]) / (2 * h) if oka[0] and okb[0] else None
+
+
 @given(track_params(damping=(1e-10, 1e-1), allow_buckled=False), st.floats(0.05, 2.0))
 @settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 def test_branch_point_newton(P, alpha):
@@ -55,12 +62,12 @@ def test_branch_point_newton(P, alpha):
     for k in np.nonzero(ok)[0]:
         r0, r1 = _residual(T, alpha, p[k], q[k])
         assert r0 < 1e-12 and r1 < 1e-9
-        h = 1e-6 * alpha
-        _pa, qa, oka, _ = bn.bp_newton(T, alpha + h, [p[k]], [q[k] + dq[k] * h])
-        _pb, qb, okb, _ = bn.bp_newton(T, alpha - h, [p[k]], [q[k] - dq[k] * h])
-        if oka[0] and okb[0] and abs(q[k].imag) > 1e-3 * abs(q[k]):
-            fd = (qa[0] - qb[0]) / (2 * h)
-            assert abs(fd - dq[k]) <= 1e-4 * abs(dq[k]) + 1e-6
+        if abs(q[k].imag) > 1e-3 * abs(q[k]):
+            h = 1e-4 * alpha
+            d1, d2 = _central(T, alpha, p[k], q[k], dq[k], h), _central(T, alpha, p[k], q[k], dq[k], h / 2)
+            if d1 is not None and d2 is not None:
+                fd = (4 * d2 - d1) / 3  # Richardson: O(h⁴), plus Newton's 1e-12 |q| over h
+                assert abs(fd - dq[k]) <= 1e-6 * abs(dq[k]) + 1e-10 * abs(q[k]) / h
 
 
 @pytest.mark.skipif(not jit.AVAILABLE, reason="numba not available")

@@ -46,7 +46,7 @@ _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "pole_shift",
              "pole_sensitivity", "sum_relative_error")
 
 
-_STEPS = ("_abs_alpha_table", "_coefficient_bounds", "_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_terms", "_combine",
+_STEPS = ("abs_alpha_table", "coefficient_bounds", "_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_terms", "_combine",
           "_sum_terms", "_basis", "_point", "_kernel", "_d3_rows", "_row", "_rows")
 
 
@@ -81,10 +81,10 @@ def _alpha_tables(T, A3, af):
             for j in range(NA - 2, -1, -1):
                 si = si * af + T[l, i, j]
             Tq[l, i] = si
-    return Tq, _abs_alpha_table_c(A3, af)
+    return Tq, abs_alpha_table_c(A3, af)
 
 
-def _abs_alpha_table(A3, af):
+def abs_alpha_table(A3, af):
     """A3q[k, i] = Σ_j |T_d3[k, i, j]| |α|^j (Horner in |α|)."""
     K, NQ, NA = A3.shape
     A3q = np.zeros((K, NQ))
@@ -98,7 +98,7 @@ def _abs_alpha_table(A3, af):
     return A3q
 
 
-def _coefficient_bounds(A3q, c, n, nqa3, q, eps):
+def coefficient_bounds(A3q, c, n, nqa3, q, eps):
     """Ca3[k] = |c_k| + 4·nqa3·ε Σ_i A3q[k, i] |q|^i: the d3 coefficients' magnitudes plus their
     evaluation error bound (Horner's rounding over the q- and α-terms)."""
     NQ = A3q.shape[1]
@@ -123,7 +123,7 @@ def _coefficients(Tq, A3q, dl, df, n, nqa3, q, eps):
         for i in range(NQ - 2, -1, -1):
             s = s * q + Tq[l, i]
         c[l] = s
-    Ca3 = _coefficient_bounds_c(A3q, c, n, nqa3, q, eps)
+    Ca3 = coefficient_bounds_c(A3q, c, n, nqa3, q, eps)
     M = np.zeros((n + 1, 11), np.complex128)
     for col in range(11):
         for k in range(n + 1):
@@ -441,7 +441,7 @@ _pole_shift, _derivative_residue = ef.pole_shift, ef.derivative_residue
 _derivative_residue_size, _derivative_error = ef.derivative_residue_size, ef.derivative_error
 _pole_sensitivity, _sum_relative_error = ef.pole_sensitivity, ef.sum_relative_error
 _finite_c, _coefficients_c, _polish_c = _finite, _coefficients, _polish
-_abs_alpha_table_c, _coefficient_bounds_c = _abs_alpha_table, _coefficient_bounds
+abs_alpha_table_c, coefficient_bounds_c = abs_alpha_table, coefficient_bounds
 _values_at_poles_c, _terms_c, _combine_c, _sum_terms_c = _values_at_poles, _terms, _combine, _sum_terms
 _basis_c, _point_c, _kernel_c = _basis, _point, _kernel
 _alpha_tables_c, _d3_rows_c, _row_c, _rows_c = _alpha_tables, _d3_rows, _row, _rows

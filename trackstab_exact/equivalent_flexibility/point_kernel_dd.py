@@ -38,7 +38,7 @@ POLISH = 8
 
 def _alpha_tables(Th, Tl, A3, af):
     """The stacked tables at α (Horner in α): the coefficients in q as double-double (Qh, Ql)
-    and A3q (:func:`.point_kernel._abs_alpha_table`)."""
+    and A3q (:func:`.point_kernel.abs_alpha_table`)."""
     L, NQ, NA = Th.shape
     Qh = np.zeros((L, NQ), np.complex128)
     Ql = np.zeros((L, NQ), np.complex128)
@@ -48,7 +48,7 @@ def _alpha_tables(Th, Tl, A3, af):
             for j in range(NA - 2, -1, -1):
                 s = c_add(c_mul_d(s, af), c_load(Th[l, i, j], Tl[l, i, j]))
             Qh[l, i], Ql[l, i] = c_hi(s), c_lo(s)
-    return Qh, Ql, _abs_alpha_table(A3, af)
+    return Qh, Ql, abs_alpha_table(A3, af)
 
 
 def _coefficients(Qh, Ql, A3q, dl, df, n, nqa3, q, eps):
@@ -67,7 +67,7 @@ def _coefficients(Qh, Ql, A3q, dl, df, n, nqa3, q, eps):
         ch[l], cl[l] = c_hi(s), c_lo(s)
         ok = ok and c_finite(s)
     ok = ok and ch[n] != 0
-    Ca3 = _coefficient_bounds(A3q, ch, n, nqa3, q, eps)
+    Ca3 = coefficient_bounds(A3q, ch, n, nqa3, q, eps)
     Mh = np.zeros((n + 1, 11), np.complex128)
     Ml = np.zeros((n + 1, 11), np.complex128)
     for col in range(11):
@@ -229,7 +229,7 @@ _derivative_residue_size, _derivative_error = ef.derivative_residue_size, ef.der
 _pole_sensitivity, _sum_relative_error = ef.pole_sensitivity, ef.sum_relative_error
 _alpha_tables_c, _coefficients_c, _polish_c, _terms_c, _point_c = (
     _alpha_tables, _coefficients, _polish, _terms, _point)
-_abs_alpha_table, _coefficient_bounds = point_kernel._abs_alpha_table, point_kernel._coefficient_bounds
+abs_alpha_table, coefficient_bounds = point_kernel.abs_alpha_table, point_kernel.coefficient_bounds
 
 _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "derivative_residue_size",
              "derivative_error", "pole_sensitivity", "sum_relative_error")
@@ -243,8 +243,8 @@ def compile_kernel() -> bool:
         return False
     g = globals()
     point_kernel.compile_kernel()
-    g["_abs_alpha_table"] = point_kernel._abs_alpha_table_c  # (shared steps, compiled there)
-    g["_coefficient_bounds"] = point_kernel._coefficient_bounds_c
+    g["abs_alpha_table"] = point_kernel.abs_alpha_table_c  # (shared steps, compiled there)
+    g["coefficient_bounds"] = point_kernel.coefficient_bounds_c
     dd.compile_functions()
     for name in dd.FUNCTIONS:  # the arithmetic, compiled into the steps
         if name in g:

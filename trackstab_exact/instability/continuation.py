@@ -148,12 +148,9 @@ class Tracer:
         G = g / scale
         GA = (ga * S_ALPHA + gq * dq_dA) / scale
         Gv = gq * dq_dv / scale
-        # noise level of G: the error bound of K, plus what the float coordinate being solved
-        # for can resolve (next to the cores of crossings at damping 1e-10, K changes by ~1e-6
-        # per ulp of α): "tol_v" when v is solved for at fixed α, "tol_A" when α is; q itself
-        # is rounded in both (fq: one ulp of q; in v it is part of fv) — with K good to 1e-16
-        # (double-double) that term, ~5e-8 next to a core at damping 1e-10, is what a Newton
-        # in α at fixed v can reach, not the 1e-9 of α's own resolution
+        # noise level of G: the error bound of K, plus what the float coordinates resolve (next
+        # to a core at damping 1e-10, K changes by ~1e-6 per ulp of α): "tol_v" when v is solved
+        # for at fixed α, "tol_A" when α is; q is rounded in both (fq, one ulp of q: ~5e-8 there)
         noise = max(1e-10, 4 * self.last_err)
         fv = abs(Gv) * max(math.ulp(v), math.ulp(q) / dq_dv)
         fq = abs(Gv) * math.ulp(q) / dq_dv
