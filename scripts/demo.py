@@ -36,7 +36,7 @@ def main() -> int:
     print("Critical velocity of a moving mass, Case 1, ηp = ηb = ηf = 1e-10, ηM = 60 (15 digits):")
     cv1 = ts.cached_call(ts.mass_critical_velocity, P1, 60, digits=15)
     print(cv1)
-    print(f"  certified: {cv1.certificate}")
+    print(f"  {cv1.certificate}")
     print(f"  below it: {cv1.completeness}")
     print(ts.cached_call(ts.unstable_intervals, P1, 60, ("0.15", "0.16"), progress=False))
     print()

@@ -61,7 +61,7 @@ class LevelCrossing:
         (+2: a root enters the lower half plane; −2: it leaves), decided in ball arithmetic.
     guarantee : str
         What was proved, and how (a Krawczyk certificate, kind "certified" in docs/precision.md;
-        the text, copied into :attr:`MassCriticalVelocity.certificate`, starts with "Krawczyk").
+        the text, copied into :attr:`MassCriticalVelocity.certificate`, starts with "certified: Krawczyk").
     """
 
     alpha: object
