@@ -203,6 +203,44 @@ def test_flexibility_box_is_what_krawczyk_needs():
     assert all(x.rad() < 1e-3 * abs(x.mid()) for x in box)  # wide enough for the test, still tight
 
 
+CASE4_10 = ts.TrackParams.preset("case4").with_damping("1e-10")
+
+
+@pytest.mark.parametrize("alpha, q", [(0.43929965420458345, 0.0015621900935050962),
+                                      (0.46077737571216487, 0.003706297889808571)])
+def test_krawczyk_certifies_crossings_where_q_is_small(alpha, q):
+    """Case 4 at 1e-10, ηM = 60: crossings with q ≈ 0.002 ≪ α ≈ 0.45.  The Krawczyk boxes used
+    to start at 10^-(digits+6) relative, whose q-side is too thin for the α-error the Jacobian
+    leaks into it: they were never certified, and unstable_intervals said checked=False (and
+    missed the N = 4 interval above the second).  Certified now, the direction equal to the
+    jump of N by the argument principle."""
+    c = certify_level_crossing(CASE4_10, 60, alpha, q, digits=12)
+    assert 0 < c.alpha_err < 1e-25 and abs(float(c.alpha) - alpha) < 1e-12
+    d = Fraction(1, 10 ** 9)
+    a = Fraction(float(c.alpha))
+    assert _N(CASE4_10, a + d, 60) - _N(CASE4_10, a - d, 60) == c.dN
+
+
+def _fraction(x):
+    return x if isinstance(x, Fraction) else Fraction(float(x))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("case", ["case1", "case3", "case4"])
+def test_unstable_intervals_checked_at_1e_10(case):
+    """Every α-interval of instability at ηM = 10, 60, 600 in the windows of Figs. 17–19 at
+    damping 1e-10: every end certified and every count confirmed (checked), no unresolved trace
+    (complete); inside each interval the argument principle gives its N."""
+    P = ts.TrackParams.preset(case).with_damping("1e-10")
+    window = _WINDOWS[case][0]
+    for level in (10, 60, 600):
+        ivs = ts.unstable_intervals(P, level, window, digits=12, executor="serial", progress=False)
+        assert ivs.checked and ivs.complete, (case, level)
+        for iv in ivs:
+            mid = (_fraction(iv.alpha_lo) + _fraction(iv.alpha_hi)) / 2
+            assert _N(P, mid, level) == iv.N, (case, level, float(mid))
+
+
 # ----------------------------------------------------------------------------- slow: Figs. 17–19
 _WINDOWS = {"case1": (("0.14", "0.63"), 1e5), "case3": (("0.25", "0.8"), 1e4), "case4": (("0.25", "0.8"), 1e4)}
 
