@@ -114,14 +114,14 @@ def _check_against_balls(P, alpha, q, vals, rel):
 def test_tier_against_balls(P, alpha, q):
     """Where the tier answers (finite estimate), each of K, ∂K/∂q, ∂K/∂α is within its stated
     error of 40-digit balls; its estimate is never weaker than the float64 one's by more than
-    the final rounding."""
+    the final roundings (to float64, times ±2πi)."""
     f64, d = _tiers(P, alpha, q)
     if d is None:
         return
     S, Gq, Ga, rel, _R = d
     if math.isfinite(rel):
         _check_against_balls(P, alpha, q, [2j * np.pi * x for x in (S, Gq, Ga)], rel)
-        assert rel <= max(f64[3], 1e-300) + 2 * EPS or not math.isfinite(f64[3])
+        assert rel <= max(f64[3], 1e-300) + 4 * EPS or not math.isfinite(f64[3])
 
 
 @pytest.mark.skipif(not point_kernel.AVAILABLE, reason="numba not available")

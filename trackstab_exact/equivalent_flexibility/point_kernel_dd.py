@@ -218,8 +218,9 @@ def _point(Th, Tl, A3, dl, df, n, m, nqa3, af, q, seeds, eps, close_up, iters):
         acc[e] = c_value(c_load(Sh[e], Sl[e]))
         x = _sum_relative_error(err_sum[e], abs_sum[e], Sh[e], n, eps)
         rel = max(rel, x if math.isfinite(x) else math.inf)
-    # the sums are returned rounded to float64: one more rounding
-    rel = math.inf if bad else rel + 2.0 ** -52
+    # the sums are returned rounded to float64 and then multiplied by ±2πi (2π itself rounded):
+    # three roundings of 2⁻⁵³, rounded up
+    rel = math.inf if bad else rel + 2.0 ** -51
     return 0, acc, rel, R
 
 
