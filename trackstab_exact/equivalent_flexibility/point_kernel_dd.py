@@ -234,7 +234,8 @@ abs_alpha_table, coefficient_bounds = point_kernel.abs_alpha_table, point_kernel
 
 _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "derivative_residue_size",
              "derivative_error", "pole_sensitivity", "sum_relative_error")
-_STEPS = ("derivative_residue_dd", "_horner_col", "_scale", "_alpha_tables", "_coefficients", "_polish", "_terms", "_point")
+_STEPS = ("derivative_residue_dd", "_horner_col", "_scale", "_alpha_tables", "_coefficients",
+          "_polish", "_terms", "_point")
 
 
 @functools.lru_cache(maxsize=None)
