@@ -438,6 +438,14 @@ class _BatchOutputs:
             self.dKa[gi] = sgn * ex[j]
         self.rel_final[gi] = rel
 
+    def store_tier1(self, gi, S, rel, ex, sgn, margin, cancel):
+        """A float64 evaluation at ``gi``: the values and estimate, the margins, the cancellation."""
+        self.store(gi, S, rel, ex, sgn)
+        self.rel[gi] = rel
+        self.margin[gi] = margin
+        self.cancel[gi] = cancel
+        self.tier[gi] = 1
+
 
 @dataclasses.dataclass(frozen=True)
 class _Batch:
@@ -451,6 +459,11 @@ class _Batch:
     derivative: object       # False, True or "both"
     radiation: bool
     rtol: float
+
+    @property
+    def sign(self) -> complex:
+        """K = sign · (residue sum): 2πi closing in the upper half p-plane, −2πi in the lower."""
+        return (2j * np.pi) if self.close_up else (-2j * np.pi)
 
     @property
     def want_q(self) -> bool:
@@ -490,12 +503,8 @@ class _Batch:
                                        companion_roots, nsum)
         ev = rv.evaluated
         gi = idx[order[ev]]
-        sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
-        out.store(gi, rv.acc[ev, 0], rv.rel[ev], [rv.acc[ev, 1], rv.acc[ev, 2]], sgn)
-        out.rel[gi] = rv.rel[ev]
-        out.margin[gi] = rv.diag[ev, :2]
-        out.cancel[gi] = rv.diag[ev, 2]
-        out.tier[gi] = 1
+        out.store_tier1(gi, rv.acc[ev, 0], rv.rel[ev], [rv.acc[ev, 1], rv.acc[ev, 2]], self.sign,
+                        rv.diag[ev, :2], rv.diag[ev, 2])
         FLEXIBILITY_STATS.compiled_points += int(gi.size)
         FLEXIBILITY_STATS.shifted_points += rv.shifted
         return np.sort(idx[order[~ev]]), gi, rv.R[ev]
@@ -508,24 +517,18 @@ class _Batch:
             self.longdouble(out, done, af, Rd)
         if rest.size == 0:
             return
-        sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
         S, r_, m_, c_, ex, R = self.eval(rest, af)
-        out.store(rest, S, r_, ex, sgn)
-        out.rel[rest] = r_
-        out.margin[rest] = m_
-        out.cancel[rest] = c_
-        out.tier[rest] = 1
+        out.store_tier1(rest, S, r_, ex, self.sign, m_, c_)
         self.longdouble(out, rest, af, R)
 
     def longdouble(self, out: _BatchOutputs, idx, af, R):
         """Tier 2 on the rows of ``idx`` whose float64 estimate exceeds rtol (R: their poles)."""
         bad = np.nonzero(~(out.rel[idx] <= self.rtol) & np.isfinite(R).all(axis=1))[0]
         if bad.size and HAVE_LD:
-            sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
             sub = idx[bad]
             S2, r2, _m2, _c2, ex2, _R2 = self.eval(sub, af, dtype=np.clongdouble, R0=R[bad])
             good = r2 <= self.rtol
-            out.store(sub[good], S2[good], r2[good], [e[good] for e in ex2], sgn)
+            out.store(sub[good], S2[good], r2[good], [e[good] for e in ex2], self.sign)
             out.tier[sub[good]] = 2
             FLEXIBILITY_STATS.longdouble_points += int(bad.size)
 

@@ -160,9 +160,13 @@ class _Point:
 
     def result(self, S, rel, ex, tier, R) -> FlexibilityPoint:
         """A float tier's sums (length-1 arrays) as the FlexibilityPoint it returns."""
+        return self.point(S[0], ex[0][0], ex[1][0], rel[0], tier, R[0])
+
+    def point(self, S, Gq, Ga, rel, tier, poles) -> FlexibilityPoint:
+        """The residue sums of K, ∂K/∂q, ∂K/∂α (K = ±2πi S) as a FlexibilityPoint."""
         sgn = (2j * np.pi) if self.close_up else (-2j * np.pi)
-        return FlexibilityPoint(complex(sgn * S[0]), complex(sgn * ex[0][0]),
-                                complex(sgn * ex[1][0]), float(rel[0]), tier, R[0])
+        return FlexibilityPoint(complex(sgn * S), complex(sgn * Gq), complex(sgn * Ga), float(rel),
+                                tier, poles)
 
     def group(self, R0, dtype=complex):
         """:func:`group_eval` at this point alone (the path for ξ ≠ 0), with all derivatives."""
@@ -235,7 +239,7 @@ def _double_double_tier(pt: _Point, R) -> FlexibilityPoint | None:
     if r is None or not r[3] <= pt.rtol:
         return None
     S, Gq, Ga, rel, R2 = r
-    return pt.result(np.array([S]), np.array([rel]), (np.array([Gq]), np.array([Ga])), 2, R2[None, :])
+    return pt.point(S, Gq, Ga, rel, 2, R2)
 
 
 def _longdouble_tier(pt: _Point, R) -> FlexibilityPoint | None:

@@ -46,7 +46,7 @@ _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "pole_shift",
              "pole_sensitivity", "sum_relative_error")
 
 
-_STEPS = ("abs_alpha_table", "coefficient_bounds", "_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_terms", "_combine",
+_STEPS = ("abs_alpha_table", "coefficient_bounds", "coefficient_scale", "pole_scales", "_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_terms", "_combine",
           "_sum_terms", "_basis", "_point", "_kernel", "_d3_rows", "_row", "_rows")
 
 
@@ -142,12 +142,11 @@ def _polish(M, Ca3, R, n, eps, iters):
         for r in range(n):  # Horner (as the numpy path's row-wise evaluation)
             x = R[r]
             ax = abs(x)
-            f, fp, sc = M[n, 0], M[n, 1], Ca3[n]
+            f, fp = M[n, 0], M[n, 1]
             for k in range(n - 1, -1, -1):
                 f = f * x + M[k, 0]
                 fp = fp * x + M[k, 1]
-                sc = sc * ax + Ca3[k]
-            if abs(f) > 20 * n * eps * sc:
+            if abs(f) > 20 * n * eps * coefficient_scale_c(Ca3, n, ax):
                 done = False
             dz[r] = f / fp if fp != 0 else complex(math.nan, math.nan)  # (numba raises on /0j)
         if it > 0 and done:
@@ -171,13 +170,25 @@ def _values_at_poles(M, Ca3, R, n, m):
             for k in range(n - 1, -1, -1):
                 y = y * x + M[k, col]
             Y[r, col] = y
-        sc, ns = Ca3[n], abs(M[m, 3]) if m <= n else 0.0
-        for k in range(n - 1, -1, -1):
-            sc = sc * ax + Ca3[k]
-        for k in range(m - 1, -1, -1):
-            ns = ns * ax + abs(M[k, 3])
-        scale[r], nscale[r] = sc, ns
+        scale[r], nscale[r] = pole_scales_c(Ca3, M[:, 3], n, m, ax)
     return Y, scale, nscale
+
+
+def coefficient_scale(Ca3, n, ax):
+    """Σ_k Ca3[k] |p|^k (Horner in |p|): the size of d3's terms at a pole (its error bounds)."""
+    sc = Ca3[n]
+    for k in range(n - 1, -1, -1):
+        sc = sc * ax + Ca3[k]
+    return sc
+
+
+def pole_scales(Ca3, d2, n, m, ax):
+    """scale, nscale at a pole of modulus ``ax``: :func:`coefficient_scale` of d3 and
+    Σ_{k ≤ m} |d2_k| |p|^k of d2 (``d2``: its coefficients, ascending)."""
+    ns = abs(d2[m]) if m <= n else 0.0
+    for k in range(m - 1, -1, -1):
+        ns = ns * ax + abs(d2[k])
+    return coefficient_scale_c(Ca3, n, ax), ns
 
 
 def _terms(Y, scale, nscale, R, u, n, eps):
@@ -442,6 +453,7 @@ _derivative_residue_size, _derivative_error = ef.derivative_residue_size, ef.der
 _pole_sensitivity, _sum_relative_error = ef.pole_sensitivity, ef.sum_relative_error
 _finite_c, _coefficients_c, _polish_c = _finite, _coefficients, _polish
 abs_alpha_table_c, coefficient_bounds_c = abs_alpha_table, coefficient_bounds
+coefficient_scale_c, pole_scales_c = coefficient_scale, pole_scales
 _values_at_poles_c, _terms_c, _combine_c, _sum_terms_c = _values_at_poles, _terms, _combine, _sum_terms
 _basis_c, _point_c, _kernel_c = _basis, _point, _kernel
 _alpha_tables_c, _d3_rows_c, _row_c, _rows_c = _alpha_tables, _d3_rows, _row, _rows

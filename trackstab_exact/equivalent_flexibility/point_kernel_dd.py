@@ -87,13 +87,6 @@ def _horner_col(Mh, Ml, col, top, x):
     return y
 
 
-def _scale(Ca3, n, ax):
-    sc = Ca3[n]
-    for k in range(n - 1, -1, -1):
-        sc = sc * ax + Ca3[k]
-    return sc
-
-
 def _polish(Mh, Ml, Ca3, Rh, Rl, n, eps, iters):
     """Newton on d3 from the poles R (double-double, in place): one step, up to ``iters`` − 1
     more while some |d3(p)| exceeds 20nε·scale."""
@@ -105,7 +98,7 @@ def _polish(Mh, Ml, Ca3, Rh, Rl, n, eps, iters):
             x = c_load(Rh[r], Rl[r])
             f = _horner_col(Mh, Ml, 0, n, x)
             fp = _horner_col(Mh, Ml, 1, n, x)
-            if c_abs(f) > 20 * n * eps * _scale(Ca3, n, c_abs(x)):
+            if c_abs(f) > 20 * n * eps * coefficient_scale(Ca3, n, c_abs(x)):
                 done = False
             dz = c_div(f, fp)  # (nan where fp = 0: no step)
             dzh[r], dzl[r] = c_hi(dz), c_lo(dz)
@@ -143,11 +136,7 @@ def _terms(Mh, Ml, Ca3, Rh, Rl, n, m, eps):
         N0, N1 = c_load(Yh[3], Yl[3]), c_load(Yh[4], Yl[4])
         if c_abs(D1) == 0:
             continue
-        ax = c_abs(x)
-        scale = _scale(Ca3, n, ax)
-        nscale = abs(Mh[m, 3]) if m <= n else 0.0
-        for k in range(m - 1, -1, -1):
-            nscale = nscale * ax + abs(Mh[k, 3])
+        scale, nscale = pole_scales(Ca3, Mh[:, 3], n, m, c_abs(x))
         hD1, hD2, hN0, hN1 = c_hi(D1), c_hi(D2), c_hi(N0), c_hi(N1)
         e = _root_error_bound(c_hi(F), hD1, scale, n, eps)
         err[r] = e if math.isfinite(e) else math.inf
@@ -231,11 +220,13 @@ _pole_sensitivity, _sum_relative_error = ef.pole_sensitivity, ef.sum_relative_er
 _alpha_tables_c, _coefficients_c, _polish_c, _terms_c, _point_c = (
     _alpha_tables, _coefficients, _polish, _terms, _point)
 abs_alpha_table, coefficient_bounds = point_kernel.abs_alpha_table, point_kernel.coefficient_bounds
+coefficient_scale, pole_scales = point_kernel.coefficient_scale, point_kernel.pole_scales
 
 _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "derivative_residue_size",
              "derivative_error", "pole_sensitivity", "sum_relative_error")
-_STEPS = ("derivative_residue_dd", "_horner_col", "_scale", "_alpha_tables", "_coefficients",
-          "_polish", "_terms", "_point")
+_STEPS = ("derivative_residue_dd", "_horner_col", "_alpha_tables", "_coefficients", "_polish",
+          "_terms", "_point")
+_SHARED = ("abs_alpha_table", "coefficient_bounds", "coefficient_scale", "pole_scales")
 
 
 @functools.lru_cache(maxsize=None)
@@ -245,8 +236,8 @@ def compile_kernel() -> bool:
         return False
     g = globals()
     point_kernel.compile_kernel()
-    g["abs_alpha_table"] = point_kernel.abs_alpha_table_c  # (shared steps, compiled there)
-    g["coefficient_bounds"] = point_kernel.coefficient_bounds_c
+    for name in _SHARED:  # (steps shared with the float64 kernel, compiled there)
+        g[name] = getattr(point_kernel, name + "_c")
     dd.compile_functions()
     for name in dd.FUNCTIONS:  # the arithmetic, compiled into the steps
         if name in g:

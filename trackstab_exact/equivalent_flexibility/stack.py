@@ -26,18 +26,27 @@ class PointStack:
     df: np.ndarray     # … and its factor (the compact D of the compiled kernel)
 
 
+def _stacked(tabs, rows, dtype):
+    """The tables one above the other (table i from row Σ rows[:i]), zero-padded to the widest
+    in every other dimension."""
+    tail = tuple(max(t.shape[d] for t in tabs) for d in range(1, tabs[0].ndim))
+    out = np.zeros((sum(rows),) + tail, dtype=dtype)
+    o = 0
+    for t, k in zip(tabs, rows):
+        out[(slice(o, o + t.shape[0]),) + tuple(slice(0, w) for w in t.shape[1:])] = t
+        o += k
+    return out
+
+
 def point_stack(model, dtype=complex) -> PointStack:
     key = ("_point_stack", np.dtype(dtype).str)
     st = model._dense.get(key)
     if st is not None:
         return st
     tabs = [model.dense(name, dtype) for name in POLY_NAMES]
-    NQ = max(t.shape[1] for t in tabs)
-    NA = max(t.shape[2] for t in tabs)
     offs = np.cumsum([0] + [t.shape[0] for t in tabs])
-    T = np.zeros((offs[-1], NQ, NA), dtype=dtype)
-    for o, t in zip(offs, tabs):
-        T[o:o + t.shape[0], :t.shape[1], :t.shape[2]] = t
+    T = _stacked(tabs, [t.shape[0] for t in tabs], dtype)
+    NQ, NA = T.shape[1:]
     n = tabs[0].shape[0] - 1
     m = tabs[1].shape[0] - 1
     A3 = np.zeros((n + 1, NQ, NA), dtype=np.abs(tabs[0]).dtype)
@@ -93,14 +102,10 @@ def point_stack_dd(model) -> PointStackDD:
     if st is not None:
         return st
     base = point_stack(model)
-    Th, Tl = np.zeros_like(base.T), np.zeros_like(base.T)
-    o = 0
-    for name in POLY_NAMES:
-        hi, lo = model.dense_dd(name)
-        Th[o:o + hi.shape[0], :hi.shape[1], :hi.shape[2]] = hi
-        Tl[o:o + hi.shape[0], :hi.shape[1], :hi.shape[2]] = lo
-        o += hi.shape[0]
-    st = PointStackDD(Th, Tl, base.A3, base.n, base.m, base.nqa3, base.dl, base.df)
+    his, los = zip(*(model.dense_dd(name) for name in POLY_NAMES))
+    rows = [t.shape[0] for t in his]
+    st = PointStackDD(_stacked(his, rows, complex), _stacked(los, rows, complex), base.A3, base.n,
+                      base.m, base.nqa3, base.dl, base.df)
     model._dense["_point_stack_dd"] = st
     return st
 
@@ -129,12 +134,8 @@ def alpha_stack(model, alpha, shifted: bool = False, nsum: int = 3) -> AlphaStac
     sizes = [model.dense(name).shape[0] for name in POLY_NAMES]
     tabs = [get(name, alpha, complex) if needed[name] <= nsum else np.zeros((k, 1), complex)
             for name, k in zip(POLY_NAMES, sizes)]
-    NQ = max(t.shape[1] for t in tabs)
-    Tq = np.zeros((sum(sizes), NQ), dtype=complex)
-    o = 0
-    for t, k in zip(tabs, sizes):
-        Tq[o:o + t.shape[0], :t.shape[1]] = t
-        o += k
+    Tq = _stacked(tabs, sizes, complex)
+    NQ = Tq.shape[1]
     A3q = np.zeros((sizes[0], NQ))
     A3q[:, :tabs[0].shape[1]] = np.abs(tabs[0])
     st = AlphaStack(Tq, A3q, tabs[0].shape[1])

@@ -10,7 +10,6 @@ import math
 
 import mpmath
 
-from trackstab_exact.core.jobs import shutdown_pool
 from trackstab_exact.core.numbers import real_arg
 from trackstab_exact.errors import IncompleteResultError
 from trackstab_exact.params import TrackParams
@@ -20,7 +19,7 @@ from trackstab_exact.results import TableMixin
 from .checks import check_mass_search
 from .intervals import events_and_intervals
 from .lines import instability_lines
-from .slices import local_pool
+from .slices import executor_for
 
 
 @dataclass(frozen=True)
@@ -112,12 +111,9 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
     params, e, lo, hi, digits = a.params, a.eta_M, a.lo, a.hi, a.digits
     progress = _resolve_progress(progress)
     width = real_arg(chunk, "chunk", positive=True)
-    own = local_pool(params) if executor is None else None
-    try:
-        return _mass_critical_search(params, e, lo, hi, digits, width, own or executor, progress,
-                                     slice_step, strict)
-    finally:
-        shutdown_pool(own)
+    with executor_for(params, executor) as ex:
+        return _mass_critical_search(params, e, lo, hi, digits, width, ex, progress, slice_step,
+                                     strict)
 
 
 @dataclass

@@ -23,8 +23,8 @@ from .crossings import level_events
 from trackstab_exact.errors import IncompleteResultError
 from .lines import instability_lines
 from .settings import GUARANTEE_INTERVALS
-from .slices import local_pool
-from trackstab_exact.core.jobs import run_jobs, shutdown_pool
+from .slices import executor_for
+from trackstab_exact.core.jobs import run_jobs
 
 
 @dataclass(frozen=True)
@@ -200,14 +200,10 @@ def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digit
     a = check_mass_search(params, eta_M, alpha_range, digits)
     params, e, lo, hi, digits = a.params, a.eta_M, a.lo, a.hi, a.digits
     progress = _resolve_progress(progress)
-    own = local_pool(params) if executor is None else None
-    try:
-        lines = instability_lines(params, (lo, hi), e, executor=own or executor, progress=progress,
+    with executor_for(params, executor) as ex:
+        lines = instability_lines(params, (lo, hi), e, executor=ex, progress=progress,
                                   slice_step=slice_step)
-        ivs, bad, _ev, _cr = events_and_intervals(params, e, lo, hi, lines, digits,
-                                                  executor=own or executor)
-    finally:
-        shutdown_pool(own)
+        ivs, bad, _ev, _cr = events_and_intervals(params, e, lo, hi, lines, digits, executor=ex)
     ok = bad == math.inf
     res = UnstableIntervals(params, e, (lo, hi), tuple(ivs), digits, ok, lines, lines.complete,
                             lines.unresolved, GUARANTEE_INTERVALS)

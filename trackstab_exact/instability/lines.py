@@ -23,9 +23,8 @@ from .crossings import LevelEvent, dedupe_events, open_asymptotic_ends, solve_le
 from trackstab_exact.errors import IncompleteResultError
 from .points import polish_point
 from .settings import GRID_FACTOR, LADDER_RATIO, UNRESOLVED_ENDS
-from trackstab_exact.core.jobs import shutdown_pool
 
-from .slices import all_slices, local_pool
+from .slices import all_slices, executor_for
 
 
 @dataclass(frozen=True)
@@ -334,11 +333,8 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
     ratio = float(real_arg(ladder_ratio, "ladder_ratio", positive=True))
     if not ratio > 1:
         raise ValueError(f"ladder_ratio must be > 1, got {ladder_ratio}")
-    own = local_pool(params) if executor is None else None
-    try:
-        data = all_slices(params, lo, hi, step, gf, ratio, own or executor, progress)
-    finally:
-        shutdown_pool(own)
+    with executor_for(params, executor) as ex:
+        data = all_slices(params, lo, hi, step, gf, ratio, ex, progress)
     return _lines_from_slices(params, lo, hi, emax, data, cap, digits, progress)
 
 

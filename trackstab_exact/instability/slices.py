@@ -3,6 +3,7 @@ frequency crossings, near-miss slices; the slice jobs and where they run."""
 
 from __future__ import annotations
 
+import contextlib
 from dataclasses import dataclass
 from fractions import Fraction
 import math
@@ -11,7 +12,7 @@ import numpy as np
 
 from trackstab_exact.equivalent_flexibility import flexibility
 
-from trackstab_exact.core.jobs import run_jobs
+from trackstab_exact.core.jobs import run_jobs, shutdown_pool
 
 from .branch_points import bp_distance, bp_newton_table, branch_points_full, d3_table, prepare_tables
 from .points import points_from_scan
@@ -77,6 +78,17 @@ def local_pool(params):
         return "serial"
     prepare_tables(params)
     return cf.ProcessPoolExecutor(max_workers=n)
+
+
+@contextlib.contextmanager
+def executor_for(params, executor):
+    """``executor`` as given, or for None a :func:`local_pool` for the duration of the block
+    (shut down after it)."""
+    own = local_pool(params) if executor is None else None
+    try:
+        yield own or executor
+    finally:
+        shutdown_pool(own)
 
 
 def _slice_alphas(lo: Fraction, hi: Fraction, step: Fraction):
