@@ -2,7 +2,9 @@
 
 1. ``mass_critical_velocity`` from scratch (α ∈ [0.05, 5], no hints, 15 digits): Case 4 at
    damping 1e-6, ηM = 60 (target < 1.5 s), and every Table 3 case at damping 1e-10 (target
-   < 15 s each), with the certified error bound and whether the search is complete.
+   < 15 s each), with the certified error bound and whether the search is complete; the Case 4
+   1e-6 run also in fresh processes (default executor: the pool, the compiled kernels' loading
+   and the tables all inside the timing, after ``import trackstab_exact``), three runs.
 2. Instability lines: Case 1 at 1e-10 over α ∈ [0.14, 0.63], ηM ≤ 1e5 (target < 3 min); Case 4
    at 1e-4, 1e-6, 1e-10 over [0.25, 0.8], ηM ≤ 1e4 (target < 10 s together), with branch counts,
    unresolved pieces and what the continuation's values of K cost per tier (float64,
@@ -15,7 +17,10 @@ else the machine is doing: the load average is printed with them.
 
 from __future__ import annotations
 
+import json
 import os
+import subprocess
+import sys
 import time
 
 import mpmath
@@ -48,6 +53,26 @@ def bench_critical():
                      "alpha_err": f"{r.alpha_err:.1e}", "complete": r.complete,
                      "ball K calls": FLEXIBILITY_STATS.precision_calls, "seconds": f"{dt:.1f}",
                      "load": _load()})
+    return rows
+
+
+#: one fresh process: the Case 4 1e-6 mass critical velocity timed after the import
+FRESH = r'''
+import json, time, trackstab_exact as ts
+P = ts.TrackParams.preset("case4").with_damping("1e-6")
+t = time.perf_counter()
+r = ts.mass_critical_velocity(P, 60, digits=15)
+print(json.dumps({"t": time.perf_counter() - t, "alpha": str(r.alpha), "complete": r.complete}))
+'''
+
+
+def bench_fresh(runs=3):
+    rows = []
+    for k in range(runs):
+        p = subprocess.run([sys.executable, "-c", FRESH], capture_output=True, text=True, check=True)
+        got = json.loads(p.stdout.strip().splitlines()[-1])
+        rows.append({"run": k + 1, "alpha_cr": got["alpha"], "complete": got["complete"],
+                     "seconds": f"{got['t']:.2f}", "load": _load()})
     return rows
 
 
@@ -90,6 +115,8 @@ def run():
     return [
         ("mass_critical_velocity from scratch, α ∈ [0.05, 5], 15 digits (targets: Case 4 1e-6 < 1.5 s, "
          "1e-10 < 15 s)", bench_critical()),
+        ("the same, Case 4 1e-6 ηM 60, each run in a fresh process (default executor; target < 1.5 s)",
+         bench_fresh()),
         ("instability lines (targets: Case 1 1e-10 < 3 min; Case 4 three levels < 10 s)", bench_lines()),
         ("one complete slice scan (instability_points) by damping", bench_slice()),
     ]

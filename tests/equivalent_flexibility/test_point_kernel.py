@@ -104,7 +104,7 @@ def test_error_formulas_same_on_arrays_and_scalars(f, D1, scale):
     Python compute differently) elementwise on arrays, on scalars and compiled."""
     a = ef.root_error_bound(np.array([f, f]), np.array([D1, D1]), np.array([scale, scale]), 8, EPS)
     b = ef.root_error_bound(f, D1, scale, 8, EPS)
-    point_kernel.compile_kernel()
+    point_kernel.compile_steps()
     c = point_kernel._root_error_bound(f, D1, scale, 8, EPS)
     assert a[0] == a[1] and abs(a[0] - b) <= 4 * EPS * b and abs(c - b) <= 4 * EPS * b
     r = ef.residue_error(np.array([D1]), np.array([scale]), np.array([f]), np.array([D1]),

@@ -44,7 +44,7 @@ fracs = st.floats(-0.5, 0.5)
 @settings(max_examples=200, deadline=None)
 def test_real_operations_within_their_bounds(compiled, x, fx, y, fy):
     if compiled:
-        point_kernel_dd.compile_kernel()  # compiles the module's functions
+        point_kernel_dd.compile_steps()  # numba's JIT of the module's functions
     a, b = _dd_number(x, fx), _dd_number(y, fy)
     ops = [(f if compiled else getattr(f, "py_func", f)) for f in (dd.dd_add, dd.dd_mul, dd.dd_div)]
     A, B = _exact(*a), _exact(*b)
@@ -82,7 +82,7 @@ cplx = st.complex_numbers(min_magnitude=1e-3, max_magnitude=1e3, allow_nan=False
 def test_restated_formulas_match_float_ones(Np, N1, N0, D1, D2, dDv, Dp):
     """One formula, two arithmetics: the double-double derivative residue rounds to the float
     formula's value (within the float formula's own rounding, relative to the size of its parts)."""
-    point_kernel_dd.compile_kernel()
+    point_kernel_dd.compile_steps()
     dp, g = point_kernel_dd.derivative_residue_dd(*(dd.c_of(z) for z in (Np, N1, N0, D1, D2, dDv, Dp)))
     dpf = ef.pole_shift(Dp, D1)
     gf = ef.derivative_residue(Np, N1, N0, D1, D2, dDv, dpf)

@@ -72,4 +72,5 @@ def test_branch_point_newton(P, alpha):
 
 @pytest.mark.skipif(not jit.AVAILABLE, reason="numba not available")
 def test_kernel_is_compiled():
-    assert bn._kernel() is not bn._newton and hasattr(bn._kernel(), "signatures")
+    k = bn._kernel()  # the ahead-of-time export or numba's dispatcher: no Python code object
+    assert k is not bn._newton and not hasattr(k, "__code__")

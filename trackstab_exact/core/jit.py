@@ -7,6 +7,16 @@ functions run as plain Python/numpy.  Compiled code is cached on disk in
 hash of the sources it comes from and of the numba version (numba itself checks only the defining
 file's time stamp, so a changed callee in another file would otherwise load stale code).
 
+The compiled kernels come in one of two forms, the same functions either way: an
+*ahead-of-time module* (:func:`load_aot`), a C extension that numba.pycc builds once from the
+JIT-compiled functions (:func:`build_aot`, needs a C compiler) and that loads in a millisecond
+without importing numba — importing numba and loading its cache take ~0.5 s in every new
+process —, or numba's JIT (first use in a process without the module: it compiles or loads
+from numba's cache, then builds the module for the next processes).  ``TRACKSTAB_NO_AOT=1``
+keeps to the JIT.  The module is built for a generic x86-64/target CPU (portable between
+machines that share the cache); its results are bitwise those of the JIT
+(``tests/core/test_jit.py``).
+
 >>> import os
 >>> cache_dir("0.0", [__file__]).startswith(os.environ.get("TRACKSTAB_NUMBA_CACHE") or os.path.expanduser("~"))
 True
@@ -17,9 +27,16 @@ from __future__ import annotations
 import hashlib
 import importlib.util
 import os
+import sys
+import sysconfig
+import tempfile
+import warnings
 
 #: whether compiled code is used (numba installed and ``TRACKSTAB_NO_JIT`` not set)
 AVAILABLE = not os.environ.get("TRACKSTAB_NO_JIT") and importlib.util.find_spec("numba") is not None
+
+#: whether ahead-of-time modules are used where built (``TRACKSTAB_NO_AOT`` not set)
+AOT = AVAILABLE and not os.environ.get("TRACKSTAB_NO_AOT")
 
 
 def cache_dir(version: str, sources) -> str:
@@ -45,3 +62,88 @@ def compiled(f, sources=None):
         return numba.njit(cache=sources is not None, nogil=True, error_model="numpy")(f)
     finally:
         numba.config.CACHE_DIR = saved
+
+
+def _aot_key() -> str:
+    """What an ahead-of-time module depends on besides its sources: numba's version file (read,
+    not imported), numpy's version, this interpreter and platform."""
+    import numpy
+    spec = importlib.util.find_spec("numba")
+    with open(os.path.join(os.path.dirname(spec.origin), "_version.py"), "rb") as fh:
+        nb = hashlib.sha256(fh.read()).hexdigest()[:16]
+    return f"aot-{nb}-{numpy.__version__}-{sys.version}-{sysconfig.get_config_var('EXT_SUFFIX')}"
+
+
+def aot_path(name: str, sources) -> str:
+    """The file of the ahead-of-time module ``name`` built from ``sources``."""
+    return os.path.join(cache_dir(_aot_key(), sources), f"_{name}_aot" + sysconfig.get_config_var("EXT_SUFFIX"))
+
+
+def load_aot(name: str, sources):
+    """The ahead-of-time module ``name`` of ``sources``, imported; None when it is not built (or
+    :data:`AOT` is off).  Does not import numba."""
+    if not AOT:
+        return None
+    path = aot_path(name, sources)
+    if not os.path.exists(path):
+        return None
+    modname = f"_{name}_aot"
+    spec = importlib.util.spec_from_file_location(modname, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def build_aot(name: str, entries: dict, sources) -> bool:
+    """Build the ahead-of-time module ``name`` (once per ``sources``): ``entries`` maps export
+    names to JIT-compiled functions that have been called (each with exactly one signature,
+    which the export takes); numba.pycc compiles them, their callees compiled in, with numpy's
+    floating-point error model as :func:`compiled` uses.  A failure (no C compiler, …) is
+    recorded next to the module and not retried; False then (the JIT stays in use)."""
+    if not AOT:
+        return False
+    path = aot_path(name, sources)
+    failed = path + ".failed"
+    if os.path.exists(path) or os.path.exists(failed):
+        return os.path.exists(path)
+    os.makedirs(os.path.dirname(path), exist_ok=True)
+    try:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            _pycc_build(f"_{name}_aot", entries, path)
+        return True
+    except Exception as exc:  # pragma: no cover - depends on the machine's compiler
+        with open(failed, "w") as fh:
+            fh.write(f"{type(exc).__name__}: {exc}\n")
+        return False
+
+
+def _pycc_build(modname: str, entries: dict, path: str) -> None:
+    """numba.pycc: compile ``entries`` into the extension ``modname`` at ``path`` (built in a
+    temporary directory, then moved into place: a concurrent build or load sees all or nothing)."""
+    import numba.pycc.compiler as pycc_compiler
+    from numba.pycc import CC
+    sigs = {}
+    for export, fn in entries.items():
+        if len(fn.nopython_signatures) != 1:
+            raise RuntimeError(f"{export}: {len(fn.nopython_signatures)} signatures, need exactly one")
+        sigs[export] = fn.nopython_signatures[0]
+    flags_cls = pycc_compiler.Flags
+
+    class _NumpyErrors(flags_cls):  # (pycc has no option for it: its exports would raise on /0)
+        def __init__(self, *a, **k):
+            super().__init__(*a, **k)
+            self.error_model = "numpy"
+
+    with tempfile.TemporaryDirectory(dir=os.path.dirname(path)) as tmp:
+        cc = CC(modname)
+        cc.output_dir = tmp
+        for export, fn in entries.items():
+            cc.export(export, sigs[export])(fn.py_func)
+        pycc_compiler.Flags = _NumpyErrors
+        try:
+            cc.compile()
+        finally:
+            pycc_compiler.Flags = flags_cls
+        built = [f for f in os.listdir(tmp) if f.startswith(modname + ".")]
+        os.replace(os.path.join(tmp, built[0]), path)

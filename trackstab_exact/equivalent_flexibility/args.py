@@ -27,6 +27,20 @@ def exact_real(x, name, *, nonnegative=False, binary_float=False):
     return f
 
 
+def binary_float(x, name, *, nonnegative=False) -> float:
+    """The float of :func:`exact_real` with ``binary_float=True`` (a float read as its exact
+    binary value), the same checks; a float or int is read directly (its float is exact or, for
+    an int beyond 2⁵³, the same correctly rounded value)."""
+    if isinstance(x, float) or (type(x) is int and abs(x) < 2 ** 53):
+        f = float(x)
+        if not math.isfinite(f):
+            raise ValueError(f"{name} must be finite, got {shown(x)}")
+        if nonnegative and f < 0:
+            raise ValueError(f"{name} must be >= 0, got {shown(x)}")
+        return f
+    return float(exact_real(x, name, nonnegative=nonnegative, binary_float=True))
+
+
 def gauss_binary(x) -> GaussianRational:
     """A float/complex number read exactly as its binary value."""
     c = complex(x)

@@ -264,11 +264,7 @@ def exact_p_degree(model, af) -> int:
     lower at α = 0 and where μb α² = ηs."""
     if af is None:
         return len(model.tables["d3"]) - 1
-    polys = model.alpha_polys("d3", af)
-    deg = len(polys) - 1
-    while deg >= 0 and not polys[deg]:
-        deg -= 1
-    return deg
+    return model.alpha_numerators("d3", af).degree()
 
 
 def group_eval(model, idx, af, q_arr, alpha_arr, xif, close_up, want_q, want_a, radiation,

@@ -3,6 +3,7 @@ derivatives in (q, α), per-α coefficient caches (the model every evaluator rea
 
 from __future__ import annotations
 
+import dataclasses
 from fractions import Fraction
 import functools
 import math
@@ -192,67 +193,67 @@ class Model:
             coeffs.pop()
         return acb_poly(coeffs)
 
+    def integer_table(self, name) -> "IntegerTable":
+        """The exact table of ``name`` over one common denominator (cached)."""
+        key = (name, "int")
+        got = self._dense.get(key)
+        if got is None:
+            got = self._dense[key] = IntegerTable.of(self.tables[name])
+        return got
+
+    def shifted_table(self, name) -> "IntegerTable":
+        """:meth:`integer_table` in the basis x = p − q/α (cached)."""
+        key = (name, "int shift")
+        got = self._dense.get(key)
+        if got is None:
+            got = self._dense[key] = self.integer_table(name).shifted()
+        return got
+
+    def alpha_numerators(self, name, alpha: Fraction) -> "ExactArrays":
+        """The q-polynomial coefficients of ``name`` at the exact α in powers of p (``shifted``
+        False) as :class:`ExactArrays` (cached per α)."""
+        key = (name, alpha, "num")
+        out = self._alpha_cache.get(key)
+        if out is None:
+            if len(self._alpha_cache) > 4096:
+                self._alpha_cache.clear()
+            out = self._alpha_cache[key] = self.integer_table(name).at(Fraction(alpha))
+        return out
+
+    def shifted_numerators(self, name, alpha: Fraction) -> "ExactArrays":
+        """The same in powers of x = p − q/α (α ≠ 0), cached per α: near s = q − αp = 0 (the
+        poles that cluster around p = q/α) this basis is far better conditioned than powers of p."""
+        key = (name, alpha, "shift num")
+        out = self._alpha_cache.get(key)
+        if out is None:
+            if alpha == 0:
+                raise ValueError("the shifted basis needs alpha != 0")
+            out = self._alpha_cache[key] = self.shifted_table(name).at(Fraction(alpha))
+        return out
+
     def alpha_polys(self, name, alpha: Fraction):
         """Exact q-polynomial coefficients at fixed α: list over p-power k of list over q-power
         of (re, im) fmpq pairs (trailing zero k entries kept as empty lists)."""
         key = (name, alpha)
         out = self._alpha_cache.get(key)
         if out is None:
-            al = _fmpq(alpha)
-            out = []
-            for row in self.tables[name]:
-                nq = 1 + max((iq for (iq, _ja) in row), default=-1)
-                cs = [[fmpq(0), fmpq(0)] for _ in range(nq)]
-                for (iq, ja), (re, im) in row.items():
-                    w = al ** ja
-                    cs[iq][0] += re * w
-                    cs[iq][1] += im * w
-                while cs and cs[-1][0] == 0 and cs[-1][1] == 0:
-                    cs.pop()
-                out.append(cs)
-            if len(self._alpha_cache) > 4096:
-                self._alpha_cache.clear()
-            self._alpha_cache[key] = out
+            out = self._alpha_cache[key] = self.alpha_numerators(name, alpha).fmpq_lists()
         return out
 
     def shifted_polys(self, name, alpha: Fraction):
         """Exact coefficients of ``name`` in the variable x = p − q/α (α ≠ 0) as polynomials in q:
-        list over x-power j of list over q-power of (re, im).  Near s = q − αp = 0 (the poles
-        that cluster around p = q/α) this basis is far better conditioned than powers of p."""
+        list over x-power j of list over q-power of (re, im) (see :meth:`shifted_numerators`)."""
         key = (name, alpha, "shift")
         out = self._alpha_cache.get(key)
         if out is None:
-            if alpha == 0:
-                raise ValueError("the shifted basis needs alpha != 0")
-            ainv = 1 / _fmpq(alpha)
-            polys = self.alpha_polys(name, alpha)
-            n = len(polys) - 1
-            acc = [dict() for _ in range(n + 1)]
-            for k, cs in enumerate(polys):
-                for i, (re, im) in enumerate(cs):
-                    if re == 0 and im == 0:
-                        continue
-                    for j in range(k + 1):
-                        w = math.comb(k, j) * ainv ** (k - j)
-                        cell = acc[j].setdefault(i + k - j, [fmpq(0), fmpq(0)])
-                        cell[0] += re * w
-                        cell[1] += im * w
-            out = []
-            for d in acc:
-                nq = 1 + max(d, default=-1)
-                cs = [d.get(t, [fmpq(0), fmpq(0)]) for t in range(nq)]
-                while cs and cs[-1][0] == 0 and cs[-1][1] == 0:
-                    cs.pop()
-                out.append(cs)
-            self._alpha_cache[key] = out
+            out = self._alpha_cache[key] = self.shifted_numerators(name, alpha).fmpq_lists()
         return out
 
     def shifted_polys_float(self, name, alpha: Fraction, dtype=complex):
         key = (name, alpha, "shift", np.dtype(dtype).str)
         B = self._alpha_cache.get(key)
         if B is None:
-            B = _polys_to_array(self.shifted_polys(name, alpha), dtype)
-            self._alpha_cache[key] = B
+            B = self._alpha_cache[key] = self.shifted_numerators(name, alpha).rounded(dtype)
         return B
 
     def alpha_polys_acb(self, name, alpha: Fraction, prec: int):
@@ -276,8 +277,96 @@ class Model:
         key = (name, alpha, np.dtype(dtype).str)
         B = self._alpha_cache.get(key)
         if B is None:
-            B = _polys_to_array(self.alpha_polys(name, alpha), dtype)
-            self._alpha_cache[key] = B
+            B = self._alpha_cache[key] = self.alpha_numerators(name, alpha).rounded(dtype)
+        return B
+
+
+@dataclasses.dataclass(frozen=True)
+class IntegerTable:
+    """An exact table per p-power k over one common denominator: the coefficient of q^iq at α is
+    Σ_j (re + i·im)[k, iq, j] α^(j − shift) / denominator (numerators Python ints in object
+    arrays; ``shift`` > 0 for the basis in x = p − q/α, a Laurent polynomial in α)."""
+
+    re: np.ndarray
+    im: np.ndarray
+    denominator: int
+    shift: int = 0
+
+    @classmethod
+    def of(cls, table) -> "IntegerTable":
+        """From the per-k dicts {(iq, ja): [re, im]} of fmpq of :class:`Model`'s tables."""
+        L = math.lcm(1, *(int(v.q) for row in table for pair in row.values() for v in pair))
+        nq = 1 + max((iq for row in table for (iq, _ja) in row), default=0)
+        na = 1 + max((ja for row in table for (_iq, ja) in row), default=0)
+        re, im = (np.zeros((len(table), nq, na), dtype=object) for _ in range(2))
+        for k, row in enumerate(table):
+            for (iq, ja), (x, y) in row.items():
+                re[k, iq, ja] = int(x.p) * (L // int(x.q))
+                im[k, iq, ja] = int(y.p) * (L // int(y.q))
+        return cls(re, im, L)
+
+    def shifted(self) -> "IntegerTable":
+        """The table in x = p − q/α: S_j(q) = Σ_{k ≥ j} C(k, j) (q/α)^(k−j) c_k(q), i.e.
+        S[j, iq + d, ja − d + n] += C(j + d, d) T[j + d, iq, ja] (d = k − j, n the top power)."""
+        K, nq, na = self.re.shape
+        n = K - 1
+        out = [np.zeros((K, nq + n, na + n), dtype=object) for _ in range(2)]
+        for d in range(K):
+            w = np.array([math.comb(j + d, d) for j in range(K - d)], dtype=object)[:, None, None]
+            for o, src in zip(out, (self.re, self.im)):
+                o[:K - d, d:d + nq, n - d:n - d + na] += w * src[d:]
+        return IntegerTable(out[0], out[1], self.denominator, self.shift + n)
+
+    def at(self, alpha: Fraction) -> "ExactArrays":
+        """The coefficients at the exact α = N/D: one integer dot product per entry with
+        N^j D^(na−1−j), over denominator · D^(na−1) · (N/D)^shift."""
+        N, D = alpha.numerator, alpha.denominator
+        na, s = self.re.shape[2], self.shift
+        v = np.array([N ** j * D ** (na - 1 - j) for j in range(na)], dtype=object)
+        re, im = self.re.dot(v), self.im.dot(v)
+        den = self.denominator * D ** (na - 1 - s) * N ** s if na - 1 >= s else None
+        if den is None:
+            re, im, den = re * D ** (s - na + 1), im * D ** (s - na + 1), self.denominator * N ** s
+        if den < 0:  # (a positive denominator: no −0.0 in the rounded values)
+            re, im, den = -re, -im, -den
+        return ExactArrays(re, im, den)
+
+
+@dataclasses.dataclass(frozen=True)
+class ExactArrays:
+    """Exact complex coefficients c[k, iq] = (re[k, iq] + i·im[k, iq]) / denominator (numerators
+    Python ints in object arrays); k a power of p (or of x = p − q/α), iq a power of q."""
+
+    re: np.ndarray
+    im: np.ndarray
+    denominator: int
+
+    def _top(self) -> np.ndarray:
+        """Per row k, 1 + the highest q-power with a nonzero coefficient (0 for a zero row)."""
+        nz = (self.re != 0) | (self.im != 0)
+        last = nz.shape[1] - np.argmax(nz[:, ::-1], axis=1)
+        return np.where(nz.any(axis=1), last, 0)
+
+    def degree(self) -> int:
+        """The highest power k with a nonzero coefficient (−1 when all vanish)."""
+        nz = np.nonzero(self._top())[0]
+        return int(nz[-1]) if nz.size else -1
+
+    def fmpq_lists(self) -> list:
+        """List over k of list over q-power of [re, im] fmpq pairs, trailing zeros dropped."""
+        E = self.denominator
+        return [[[fmpq(self.re[k, i], E), fmpq(self.im[k, i], E)] for i in range(t)]
+                for k, t in enumerate(self._top().tolist())]
+
+    def rounded(self, dtype=complex) -> np.ndarray:
+        """Complex array B[k, iq] correctly rounded to ``dtype`` (float64: int / int is correctly
+        rounded), q-columns up to the highest nonzero one (at least one)."""
+        if np.dtype(dtype) != np.dtype(complex):
+            return _polys_to_array(self.fmpq_lists(), dtype)
+        nq = max(int(self._top().max(initial=0)), 1)
+        B = np.zeros((self.re.shape[0], nq), dtype=complex)
+        B.real = np.true_divide(self.re[:, :nq], self.denominator).astype(float)
+        B.imag = np.true_divide(self.im[:, :nq], self.denominator).astype(float)
         return B
 
 

@@ -13,7 +13,7 @@ from trackstab_exact.core.numbers import GaussianRational
 
 from trackstab_exact.core.checks import check_params, check_rtol
 from trackstab_exact.core.precision import cap_for, digits_for_rtol
-from .args import exact_complex, exact_real
+from .args import binary_float, exact_complex
 from . import point_kernel
 from . import point_kernel_dd
 from .ball import flexibility_balls
@@ -26,7 +26,7 @@ from .values import FLEXIBILITY_STATS, FlexibilityPoint
 
 def valid_seeds(seeds, n: int) -> bool:
     """Whether ``seeds`` can start the Newton polish of the n poles (n finite values)."""
-    return seeds is not None and len(seeds) == n and bool(np.all(np.isfinite(seeds)))
+    return seeds is not None and len(seeds) == n and bool(np.isfinite(seeds).all())
 
 
 def _point_terms(model, af: float, q: complex, seeds=None, dtype=complex):
@@ -124,8 +124,8 @@ def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tie
     rtol = check_rtol(rtol)
     if min_tier not in (1, 2, 3):
         raise ValueError(f"min_tier must be 1, 2 or 3, got {min_tier!r}")
-    af = float(exact_real(alpha, "alpha", nonnegative=True, binary_float=True))
-    xif = float(exact_real(xi, "xi", binary_float=True))
+    af = binary_float(alpha, "alpha", nonnegative=True)
+    xif = binary_float(xi, "xi")
     qc = complex(q) if isinstance(q, (int, float, complex, np.number)) else complex(exact_complex(q, "q"))
     if not (math.isfinite(af) and math.isfinite(qc.real) and math.isfinite(qc.imag)):
         raise ValueError("alpha and q must be finite")
@@ -192,17 +192,22 @@ def _float64_tier(pt: _Point, seeds, accept: bool) -> _Float64Outcome:
             out = _compiled_terms(pt, seed)
             if out is None:
                 break
-            S, rel, ex, R = out
-        elif pt.xi == 0:
-            T = _point_terms(pt.model, pt.af, pt.q, seed)
-            if T is None:
-                break
-            S, rel, _m, _c, ex = float_sums(T, pt.close_up)
-            R = T["p"]
+            S, Gq, Ga, rel, R = out
+            if accept and rel <= pt.rtol:
+                return _Float64Outcome(pt.point(S, Gq, Ga, rel, 1, R), R[None, :])
+            R = R[None, :]
+            rel = np.array([rel])
         else:
-            S, rel, _m, _c, ex, R = pt.group(None if seed is None else seed[None, :])
-        if accept and rel[0] <= pt.rtol:
-            return _Float64Outcome(pt.result(S, rel, ex, 1, R), R)
+            if pt.xi == 0:
+                T = _point_terms(pt.model, pt.af, pt.q, seed)
+                if T is None:
+                    break
+                S, rel, _m, _c, ex = float_sums(T, pt.close_up)
+                R = T["p"]
+            else:
+                S, rel, _m, _c, ex, R = pt.group(None if seed is None else seed[None, :])
+            if accept and rel[0] <= pt.rtol:
+                return _Float64Outcome(pt.result(S, rel, ex, 1, R), R)
         if not np.isfinite(R).all():
             R = None
         elif np.isfinite(rel[0]):
@@ -211,17 +216,13 @@ def _float64_tier(pt: _Point, seeds, accept: bool) -> _Float64Outcome:
 
 
 def _compiled_terms(pt: _Point, seed):
-    """Tier 1 at ξ = 0 through the compiled kernel (:mod:`.point_kernel`): the sums as
-    :func:`float_sums` gives them for :func:`_point_terms` (length-1 arrays), or None."""
+    """Tier 1 at ξ = 0 through the compiled kernel (:mod:`.point_kernel`): the residue sums
+    (S, G_q, G_α; K = ±2πi S), their relative error and the poles (n,), or None."""
     st = point_stack(pt.model)
     if not valid_seeds(seed, st.n):
         seed = None
-    r = point_kernel.point_float64(st, pt.af, pt.q, seed, EPS, pt.close_up,
-                                   lambda c: companion_roots(c[None, :])[0])
-    if r is None:
-        return None
-    S, Gq, Ga, rel, R = r
-    return np.array([S]), np.array([rel]), (np.array([Gq]), np.array([Ga])), R[None, :]
+    return point_kernel.point_float64(st, pt.af, pt.q, seed, EPS, pt.close_up,
+                                      lambda c: companion_roots(c[None, :])[0])
 
 
 def _second_tier(pt: _Point, R) -> FlexibilityPoint | None:

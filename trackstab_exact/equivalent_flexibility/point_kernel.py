@@ -21,7 +21,9 @@ numpy path.
 
 numba is a dependency; without it (or with ``TRACKSTAB_NO_JIT=1`` in the environment) the numpy
 path runs, with the same results to rounding.  The first call in a new installation compiles
-(several seconds), then loads from a cache on disk (:func:`trackstab_exact.core.jit.cache_dir`).
+(several seconds) into a cache on disk (:func:`trackstab_exact.core.jit.cache_dir`) and builds
+the ahead-of-time module of the entry points (:func:`trackstab_exact.core.jit.build_aot`), which
+later processes load instead, without importing numba.
 """
 
 from __future__ import annotations
@@ -50,21 +52,46 @@ _STEPS = ("abs_alpha_table", "coefficient_bounds", "coefficient_scale", "pole_sc
           "_sum_terms", "_basis", "_point", "_kernel", "_d3_rows", "_row", "_rows")
 
 
+#: the compiled functions that Python calls, by their names in the ahead-of-time module
+_ENTRIES = {"alpha_tables": "_alpha_tables_c", "d3_rows": "_d3_rows_c", "kernel": "_kernel_c",
+            "rows": "_rows_c"}
+#: the sources of the compiled code (its cache key)
+SOURCES = (ef.__file__, __file__)
+
+
 @functools.lru_cache(maxsize=None)
 def compile_kernel() -> bool:
-    """Import numba and make the compiled functions (the names ``_<formula>``, ``_finite_c`` and
-    ``<step>_c`` of this module, which the steps call); their code is compiled, or loaded from
-    the cache, at the first call.  False when the kernel is not :data:`AVAILABLE`."""
+    """Bind the compiled entry points: from the ahead-of-time module where it is built
+    (:func:`trackstab_exact.core.jit.load_aot`), else numba's JIT (:func:`compile_steps`), which
+    then builds the module for the next processes.  False when the kernel is not
+    :data:`AVAILABLE`."""
     if not AVAILABLE:
         return False
+    g = globals()
+    aot = jit.load_aot("point_kernel", SOURCES)
+    if aot is not None:
+        for export, name in _ENTRIES.items():
+            g[name] = getattr(aot, export)
+        return True
+    compile_steps()
+    st = tiny_point_stack()
+    _point_float64(st, 0.5, 0.5 + 0j, None, 2.0 ** -52, True, lambda c: np.zeros(1, np.complex128))
+    _warm_rows(st)
+    jit.build_aot("point_kernel", {e: g[n] for e, n in _ENTRIES.items()}, SOURCES)
+    return True
+
+
+@functools.lru_cache(maxsize=None)
+def compile_steps() -> None:
+    """numba's JIT of every step (the names ``_<formula>``, ``_finite_c`` and ``<step>_c`` of this
+    module, which the steps call; the double-double tier compiles them into its own steps):
+    compiled, or loaded from numba's cache, at the first call.  Imports numba."""
     g = globals()
     for name in _FORMULAS:
         g["_" + name] = jit.compiled(getattr(ef, name))
     g["_finite_c"] = jit.compiled(_finite)
-    sources = (ef.__file__, __file__)
     for name in _STEPS:
-        g[name + "_c"] = jit.compiled(g[name], sources)
-    return True
+        g[name + "_c"] = jit.compiled(g[name], SOURCES)
 
 
 def _finite(z):
@@ -365,17 +392,26 @@ def _rows(A, B, dl, df, n, m, q, u, seeds, own, eps, close_up, rtol, dual, nsum,
     others from the basis-1 poles of the last row before them whose root set is not broken."""
     acc_o, rel_o, diag_o, p_o, ev_o, mask = out
     R = seeds[0].copy()
+    Rp = R.copy()
+    ql = qp = q[0]
+    two = False  # R and Rp: the poles of two rows continued one from the other (same order)
     for i in range(q.shape[0]):
         if not mask[i]:
             continue
         start = seeds[i] if own[i] else R
+        if not own[i] and two:  # secant predictor through the last two rows
+            f = (q[i] - ql) / (ql - qp)
+            if abs(f) <= 2.0:
+                start = R + f * (R - Rp)
         status, acc, rel, diag, p, Rt = _row_c(A, B, dl, df, n, m, q[i], u[i], start, eps,
                                                close_up, rtol, dual, nsum)
         if status != 0:
             continue
         acc_o[i], rel_o[i], diag_o[i], p_o[i], ev_o[i] = acc, rel, diag, p, True
         if diag[3] == 0.0:
-            R = Rt
+            two = not own[i] and ql != q[i]
+            Rp, qp = R, ql
+            R, ql = Rt, q[i]
     return 0
 
 
@@ -403,6 +439,10 @@ def rows_float64(st, A, shifted, q, u, eps: float, close_up: bool, rtol: float, 
     roots of the rows of C (ascending coefficients); ``nsum``: the sums whose error counts (1: K,
     2: and ∂K/∂q, 3: and ∂K/∂α; the tables may leave the others zero)."""
     compile_kernel()
+    return _rows_float64(st, A, shifted, q, u, eps, close_up, rtol, eig, nsum)
+
+
+def _rows_float64(st, A, shifted, q, u, eps, close_up, rtol, eig, nsum) -> RowValues:
     q = np.ascontiguousarray(q, dtype=np.complex128)
     u = np.ascontiguousarray(u, dtype=np.complex128)
     N, n = q.size, st.n
@@ -442,8 +482,8 @@ def _pass(out, rows, run):
 def _warm_rows(st) -> None:
     """Compile (or load) :func:`rows_float64` on the tiny tables ``st`` (see :func:`warm`)."""
     A = AlphaStack(np.ascontiguousarray(st.T[:, :, 0]), np.ones((st.A3.shape[0], 1)), 1)
-    rows_float64(st, A, lambda: A, np.array([0.5 + 0j, 0.6 + 0j]), np.array([1 + 0j, 1.2 + 0j]),
-                 2.0 ** -52, True, 0.0, lambda C: np.zeros((C.shape[0], st.n), np.complex128))
+    _rows_float64(st, A, lambda: A, np.array([0.5 + 0j, 0.6 + 0j]), np.array([1 + 0j, 1.2 + 0j]),
+                  2.0 ** -52, True, 0.0, lambda C: np.zeros((C.shape[0], st.n), np.complex128), 3)
 
 
 #: the names the steps call, uncompiled until :func:`compile_kernel` replaces them
@@ -467,6 +507,10 @@ def point_float64(st, af: float, q: complex, seeds, eps: float, close_up: bool, 
     ``c``, ascending).  Returns None when the leading coefficient of d3 vanishes in floating point,
     else (S, G_q, G_α, rel, R): the residue sums (K = ±2πi S) and the polished poles R (n,)."""
     compile_kernel()
+    return _point_float64(st, af, q, seeds, eps, close_up, eig)
+
+
+def _point_float64(st, af, q, seeds, eps, close_up, eig):
     if seeds is None:
         Tq, A3q = _alpha_tables_c(st.T, st.A3, float(af))
         C = _d3_rows_c(Tq, A3q, st.dl, st.df, st.n, st.nqa3, np.array([complex(q)]),
@@ -488,8 +532,5 @@ def point_result(status, acc, rel, R):
 
 
 def warm() -> None:
-    """Compile (or load from the cache) the kernel now, e.g. before forking workers."""
-    if compile_kernel():
-        st = tiny_point_stack()
-        point_float64(st, 0.5, 0.5 + 0j, None, 2.0 ** -52, True, lambda c: np.zeros(1, np.complex128))
-        _warm_rows(st)
+    """Compile (or load) the kernel now, e.g. before forking workers."""
+    compile_kernel()

@@ -229,13 +229,36 @@ _STEPS = ("derivative_residue_dd", "_horner_col", "_alpha_tables", "_coefficient
 _SHARED = ("abs_alpha_table", "coefficient_bounds", "coefficient_scale", "pole_scales")
 
 
+#: the sources of the compiled code (its cache key)
+SOURCES = (ef.__file__, dd.__file__, point_kernel.__file__, __file__)
+
+
 @functools.lru_cache(maxsize=None)
 def compile_kernel() -> bool:
-    """Compile the tier (or load it from the cache); False without numba (:data:`jit.AVAILABLE`)."""
+    """Bind the compiled tier: from the ahead-of-time module where it is built, else numba's JIT
+    (:func:`compile_steps`), which then builds the module; False without numba
+    (:data:`jit.AVAILABLE`)."""
     if not jit.AVAILABLE:
         return False
+    global _point_c
+    aot = jit.load_aot("point_kernel_dd", SOURCES)
+    if aot is not None:
+        _point_c = aot.point
+        return True
+    compile_steps()
+    st = tiny_point_stack()
+    _point_dd(PointStackDD(st.T, st.T * 0, st.A3, st.n, st.m, st.nqa3, st.dl, st.df), 0.5,
+              0.5 + 0j, np.zeros(1, np.complex128), True)
+    jit.build_aot("point_kernel_dd", {"point": _point_c}, SOURCES)
+    return True
+
+
+@functools.lru_cache(maxsize=None)
+def compile_steps() -> None:
+    """numba's JIT of the tier's steps (the float64 kernel's shared steps and the double-double
+    arithmetic compiled in).  Imports numba."""
     g = globals()
-    point_kernel.compile_kernel()
+    point_kernel.compile_steps()
     for name in _SHARED:  # (steps shared with the float64 kernel, compiled there)
         g[name] = getattr(point_kernel, name + "_c")
     dd.compile_functions()
@@ -244,12 +267,10 @@ def compile_kernel() -> bool:
             g[name] = getattr(dd, name)
     for name in _FORMULAS:
         g["_" + name] = jit.compiled(getattr(ef, name))
-    sources = (ef.__file__, dd.__file__, point_kernel.__file__, __file__)
     for name in _STEPS:
-        c = jit.compiled(g[name], sources)
+        c = jit.compiled(g[name], SOURCES)
         g[name] = c
         g[name + "_c"] = c
-    return True
 
 
 def point_dd(tables, af: float, q: complex, seeds, close_up: bool):
@@ -257,6 +278,10 @@ def point_dd(tables, af: float, q: complex, seeds, close_up: bool):
     ``tables`` (:class:`~.stack.PointStackDD`): None when a coefficient is not usable, else
     (S, G_q, G_α, rel, R) as :func:`.point_kernel.point_float64` gives them."""
     compile_kernel()
+    return _point_dd(tables, af, q, seeds, close_up)
+
+
+def _point_dd(tables, af, q, seeds, close_up):
     st = tables
     R0 = np.ascontiguousarray(seeds, dtype=np.complex128)
     return point_result(*_point_c(st.Th, st.Tl, st.A3, st.dl, st.df, st.n, st.m, st.nqa3,
@@ -264,8 +289,5 @@ def point_dd(tables, af: float, q: complex, seeds, close_up: bool):
 
 
 def warm() -> None:
-    """Compile (or load from the cache) the tier now, e.g. before forking workers."""
-    if compile_kernel():
-        st = tiny_point_stack()
-        point_dd(PointStackDD(st.T, st.T * 0, st.A3, st.n, st.m, st.nqa3, st.dl, st.df), 0.5,
-                 0.5 + 0j, np.zeros(1, np.complex128), True)
+    """Compile (or load) the tier now, e.g. before forking workers."""
+    compile_kernel()

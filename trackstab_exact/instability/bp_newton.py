@@ -80,25 +80,40 @@ def _newton(T, a, p, q, iters, rtol, eps, ok, dqda):
     return 0
 
 
+#: the sources of the compiled code (its cache key)
+SOURCES = (__file__, jit.__file__)
+
+
 @functools.lru_cache(maxsize=None)
 def _kernel():
-    """:func:`_newton` compiled (its callees compiled into it), or itself without numba."""
+    """:func:`_newton` compiled (its callees compiled into it): from the ahead-of-time module
+    where it is built, else numba's JIT (which then builds the module); itself without numba."""
     if not jit.AVAILABLE:
         return _newton
+    aot = jit.load_aot("bp_newton", SOURCES)
+    if aot is not None:
+        return aot.newton
     global _coefficients, _at_pole, _finite
     _coefficients, _at_pole, _finite = (jit.compiled(f) for f in (_coefficients, _at_pole, _finite))
-    return jit.compiled(_newton, (__file__, jit.__file__))
+    k = jit.compiled(_newton, SOURCES)
+    _call(k, np.ones((3, 1, 1), complex), 0.5, [0.1j], [0.2j], 1, 1e-12)
+    jit.build_aot("bp_newton", {"newton": k}, SOURCES)
+    return k
 
 
 def bp_newton(T, alpha_f, p, q, iters=30, rtol=1e-12):
     """Newton on d3 = ∂d3/∂p = 0 in (p, q) at α = ``alpha_f`` from the starts (p, q) (arrays):
     (p, q, ok, dq/dα) at the solutions (``ok``: converged to rtol)."""
+    return _call(_kernel(), T, alpha_f, p, q, iters, rtol)
+
+
+def _call(kernel, T, alpha_f, p, q, iters, rtol):
     p = np.array(p, dtype=complex).ravel()
     q = np.array(q, dtype=complex).ravel()
     ok = np.zeros(p.shape, bool)
     dqda = np.zeros(p.shape, complex)
     T = np.ascontiguousarray(T, dtype=complex)
-    _kernel()(T, float(alpha_f), p, q, int(iters), float(rtol), EPS64, ok, dqda)
+    kernel(T, float(alpha_f), p, q, int(iters), float(rtol), EPS64, ok, dqda)
     return p, q, ok, dqda
 
 

@@ -112,8 +112,10 @@ def _closest_pair_mean(r) -> complex:
 def prepare_tables(params: TrackParams) -> None:
     """Build the per-parameter-set tables of the slice scans once (the exact undamped discriminant,
     the dense d3 table, the single-point tables of K, the compiled kernels), e.g. before forking workers that inherit them."""
+    import numpy.ma  # noqa: F401  (np.unique imports it at its first call: once, not in every worker)
     _undamped_disc_mpoly(params)
     d3_table(params)
+    d3_table(params.undamped_copy())  # (the double roots of the undamped d3)
     point_stack(model_for(params))
     point_kernel.warm()
     point_kernel_dd.warm()

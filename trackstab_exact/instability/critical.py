@@ -17,7 +17,7 @@ from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import TableMixin
 
 from .checks import check_mass_search
-from .intervals import events_and_intervals
+from .intervals import EndCounts, events_and_intervals
 from .lines import instability_lines
 from .slices import executor_for
 
@@ -134,12 +134,14 @@ class _SearchStats:
 def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step, strict):
     a = lo
     stats = _SearchStats()
+    ends = EndCounts()
     while a < hi:
         b = min(hi, a + width)
         lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
                                   slice_step=slice_step)
+        ends = EndCounts(lo=ends.hi)  # the count just below a, from the chunk before
         ivs, bad, _ev, crossings = events_and_intervals(params, e, a, b, lines, digits,
-                                                        executor=executor)
+                                                        executor=executor, ends=ends)
         stats.slices += len(lines.slices)
         if ivs:
             first = ivs[0]

@@ -101,10 +101,22 @@ def _argument_job(item):
     return _argument_count(*item)
 
 
-def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None):
+@dataclass
+class EndCounts:
+    """Argument-principle counts just inside the ends of a searched range, handed from one
+    chunk of an upward search to the next (:func:`events_and_intervals`): ``lo`` (α, N), when
+    given, stands for the count just inside the lower end (the previous chunk's ``hi``: no
+    crossing lies between the two points, N is the same there); ``hi`` is filled in."""
+
+    lo: tuple | None = None
+    hi: tuple | None = None
+
+
+def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None, ends=None):
     """N on each interval between consecutive cuts: the branch count, confirmed by the
     argument principle at the midpoint (``check``), and at both ends of the range (just inside
-    them: a level crossing missed in the first or last interval would show there); the argument
+    them: a level crossing missed in the first or last interval would show there; the lower
+    one from ``ends.lo`` when given, see :class:`EndCounts`); the argument
     counts run on ``executor`` (see :func:`~trackstab_exact.core.jobs.run_jobs`).  Returns
     (counts, first_bad): the lowest α from which a count disagrees (inf if none)."""
     spans = list(zip(cuts[:-1], cuts[1:]))
@@ -113,8 +125,15 @@ def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None):
         return counts, math.inf
     at = [k for k, (a0, a1) in enumerate(spans) if a1 - a0 > 1e-15 * a1]
     pts = [0.5 * (spans[k][0] + spans[k][1]) for k in at]
-    pts += [cuts[0] + 1e-9 * (cuts[1] - cuts[0]), cuts[-1] - 1e-9 * (cuts[-1] - cuts[-2])]
+    known_lo = ends.lo if ends is not None and ends.lo is not None and ends.lo[1] is not None else None
+    lo_pt = cuts[0] + 1e-9 * (cuts[1] - cuts[0])
+    hi_pt = cuts[-1] - 1e-9 * (cuts[-1] - cuts[-2])
+    pts += ([] if known_lo else [lo_pt]) + [hi_pt]
     got = run_jobs(_argument_job, [(params, a, e) for a in pts], executor, False, "argument counts")
+    if known_lo:
+        got = got[:-1] + [known_lo[1], got[-1]]
+    if ends is not None:
+        ends.hi = (hi_pt, got[-1])
     bad = math.inf
     for k, Na in zip(at, got):
         if Na != counts[k]:
@@ -127,18 +146,19 @@ def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None):
     return counts, bad
 
 
-def events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=True, executor=None):
+def events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=True, executor=None,
+                         ends=None):
     """Level crossings ηM_k(α) = ηM on the traced branches → intervals of constant N.
 
     Every crossing that bounds an interval is certified (Krawczyk, :func:`certify_level_crossing`)
     and its direction (±2) must equal the jump of N there (the argument-principle counts run on
-    ``executor``).  Returns (intervals, first_bad,
+    ``executor``; ``ends``: :class:`EndCounts`).  Returns (intervals, first_bad,
     events, crossings): ``first_bad`` is the lowest α from which the counts or the crossing
     directions disagree (inf when everything agrees)."""
     e = float(eta_M)
     events, failed = level_events(params, e, lo, hi, lines)
     cuts = [float(lo)] + [ev.alpha for ev in events] + [float(hi)]
-    counts, bad = _interval_counts(params, e, cuts, lines, check, executor)
+    counts, bad = _interval_counts(params, e, cuts, lines, check, executor, ends)
     bad = min([bad] + failed)  # above an unsolved crossing nothing is known
     crossings = {}
 
