@@ -89,3 +89,21 @@ def test_aot_path_depends_on_the_sources(tmp_path):
     assert jit.aot_path("k", [a]) != jit.aot_path("k", [b])
     assert jit.aot_path("k", [a]) == jit.aot_path("k", [a])
     assert os.path.basename(jit.aot_path("k", [a])).startswith("_k_aot.")
+
+
+def test_aot_module_keeps_numpys_error_model(tmp_path):
+    """A division by zero gives inf in the exported code as in numba's JIT (error_model="numpy"),
+    not ZeroDivisionError (pycc's default): the kernels rely on it."""
+    (tmp_path / "fdiv.py").write_text("def f(x, y):\n    return x / y\n")
+    code = (f"import sys; sys.path.insert(0, {str(tmp_path)!r}); import fdiv\n"
+            "from trackstab_exact.core import jit\n"
+            "k = jit.compiled(fdiv.f); k(1.0, 2.0)\n"
+            "assert jit.build_aot('fdiv', {'f': k}, [fdiv.__file__])\n"
+            "print(jit.load_aot('fdiv', [fdiv.__file__]).f(1.0, 0.0), k(1.0, 0.0))\n")
+    env = dict(os.environ, TRACKSTAB_NUMBA_CACHE=str(tmp_path / "cache"))
+    env.pop("TRACKSTAB_NO_AOT", None)
+    p = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True)
+    if p.returncode != 0 and "assert jit.build_aot" in p.stderr:
+        pytest.skip("no C compiler for numba.pycc here")
+    assert p.returncode == 0, p.stderr
+    assert p.stdout.split() == ["inf", "inf"]

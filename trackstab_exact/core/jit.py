@@ -115,6 +115,8 @@ def build_aot(name: str, entries: dict, sources) -> bool:
     except Exception as exc:  # pragma: no cover - depends on the machine's compiler
         with open(failed, "w") as fh:
             fh.write(f"{type(exc).__name__}: {exc}\n")
+        warnings.warn(f"the ahead-of-time module {name} could not be built ({type(exc).__name__}: "
+                      f"{exc}); numba's JIT stays in use (~0.5 s more per new process)", RuntimeWarning)
         return False
 
 

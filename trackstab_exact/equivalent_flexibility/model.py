@@ -210,8 +210,8 @@ class Model:
         return got
 
     def alpha_numerators(self, name, alpha: Fraction) -> "ExactArrays":
-        """The q-polynomial coefficients of ``name`` at the exact α in powers of p (``shifted``
-        False) as :class:`ExactArrays` (cached per α)."""
+        """The q-polynomial coefficients of ``name`` at the exact α, in powers of p, as
+        :class:`ExactArrays` (cached per α)."""
         key = (name, alpha, "num")
         out = self._alpha_cache.get(key)
         if out is None:
