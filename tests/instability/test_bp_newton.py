@@ -10,10 +10,11 @@ import importlib
 import mpmath
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
 from strategies import track_params
+from trackstab_exact import TrackParams
 from trackstab_exact.core import jit
 from trackstab_exact.instability import bp_newton as bn
 
@@ -46,7 +47,13 @@ def _central(T, alpha, p, q, dq, h):
     return (qa[0] - qb[0]) / (2 * h) if oka[0] and okb[0] else None
 
 
+#: a near-double branch point (q ≈ 1.858 twice) where the two arithmetics' "converged" differ
+_NEAR_DOUBLE = TrackParams(1, 2, Fraction(3, 100), Fraction(1, 25), 0, 0, Fraction(1, 10 ** 10),
+                           Fraction(1, 10), Fraction(1, 10 ** 10))
+
+
 @given(track_params(damping=(1e-10, 1e-1), allow_buckled=False), st.floats(0.05, 2.0))
+@example(_NEAR_DOUBLE, 1.0)
 @settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 def test_branch_point_newton(P, alpha):
     p0, q0 = _starts(P, alpha)
@@ -57,8 +64,12 @@ def test_branch_point_newton(P, alpha):
     plain = np.zeros(p0.size, bool), np.zeros(p0.size, complex)
     pp, qq = p0.astype(complex).copy(), q0.astype(complex).copy()
     bn._newton(T, float(alpha), pp, qq, 30, 1e-12, bn.EPS64, *plain)  # run by Python
-    assert (plain[0] == ok).all()
-    assert np.allclose(qq[ok], q[ok], rtol=1e-11, atol=0)
+    # the same iterates to rounding; "converged" is a threshold on the last step, which the two
+    # arithmetics (Python's complex division and abs are not numba's) can fall on either side of
+    # next to a near-double branch point: there the iterates must still agree to its noise level
+    both = plain[0] & ok
+    assert np.allclose(qq[both], q[both], rtol=1e-11, atol=0)
+    assert np.allclose(qq[plain[0] != ok], q[plain[0] != ok], rtol=1e-9, atol=0)
     for k in np.nonzero(ok)[0]:
         r0, r1 = _residual(T, alpha, p[k], q[k])
         assert r0 < 1e-12 and r1 < 1e-9
