@@ -47,13 +47,18 @@ def _central(T, alpha, p, q, dq, h):
     return (qa[0] - qb[0]) / (2 * h) if oka[0] and okb[0] else None
 
 
-#: a near-double branch point (q ≈ 1.858 twice) where the two arithmetics' "converged" differ
+#: a near-double branch point (q ≈ 1.858 twice) where the two arithmetics' "converged" differ,
+#: and (ηs = 70, damping 1e-10) pairs of branch points 1e-8 |q| apart near q ≈ 58, 64, 76
 _NEAR_DOUBLE = TrackParams(1, 2, Fraction(3, 100), Fraction(1, 25), 0, 0, Fraction(1, 10 ** 10),
                            Fraction(1, 10), Fraction(1, 10 ** 10))
+_NEAR_PAIRS = TrackParams(1, 2, Fraction(3, 100), Fraction(1, 25), 70, 0, Fraction(1, 10 ** 10),
+                          Fraction(1, 10 ** 10), Fraction(1, 10 ** 10))
 
 
 @given(track_params(damping=(1e-10, 1e-1), allow_buckled=False), st.floats(0.05, 2.0))
 @example(_NEAR_DOUBLE, 1.0)
+@example(_NEAR_PAIRS, 0.5)
+@example(_NEAR_PAIRS, 1.0)
 @settings(max_examples=20, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 def test_branch_point_newton(P, alpha):
     p0, q0 = _starts(P, alpha)
@@ -64,15 +69,22 @@ def test_branch_point_newton(P, alpha):
     plain = np.zeros(p0.size, bool), np.zeros(p0.size, complex)
     pp, qq = p0.astype(complex).copy(), q0.astype(complex).copy()
     bn._newton(T, float(alpha), pp, qq, 30, 1e-12, bn.EPS64, *plain)  # run by Python
-    # the same iterates to rounding; "converged" is a threshold on the last step, which the two
-    # arithmetics (Python's complex division and abs are not numba's) can fall on either side of
-    # next to a near-double branch point: there the iterates must still agree to its noise level
-    both = plain[0] & ok
-    assert np.allclose(qq[both], q[both], rtol=1e-11, atol=0)
-    assert np.allclose(qq[plain[0] != ok], q[plain[0] != ok], rtol=1e-9, atol=0)
+    # the same iterates to rounding — except next to two branch points closer than ~1e-7 |q|
+    # (damping 1e-10): there Python's complex division and abs (not numba's) can take a start to
+    # the other one of the pair, or leave "converged" on the other side of its threshold.  So:
+    # every converged iterate of either run solves the system (40 digits), and where both
+    # converged they are the same root or two such solutions within 1e-6 |q|
     for k in np.nonzero(ok)[0]:
         r0, r1 = _residual(T, alpha, p[k], q[k])
         assert r0 < 1e-12 and r1 < 1e-9
+    for k in np.nonzero(plain[0])[0]:
+        r0, r1 = _residual(T, alpha, pp[k], qq[k])
+        assert r0 < 1e-12 and r1 < 1e-9
+    both = plain[0] & ok
+    assert np.allclose(qq[both], q[both], rtol=1e-6, atol=0)
+    same = np.abs(qq - q) <= 1e-11 * np.abs(q)
+    assert same[both].sum() >= 0.5 * both.sum()  # a near pair is the exception
+    for k in np.nonzero(ok)[0]:
         if abs(q[k].imag) > 1e-3 * abs(q[k]):
             h = 1e-4 * alpha
             d1, d2 = _central(T, alpha, p[k], q[k], dq[k], h), _central(T, alpha, p[k], q[k], dq[k], h / 2)

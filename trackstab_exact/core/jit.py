@@ -88,9 +88,14 @@ def load_aot(name: str, sources):
     if not os.path.exists(path):
         return None
     modname = f"_{name}_aot"
-    spec = importlib.util.spec_from_file_location(modname, path)
-    mod = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(mod)
+    try:
+        spec = importlib.util.spec_from_file_location(modname, path)
+        mod = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(mod)
+    except (ImportError, OSError) as exc:  # pragma: no cover - a damaged file: the JIT instead
+        warnings.warn(f"the ahead-of-time module {path} does not load ({exc}); numba's JIT is used",
+                      RuntimeWarning)
+        return None
     return mod
 
 
@@ -106,15 +111,18 @@ def build_aot(name: str, entries: dict, sources) -> bool:
     failed = path + ".failed"
     if os.path.exists(path) or os.path.exists(failed):
         return os.path.exists(path)
-    os.makedirs(os.path.dirname(path), exist_ok=True)
     try:
+        os.makedirs(os.path.dirname(path), exist_ok=True)
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")
             _pycc_build(f"_{name}_aot", entries, path)
         return True
     except Exception as exc:  # pragma: no cover - depends on the machine's compiler
-        with open(failed, "w") as fh:
-            fh.write(f"{type(exc).__name__}: {exc}\n")
+        try:
+            with open(failed, "w") as fh:
+                fh.write(f"{type(exc).__name__}: {exc}\n")
+        except OSError:
+            pass
         warnings.warn(f"the ahead-of-time module {name} could not be built ({type(exc).__name__}: "
                       f"{exc}); numba's JIT stays in use (~0.5 s more per new process)", RuntimeWarning)
         return False
