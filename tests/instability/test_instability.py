@@ -371,3 +371,32 @@ def test_case1_sudden_jump_at_low_damping():
     assert ts.stability(P10, "0.16", 50) == 0 and ts.stability(P10, "0.3", 50) == 0
     assert ts.stability(P4, "0.5", 50) > 0 and ts.stability(P10, "0.5", 50) > 0
     assert ts.stability(P4, "0.45", 50) == 0
+
+
+def test_prefetched_slices_are_the_scans():
+    """slices.prefetch: scans started ahead are collected by the next search instead of being made
+    again, and give the same data (an executor that runs each job when it is submitted)."""
+    import concurrent.futures as cf
+
+    slices = importlib.import_module("trackstab_exact.instability.slices")
+
+    class Eager:
+        submitted = 0
+
+        def submit(self, fn, *args):
+            Eager.submitted += 1
+            f = cf.Future()
+            f.set_result(fn(*args))
+            return f
+
+    lo, hi, step = Fraction(46, 100), Fraction(47, 100), Fraction(1, 200)
+    slices._SCANNED.clear()
+    slices.prefetch(CASE4, lo, hi, step, 0.15, "serial")
+    assert not slices._PENDING  # (nothing ahead in this process)
+    slices.prefetch(CASE4, lo, hi, step, 0.15, Eager())
+    assert Eager.submitted == 3 and len(slices._PENDING) == 3
+    got = slices._scans(CASE4, [lo, lo + step, hi], 0.15, "serial", False, "test")
+    assert not slices._PENDING
+    slices._SCANNED.clear()
+    assert got == slices._scans(CASE4, [lo, lo + step, hi], 0.15, "serial", False, "test")
+    slices._SCANNED.clear()

@@ -8,9 +8,10 @@ __all__ = ["run_jobs", "shutdown_pool"]
 
 
 def shutdown_pool(pool):
-    """Shut down an executor this package made (nothing for None or "serial")."""
+    """Shut down an executor this package made (nothing for None or "serial"); work started
+    ahead and not begun is cancelled."""
     if hasattr(pool, "shutdown"):
-        pool.shutdown()
+        pool.shutdown(cancel_futures=True)
 
 
 def run_jobs(fn, items, executor, progress, desc):

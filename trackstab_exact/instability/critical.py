@@ -19,7 +19,8 @@ from trackstab_exact.results import TableMixin
 from .checks import check_mass_search
 from .intervals import EndCounts, events_and_intervals
 from .lines import instability_lines
-from .slices import executor_for
+from .settings import GRID_FACTOR
+from .slices import executor_for, prefetch
 
 
 @dataclass(frozen=True)
@@ -139,6 +140,9 @@ def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, 
         b = min(hi, a + width)
         lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
                                   slice_step=slice_step)
+        if not lines.branches and b < hi:  # no crossing here: the next chunk will be needed
+            prefetch(params, b, min(hi, b + width), real_arg(slice_step, "slice_step", positive=True),
+                     float(GRID_FACTOR), executor)
         ends = EndCounts(lo=ends.hi)  # the count just below a, from the chunk before
         ivs, bad, _ev, crossings = events_and_intervals(params, e, a, b, lines, digits,
                                                         executor=executor, ends=ends)

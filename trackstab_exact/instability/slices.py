@@ -249,9 +249,36 @@ _SCANNED: dict = {}
 _SCANNED_MAX = 4096
 
 
+#: slice scans started ahead by :func:`prefetch`, by the key of :data:`_SCANNED`: their futures
+_PENDING: dict = {}
+
+
+def prefetch(params, lo, hi, step, gf, executor) -> None:
+    """Start the seeding slice scans of the window [lo, hi] (``step``, grid factor ``gf``) on
+    ``executor`` without waiting: for a search that knows it needs them next, so that its
+    workers take them while this process waits for other work; :func:`_scans` collects them.
+    Nothing for "serial"."""
+    if executor is None or executor == "serial":
+        return
+    for a in _slice_alphas(lo, hi, step):
+        key = (params, a, gf)
+        if key not in _SCANNED and key not in _PENDING:
+            _PENDING[key] = executor.submit(_slice_job, (params, a, gf))
+
+
+def _prefetched(key):
+    """The result of a prefetched scan (None when there is none, or its pool has gone)."""
+    f = _PENDING.pop(key, None)
+    try:
+        return None if f is None else f.result()
+    except Exception:  # (cancelled with its pool: scanned again)
+        return None
+
+
 def _scans(params, alphas, gf, executor, progress, desc):
-    """The slice scans at ``alphas`` (:func:`_slice_job`), those not made before on ``executor``."""
-    have = {a: _SCANNED.get((params, a, gf)) for a in alphas}
+    """The slice scans at ``alphas`` (:func:`_slice_job`), those not made (or started) before on
+    ``executor``."""
+    have = {a: _SCANNED.get((params, a, gf)) or _prefetched((params, a, gf)) for a in alphas}
     todo = [a for a, d in have.items() if d is None]
     for a, d in zip(todo, run_jobs(_slice_job, [(params, a, gf) for a in todo], executor,
                                    progress, desc)):
