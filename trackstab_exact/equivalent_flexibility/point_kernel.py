@@ -443,6 +443,7 @@ def rows_float64(st, A, shifted, q, u, eps: float, close_up: bool, rtol: float, 
 
 
 def _rows_float64(st, A, shifted, q, u, eps, close_up, rtol, eig, nsum) -> RowValues:
+    """:func:`rows_float64` on the entry points bound now (also while :func:`compile_kernel` runs)."""
     q = np.ascontiguousarray(q, dtype=np.complex128)
     u = np.ascontiguousarray(u, dtype=np.complex128)
     N, n = q.size, st.n
@@ -511,6 +512,7 @@ def point_float64(st, af: float, q: complex, seeds, eps: float, close_up: bool, 
 
 
 def _point_float64(st, af, q, seeds, eps, close_up, eig):
+    """:func:`point_float64` on the entry points bound now (also while :func:`compile_kernel` runs)."""
     if seeds is None:
         Tq, A3q = _alpha_tables_c(st.T, st.A3, float(af))
         C = _d3_rows_c(Tq, A3q, st.dl, st.df, st.n, st.nqa3, np.array([complex(q)]),

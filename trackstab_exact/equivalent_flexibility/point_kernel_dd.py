@@ -282,6 +282,7 @@ def point_dd(tables, af: float, q: complex, seeds, close_up: bool):
 
 
 def _point_dd(tables, af, q, seeds, close_up):
+    """:func:`point_dd` on the entry point bound now (also while :func:`compile_kernel` runs)."""
     st = tables
     R0 = np.ascontiguousarray(seeds, dtype=np.complex128)
     return point_result(*_point_c(st.Th, st.Tl, st.A3, st.dl, st.df, st.n, st.m, st.nqa3,

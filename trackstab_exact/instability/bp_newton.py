@@ -108,6 +108,7 @@ def bp_newton(T, alpha_f, p, q, iters=30, rtol=1e-12):
 
 
 def _call(kernel, T, alpha_f, p, q, iters, rtol):
+    """:func:`bp_newton` through ``kernel`` (the compiled loop, or :func:`_newton` itself)."""
     p = np.array(p, dtype=complex).ravel()
     q = np.array(q, dtype=complex).ravel()
     ok = np.zeros(p.shape, bool)
