@@ -15,13 +15,20 @@ from trackstab_exact.core.numbers import to_complex_fraction
 from trackstab_exact.core.numbers import to_fraction
 
 
+def _checked_float(x, name, nonnegative) -> float:
+    """A float (or an int exact in float64) as its float, finite and (``nonnegative``) ≥ 0."""
+    f = float(x)
+    if not math.isfinite(f):
+        raise ValueError(f"{name} must be finite, got {shown(x)}")
+    if nonnegative and f < 0:
+        raise ValueError(f"{name} must be >= 0, got {shown(x)}")
+    return f
+
+
 def exact_real(x, name, *, nonnegative=False, binary_float=False):
     if binary_float and isinstance(x, (float, np.floating)):
-        if not math.isfinite(x):
-            raise ValueError(f"{name} must be finite, got {shown(x)}")
-        f = Fraction(float(x))
-    else:
-        f = to_fraction(x, name)
+        return Fraction(_checked_float(x, name, nonnegative))
+    f = to_fraction(x, name)
     if nonnegative and f < 0:
         raise ValueError(f"{name} must be >= 0, got {shown(x)}")
     return f
@@ -31,13 +38,8 @@ def binary_float(x, name, *, nonnegative=False) -> float:
     """The float of :func:`exact_real` with ``binary_float=True`` (a float read as its exact
     binary value), the same checks; a float or int is read directly (its float is exact or, for
     an int beyond 2⁵³, the same correctly rounded value)."""
-    if isinstance(x, float) or (type(x) is int and abs(x) < 2 ** 53):
-        f = float(x)
-        if not math.isfinite(f):
-            raise ValueError(f"{name} must be finite, got {shown(x)}")
-        if nonnegative and f < 0:
-            raise ValueError(f"{name} must be >= 0, got {shown(x)}")
-        return f
+    if isinstance(x, (float, np.floating)) or (type(x) is int and abs(x) < 2 ** 53):
+        return _checked_float(x, name, nonnegative)
     return float(exact_real(x, name, nonnegative=nonnegative, binary_float=True))
 
 

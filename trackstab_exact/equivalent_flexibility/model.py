@@ -324,9 +324,10 @@ class IntegerTable:
         na, s = self.re.shape[2], self.shift
         v = np.array([N ** j * D ** (na - 1 - j) for j in range(na)], dtype=object)
         re, im = self.re.dot(v), self.im.dot(v)
-        den = self.denominator * D ** (na - 1 - s) * N ** s if na - 1 >= s else None
-        if den is None:
-            re, im, den = re * D ** (s - na + 1), im * D ** (s - na + 1), self.denominator * N ** s
+        k = s - (na - 1)  # the power of D that (N/D)^-s leaves in the numerators (≤ 0 in practice)
+        den = self.denominator * D ** max(-k, 0) * N ** s
+        if k > 0:
+            re, im = re * D ** k, im * D ** k
         if den < 0:  # (a positive denominator: no −0.0 in the rounded values)
             re, im, den = -re, -im, -den
         return ExactArrays(re, im, den)

@@ -48,7 +48,8 @@ _FORMULAS = ("root_error_bound", "residue_slope", "residue_error", "pole_shift",
              "pole_sensitivity", "sum_relative_error")
 
 
-_STEPS = ("abs_alpha_table", "coefficient_bounds", "coefficient_scale", "pole_scales", "_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_terms", "_combine",
+_STEPS = ("abs_alpha_table", "coefficient_bounds", "coefficient_scale", "pole_scales",
+          "_alpha_tables", "_coefficients", "_polish", "_values_at_poles", "_terms", "_combine",
           "_sum_terms", "_basis", "_point", "_kernel", "_d3_rows", "_row", "_rows")
 
 

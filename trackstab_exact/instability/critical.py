@@ -136,13 +136,13 @@ def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, 
     a = lo
     stats = _SearchStats()
     ends = EndCounts()
+    step = real_arg(slice_step, "slice_step", positive=True)
     while a < hi:
         b = min(hi, a + width)
         lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
                                   slice_step=slice_step)
         if not lines.branches and b < hi:  # no crossing here: the next chunk will be needed
-            prefetch(params, b, min(hi, b + width), real_arg(slice_step, "slice_step", positive=True),
-                     float(GRID_FACTOR), executor)
+            prefetch(params, b, min(hi, b + width), step, float(GRID_FACTOR), executor)
         ends = EndCounts(lo=ends.hi)  # the count just below a, from the chunk before
         ivs, bad, _ev, crossings = events_and_intervals(params, e, a, b, lines, digits,
                                                         executor=executor, ends=ends)

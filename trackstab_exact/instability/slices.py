@@ -3,6 +3,7 @@ frequency crossings, near-miss slices; the slice jobs and where they run."""
 
 from __future__ import annotations
 
+import concurrent.futures
 import contextlib
 from dataclasses import dataclass
 from fractions import Fraction
@@ -267,11 +268,12 @@ def prefetch(params, lo, hi, step, gf, executor) -> None:
 
 
 def _prefetched(key):
-    """The result of a prefetched scan (None when there is none, or its pool has gone)."""
+    """The result of a prefetched scan (None when there is none, or it was cancelled with its
+    pool: then it is scanned again)."""
     f = _PENDING.pop(key, None)
     try:
         return None if f is None else f.result()
-    except Exception:  # (cancelled with its pool: scanned again)
+    except concurrent.futures.CancelledError:
         return None
 
 
