@@ -119,7 +119,7 @@ class FiniteBeamModes(TableMixin):
         k_err = float((np.abs(kk - w2[:, :, None] * eye) / np.maximum(scale, 1e-300)).max())
         return m_err, k_err
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         rows = []
         for i in range(min(len(self.n), 10)):
             rows.append({"n": int(self.n[i]), "p": float(self.p[i]),
@@ -257,7 +257,7 @@ class FiniteBeamResponse(TableMixin):
 
     table_title = "Finite-beam response at the moving point"
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return [{"tau": float(t), "x": float(x), "w": float(a), "u_s": float(b), "u_b": float(c)}
                 for t, x, a, b, c in zip(self.tau, self.position, self.w, self.u_s, self.u_b)]
 

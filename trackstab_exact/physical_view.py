@@ -48,7 +48,7 @@ class RecordRows(TableMixin):
     def table_title(self) -> str:  # type: ignore[override]
         return self.title or None
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return [dict(r) for r in self.rows]
 
 
@@ -180,7 +180,7 @@ class PhysicalView(TableMixin):
             return None
         return {c: v for c in PHYSICAL_COLUMNS if (v := _scalar_attr(self.result, c)) is not None}
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return self._records_at(range(self.result._n_records()))
 
     def _n_records(self) -> int:

@@ -1,14 +1,18 @@
 """Shared behaviour of result objects: print, convert (records, pandas, CSV), give physical units.
 
 A result class (a frozen dataclass) mixes in :class:`TableMixin` and implements
-``to_records() -> list[dict]`` (one dict per row, plain str/int/float/Fraction/mpf values).
-The mixin gives
+``table_rows() -> list[dict]``: one dict per row as printed, with the values as exact as the
+result holds them (str decimals of certified digits, int, float, Fraction, mpf).  The mixin gives
 
 * ``print(result)`` — an aligned table; long results print like pandas (the first and last
   rows and a count), so a series of 200,000 steps prints in a dozen lines;
-* ``to_frame()`` — a pandas DataFrame with **numeric** columns: float64 (int64, bool, complex128
-  where the values are such) and, where a value carries more digits than a float64 holds (a
-  30-digit critical velocity), the exact decimal as an extra string column ``<name>_exact``;
+* ``to_records()`` — the rows with **numbers**: every numeric column as Python float (int, bool,
+  complex where the values are such; NaN where a value is missing) and, where a value carries
+  more digits than a float holds (a 30-digit critical velocity), the exact decimal as an extra
+  string column ``<name>_exact`` right after it (:func:`numeric_records`), so that
+  ``rec["alpha_lo"] * 2`` is arithmetic;
+* ``to_frame()`` — a pandas DataFrame of the same columns (float64, int64, bool, complex128 and
+  the ``<name>_exact`` string columns);
 * ``to_csv(path)`` — CSV with decimals (``0.6``), never fractions (``3/5``), floats at full
   round-trip precision, exact values with all their digits;
 * ``to_physical(scaling, load=None)`` — a :class:`~trackstab_exact.physical_view.PhysicalView`
@@ -29,8 +33,6 @@ from __future__ import annotations
 
 import csv
 import io
-import math
-import numbers
 import re
 from fractions import Fraction
 from pathlib import Path
@@ -40,145 +42,16 @@ import mpmath
 import numpy as np
 
 from trackstab_exact.core.numbers import to_fraction
+from trackstab_exact.records import (LOG10_2, cell_text, csv_text, format_table, numeric_cell, numeric_records,
+                                     records_to_frame)
 from trackstab_exact.scaling import PhysicalScaling, velocity_conversions
 
-__all__ = ["TableMixin", "format_table", "cell_text", "PHYSICAL_COLUMNS", "physical_records", "conversions_of",
-           "add_velocity_columns", "ArrayResult", "CertifiedBall"]
+__all__ = ["TableMixin", "format_table", "cell_text", "numeric_records", "PHYSICAL_COLUMNS", "physical_records",
+           "conversions_of", "ArrayResult", "CertifiedBall"]
 
 #: Results with more rows than this print their head and tail only (like pandas).
 MAX_ROWS = 60
 HEAD_ROWS = 5
-
-_LOG10_2 = math.log10(2)
-_NUM_RE = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
-
-
-# ------------------------------------------------------------------------------ cells
-def _fraction_text(f: Fraction, sig: int = 20) -> str:
-    from trackstab_exact.params import exact_text, is_terminating
-
-    if f.denominator == 1 or is_terminating(f):
-        return exact_text(f)
-    with mpmath.workdps(sig + 5):
-        return mpmath.nstr(mpmath.mpf(f.numerator) / f.denominator, sig)
-
-
-def cell_text(v) -> str:
-    """Display text of one value (tables)."""
-    if isinstance(v, (bool, np.bool_)):
-        return str(bool(v))
-    if isinstance(v, (float, np.floating)):
-        return f"{float(v):.10g}"
-    if isinstance(v, Fraction):
-        return _fraction_text(v)
-    return str(v)
-
-
-def _csvcell_text(v) -> str:
-    """CSV text of one value: decimals, every digit the value holds."""
-    if isinstance(v, (bool, np.bool_)):
-        return str(bool(v))
-    if isinstance(v, (float, np.floating)):
-        return repr(float(v))
-    if isinstance(v, Fraction):
-        return _fraction_text(v, 30)
-    if isinstance(v, mpmath.mpf):
-        return mpmath.nstr(v, max(15, int(v.context.prec * _LOG10_2)), strip_zeros=False)
-    if isinstance(v, flint.arb):
-        return v.mid().str(max(15, int(flint.ctx.prec * _LOG10_2)), radius=False)
-    if isinstance(v, (complex, np.complexfloating)):
-        c = complex(v)
-        return f"{c.real!r}{c.imag:+}j"
-    return str(v)
-
-
-def format_table(rows: list[dict], title: str | None = None, *, footer: str | None = None) -> str:
-    """Aligned plain-text table of a list of dicts (columns from the first row).
-
-    A row may be ``None``: it prints as a line of ``...`` (the elided middle of a long table).
-    """
-    out = []
-    if title:
-        out.append(title)
-    if not rows:
-        out.append("(empty)")
-        return "\n".join(out)
-    first = next(r for r in rows if r is not None)
-    cols = list(first)
-    cells = [["..." for _ in cols] if r is None else [cell_text(r.get(c, "")) for c in cols] for r in rows]
-    widths = [max(len(c), *(len(row[i]) for row in cells)) for i, c in enumerate(cols)]
-    out.append("  ".join(c.ljust(w) for c, w in zip(cols, widths)).rstrip())
-    out.append("  ".join("-" * w for w in widths))
-    for row in cells:
-        out.append("  ".join(v.ljust(w) for v, w in zip(row, widths)).rstrip())
-    if footer:
-        out.append(footer)
-    return "\n".join(out)
-
-
-# ------------------------------------------------------------------------------ frames
-def _numeric(v):
-    """(kind, float value, exact text or None) of one cell; kind in {"bool", "int", "real",
-    "complex", "missing", None (not numeric)}."""
-    if v is None or (isinstance(v, str) and v.strip() in ("", "-")):
-        return "missing", math.nan, None
-    if isinstance(v, (bool, np.bool_)):
-        return "bool", bool(v), None
-    if isinstance(v, (int, np.integer)):
-        return "int", int(v), None
-    if isinstance(v, (float, np.floating)):
-        return "real", float(v), None
-    if isinstance(v, Fraction):
-        x = float(v)
-        return "real", x, None if Fraction(x) == v else _fraction_text(v, 30)
-    if isinstance(v, mpmath.mpf):
-        x = float(v)
-        return "real", x, None if v.context.prec <= 53 else _csvcell_text(v)
-    if isinstance(v, flint.arb):
-        return "real", float(v.mid()), _csvcell_text(v)
-    if isinstance(v, (complex, np.complexfloating, mpmath.mpc)):
-        return "complex", complex(v), None
-    if isinstance(v, str) and _NUM_RE.match(v):
-        x = float(v)
-        digits = len(re.sub(r"[^0-9]", "", re.sub(r"[eE].*$", "", v)).lstrip("0"))
-        return "real", x, v.strip() if digits > 15 else None
-    if isinstance(v, numbers.Real):
-        return "real", float(v), None
-    return None, None, None
-
-
-def records_to_frame(rows: list[dict]):
-    """A pandas DataFrame of records with numeric columns (see the module docstring)."""
-    try:
-        import pandas as pd
-    except ImportError as e:  # pragma: no cover
-        raise ImportError("to_frame() needs pandas: pip install 'trackstab_exact[frames]'; "
-                          "to_records() gives the same rows without it") from e
-    if not rows:
-        return pd.DataFrame()
-    cols = list(rows[0])
-    data = {}
-    for c in cols:
-        vals = [r.get(c) for r in rows]
-        parsed = [_numeric(v) for v in vals]
-        kinds = {k for k, _, _ in parsed} - {"missing"}
-        if None in kinds or not kinds:
-            data[c] = pd.Series(vals, dtype=object)
-            continue
-        nums = [x for _, x, _ in parsed]
-        if kinds == {"bool"} and len(kinds) == 1 and all(k != "missing" for k, _, _ in parsed):
-            data[c] = pd.Series(nums, dtype=bool)
-        elif kinds == {"int"} and all(k != "missing" for k, _, _ in parsed):
-            data[c] = pd.Series(nums, dtype="int64")
-        elif "complex" in kinds:
-            data[c] = pd.Series([complex(x) for x in nums], dtype="complex128")
-        else:
-            data[c] = pd.Series([float(x) for x in nums], dtype="float64")
-        exact = [e for _, _, e in parsed]
-        if any(e is not None for e in exact):
-            data[f"{c}_exact"] = pd.Series([e if e is not None else (_csvcell_text(v) if v is not None else "")
-                                            for e, v in zip(exact, vals)], dtype=object)
-    return pd.DataFrame(data)
 
 
 # ------------------------------------------------------------------------------ the mixin
@@ -187,15 +60,21 @@ class TableMixin:
 
     table_title: str | None = None
 
-    def to_records(self) -> list[dict]:  # pragma: no cover - implemented by subclasses
+    def table_rows(self) -> list[dict]:  # pragma: no cover - implemented by subclasses
+        """The rows as printed, with the values as exact as the result holds them."""
         raise NotImplementedError
+
+    def to_records(self) -> list[dict]:
+        """The rows with numbers (:func:`numeric_records`): floats, ints and bools, and a
+        ``<name>_exact`` string column after a column whose values a float does not hold."""
+        return numeric_records(self._records_at(range(self._n_records())))
 
     # long results override these two to print without building every record
     def _n_records(self) -> int:
-        return len(self.to_records())
+        return len(self.table_rows())
 
     def _records_at(self, idx) -> list[dict]:
-        recs = self.to_records()
+        recs = self.table_rows()
         return [recs[i] for i in idx]
 
     def _table_text(self, title) -> str:
@@ -214,17 +93,18 @@ class TableMixin:
     def to_frame(self):
         """A pandas DataFrame of :meth:`to_records` with numeric (float64/int64/bool) columns and
         ``<name>_exact`` string columns for values with more digits than a float64 (needs pandas)."""
-        return records_to_frame(self.to_records())
+        return records_to_frame(self._records_at(range(self._n_records())))
 
     def to_csv(self, path=None) -> str:
-        """Write the rows as CSV to ``path`` (if given) and return the CSV text (decimals only)."""
-        rows = self.to_records()
+        """Write the rows as CSV to ``path`` (if given) and return the CSV text: decimals with
+        every digit a value holds (the rows of :meth:`table_rows`)."""
+        rows = self._records_at(range(self._n_records()))
         buf = io.StringIO()
         if rows:
             w = csv.DictWriter(buf, fieldnames=list(rows[0]), lineterminator="\n")
             w.writeheader()
             for r in rows:
-                w.writerow({k: _csvcell_text(v) for k, v in r.items()})
+                w.writerow({k: csv_text(v) for k, v in r.items()})
         text = buf.getvalue()
         if path is not None:
             Path(path).write_text(text)
@@ -268,7 +148,7 @@ class TableMixin:
         ...                                   k_b="108e6", k_f="60e6", c_p=2000, c_b=2000, c_f=2000)
         >>> row = ts.stability(sc.params, "0.5", 60).to_physical(sc).to_records()[0]
         >>> row["speed_kmh"], row["mass_kg"]
-        ('1454.77116336717', '2909.54232673434')
+        (1454.77116336717, 2909.54232673434)
         """
         from trackstab_exact.physical_view import PhysicalView
 
@@ -349,7 +229,7 @@ def _physical_cell(value, conv, exact=None):
     15); an exact value to 15 digits.  Text that is not a number ("rigid") passes through; a
     missing or non-real value gives "".
     """
-    kind, x, _ = _numeric(value)
+    kind, x, _ = numeric_cell(value)
     if kind is None:
         return value if isinstance(value, str) else ""
     if kind not in ("real", "int"):
@@ -373,7 +253,7 @@ def _physical_cell(value, conv, exact=None):
     if isinstance(value, str):
         d = _text_digits(value) if exact is not None else max(1, _text_digits(value) - 1)
     elif isinstance(value, mpmath.mpf):
-        d = min(15, max(1, int(value.context.prec * _LOG10_2)))
+        d = min(15, max(1, int(value.context.prec * LOG10_2)))
     else:
         d = 15
     with mpmath.workdps(max(30, d + 10)):
@@ -443,19 +323,11 @@ def physical_records(rows: list, conversions: dict, exact=None) -> list:
     return out
 
 
-def add_velocity_columns(rows: list, v_ref, exact: dict | None = None) -> list:
-    """Records with ``speed_mps`` and ``speed_kmh`` after every α column (``alpha``, ``alpha_lo`` →
-    ``speed_lo_mps`` …; ``v_ref``: a PhysicalScaling or m/s): :func:`physical_records` for the
-    velocities only.  ``exact`` maps a column to the exact α behind its rounded text (one value
-    for every row).  ``None`` rows (elisions) pass through."""
-    return physical_records(rows, velocity_conversions(v_ref_of(v_ref)), exact)
-
-
 # ------------------------------------------------------------------------------ arrays
 class ArrayResult(np.ndarray):
     """A numpy array that also prints as a table, converts to frames/CSV and plots.
 
-    Subclasses set ``_meta`` (a dict of the inputs) and implement ``to_records``.  Anything
+    Subclasses set ``_meta`` (a dict of the inputs) and implement ``table_rows``.  Anything
     computed from it (``a + 1``, ``a[2:]``, ``a.max()``) is a plain ndarray or scalar; the
     array itself is :attr:`values`.
     """
@@ -525,7 +397,7 @@ class CertifiedBall(flint.acb):
     def __init__(self, value, digits: int | None = None):
         super().__init__(value)  # an exact copy of the ball (midpoint and radius)
         bits = self.rel_accuracy_bits()
-        have = max(1, int(bits * _LOG10_2)) if bits > 0 else 1
+        have = max(1, int(bits * LOG10_2)) if bits > 0 else 1
         self.digits = have if digits is None else max(1, min(int(digits), have))
 
     def __str__(self) -> str:

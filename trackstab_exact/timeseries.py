@@ -219,7 +219,7 @@ class SamTimeSeries(ArrayResult, TableMixin):
         col = self._column
         return [{"tau": float(t[i]), col: float(w[i])} for i in idx]
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return self._records_at(range(self.size))
 
     @property
@@ -451,7 +451,7 @@ class SamConvergence(TableMixin):
         contact = "" if self.kappa_c is None else f" (κc = {short_text(self.kappa_c)}, {self.what})"
         return f"semi-analytical series{contact}: convergence in a, q_max, dq"
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return [dict(r) for r in self.rows]
 
 

@@ -45,6 +45,7 @@ def test_top_level_names_are_the_same_classes():
     "trackstab_exact.guards", "trackstab_exact.resonance.algebra", "trackstab_exact.resonance.system",
     "trackstab_exact.resonance.exact", "trackstab_exact.resonance.modal", "trackstab_exact.vehicles",
     "trackstab_exact.vehicles.base", "trackstab_exact.vehicles.characteristic", "trackstab_exact.vehicles.models",
+    "trackstab_exact.records", "trackstab_exact.results", "trackstab_exact.scaling",
 ])
 def test_docstring_examples(module):
     res = doctest.testmod(importlib.import_module(module))

@@ -327,3 +327,17 @@ def test_a_branch_through_a_zero_of_re_k_crosses_every_level_on_its_way():
         c = Fraction(str(c))
         d = Fraction(1, 10 ** 9)
         assert _N(P, c - d, 10) != _N(P, c + d, 10)
+
+
+@pytest.mark.slow
+def test_readme_low_damping_numbers_are_what_the_code_prints():
+    """The README's low-damping block quotes α_cr and alpha_err: they are what the call returns."""
+    import re
+    from pathlib import Path
+
+    text = (Path(__file__).resolve().parents[2] / "README.md").read_text()
+    m = re.search(r"mass_critical_velocity\(P1, 60, digits=15\)\s+# ([0-9.]+), alpha_err ≈ ([0-9.e+-]+)", text)
+    assert m, "the README's low-damping block changed shape"
+    r = ts.mass_critical_velocity(CASE1_10, 60, digits=15)
+    assert mpmath.nstr(r.alpha, 15) == m.group(1)
+    assert 0.5 < r.alpha_err / float(m.group(2)) < 2

@@ -1,5 +1,6 @@
 """The `trackstab` console script: help, parameter handling, the flexibility subcommand."""
 
+import csv
 import subprocess
 import sys
 
@@ -477,3 +478,24 @@ def test_oscillator_critical_velocity_end_to_end(tmp_path, capsys):
     header, row = f.read_text().splitlines()
     assert header == "alpha_lo,lo_err,alpha_hi,hi_err,N,lo_is_range_start,hi_is_range_end,vehicle"
     assert row.startswith(f"{mpmath.nstr(direct.alpha, 12)},") and row.endswith(f',"{OSC_VEHICLE.describe()}"')
+
+
+def test_physical_tables_carry_hz_kg_and_speeds(tmp_path, capsys):
+    """With physical track data the flexibility table gives q in Hz (float and certified rows) and
+    the instability lines' CSV gives the speeds, f in Hz and the masses in kg next to α, q, ηM."""
+    damped = [*PHYS, "--c_p", "2000", "--c_b", "2000", "--c_f", "2000"]
+    f = tmp_path / "k.csv"
+    assert main(["flexibility", *damped, "--speed-kmh", "1400", "--q", "0.1", "--csv", str(f)]) == 0
+    row = next(csv.DictReader(f.open()))
+    hz = float(SCALING.frequency_hz(mpmath.mpf("0.1")))
+    assert float(row["f_Hz"]) == pytest.approx(hz, rel=1e-14) and float(row["q"]) == 0.1
+    assert main(["flexibility", *damped, "--speed-kmh", "1400", "--q", "1/3", "--digits", "20"]) == 0
+    assert mpmath.nstr(SCALING.frequency_hz(mpmath.mpf(1) / 3), 15) in capsys.readouterr().out
+    g = tmp_path / "lines.csv"
+    assert main(["instability-lines", *PHYS, "--damping", "0.1", "--alpha", "1.1", "1.3", "--eta-max", "100",
+                 "--csv", str(g)]) == 0
+    rows = list(csv.DictReader(g.open()))
+    assert list(rows[0])[:8] == ["branch", "alpha", "speed_mps", "speed_kmh", "q", "f_Hz", "eta_M", "mass_kg"]
+    r = rows[len(rows) // 2]
+    assert float(r["mass_kg"]) == pytest.approx(float(SCALING.mass_of_eta_M(float(r["eta_M"]))), rel=1e-12)
+    assert float(r["f_Hz"]) == pytest.approx(float(SCALING.frequency_hz(float(r["q"]))), rel=1e-12)

@@ -96,3 +96,37 @@ def test_help_documents_the_rule(capsys):
     out = " ".join(capsys.readouterr().out.split())
     assert "--sam [KC ...]" in out and "the semi-analytical series of the same κc if there is one" in out
     assert "linear (bilateral) model" in out
+
+
+PHYS = ["--EI", "6.4e6", "--m", "60", "--m_s", "228", "--m_b", "960", "--k_p", "48e6", "--k_b", "108e6",
+        "--k_f", "60e6", "--c_p", "2000", "--c_b", "2000", "--c_f", "2000"]
+
+
+def test_physical_input_gives_seconds_and_millimetres(tmp_path, capsys):
+    """With physical track data the series carry t in s and w in mm (the weight M g of the mass)
+    next to τ and w̃: the CSV columns, the summary table and the plot's opposite axes."""
+    import trackstab_exact as ts
+
+    sc = ts.TrackParams.from_physical(EI="6.4e6", m=60, m_s=228, m_b=960, k_p="48e6", k_b="108e6", k_f="60e6",
+                                      c_p=2000, c_b=2000, c_f=2000)
+    f, png = tmp_path / "w.csv", tmp_path / "w.png"
+    assert main(["timeseries", *PHYS, "--speed-kmh", "1400", "--mass", "3000", "--tau-max", "20", "--green", "rigid",
+                 "--sam", "--a", "1e-2", "--csv", str(f), "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    t = _table(out)
+    assert "w(last)_mm" in t["names"] and "static_mm" in t["names"] and " s; w in mm" in out
+    rows = list(csv.DictReader(f.open()))
+    assert list(rows[0])[:2] == ["tau", "t_s"] and "SAM_mm" in rows[0] and "GFM_kc_rigid_mm" in rows[0]
+    eta_M = sc.eta_M_of_mass(3000)
+    w_mm = float(sc.deflection_mm(1, sc.weight_of_eta_M(eta_M)))
+    for r in rows[1:4]:
+        assert float(r["t_s"]) == pytest.approx(float(sc.time_s(float(r["tau"]))), rel=1e-11)
+        assert float(r["SAM_mm"]) == pytest.approx(float(r["SAM"]) * w_mm, rel=1e-11)
+        assert float(r["GFM_kc_rigid_mm"]) == pytest.approx(float(r["GFM_kc_rigid"]) * w_mm, rel=1e-11)
+    assert png.stat().st_size > 0
+
+
+def test_dimensionless_input_has_no_physical_columns(tmp_path, capsys):
+    f = tmp_path / "w.csv"
+    assert main([*CASE3, "--alpha", "0.46369", "--tau-max", "10", "--sam", "--a", "1e-2", "--csv", str(f)]) == 0
+    assert "_mm" not in capsys.readouterr().out and next(csv.reader(f.open())) == ["tau", "SAM"]

@@ -29,3 +29,21 @@ def test_plot_dispersion_marks_every_resonance(tmp_path):
 def test_plot_dispersion_computes_table_and_linear_axes():
     fig = plotting.plot_dispersion(TrackParams.preset("case4"), log=False, p_max=1.5)
     assert fig.axes[0].get_xscale() == "linear" and fig.axes[0].get_xlim()[1] == 1.5
+
+
+def test_plot_dispersion_in_physical_units():
+    """With a scaling the opposite axes show pχ in rad/m, ϖ in Hz and α in km/h: their limits are
+    the panel's limits times the scales of PhysicalScaling."""
+    sc = TrackParams.from_physical(EI="6.4e6", m=60, m_s=228, m_b=960, k_p="48e6", k_b="108e6", k_f="60e6")
+    fig = plotting.plot_dispersion(sc.params, scaling=sc)
+    fig.canvas.draw()
+    ax1, ax2 = fig.axes[:2]
+    kmh = float(sc.velocity_kmh(1))
+    hz = float(sc.frequency_hz(1))
+    per_m = float(1 / sc.length_m(1))
+    for ax, right, factor in ((ax1, "f [Hz]", hz), (ax2, "v [km/h]", kmh)):
+        top = next(c for c in ax.child_axes if c.get_xlabel() == "wavenumber pχ [rad/m]")
+        side = next(c for c in ax.child_axes if c.get_ylabel() == right)
+        assert np.allclose(top.get_xlim(), np.array(ax.get_xlim()) * per_m, rtol=1e-12)
+        assert np.allclose(side.get_ylim(), np.array(ax.get_ylim()) * factor, rtol=1e-12)
+    assert not plotting.plot_dispersion(sc.params).axes[0].child_axes

@@ -161,8 +161,9 @@ def test_mass_critical_velocity_and_intervals(sc):
     cols = _cols(iv.to_physical(sc))
     assert _after(cols, "alpha_lo", "speed_lo_mps", "speed_lo_kmh")
     assert _after(cols, "alpha_hi", "speed_hi_mps", "speed_hi_kmh")
-    assert iv.to_physical(sc).to_records()[0]["speed_lo_mps"] == mpmath.nstr(
+    assert iv.to_physical(sc).table_rows()[0]["speed_lo_mps"] == mpmath.nstr(
         mpmath.mpf("0.447082277833485") * sc.v_ref, 15)
+    assert iv.to_physical(sc).to_records()[0]["speed_lo_mps"] == float(mpmath.nstr(mpmath.mpf("0.447082277833485") * sc.v_ref, 15))
 
 
 def test_instability_lines(sc):
@@ -246,7 +247,8 @@ def test_steady_results_need_a_load(sc):
 def test_a_bare_v_ref_converts_speeds_only(sc):
     n = ts.stability(sc.params, "0.5", 60)
     assert _cols(n.to_physical(808)) == ["alpha", "speed_mps", "speed_kmh", "eta_M", "N", "verdict", "method"]
-    assert n.to_physical(808).to_records()[0]["speed_kmh"] == "1454.4"
+    assert n.to_physical(808).table_rows()[0]["speed_kmh"] == "1454.4"
+    assert n.to_physical(808).to_records()[0]["speed_kmh"] == 1454.4
     with pytest.raises(ValueError, match="no velocity ratio"):
         ts.finite_beam_modes(TrackParams.preset("case1"), 20, n_modes=2).to_physical(808)
 

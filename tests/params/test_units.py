@@ -49,7 +49,7 @@ def test_parameters_print_as_short_decimals():
 def test_resonance_table_to_physical():
     sc = TrackParams.from_physical(**PHYS)
     view = ts.critical_velocities(sc.params, digits=20).to_physical(sc)
-    rec = view.to_records()[0]
+    rec = view.table_rows()[0]
     v = mpmath.mpf(rec["alpha"]) * sc.v_ref
     # from the exact α of the table: v to 15 digits
     assert float(rec["speed_mps"]) == pytest.approx(float(v), rel=1e-14) and len(rec["speed_mps"]) == 16
@@ -64,7 +64,7 @@ def test_interval_and_critical_results_to_physical():
     iv = ts.UnstableIntervals(P, Fraction(60), (Fraction(1, 20), Fraction(5)),
                               (ts.UnstableInterval(mpmath.mpf("0.447082277833485"), mpmath.mpf("0.447102440003711"), 2),
                                ts.UnstableInterval(mpmath.mpf("0.451710491628608"), Fraction(5), 2)), 15, True)
-    rows = iv.to_physical(100).to_records()
+    rows = iv.to_physical(100).table_rows()
     assert rows[0]["speed_lo_mps"].startswith("44.708227783348") and rows[1]["speed_hi_mps"] == "500.0"
     assert rows[0]["speed_hi_kmh"].startswith("160.9568784")
     mc = ts.MassCriticalVelocity(P, Fraction(60), mpmath.mpf("0.447082277833485"), mpmath.mpf("0.00676871462559844"),
@@ -72,7 +72,8 @@ def test_interval_and_critical_results_to_physical():
     view = mc.to_physical(100)
     assert float(view.velocity) == pytest.approx(44.7082277833485, rel=1e-15)
     assert float(view.velocity_kmh) == pytest.approx(160.9496200200546, rel=1e-15)
-    assert view.to_records()[0]["speed_mps"] == "44.7082277833485"      # all 15 digits: α is known
+    assert view.table_rows()[0]["speed_mps"] == "44.7082277833485"      # all 15 digits: α is known
+    assert view.to_records()[0]["speed_mps"] == 44.7082277833485
     with pytest.raises(ValueError, match="no velocity"):
         ts.finite_beam_modes(TrackParams.preset("case1"), 20, n_modes=2).to_physical(100)
 

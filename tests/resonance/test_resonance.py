@@ -254,7 +254,7 @@ def test_table_output(exact30, tmp_path):
     t = exact30["case1"]
     s = str(t)
     assert "CV1" in s and "FCV" in s and "CV3" in s
-    recs = t.to_records()
+    recs = t.table_rows()
     assert [r["label"] for r in recs] == TABLE3_LABELS["case1"]
     assert all(len(r["alpha"].replace(".", "").lstrip("0")) >= 30 for r in recs)
     path = tmp_path / "res.csv"

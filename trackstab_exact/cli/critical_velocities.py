@@ -60,7 +60,7 @@ def run(args) -> int:
     if args.plot:
         from trackstab_exact import plotting
 
-        fig = plotting.plot_dispersion(params, table)
+        fig = plotting.plot_dispersion(params, table, scaling=scaling)
         fig.savefig(args.plot, dpi=150)
         print(f"wrote {args.plot}")
     return 0

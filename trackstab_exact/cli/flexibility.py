@@ -8,7 +8,7 @@ import numpy as np
 import trackstab_exact as ts
 from trackstab_exact.cli.common import (Command, RecordTable, add_alpha_options, add_command, add_params_options,
                                         alpha_from_args, params_from_args, print_scaling, print_speed, typed,
-                                        velocity_text)
+                                        velocity_text, with_units)
 from trackstab_exact.core.numbers import to_complex_fraction, to_fraction
 from trackstab_exact.instability import ALPHA_MAX
 
@@ -81,12 +81,13 @@ def run(args) -> int:
         rows = _certified_rows(params, qs, args, extra)
     v = velocity_text(alpha, scaling)
     at = f"α = {args.alpha}" + (f" ({v})" if v else "")
+    shown = with_units(RecordTable(tuple(rows)), scaling).table_rows()  # q in Hz too, with physical units
     if len(rows) <= 50:
-        print(ts.format_table(rows, f"K(ξ={args.xi}, q) for {params} at {at}"))
+        print(ts.format_table(shown, f"K(ξ={args.xi}, q) for {params} at {at}"))
     else:
         print(f"{len(rows)} values of K(ξ={args.xi}, q) at {at} (use --csv to save them)")
     if args.csv:
-        RecordTable(tuple(rows)).write_csv(args.csv)
+        RecordTable(tuple(shown)).write_csv(args.csv)
     if args.plot:
         from trackstab_exact import plotting
 
@@ -114,7 +115,7 @@ def _certified_rows(params, qs, args, extra) -> list[dict]:
     rows = []
     for qv in qs:
         k = ts.flexibility(params, args.alpha, qv, args.xi, digits=args.digits, radiation=args.radiation, **extra)
-        qshow = qv if isinstance(qv, str) else complex(qv)
+        qshow = to_fraction(qv, "--q") if isinstance(qv, str) else complex(qv)  # an exact q: exact f too
         rows.append({"q": qshow, "Re K": k.real.str(args.digits, radius=False),
                      "Im K": k.imag.str(args.digits, radius=False),
                      "radius": f"{max(float(k.real.rad()), float(k.imag.rad())):.2e}"})

@@ -15,7 +15,7 @@ from trackstab_exact.cli.common import (Command, RecordTable, add_alpha_options,
                                         add_contact_options, add_params_options, add_vehicle_options, contact_text,
                                         kappa_c_from_args, params_from_args, print_scaling, refuse_without,
                                         vehicle_from_args, velocity_text, with_units)
-from trackstab_exact.results import add_velocity_columns
+from trackstab_exact.results import conversions_of, physical_records
 
 COMMAND = Command("instability-lines", "ts.instability_lines",
                   "instability lines (branches in the α–ηM plane) of a moving mass, Figs. 6–7, 13–19",
@@ -71,7 +71,7 @@ def run(args) -> int:
     if args.csv:
         rows = lines.sample_records()
         if scaling is not None:
-            rows = add_velocity_columns(rows, scaling)
+            rows = physical_records(rows, conversions_of(scaling))  # speeds, f in Hz, masses in kg
         columns = (CSV_COLUMNS + (("kappa_c",) if kappa_c is not None else ())
                    + (("vehicle",) if vehicle is not None else ()))
         rows = add_column(add_contact_column(rows, kappa_c), "vehicle",

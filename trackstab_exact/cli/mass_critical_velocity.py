@@ -85,17 +85,10 @@ def run(args) -> int:
 
 
 def interval_rows(intervals, scaling) -> list[dict]:
-    """The rows of the unstable intervals (in physical units too, with them), each with the columns
-    ``lo_is_range_start`` and ``hi_is_range_end``: an interval end that is an end of the searched
-    α-range (exact, error 0) is not a crossing — the instability goes on beyond it."""
-    lo, hi = intervals.alpha_range
-    rows = with_units(intervals, scaling).to_records()
-    out = []
-    for iv, row in zip(intervals.intervals, rows):
-        marks = {"lo_is_range_start": iv.lo_err == 0 and float(iv.alpha_lo) == float(lo),
-                 "hi_is_range_end": iv.hi_err == 0 and float(iv.alpha_hi) == float(hi)}
-        out.append({**row, **marks})
-    return out
+    """The rows of the unstable intervals (in physical units too, with them), with the columns
+    ``lo_is_range_start`` and ``hi_is_range_end``
+    (:meth:`~trackstab_exact.instability.intervals.UnstableIntervals.range_marks`)."""
+    return with_units(intervals, scaling).table_rows()
 
 
 def _shown_row(row: dict) -> dict:

@@ -17,7 +17,7 @@ class RecordTable(TableMixin):
     #: the header of an empty table
     empty_columns: tuple = ()
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return [dict(r) for r in self.rows]
 
     def write_csv(self, path) -> None:

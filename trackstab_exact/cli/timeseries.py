@@ -117,17 +117,23 @@ class SeriesSet:
     def sam_column(kc: str, s) -> str:
         return "SAM" if s.kappa_c is None else f"SAM_kc_{kc}"
 
-    def columns(self) -> dict:
-        """Column name → values on the grid (the CSV's columns)."""
+    def columns(self, units: "PhysicalFactors | None" = None) -> dict:
+        """Column name → values on the grid (the CSV's columns); with ``units``, the time in s
+        (``t_s``) after τ and each series in mm (``<name>_mm``) after it."""
         cols = {"tau": self.taus}
-        for kc, s in zip(self.sam_kappa_c, self.sam):
-            cols[self.sam_column(kc, s)] = s.values
-        for kc, r in zip(self.kappa_c, self.green):
-            cols[f"GFM_kc_{kc}"] = r.at(self.taus)
+        if units is not None:
+            cols["t_s"] = self.taus * units.seconds
+        series = [(self.sam_column(kc, s), s.values) for kc, s in zip(self.sam_kappa_c, self.sam)]
+        series += [(f"GFM_kc_{kc}", r.at(self.taus)) for kc, r in zip(self.kappa_c, self.green)]
+        for name, values in series:
+            cols[name] = values
+            if units is not None:
+                cols[f"{name}_mm"] = values * units.millimetres
         return cols
 
-    def summary_rows(self) -> list[dict]:
-        """One row per series: steps, contact loss, last value, step error, RMS difference to SAM."""
+    def summary_rows(self, units: "PhysicalFactors | None" = None) -> list[dict]:
+        """One row per series: steps, contact loss, last value, step error, RMS difference to SAM;
+        with ``units``, the last value and the static deflection in mm too."""
         rows = [self._green_row(kc, r) for kc, r in zip(self.kappa_c, self.green)]
         used = {id(ref[1]) for ref in map(self.sam_reference, self.green) if ref is not None}
         for kc, sam in zip(self.sam_kappa_c, self.sam):
@@ -139,7 +145,7 @@ class SeriesSet:
                 row["rms_diff_vs_SAM_%"] = 0.0 if id(sam) in used else ""
                 row["SAM_ref"] = ""
             rows.append(row)
-        return rows
+        return rows if units is None else [units.row_in_mm(r) for r in rows]
 
     def _green_row(self, kc, r) -> dict:
         lost = int((~r.contact[1:]).sum()) if r.unilateral else ""  # a linear spring holds on
@@ -156,6 +162,31 @@ class SeriesSet:
                                                      / np.sqrt(np.mean(sam ** 2)))
                 row["SAM_ref"] = "rigid" if sam.kappa_c is None else ref[0]
         return row
+
+
+@dataclass(frozen=True)
+class PhysicalFactors:
+    """Seconds per unit of τ and millimetres per unit of w̃ (w_st of the moving mass's weight M g,
+    :meth:`~trackstab_exact.scaling.PhysicalScaling.unit_conversions`) of the printed series."""
+
+    seconds: float
+    millimetres: float
+
+    @classmethod
+    def of(cls, scaling, eta_M) -> "PhysicalFactors | None":
+        if scaling is None:
+            return None
+        units = scaling.unit_conversions(scaling.weight_of_eta_M(eta_M))
+        return cls(float(units["time"][0].factor), float(units["deflection"][0].factor))
+
+    def row_in_mm(self, row: dict) -> dict:
+        """A summary row with ``w(last)_mm`` and ``static_mm`` after their columns."""
+        out = {}
+        for k, v in row.items():
+            out[k] = v
+            if k in ("w(last)", "static"):
+                out[f"{k}_mm"] = v * self.millimetres if isinstance(v, float) else ""
+        return out
 
 
 def _check_options(args) -> None:
@@ -186,12 +217,14 @@ def run(args) -> int:
     series = _compute(params, args)
     _warn_lost_contact(series)
     v = velocity_text(args.alpha, scaling)
-    print(ts.format_table(series.summary_rows(), f"w(0, tau) up to tau = {args.tau_max:g} for {params} at "
+    units = PhysicalFactors.of(scaling, args.eta_M)
+    span = "" if units is None else f" ({args.tau_max * units.seconds:.6g} s; w in mm for the weight M g)"
+    print(ts.format_table(series.summary_rows(units), f"w(0, tau) up to tau = {args.tau_max:g}{span} for {params} at "
                           f"α = {args.alpha}" + (f" ({v})" if v else "") + f", ηM = {args.eta_M}"))
     if args.csv:
-        _write_csv(series.columns(), args.csv)
+        _write_csv(series.columns(units), args.csv)
     if args.plot:
-        _plot(series, args.plot)
+        _plot(series, args.plot, units)
     return 0
 
 
@@ -235,7 +268,7 @@ def _write_csv(cols: dict, path) -> None:
     print(f"wrote {path}")
 
 
-def _plot(series: SeriesSet, path) -> None:
+def _plot(series: SeriesSet, path, units: PhysicalFactors | None = None) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
@@ -259,6 +292,10 @@ def _plot(series: SeriesSet, path) -> None:
         ax.set_xlabel("τ")
         ax.set_ylabel("w̃(0, τ)")
         ax.legend(fontsize=7)
+    if units is not None:  # the physical scales on the opposite axes
+        sec, mm = units.seconds, units.millimetres
+        ax.secondary_xaxis("top", functions=(lambda t: t * sec, lambda t: t / sec)).set_xlabel("t [s]")
+        ax.secondary_yaxis("right", functions=(lambda w: w * mm, lambda w: w / mm)).set_ylabel("w [mm]")
     fig.savefig(path, dpi=150)
     plt.close(fig)
     print(f"wrote {path}")

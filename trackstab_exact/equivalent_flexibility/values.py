@@ -107,7 +107,7 @@ class FlexibilityValues(ArrayResult, TableMixin):
         return [{"alpha": float(a[i]), "q": float(np.real(q[i])) if real_q else complex(q[i]),
                  "Re K": float(K[i].real), "Im K": float(K[i].imag)} for i in idx]
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return self._records_at(range(self.size))
 
     @property

@@ -70,7 +70,7 @@ def make(outdir: Path, fast: bool) -> list[Path]:
         w = csv.writer(fh)
         w.writerow(["j", "alpha", "w_max", "w_min", "w_active"])
         for j, S in zip(js, sweeps):
-            for r in S.to_records():
+            for r in S.table_rows():
                 w.writerow([j, f"{r['alpha']:.6g}", f"{r['w_max']:.10g}", f"{r['w_min']:.10g}",
                             f"{r['w_active']:.10g}"])
     written.append(path)

@@ -49,7 +49,7 @@ def make(outdir: Path, fast: bool) -> list[Path]:
         rms = [float(np.sqrt(np.mean((r.at(taus) - sam) ** 2)) / np.sqrt(np.mean(sam ** 2))) for r in runs]
         d = ts.d_decomposition(P, a, eM)
         g = ts.contact_growth_rates(P, a, eM, FIG22["kappa_c"], q0=d.closest_q)
-        for row in g.to_records():
+        for row in g.table_rows():
             growth_rows.append({"alpha": a, **row})
         plotting.plot_green_series(runs, ax, every=4,
                                    labels=[f"GFM soft κc = {FIG22['kappa_c'][0]} (RMS diff {100 * rms[0]:.3g} %)",

@@ -141,7 +141,7 @@ class ContactSweep(TableMixin):
         p = max(pts, key=lambda p: p.kappa_c)
         return float(p.kappa_c) * float(self.deficit(p))
 
-    def to_records(self):
+    def table_rows(self):
         rows = []
         for p in (self.rigid, *self.points):
             d = self.deficit(p) if p.kappa_c is not None else None
@@ -182,8 +182,8 @@ class ContactStudy(TableMixin):
         """(sweep, point) of every point that is incomplete or has no result."""
         return [(s, p) for s in self.sweeps for p in (s.rigid, *s.points) if not (p.found and p.complete)]
 
-    def to_records(self):
-        return [r for s in self.sweeps for r in s.to_records()]
+    def table_rows(self):
+        return [r for s in self.sweeps for r in s.table_rows()]
 
     def summary(self) -> str:
         """One line per track: the fitted slope and the first-order coefficient C."""

@@ -92,7 +92,7 @@ class ContactLines(TableMixin):
             out.append((np.asarray(b.alpha), r))
         return out
 
-    def to_records(self):
+    def table_rows(self):
         rows = []
         for i, (k, L) in enumerate(zip(self.kappa_c, self.lines)):
             for j, b in enumerate(L.branches):

@@ -90,11 +90,11 @@ class StudyTable(TableMixin):
     rows: tuple
     notes: tuple = ()
 
-    def to_records(self):
+    def table_rows(self):
         return [dict(r) for r in self.rows]
 
     def __str__(self):
-        text = ts.format_table(self.to_records(), self.title)
+        text = ts.format_table(self.table_rows(), self.title)
         return "\n".join([text, *self.notes])
 
     def __len__(self):

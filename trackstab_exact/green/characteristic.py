@@ -189,7 +189,7 @@ class StabilityLimit(TableMixin):
         """α rounded to the digits it has earned."""
         return f"{self.alpha:.{max(1, self.digits)}g}"
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return [{"eta_M": self.eta_M, "alpha_limit": self.alpha_text, "alpha_err": f"{self.alpha_err:.1e}",
                  "digits": self.digits, "Re q_M": self.q_M.real, "Im q_M": self.q_M.imag}]
 
@@ -273,7 +273,7 @@ class GrowthRateTable(TableMixin):
     def growth_rates(self) -> np.ndarray:
         return -np.imag(np.array(self.roots))
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         rows = [{"kappa_c": float(k), "Re_qM": r.real, "Im_qM": r.imag, "growth_rate": -r.imag,
                  "diff_to_rigid": abs(r - self.rigid_root)} for k, r in zip(self.kappa_c, self.roots)]
         rows.append({"kappa_c": math.inf, "Re_qM": self.rigid_root.real, "Im_qM": self.rigid_root.imag,

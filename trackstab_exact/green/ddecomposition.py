@@ -114,7 +114,7 @@ class DDecomposition(TableMixin):
         """
         return -1j * _VehicleFloats.of(self.vehicle).den_zeros
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         row = {
             "alpha": float(self.alpha), "eta_M": float(self.eta_M),
             "kappa_c": "rigid" if self.kappa_c is None else float(self.kappa_c),

@@ -143,7 +143,7 @@ class GreenTimeSeries(TableMixin):
         slope, _ = np.linalg.lstsq(A, np.log(dd[pk]), rcond=None)[0]
         return float(slope)
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return self._records_at(range(self.tau.size))
 
     def plot(self, ax=None, **kw):

@@ -34,7 +34,7 @@ class Classification(TableMixin):
     def regular(self) -> bool:
         return self.kind == "regular"
 
-    def to_records(self):
+    def table_rows(self):
         rows = [{"property": p, "holds": p not in self.failed,
                  "detail": "; ".join(d for d in self.details if d.startswith(f"({p})"))}
                 for p in ("i", "ii", "iii", "iv")]

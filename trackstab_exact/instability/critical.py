@@ -76,7 +76,7 @@ class MassCriticalVelocity(TableMixin):
 
     table_title = "critical velocity of the moving mass"
 
-    def to_records(self):
+    def table_rows(self):
         row = {"eta_M": self.eta_M, "alpha": mpmath.nstr(self.alpha, self.digits),
                "alpha_err": self.alpha_err, "q": mpmath.nstr(self.q, self.digits),
                "N_above": self.unstable_components, "digits": self.digits,

@@ -80,14 +80,22 @@ class UnstableIntervals(TableMixin):
     def __getitem__(self, i):
         return self.intervals[i]
 
-    def to_records(self):
+    def table_rows(self):
         d = self.digits
 
         def fmt(x):
             return mpmath.nstr(x, d) if isinstance(x, mpmath.mpf) else x
 
         return [{"alpha_lo": fmt(iv.alpha_lo), "lo_err": iv.lo_err, "alpha_hi": fmt(iv.alpha_hi),
-                 "hi_err": iv.hi_err, "N": iv.N} for iv in self.intervals]
+                 "hi_err": iv.hi_err, "N": iv.N, **self.range_marks(iv)} for iv in self.intervals]
+
+    def range_marks(self, interval: UnstableInterval) -> dict:
+        """Whether an end of ``interval`` is an end of the searched α-range (exact, error 0) and
+        not a crossing — the instability goes on beyond it: ``lo_is_range_start``,
+        ``hi_is_range_end`` (columns of the table)."""
+        lo, hi = self.alpha_range
+        return {"lo_is_range_start": interval.lo_err == 0 and float(interval.alpha_lo) == float(lo),
+                "hi_is_range_end": interval.hi_err == 0 and float(interval.alpha_hi) == float(hi)}
 
     def _physical_exact(self, idx) -> list:
         """The ends behind the rounded cells (``to_physical`` gives their speeds to ``digits``)."""

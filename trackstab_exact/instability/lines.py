@@ -149,7 +149,7 @@ class InstabilityLines(TableMixin):
     def __getitem__(self, i):
         return self.branches[i]
 
-    def to_records(self):
+    def table_rows(self):
         rows = []
         for i, b in enumerate(self.branches):
             rows.append({"branch": i, "alpha_min": b.alpha_min, "alpha_max": b.alpha_max,

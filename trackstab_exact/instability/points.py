@@ -154,7 +154,7 @@ class InstabilityPoints(TableMixin):
             return undamped_branch_count(self.params, self.alpha, self.points, e, self.problem)
         return int(sum(-2 * p.sign for p in self.points if 0 < float(p.eta_M) < e))
 
-    def to_records(self):
+    def table_rows(self):
         rows = []
         for p in self.points:
             rows.append({"alpha": float(self.alpha), "q": p.q, "eta_M": p.eta_M, "K": p.K.real,

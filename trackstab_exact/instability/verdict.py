@@ -64,7 +64,7 @@ class StabilityVerdict(int):
 
     table_title = "stability of the moving mass (N = number of q_M with Im q_M < 0)"
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         row = {"alpha": self.alpha, "eta_M": self.eta_M, "N": int(self), "verdict": self.verdict,
                "method": self.method}
         if self.kappa_c is not None:
@@ -78,6 +78,7 @@ class StabilityVerdict(int):
         return [row]
 
     # the TableMixin methods, without making the int a dataclass
+    to_records = TableMixin.to_records
     _n_records = TableMixin._n_records
     _records_at = TableMixin._records_at
     _table_text = TableMixin._table_text

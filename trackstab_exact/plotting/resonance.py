@@ -31,7 +31,7 @@ KIND_STYLE = {"CV": MarkerStyle("tab:red", "o", "tab:red"), "FCV": MarkerStyle("
 
 
 def plot_dispersion(params: ts.TrackParams, table: ts.ResonanceTable | None = None, *, p_max=None,
-                    n: int = 1200, log: bool | None = None, fig=None, title: str | None = None):
+                    n: int = 1200, log: bool | None = None, fig=None, title: str | None = None, scaling=None):
     """Two-panel dispersion diagram: ϖ_k(p) with the tangent lines ϖ = α p, and α_k(p) = ϖ_k/p.
 
     Parameters
@@ -49,6 +49,10 @@ def plot_dispersion(params: ts.TrackParams, table: ts.ResonanceTable | None = No
         factor 4 (the tangent lines ϖ = α p are then parallel lines of slope 1).
     fig : matplotlib Figure, optional
         Figure to draw into (two axes are added); a new one otherwise.
+    scaling : PhysicalScaling, optional
+        The scales of :meth:`~trackstab_exact.params.TrackParams.from_physical`: the opposite axes
+        then give the wavenumber pχ in rad/m (top), the frequency ϖχv_ref/2π in Hz (left panel,
+        right) and the speed α v_ref in km/h (right panel, right).
 
     Returns
     -------
@@ -81,8 +85,31 @@ def plot_dispersion(params: ts.TrackParams, table: ts.ResonanceTable | None = No
     _dress_frequency_axes(ax1, p[0], p_max, log, max(float(np.nanmin(w[:, 0])), 1e-3 * w_top) / 1.5, w_top)
     _dress_alpha_axes(ax2, p[0], p_max, log, al_res)
     _zoom_closest_pair(ax2, params, table, al_res, ps_res, log)
+    if scaling is not None:
+        _physical_axes(ax1, ax2, scaling)
     fig.suptitle(title if title is not None else f"Dispersion diagram, {params}", fontsize=9)
     return fig
+
+
+def _scaled_axis(ax, which: str, factor: float, label: str) -> None:
+    """A secondary axis ``which`` ("top" or "right") showing the axis's value times ``factor``."""
+    functions = (lambda x: x * factor, lambda x: x / factor)
+    if which == "top":
+        ax.secondary_xaxis("top", functions=functions).set_xlabel(label)
+    else:
+        ax.secondary_yaxis("right", functions=functions).set_ylabel(label)
+
+
+def _physical_axes(ax1, ax2, scaling) -> None:
+    """The physical scales of the dispersion diagram on the opposite axes (see plot_dispersion)."""
+    units = scaling.unit_conversions()
+    per_m = float(1 / units["length"][0].factor)           # p → pχ [rad/m]
+    hz = float(units["frequency"][0].factor)              # ϖ → Hz
+    kmh = float(units["speed"][1].factor)                 # α → km/h
+    for ax in (ax1, ax2):
+        _scaled_axis(ax, "top", per_m, "wavenumber pχ [rad/m]")
+    _scaled_axis(ax1, "right", hz, "f [Hz]")
+    _scaled_axis(ax2, "right", kmh, "v [km/h]")
 
 
 def _mark_resonances(ax1, ax2, table, p_lo: float, p_max: float) -> None:

@@ -143,14 +143,14 @@ class ResonanceTable(TableMixin):
         ...                                   k_b="108e6", k_f="60e6")
         >>> row = ts.critical_velocities(sc.params, digits=12).to_physical(sc).to_records()[0]
         >>> row["speed_kmh"], row["wavelength_m"]
-        ('2860.80756162', '3.4886168238')
+        (2860.80756162, 3.4886168238)
         """
         return TableMixin.to_physical(self.with_scaling(None), scaling, load=load)
 
     def _physical_exact(self, idx) -> list:
         return [{"alpha": self.resonances[i].alpha, "p": self.resonances[i].p} for i in idx]
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         rows = []
         for i, r in enumerate(self.resonances, 1):
             rows.append({"#": i, "label": r.label, "kind": r.kind, "branch": r.branch,

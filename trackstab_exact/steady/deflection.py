@@ -271,7 +271,7 @@ class SteadyShape(TableMixin):
 
     table_title = "Steady-state deflection shapes"
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return [{"xi": float(a), "w": float(b), "u_s": float(c), "u_b": float(d)}
                 for a, b, c, d in zip(self.xi, self.w, self.u_s, self.u_b)]
 

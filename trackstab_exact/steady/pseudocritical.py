@@ -141,7 +141,7 @@ class PseudocriticalAnalysis(TableMixin):
                 return it
         raise KeyError(label)
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         def f(x):
             return "" if x is None else round(x, 6)
 

@@ -66,7 +66,7 @@ class SteadySweep(TableMixin):
     def damping(self) -> tuple:
         return self.params.damping
 
-    def to_records(self) -> list[dict]:
+    def table_rows(self) -> list[dict]:
         return [{"alpha": float(a), "w_max": float(b), "xi_max": float(c), "w_min": float(d),
                  "xi_min": float(e), "w_active": float(f)}
                 for a, b, c, d, e, f in zip(self.alphas, self.w_max, self.xi_max, self.w_min,
