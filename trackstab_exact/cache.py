@@ -9,11 +9,12 @@ folder at any time.
 
 from __future__ import annotations
 
-import functools
 import hashlib
 import os
 import pickle
 from pathlib import Path
+
+from trackstab_exact.core.caches import memoized
 
 __all__ = ["cached_call", "cache_dir", "source_digest"]
 
@@ -24,7 +25,7 @@ def cache_dir() -> Path:
     return Path(os.environ.get("TRACKSTAB_CACHE", Path.cwd() / ".trackstab_cache"))
 
 
-@functools.lru_cache(maxsize=1)
+@memoized("cache: digest of the sources", maxsize=1)
 def source_digest() -> str:
     """Digest of every .py file of the installed package (part of each cache key)."""
     root = Path(__file__).resolve().parent
@@ -36,7 +37,7 @@ def source_digest() -> str:
 
 
 def _key(func, args, kwargs) -> str:
-    from trackstab_exact import __version__
+    from trackstab_exact.version import __version__
 
     keyed = {k: v for k, v in sorted(kwargs.items()) if k not in _NOT_KEYED}
     text = "|".join([f"{func.__module__}.{func.__qualname__}", repr(args), repr(keyed),

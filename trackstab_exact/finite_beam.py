@@ -39,7 +39,7 @@ from typing import ClassVar
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact.core.checks import check_params
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.numbers import real_arg as _real_arg
 from trackstab_exact.guards import BucklingError, buckling_message
 from trackstab_exact.params import TrackParams

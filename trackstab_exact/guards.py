@@ -19,23 +19,68 @@ track buckles under the axial force and no moving-load result (flexibility, stab
 instability lines, critical velocities, time series, steady state) has a meaning, so every
 public function refuses such parameters at once with :class:`BucklingError`.
 
-The decision uses the exact test :func:`trackstab_exact.resonance.static_stability_limit_ok`
-(certified real-root isolation of det S over the rationals); ηN,cr in the message is the
-minimum of h in mpmath (30 digits).
+The decision uses the exact test :func:`static_stability_limit_ok` (certified real-root isolation
+of det S over the rationals, from the generated F of Eq. 33 at α = 0); ηN,cr in the message is
+the minimum of h in mpmath (30 digits).  :func:`check_params` is the argument check of every
+public function: a TrackParams, statically stable unless asked otherwise.
 """
 
 from __future__ import annotations
 
-import functools
+from fractions import Fraction
 
+import flint
 import mpmath
 
-from trackstab_exact.core.checks import check_params
+from trackstab_exact import _generated as gen
+from trackstab_exact.core.numbers import fraction_to_fmpq
+from trackstab_exact.core.polyroots import positive_real_roots
+from trackstab_exact.core.precision import PRECISION_CAP, escalate
 from trackstab_exact.errors import AccuracyWarning, BucklingError
 from trackstab_exact.params import TrackParams, short_text
+from trackstab_exact.core.caches import memoized, register
 
-__all__ = ["BucklingError", "AccuracyWarning", "buckling_load", "require_static_stability",
-           "require_damped", "buckling_message"]
+__all__ = ["BucklingError", "AccuracyWarning", "check_params", "buckling_load", "static_stability_limit_ok",
+           "require_static_stability", "require_damped", "buckling_message"]
+
+
+def check_params(params, *, stable: bool = True) -> TrackParams:
+    """``params`` if it is a TrackParams (ValueError naming ``params`` otherwise).
+
+    With ``stable`` (default) also refuse buckled parameters (:func:`require_static_stability`,
+    a ``BucklingError``).
+
+    >>> check_params(TrackParams.preset("case1")).mu_s
+    Fraction(6, 1)
+    """
+    if not isinstance(params, TrackParams):
+        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
+    if stable:
+        require_static_stability(params)
+    return params
+
+
+def static_stability_limit_ok(params: TrackParams) -> bool:
+    """True when det S(p) > 0 for every p ≥ 0, i.e. all three branches ϖ_k(p)² > 0 (Eq. 67).
+
+    False when the axial compression ηN exceeds the static buckling limit of the beam on its
+    foundation for some wavenumber (the moving-force problem then has no meaning).  det S(p̄)
+    is F(p̄, ᾱ = 0) of the generated undamped F (Eq. 33); the test isolates its positive real
+    roots exactly (certified, escalating from 64 bits).
+
+    >>> static_stability_limit_ok(TrackParams.preset("case1")), static_stability_limit_ok(
+    ...     TrackParams.preset("case1").with_(eta_N=5))
+    (True, False)
+    """
+    params = check_params(params, stable=False)
+    rows = gen.F_undamped(*params.as_tuple())            # row j: the coefficients in ᾱ of p̄^j
+    e0 = flint.fmpq_poly([fraction_to_fmpq(Fraction(row[0])) if len(row) else 0 for row in rows])  # det S(p̄)
+    if e0.degree() <= 0:
+        return True
+    sqf = e0 / e0.gcd(e0.derivative())
+    # 0 is never a root (det S(0) = 4κpκb), so 64 bits decide at once in practice
+    return escalate(lambda bits: not positive_real_roots(sqf), None, start_bits=64, cap=PRECISION_CAP,
+                    what="static_stability_limit_ok")
 
 
 def _h(P, u):
@@ -45,7 +90,7 @@ def _h(P, u):
     return u / 4 + kp * kb * (c - kb) / (u * B)
 
 
-@functools.lru_cache(maxsize=256)
+@memoized("guards: buckling load", maxsize=256)
 def _buckling_point(params: TrackParams) -> tuple:
     """(ηN,cr, p*) as mpf at 30 digits: the minimum of h over u = p² > 0 and where it is."""
     with mpmath.workdps(40):
@@ -95,11 +140,10 @@ def buckling_message(params: TrackParams) -> str:
             f"moving load on it has no meaning); use eta_N < {mpmath.nstr(ecr, 6)}")
 
 
-@functools.lru_cache(maxsize=1024)
+@memoized("guards: static stability", maxsize=1024)
 def _statically_stable(params: TrackParams) -> bool:
     if params.eta_N <= 0:
         return True
-    from trackstab_exact.resonance import static_stability_limit_ok  # exact, certified test
     return static_stability_limit_ok(params)
 
 
@@ -119,6 +163,8 @@ def require_static_stability(params: TrackParams) -> TrackParams:
 
 #: the parameter set last found statically stable, by identity
 _LAST_STABLE = [None]
+register("guards: last statically stable parameters", lambda: _LAST_STABLE.__setitem__(0, None),
+         lambda: int(_LAST_STABLE[0] is not None))
 
 
 def require_damped(params: TrackParams, what: str) -> None:

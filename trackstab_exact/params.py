@@ -18,7 +18,7 @@ from fractions import Fraction
 
 import mpmath
 
-from trackstab_exact.core.numbers import to_fraction
+from trackstab_exact.core.numbers import exact_text, is_terminating, short_text, to_fraction
 # the physical units (PhysicalScaling, from_physical's result) live in their own module
 from trackstab_exact.scaling import (GRAVITY, KMH_PER_MPS, PhysicalScaling, UnitConversion, exact_root,
                                      velocity_conversions)
@@ -43,70 +43,12 @@ _SYMBOLS = {
 }
 
 
-def is_terminating(f: Fraction) -> bool:
-    """True when the fraction has a finite decimal expansion (denominator 2^a 5^b)."""
-    d = f.denominator
-    while d % 2 == 0:
-        d //= 2
-    while d % 5 == 0:
-        d //= 5
-    return d == 1
-
-
-def _decimal(f: Fraction) -> str:
-    """The exact decimal string of a terminating fraction (``Fraction(3, 5)`` → ``"0.6"``)."""
-    sign = "-" if f < 0 else ""
-    f = abs(f)
-    k = 0
-    while (f * 10 ** k).denominator != 1:
-        k += 1
-    n = f.numerator * 10 ** k // f.denominator
-    if k == 0:
-        return f"{sign}{n}"
-    s = str(n).rjust(k + 1, "0")
-    out = f"{s[:-k]}.{s[-k:]}".rstrip("0").rstrip(".")
-    if len(out) > 24:  # long decimals in scientific notation, still exact
-        digits = str(n).rstrip("0")
-        exp = len(str(n)) - 1 - k
-        mant = digits[0] + ("." + digits[1:] if len(digits) > 1 else "")
-        out = f"{mant}e{exp}"
-    return sign + out
-
-
-def exact_text(f: Fraction) -> str:
-    """Exact text of a parameter: a decimal when it terminates (``0.6``), else ``p/q``.
-
-    >>> exact_text(Fraction(3, 5)), exact_text(Fraction(1, 3))
-    ('0.6', '1/3')
-    """
-    if f.denominator == 1:
-        return str(f.numerator)
-    if is_terminating(f):
-        s = f"{float(f):.15g}"
-        return s if Fraction(s) == f else _decimal(f)
-    return f"{f.numerator}/{f.denominator}"
-
-
-def short_text(f, sig: int = 7) -> str:
-    """A short decimal for display (≤ ``sig`` significant digits; exact values print exactly).
-
-    >>> short_text(Fraction(3, 5)), short_text(Fraction(416666666666666666666666666667, 10**30))
-    ('0.6', '0.4166667')
-    """
-    f = Fraction(f)
-    s = f"{float(f):.{sig}g}"
-    return s.replace("e-0", "e-").replace("e+0", "e+").replace("e+", "e")
-
-
 def _short_eq(symbol: str, f: Fraction, sig: int = 7) -> str:
     """``symbol=value``, with ``≈`` when the short decimal is not the exact value."""
     s = short_text(f, sig)
     return f"{symbol}={s}" if Fraction(s) == f else f"{symbol}≈{s}"
 
 
-
-# the former private spellings, kept for the modules that still import them
-_terminating, _fmt, _short = is_terminating, exact_text, short_text
 
 @dataclass(frozen=True)
 class TrackParams:
@@ -227,6 +169,9 @@ class TrackParams:
         damping ηp = 2.2e-3, ηb = 1.8e-3, ηf = 0.9e-3.
         ``"case1"`` … ``"case4"``: Table 3 (μs, μb, κp, κb, ηs), undamped; set the damping
         with :meth:`with_damping`.
+
+        >>> print(TrackParams.preset("case4").with_damping("1e-6"))
+        TrackParams(μs=3, μb=10, κp=0.03, κb=0.1, ηs=0, ηN=0, ηp=1e-6, ηb=1e-6, ηf=1e-6)
         """
         key = name.strip().lower().replace(" ", "").replace("_", "")
         if key not in PRESETS:

@@ -18,6 +18,8 @@ import flint
 import mpmath
 import numpy as np
 
+from trackstab_exact.core.numbers import exact_text, is_terminating
+
 __all__ = ["cell_text", "csv_text", "fraction_text", "format_table", "numeric_cell", "numeric_records",
            "records_to_frame"]
 
@@ -28,8 +30,6 @@ _NUM_RE = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
 # ------------------------------------------------------------------------------ cells
 def fraction_text(f: Fraction, sig: int = 20) -> str:
     """A Fraction as an exact decimal when it terminates, else to ``sig`` significant digits."""
-    from trackstab_exact.params import exact_text, is_terminating
-
     if f.denominator == 1 or is_terminating(f):
         return exact_text(f)
     with mpmath.workdps(sig + 5):

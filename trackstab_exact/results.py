@@ -15,7 +15,7 @@ result holds them (str decimals of certified digits, int, float, Fraction, mpf).
   the ``<name>_exact`` string columns);
 * ``to_csv(path)`` — CSV with decimals (``0.6``), never fractions (``3/5``), floats at full
   round-trip precision, exact values with all their digits;
-* ``to_physical(scaling, load=None)`` — a :class:`~trackstab_exact.physical_view.PhysicalView`
+* ``to_physical(scaling, load=None)`` — a :class:`PhysicalView`
   whose rows add, after every dimensionless column, its physical value in a column named with
   the unit (α → ``speed_mps``, ``speed_kmh``; τ → ``t_s``; w̃ → ``w_mm``; ηM → ``mass_kg``;
   q → ``f_Hz``; η̃Pc → ``contact_force_N``; :data:`PHYSICAL_COLUMNS`), all through one helper,
@@ -26,28 +26,30 @@ Results that are arrays (``flexibility`` on arrays, ``sam_time_series``) are num
 the same methods (:class:`ArrayResult`); ``stability`` returns an ``int`` with the details
 (:class:`StabilityVerdict`); a precision-mode flexibility is an Arb ball that prints the digits
 it certifies (:class:`CertifiedBall`).  The bare values stay what they were: arithmetic,
-comparisons, indexing and ``isinstance`` checks behave as before.
+comparisons, indexing and ``isinstance`` checks behave as on the bare values.
 """
 
 from __future__ import annotations
 
 import csv
 import io
-import re
+from dataclasses import dataclass, field
 from fractions import Fraction
 from pathlib import Path
+from typing import ClassVar
 
 import flint
 import mpmath
 import numpy as np
 
-from trackstab_exact.core.numbers import to_fraction
-from trackstab_exact.records import (LOG10_2, cell_text, csv_text, format_table, numeric_cell, numeric_records,
+from trackstab_exact.physical_columns import (LOADED_QUANTITIES, PHYSICAL_COLUMNS, conversions_of, physical_records,
+                                              v_ref_of)
+from trackstab_exact.records import (LOG10_2, cell_text, csv_text, format_table, numeric_records,
                                      records_to_frame)
-from trackstab_exact.scaling import PhysicalScaling, velocity_conversions
+from trackstab_exact.scaling import KMH_PER_MPS, PhysicalScaling
 
-__all__ = ["TableMixin", "format_table", "cell_text", "numeric_records", "PHYSICAL_COLUMNS", "physical_records",
-           "conversions_of", "ArrayResult", "CertifiedBall"]
+__all__ = ["TableMixin", "SequenceResult", "PhysicalView", "RecordRows", "draw", "format_table", "cell_text", "numeric_records",
+           "PHYSICAL_COLUMNS", "physical_records", "conversions_of", "ArrayResult", "CertifiedBall"]
 
 #: Results with more rows than this print their head and tail only (like pandas).
 MAX_ROWS = 60
@@ -126,7 +128,7 @@ class TableMixin:
 
         Returns
         -------
-        ~trackstab_exact.physical_view.PhysicalView
+        PhysicalView
             The rows with, after each dimensionless column, its physical columns named with
             their unit (:data:`PHYSICAL_COLUMNS`): α → ``speed_mps``, ``speed_kmh``
             (``alpha_lo`` → ``speed_lo_mps`` …), τ → ``t_s``, q → ``f_Hz``, p → ``wavelength_m``,
@@ -150,8 +152,6 @@ class TableMixin:
         >>> row["speed_kmh"], row["mass_kg"]
         (1454.77116336717, 2909.54232673434)
         """
-        from trackstab_exact.physical_view import PhysicalView
-
         return PhysicalView.of(self, scaling, load=load)
 
     def _physical_exact(self, idx) -> list | None:
@@ -160,167 +160,215 @@ class TableMixin:
         return None
 
 
-# ------------------------------------------------------------------------------ physical units
-#: The dimensionless columns with a physical unit: column → (name of the physical column without
-#: its unit, quantity of :meth:`~trackstab_exact.scaling.PhysicalScaling.unit_conversions`).
-PHYSICAL_COLUMNS = {
-    **{a: (a.replace("alpha", "speed"), "speed")
-       for a in ("alpha", "alpha_lo", "alpha_hi", "alpha_min", "alpha_max", "start_alpha", "end_alpha",
-                 "alpha_limit", "alpha_cr", "alpha_active")},
-    "eta_M": ("mass", "mass"), "eta_M_min": ("mass_min", "mass"),
-    "kappa_c": ("k_c", "stiffness"),
-    "q": ("f", "frequency"), "closest_q": ("closest_f", "frequency"), "Re q_M": ("f_M", "frequency"),
-    "Re_qM": ("f_M", "frequency"), "omega_1": ("f_1", "frequency"), "omega_2": ("f_2", "frequency"),
-    "omega_3": ("f_3", "frequency"),
-    "growth_rate": ("growth_rate", "rate"),
-    "p": ("wavelength", "wavelength"),
-    "tau": ("t", "time"),
-    "xi": ("x", "length"), "xi_max": ("x_max", "length"), "xi_min": ("x_min", "length"), "x": ("x", "length"),
-    **{w: (w, "deflection") for w in ("w", "z", "u_s", "u_b", "w_max", "w_min", "w_active")},
-    "contact_force": ("contact_force", "force"),
-}
+# ------------------------------------------------------------------------------ sequences
+class SequenceResult:
+    """A result that is a sequence of its items: ``len``, iteration and indexing read the field
+    named by ``items_field`` (a class attribute: ``"intervals"``, ``"branches"`` …)."""
 
-#: the quantities that need the load P
-LOADED_QUANTITIES = ("deflection", "force")
+    items_field: ClassVar[str]
+
+    def __len__(self):
+        return len(getattr(self, self.items_field))
+
+    def __iter__(self):
+        return iter(getattr(self, self.items_field))
+
+    def __getitem__(self, i):
+        return getattr(self, self.items_field)[i]
 
 
-def v_ref_of(v_ref):
-    """The reference speed in m/s (an mpf) of a PhysicalScaling or of a number > 0."""
-    if isinstance(v_ref, PhysicalScaling):
-        return v_ref.v_ref
-    f = to_fraction(v_ref, "v_ref")
-    if f <= 0:
-        raise ValueError(f"v_ref must be > 0 m/s, got {float(f)}")
-    with mpmath.workdps(40):
-        return mpmath.mpf(f.numerator) / f.denominator
+# ------------------------------------------------------------------------------ plots
+def draw(name: str, *args, **kw):
+    """Call the function ``name`` of :mod:`trackstab_exact.plotting` — what a result's ``.plot()``
+    does.  The one call from a result up to the presentation layer, made when it is called
+    (the layer table of the imports, tests/interfaces/test_layers.py, admits this edge only)."""
+    from trackstab_exact import plotting
+
+    return getattr(plotting, name)(*args, **kw)
 
 
-def conversions_of(scaling) -> dict:
-    """The unit conversions of a PhysicalScaling (without a load), or of a bare v_ref (speeds)."""
-    if isinstance(scaling, PhysicalScaling):
-        return scaling.unit_conversions()
-    return velocity_conversions(v_ref_of(scaling))
+# ------------------------------------------------------------------------------ physical views
+def _as_mpf(x) -> mpmath.mpf:
+    """An mpf of a Fraction (at 30 digits) or of an mpf."""
+    if isinstance(x, Fraction):
+        with mpmath.workdps(30):
+            return mpmath.mpf(x.numerator) / x.denominator
+    return mpmath.mpf(x)
 
 
-def _text_digits(v: str) -> int:
-    m = re.sub(r"[eE].*$", "", v.strip())
-    return max(1, min(15, len(re.sub(r"[^0-9]", "", m).lstrip("0")) or 1))
+def _scalar_attr(obj, name):
+    """``obj.name`` when it is one real number (not an array, not a bool), else None."""
+    try:
+        v = getattr(obj, name, None)
+    except Exception:  # pragma: no cover - a property that cannot be evaluated
+        return None
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (Fraction, mpmath.mpf, float, int, np.floating)):
+        return None
+    return v
 
 
-def _short_decimal(f: Fraction) -> bool:
-    """True for a Fraction whose decimal expansion ends within 15 significant digits."""
-    from trackstab_exact.params import is_terminating
+@dataclass(frozen=True)
+class RecordRows(TableMixin):
+    """Rows (dicts with the same keys) as a result: printed, converted, written and seen in
+    physical units.  ``empty_columns`` is the CSV header of a table without rows."""
 
-    if not is_terminating(f):
-        return False
-    k = 0
-    while (f * 10 ** k).denominator != 1:
-        k += 1
-    return len(str(abs(f.numerator * 10 ** k // f.denominator)).rstrip("0")) <= 15
+    rows: tuple
+    title: str = ""
+    empty_columns: tuple = ()
 
+    @property
+    def table_title(self) -> str:  # type: ignore[override]
+        return self.title or None
 
-def _physical_cell(value, conv, exact=None):
-    """The physical cell of one displayed value (``conv``: a UnitConversion).
+    def table_rows(self) -> list[dict]:
+        return [dict(r) for r in self.rows]
 
-    A float gives a float; an exact value (int, Fraction) with an exact factor gives a Fraction
-    when its decimal expansion ends within 15 digits; otherwise a decimal text: a computed value
-    shown rounded (a decimal string of d digits) to d − 1 digits (the rounding must not show), or
-    to d digits when ``exact``, the value behind the text, is known; an mpf to its digits (at most
-    15); an exact value to 15 digits.  Text that is not a number ("rigid") passes through; a
-    missing or non-real value gives "".
-    """
-    kind, x, _ = numeric_cell(value)
-    if kind is None:
-        return value if isinstance(value, str) else ""
-    if kind not in ("real", "int"):
-        return ""
-    f, inv = conv.factor, conv.inverse
-    if isinstance(f, (int, np.integer)) and not isinstance(f, bool):
-        f = Fraction(int(f))
-    if isinstance(value, (float, np.floating)) and exact is None:
-        with np.errstate(divide="ignore", invalid="ignore"):
-            return float(f) / x if inv else x * float(f)
-    src = value if exact is None else exact
-    if isinstance(src, (int, np.integer, Fraction)) and isinstance(f, Fraction):
-        src = Fraction(int(src)) if isinstance(src, (int, np.integer)) else src
-        if inv and src == 0:
-            return ""
-        out = f / src if inv else src * f
-        if isinstance(value, (float, np.floating)):
-            return float(out)
-        if _short_decimal(out):
-            return out
-    if isinstance(value, str):
-        d = _text_digits(value) if exact is not None else max(1, _text_digits(value) - 1)
-    elif isinstance(value, mpmath.mpf):
-        d = min(15, max(1, int(value.context.prec * LOG10_2)))
-    else:
-        d = 15
-    with mpmath.workdps(max(30, d + 10)):
-        if isinstance(src, Fraction):
-            a = mpmath.mpf(src.numerator) / src.denominator
-        elif isinstance(src, flint.arb):
-            a = mpmath.mpf(src.mid().str(40, radius=False))
-        elif isinstance(src, (str, mpmath.mpf)):
-            a = mpmath.mpf(src)
+    def write_csv(self, path) -> None:
+        """The rows as CSV (every digit a value holds); a header only when there are none."""
+        if self.rows:
+            self.to_csv(path)
         else:
-            a = mpmath.mpf(float(src))
-        if not mpmath.isfinite(a) or (inv and a == 0):
-            return ""
-        fm = mpmath.mpf(f.numerator) / f.denominator if isinstance(f, Fraction) else f
-        out = fm / a if inv else a * fm
-        if isinstance(value, (float, np.floating)):
-            return float(out)
-        return mpmath.nstr(out, d)
+            Path(path).write_text(",".join(self.empty_columns) + "\n")
+        print(f"wrote {path}")
 
 
-def physical_records(rows: list, conversions: dict, exact=None) -> list:
-    """Records with the physical columns after their dimensionless ones: the one conversion of
-    every ``to_physical``.
+@dataclass(frozen=True)
+class PhysicalView(TableMixin):
+    """A result seen in physical units: its rows with the physical columns after the
+    dimensionless ones (:meth:`TableMixin.to_physical`).
 
-    Parameters
+    Attribute access falls through to the result (``view.intervals``, ``view.alpha`` …);
+    :meth:`mps` and :meth:`kmh` convert any α.
+
+    Attributes
     ----------
-    rows : list of dict or None
-        Records; a ``None`` row (the elided middle of a long table) passes through.
+    result : the result
+    v_ref : mpmath.mpf
+        The reference speed in m/s.
+    scaling : PhysicalScaling or None
+        None for a bare v_ref (velocities only).
+    load : Fraction, mpmath.mpf or None
+        The load P in N of the deflections and forces (None: none converted).
     conversions : dict
-        quantity → tuple of :class:`~trackstab_exact.scaling.UnitConversion`
-        (:meth:`~trackstab_exact.scaling.PhysicalScaling.unit_conversions`,
-        :func:`~trackstab_exact.scaling.velocity_conversions`); a column whose quantity is not
-        in it (a deflection without a load) is left alone.
-    exact : dict, list of dict or None
-        The exact value behind a rounded cell: column → value for every row, or one such dict
-        per row.
-
-    Returns
-    -------
-    list of dict
-        After each column of :data:`PHYSICAL_COLUMNS`, one column per conversion, named
-        ``<name>_<unit>`` (``alpha`` → ``speed_mps``, ``speed_kmh``; ``tau`` → ``t_s``).
-
-    Examples
-    --------
-    >>> from fractions import Fraction
-    >>> from trackstab_exact.scaling import velocity_conversions
-    >>> physical_records([{"alpha": 0.5, "N": 2}], velocity_conversions(Fraction(800)))
-    [{'alpha': 0.5, 'speed_mps': 400.0, 'speed_kmh': 1440.0, 'N': 2}]
+        The unit conversions applied (quantity → UnitConversion's).
     """
-    per_row = isinstance(exact, (list, tuple))
-    out = []
-    for i, r in enumerate(rows):
-        if r is None:
-            out.append(None)
-            continue
-        ex = (exact[i] or {}) if per_row else (exact or {})
-        row = {}
-        for k, v in r.items():
-            row[k] = v
-            spec = PHYSICAL_COLUMNS.get(k)
-            if spec is None or spec[1] not in conversions:
-                continue
-            for conv in conversions[spec[1]]:
-                row[f"{spec[0]}_{conv.suffix}"] = _physical_cell(v, conv, ex.get(k))
-        out.append(row)
-    return out
+
+    result: object
+    v_ref: object  # mpmath.mpf, m/s
+    scaling: object = None
+    load: object = None
+    conversions: dict = field(default=None, repr=False, compare=False)
+
+    def __post_init__(self):
+        if self.conversions is None:
+            object.__setattr__(self, "conversions", conversions_of(self.scaling if self.scaling is not None
+                                                                    else self.v_ref))
+
+    @classmethod
+    def of(cls, result, scaling, *, load=None) -> "PhysicalView":
+        """The view of ``result`` for ``scaling`` (see :meth:`TableMixin.to_physical`)."""
+        name = type(result).__name__
+        sc = scaling if isinstance(scaling, PhysicalScaling) else None
+        v_ref = v_ref_of(scaling)
+        n = result._n_records()
+        cols = list(result._records_at(range(1))[0]) if n else []
+        quantities = {PHYSICAL_COLUMNS[c][1] for c in cols if c in PHYSICAL_COLUMNS}
+        scalar_alpha = _scalar_attr(result, "alpha") is not None
+        if sc is None:
+            if n and "speed" not in quantities and not scalar_alpha:
+                raise ValueError(f"{name} holds no velocity ratio α to convert with a bare v_ref (a "
+                                 "PhysicalScaling from TrackParams.from_physical converts its other columns)")
+            return cls(result, v_ref, None, None)
+        if load is None and quantities & set(LOADED_QUANTITIES):
+            eta_M = _scalar_attr(result, "eta_M")
+            if eta_M is None:
+                loaded = [c for c in cols if PHYSICAL_COLUMNS.get(c, (None, None))[1] in LOADED_QUANTITIES]
+                raise ValueError(f"{name} has deflections or forces ({', '.join(loaded)}): give load=, the "
+                                 "force P in N on the track (for a moving mass its weight M g, "
+                                 "PhysicalScaling.weight_of)")
+            load = sc.weight_of_eta_M(eta_M)
+        eta_C = _scalar_attr(result, "eta_C") or 1
+        conversions = sc.unit_conversions(load, eta_C)
+        if n and not quantities & set(conversions) and not scalar_alpha:
+            raise ValueError(f"{name} has no column with a physical unit (columns: {', '.join(cols)})")
+        return cls(result, v_ref, sc, None if load is None else sc.force_n(1, load), conversions)  # P in N, checked
+
+    @property
+    def table_title(self) -> str:  # type: ignore[override]
+        base = getattr(self.result, "table_title", None) or type(self.result).__name__
+        a = self._scalar_alpha()
+        at = "" if a is None else (f"; α = {cell_text(a)}: v = {mpmath.nstr(self.velocity, 10)} m/s = "
+                                   f"{mpmath.nstr(self.velocity_kmh, 10)} km/h")
+        more = ""
+        if self.scaling is not None:
+            e = _scalar_attr(self.result, "eta_M")
+            if e is not None and "mass" in self.conversions:
+                more += f"; ηM = {cell_text(e)}: M = {mpmath.nstr(self.scaling.mass_of_eta_M(e), 8)} kg"
+            if "time" in self.conversions and self._has("time"):
+                more += f"; t = τ·{mpmath.nstr(_as_mpf(self.conversions['time'][0].factor), 8)} s"
+            if self.load is not None and self._has("deflection", "force"):
+                w_st = self.conversions["deflection"][0].factor
+                more += (f"; P = {mpmath.nstr(_as_mpf(self.load), 8)} N: w_st = "
+                         f"{mpmath.nstr(_as_mpf(w_st), 6)} mm")
+        return f"{base} (v = α·v_ref, v_ref = {mpmath.nstr(self.v_ref, 8)} m/s{at}{more})"
+
+    def _has(self, *quantities) -> bool:
+        n = self.result._n_records()
+        cols = self.result._records_at(range(1))[0] if n else {}
+        return any(PHYSICAL_COLUMNS.get(c, (None, None))[1] in quantities for c in cols)
+
+    def _scalar_alpha(self):
+        return _scalar_attr(self.result, "alpha")
+
+    def __getattr__(self, name):
+        if name.startswith("__"):
+            raise AttributeError(name)
+        return getattr(self.result, name)
+
+    def mps(self, alpha) -> mpmath.mpf:
+        """v = α v_ref in m/s."""
+        from trackstab_exact.core.numbers import to_fraction
+
+        a = to_fraction(alpha, "alpha")
+        with mpmath.workdps(30):
+            return mpmath.mpf(a.numerator) / a.denominator * self.v_ref
+
+    def kmh(self, alpha) -> mpmath.mpf:
+        """v = 3.6 α v_ref in km/h."""
+        with mpmath.workdps(30):
+            return self.mps(alpha) * KMH_PER_MPS
+
+    @property
+    def velocity(self) -> mpmath.mpf:
+        """v [m/s] of a result holding one α (``result.alpha``)."""
+        a = self._scalar_alpha()
+        if a is None:
+            raise AttributeError(f"{type(self.result).__name__} holds no single α; use mps(alpha)")
+        return self.mps(a)
+
+    @property
+    def velocity_kmh(self) -> mpmath.mpf:
+        with mpmath.workdps(30):
+            return self.velocity * KMH_PER_MPS
+
+    def _exact_rows(self, idx):
+        idx = list(idx)
+        rows = self.result._physical_exact(idx) if hasattr(self.result, "_physical_exact") else None
+        if rows is not None:
+            return rows
+        if self.result._n_records() != 1:
+            return None
+        return {c: v for c in PHYSICAL_COLUMNS if (v := _scalar_attr(self.result, c)) is not None}
+
+    def table_rows(self) -> list[dict]:
+        return self._records_at(range(self.result._n_records()))
+
+    def _n_records(self) -> int:
+        return self.result._n_records()
+
+    def _records_at(self, idx) -> list[dict]:
+        idx = list(idx)
+        return physical_records(self.result._records_at(idx), self.conversions, self._exact_rows(idx))
 
 
 # ------------------------------------------------------------------------------ arrays

@@ -11,20 +11,19 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from fractions import Fraction
-from typing import ClassVar, NamedTuple
+from typing import TYPE_CHECKING, ClassVar, NamedTuple
 
 import mpmath
 import numpy as np
 
-from trackstab_exact.core.numbers import to_fraction
+from trackstab_exact.core.numbers import exact_text as _text, to_fraction
+
+if TYPE_CHECKING:  # an annotation only: params imports this module
+    from trackstab_exact.params import TrackParams
 
 __all__ = ["PhysicalScaling", "UnitConversion", "GRAVITY", "KMH_PER_MPS", "exact_root", "velocity_conversions"]
 
 
-def _text(f: Fraction) -> str:
-    from trackstab_exact.params import exact_text
-
-    return exact_text(f)
 
 
 #: g = 9.81 m/s²: the gravitational acceleration of the load P = M g of a moving mass M

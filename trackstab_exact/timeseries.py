@@ -76,7 +76,8 @@ from typing import ClassVar
 
 import numpy as np
 
-from trackstab_exact.core.checks import check_params, check_rtol, positive
+from trackstab_exact.core.checks import check_rtol, positive
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.numbers import to_fraction
 from trackstab_exact.green.arguments import contact_stiffness
 from trackstab_exact.guards import require_damped

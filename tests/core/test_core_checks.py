@@ -6,7 +6,8 @@ import numpy as np
 import pytest
 
 from trackstab_exact import BucklingError, TrackParams
-from trackstab_exact.core.checks import DIGITS_CAP, check_alpha, check_digits, check_params, positive
+from trackstab_exact.core.checks import DIGITS_CAP, check_alpha, check_digits, positive
+from trackstab_exact.guards import check_params
 
 BUCKLED = TrackParams.preset("case4").with_(eta_N="0.3")
 

@@ -145,7 +145,7 @@ def test_record_table_csv_has_every_digit_and_a_header_when_empty(tmp_path, caps
 
     RecordTable(({"q": 0.1, "K": Fraction(1, 3)},)).write_csv(tmp_path / "a.csv")
     assert (tmp_path / "a.csv").read_text().splitlines() == ["q,K", "0.1,0." + "3" * 30]
-    RecordTable((), ("q", "K")).write_csv(tmp_path / "b.csv")
+    RecordTable((), empty_columns=("q", "K")).write_csv(tmp_path / "b.csv")
     assert (tmp_path / "b.csv").read_text() == "q,K\n"
     assert capsys.readouterr().out.count("wrote") == 2
 

@@ -91,7 +91,7 @@ def test_a_failed_search_is_recorded_not_dropped(monkeypatch, tmp_path):
     def refuse(params, eta_M, **kw):
         raise IncompleteResultError("a trace stalled below the onset")
 
-    monkeypatch.setattr(ts, "mass_critical_velocity", refuse)
+    monkeypatch.setattr(fig_contact.ts, "mass_critical_velocity", refuse)  # the figures read the stages via ts.api
     s = fig_contact.kappa_c_sweep("case3", "1e-2", (10,), use_cache=False)
     assert not s.rigid.found and not s.points[0].found
     assert "stalled" in s.points[0].note and s.deficit(s.points[0]) is None

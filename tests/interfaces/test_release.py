@@ -34,7 +34,10 @@ def test_setuptools_reads_the_version_from_the_package():
     tomllib = pytest.importorskip("tomllib")
     project = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))
     assert "version" not in project["project"] and project["project"]["dynamic"] == ["version"]
-    assert project["tool"]["setuptools"]["dynamic"]["version"] == {"attr": "trackstab_exact.__version__"}
+    assert project["tool"]["setuptools"]["dynamic"]["version"] == {"attr": "trackstab_exact.version.__version__"}
+    from trackstab_exact import version
+
+    assert version.__version__ == ts.__version__
     assert project["project"]["license"] == "MIT" and (ROOT / "LICENSE").is_file()
 
 

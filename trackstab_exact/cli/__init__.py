@@ -23,7 +23,7 @@ import importlib
 import sys
 import warnings
 
-from trackstab_exact import __version__
+from trackstab_exact.version import __version__
 from trackstab_exact.cli.common import Parser, check_output_paths, cli_message, library_error_text, one_line
 
 # subcommand modules, in the order shown by --help

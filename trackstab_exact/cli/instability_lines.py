@@ -76,7 +76,7 @@ def run(args) -> int:
                    + (("vehicle",) if vehicle is not None else ()))
         rows = add_column(add_contact_column(rows, kappa_c), "vehicle",
                           vehicle.describe() if vehicle is not None else None)
-        RecordTable(tuple(rows), columns).write_csv(args.csv)
+        RecordTable(tuple(rows), empty_columns=columns).write_csv(args.csv)
     if args.plot:
         _plot(lines, params, args, kappa_c, vehicle)
     return 0

@@ -1,33 +1,15 @@
-"""The output files of the subcommands: rows written as CSV (:class:`RecordTable`) and the
+"""The output files of the subcommands: rows written as CSV (:data:`RecordTable`) and the
 check, before any computation, that every output path given can be written (and an image's
 format is one matplotlib writes)."""
 
 from __future__ import annotations
 
 import os
-from dataclasses import dataclass
 
-from trackstab_exact.results import TableMixin
+from trackstab_exact.results import RecordRows
 
-@dataclass(frozen=True)
-class RecordTable(TableMixin):
-    """Rows (dicts with the same keys) written as the results write theirs (``to_csv``)."""
-
-    rows: tuple
-    #: the header of an empty table
-    empty_columns: tuple = ()
-
-    def table_rows(self) -> list[dict]:
-        return [dict(r) for r in self.rows]
-
-    def write_csv(self, path) -> None:
-        """The rows as CSV (every digit a value holds); a header only when there are none."""
-        if self.rows:
-            self.to_csv(path)
-        else:
-            with open(path, "w") as fh:
-                fh.write(",".join(self.empty_columns) + "\n")
-        print(f"wrote {path}")
+#: the rows the subcommands write (:class:`~trackstab_exact.results.RecordRows`)
+RecordTable = RecordRows
 
 
 #: output options checked before the computation: argument name → kind ("file": any file,

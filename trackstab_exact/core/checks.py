@@ -1,17 +1,15 @@
 """Argument checks shared by every public function: one rule each, one-line messages naming the
-argument.
+argument (the parameter set's own check, statically stable, is
+:func:`trackstab_exact.guards.check_params`).
 
-* :func:`check_params` — a :class:`~trackstab_exact.params.TrackParams`, statically stable
-  (not buckled) unless ``stable=False``.
 * :func:`check_digits` — an integer (``int``, numpy integer or any ``numbers.Integral``; not a
   bool, not a float even if integral: ``15.0`` is refused, so a typo never passes silently)
-  with ``1 <= digits <= DIGITS_CAP`` (5000, the exact route's former bound; 5000 digits need
+  with ``1 <= digits <= DIGITS_CAP`` (5000, :data:`~trackstab_exact.core.precision.DIGITS_CAP`; 5000 digits need
   16 626 bits, within :func:`~trackstab_exact.core.precision.precision_cap` (5000) = 324 096);
   ``allow_none=True`` where ``None`` selects the float mode.
 * :func:`positive` — a real number > 0, returned as an exact Fraction.
 * :func:`check_alpha` — a velocity ratio α > 0 (exact Fraction), optionally at most ``maximum``.
 
->>> from trackstab_exact import TrackParams
 >>> check_digits(30)
 30
 >>> check_digits(15.0)
@@ -32,26 +30,9 @@ import numbers
 from fractions import Fraction
 
 from trackstab_exact.core.numbers import real_arg
-from trackstab_exact.params import TrackParams
+from trackstab_exact.core.precision import DIGITS_CAP
 
-__all__ = ["DIGITS_CAP", "check_params", "check_digits", "check_rtol", "positive", "check_alpha"]
-
-#: the largest number of significant digits any function accepts
-DIGITS_CAP = 5000
-
-
-def check_params(params, *, stable: bool = True) -> TrackParams:
-    """``params`` if it is a TrackParams (ValueError naming ``params`` otherwise).
-
-    With ``stable`` (default) also refuse buckled parameters
-    (:func:`~trackstab_exact.guards.require_static_stability`, a ``BucklingError``).
-    """
-    if not isinstance(params, TrackParams):
-        raise ValueError(f"params must be a TrackParams, got {type(params).__name__}")
-    if stable:
-        from trackstab_exact.guards import require_static_stability  # guards uses these checks
-        require_static_stability(params)
-    return params
+__all__ = ["DIGITS_CAP", "check_digits", "check_rtol", "positive", "check_alpha"]
 
 
 def check_digits(digits, *, allow_none: bool = False, cap: int = DIGITS_CAP) -> int | None:

@@ -33,6 +33,8 @@ import sysconfig
 import tempfile
 import warnings
 
+from trackstab_exact.core.caches import register
+
 #: whether compiled code is used (numba installed and ``TRACKSTAB_NO_JIT`` not set)
 AVAILABLE = not os.environ.get("TRACKSTAB_NO_JIT") and importlib.util.find_spec("numba") is not None
 
@@ -161,6 +163,8 @@ def build_aot(name: str, entries: dict, sources) -> bool:
 
 #: the causes of failed ahead-of-time builds already reported in this process
 _REPORTED_FAILURES: set = set()
+register("core.jit: ahead-of-time build failures reported", _REPORTED_FAILURES.clear, lambda: len(_REPORTED_FAILURES),
+         kind="compiled")
 
 
 def _warn_build_failed(name: str, exc: Exception, failed: str) -> None:

@@ -32,6 +32,9 @@ __all__ = [
     "arb_mid_mpf",
     "acb_mid_mpc",
     "arb_fraction_bounds",
+    "is_terminating",
+    "exact_text",
+    "short_text",
 ]
 
 
@@ -334,3 +337,59 @@ def real_range(r, name: str, *, positive: bool = False) -> tuple[Fraction, Fract
     if not lo < hi:
         raise ValueError(f"{name} is empty: need lo < hi, got ({lo}, {hi})")
     return lo, hi
+
+
+# ------------------------------------------------------------------ exact text of fractions
+def is_terminating(f: Fraction) -> bool:
+    """True when the fraction has a finite decimal expansion (denominator 2^a 5^b)."""
+    d = f.denominator
+    while d % 2 == 0:
+        d //= 2
+    while d % 5 == 0:
+        d //= 5
+    return d == 1
+
+
+def _decimal(f: Fraction) -> str:
+    """The exact decimal string of a terminating fraction (``Fraction(3, 5)`` → ``"0.6"``)."""
+    sign = "-" if f < 0 else ""
+    f = abs(f)
+    k = 0
+    while (f * 10 ** k).denominator != 1:
+        k += 1
+    n = f.numerator * 10 ** k // f.denominator
+    if k == 0:
+        return f"{sign}{n}"
+    s = str(n).rjust(k + 1, "0")
+    out = f"{s[:-k]}.{s[-k:]}".rstrip("0").rstrip(".")
+    if len(out) > 24:  # long decimals in scientific notation, still exact
+        digits = str(n).rstrip("0")
+        exp = len(str(n)) - 1 - k
+        mant = digits[0] + ("." + digits[1:] if len(digits) > 1 else "")
+        out = f"{mant}e{exp}"
+    return sign + out
+
+
+def exact_text(f: Fraction) -> str:
+    """Exact text of a parameter: a decimal when it terminates (``0.6``), else ``p/q``.
+
+    >>> exact_text(Fraction(3, 5)), exact_text(Fraction(1, 3))
+    ('0.6', '1/3')
+    """
+    if f.denominator == 1:
+        return str(f.numerator)
+    if is_terminating(f):
+        s = f"{float(f):.15g}"
+        return s if Fraction(s) == f else _decimal(f)
+    return f"{f.numerator}/{f.denominator}"
+
+
+def short_text(f, sig: int = 7) -> str:
+    """A short decimal for display (≤ ``sig`` significant digits; exact values print exactly).
+
+    >>> short_text(Fraction(3, 5)), short_text(Fraction(416666666666666666666666666667, 10**30))
+    ('0.6', '0.4166667')
+    """
+    f = Fraction(f)
+    s = f"{float(f):.{sig}g}"
+    return s.replace("e-0", "e-").replace("e+0", "e+").replace("e+", "e")

@@ -27,10 +27,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import flint
 import numpy as np
 
+from trackstab_exact.errors import PrecisionNotReached
+
 __all__ = ["horner", "horner_derivs", "derivative_coeffs", "power_table", "companion_roots",
-           "newton_polish", "NewtonPolish", "continued_roots"]
+           "newton_polish", "NewtonPolish", "continued_roots", "to_fmpz_poly", "positive_real_roots"]
 
 
 def power_table(x, n: int) -> np.ndarray:
@@ -258,3 +261,33 @@ def continued_roots(c, coarse: int = 16):
         redo = newton_polish(c[bad], companion_roots(c[bad]), 4, rtol=1e-12)
         z[bad], step[bad] = redo.roots, redo.step
     return z, step
+
+
+# ------------------------------------------------------------------ exact polynomials (python-flint)
+def to_fmpz_poly(q: flint.fmpq_poly) -> flint.fmpz_poly:
+    """The integer polynomial q·den(q) (same roots as q).
+
+    >>> to_fmpz_poly(flint.fmpq_poly([flint.fmpq(1, 2), 1]))
+    2*x + 1
+    """
+    if q.is_zero():
+        return flint.fmpz_poly([])
+    return flint.fmpz_poly([int(x) for x in (q * q.denom()).numer().coeffs()])
+
+
+def positive_real_roots(poly: flint.fmpq_poly) -> list:
+    """Certified real roots > 0 of a squarefree rational polynomial, as arb at the working
+    precision; :class:`~trackstab_exact.errors.PrecisionNotReached` if a sign is undecided.
+
+    >>> [r.str(5) for r in positive_real_roots(flint.fmpq_poly([-2, 0, 1]))]
+    ['[1.4142 +/- 1.36e-5]']
+    """
+    out = []
+    for r, _m in to_fmpz_poly(poly).complex_roots():
+        if not r.imag.is_zero():
+            continue
+        if r.real > 0:
+            out.append(r.real)
+        elif not r.real < 0:
+            raise PrecisionNotReached(reason="sign of a real root")
+    return out

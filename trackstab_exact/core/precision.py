@@ -45,7 +45,7 @@ import flint
 
 from trackstab_exact.errors import PrecisionCapReached, PrecisionNotReached
 
-__all__ = ["GUARD_BITS", "PRECISION_CAP", "bits_for_digits", "precision_cap", "cap_for", "digits_for_rtol", "workprec", "escalate",
+__all__ = ["GUARD_BITS", "PRECISION_CAP", "DIGITS_CAP", "bits_for_digits", "precision_cap", "cap_for", "digits_for_rtol", "workprec", "escalate",
            "PrecisionNotReached", "PrecisionCapReached"]
 
 T = TypeVar("T")
@@ -54,6 +54,8 @@ T = TypeVar("T")
 GUARD_BITS = 16
 #: the default cap of the working precision in bits (for requests up to 64 digits)
 PRECISION_CAP = 8192
+#: the largest number of significant digits any function accepts
+DIGITS_CAP = 5000
 
 
 def bits_for_digits(digits: int) -> int:

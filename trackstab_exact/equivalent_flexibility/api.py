@@ -14,7 +14,8 @@ from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import certified
 
-from trackstab_exact.core.checks import check_digits, check_params, check_rtol
+from trackstab_exact.core.checks import check_digits, check_rtol
+from trackstab_exact.guards import check_params
 from .args import exact_complex, exact_real, gauss_binary
 from .ball import CAP_HINT, acb_from_gauss, acb_ok, flexibility_balls, residue_terms_ball, roots_and_sides
 from trackstab_exact.core.precision import bits_for_digits, cap_for, digits_for_rtol, escalate

@@ -16,7 +16,7 @@ import numpy as np
 from trackstab_exact.core.numbers import GaussianRational
 from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 
-from trackstab_exact.core.checks import check_params
+from trackstab_exact.guards import check_params
 from .args import exact_complex, exact_real
 from trackstab_exact.core.precision import bits_for_digits, escalate, workprec
 from trackstab_exact.errors import PoleOnRealAxisError, PrecisionNotReached

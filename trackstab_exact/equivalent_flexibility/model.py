@@ -15,11 +15,12 @@ from flint import fmpq
 import flint
 import numpy as np
 
-from trackstab_exact import polynomials as gen
+from trackstab_exact import _generated as gen
 from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.params import TrackParams
 
 from trackstab_exact.core.precision import workprec
+from trackstab_exact.core.caches import memoized, register
 
 
 EPS = np.finfo(float).eps
@@ -381,12 +382,14 @@ def _polys_to_array(polys, dtype):
     return B
 
 
-@functools.lru_cache(maxsize=64)
+@memoized("equivalent_flexibility.model: exact tables of K", maxsize=64)
 def _model_of(params: TrackParams) -> Model:
     return Model(params)
 
 
 _LAST_MODEL = [None, None]
+register("equivalent_flexibility.model: last model", lambda: _LAST_MODEL.__setitem__(slice(None), [None, None]),
+         lambda: int(_LAST_MODEL[0] is not None))
 
 
 def model_for(params: TrackParams) -> Model:

@@ -11,7 +11,8 @@ import numpy as np
 
 from trackstab_exact.core.numbers import GaussianRational
 
-from trackstab_exact.core.checks import check_params, check_rtol
+from trackstab_exact.core.checks import check_rtol
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.precision import cap_for, digits_for_rtol
 from .args import binary_float, exact_complex
 from . import point_kernel

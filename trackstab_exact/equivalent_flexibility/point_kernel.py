@@ -29,7 +29,6 @@ later processes load instead, without importing numba.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import math
 
 import numpy as np
@@ -37,6 +36,7 @@ import numpy as np
 from trackstab_exact.core import jit
 from . import error_formulas as ef
 from .stack import AlphaStack, tiny_point_stack
+from trackstab_exact.core.caches import memoized
 
 #: whether the compiled kernel is used (:data:`trackstab_exact.core.jit.AVAILABLE`; the tests
 #: switch it off here to run the numpy path)
@@ -60,7 +60,7 @@ _ENTRIES = {"alpha_tables": "_alpha_tables_c", "d3_rows": "_d3_rows_c", "kernel"
 SOURCES = (ef.__file__, __file__)
 
 
-@functools.lru_cache(maxsize=None)
+@memoized("equivalent_flexibility.point_kernel: binding of the compiled entry points", maxsize=None, kind="compiled")
 def compile_kernel() -> bool:
     """Bind the compiled entry points: from the ahead-of-time module where it is built
     (:func:`trackstab_exact.core.jit.load_aot`), else numba's JIT (:func:`compile_steps`), which
@@ -82,7 +82,7 @@ def compile_kernel() -> bool:
     return True
 
 
-@functools.lru_cache(maxsize=None)
+@memoized("equivalent_flexibility.point_kernel: JIT of the steps", maxsize=None, kind="compiled")
 def compile_steps() -> None:
     """numba's JIT of every step (the names ``_<formula>``, ``_finite_c`` and ``<step>_c`` of this
     module, which the steps call; the double-double tier compiles them into its own steps):

@@ -16,7 +16,6 @@ the tier against ball arithmetic.
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
@@ -30,6 +29,7 @@ from . import error_formulas as ef
 from . import point_kernel
 from .point_kernel import point_result
 from .stack import PointStackDD, tiny_point_stack
+from trackstab_exact.core.caches import memoized
 
 #: Newton steps at most from the float64 poles (one, then more while a residual exceeds
 #: 20nε·scale: quadratic convergence takes float64 accuracy to double-double in one or two)
@@ -233,7 +233,7 @@ _SHARED = ("abs_alpha_table", "coefficient_bounds", "coefficient_scale", "pole_s
 SOURCES = (ef.__file__, dd.__file__, point_kernel.__file__, __file__)
 
 
-@functools.lru_cache(maxsize=None)
+@memoized("equivalent_flexibility.point_kernel_dd: binding of the compiled tier", maxsize=None, kind="compiled")
 def compile_kernel() -> bool:
     """Bind the compiled tier: from the ahead-of-time module where it is built, else numba's JIT
     (:func:`compile_steps`), which then builds the module; False without numba
@@ -253,7 +253,7 @@ def compile_kernel() -> bool:
     return True
 
 
-@functools.lru_cache(maxsize=None)
+@memoized("equivalent_flexibility.point_kernel_dd: JIT of the steps", maxsize=None, kind="compiled")
 def compile_steps() -> None:
     """numba's JIT of the tier's steps (the float64 kernel's shared steps and the double-double
     arithmetic compiled in).  Imports numba."""

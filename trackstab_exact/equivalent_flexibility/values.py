@@ -10,8 +10,9 @@ from typing import ClassVar
 import numpy as np
 
 from trackstab_exact.params import short_text as _short
-from trackstab_exact.results import ArrayResult
+from trackstab_exact.results import ArrayResult, draw
 from trackstab_exact.results import TableMixin
+from trackstab_exact.core.caches import register
 
 
 @dataclasses.dataclass
@@ -37,6 +38,7 @@ class _Stats:
 
 
 FLEXIBILITY_STATS = _Stats()
+register("equivalent_flexibility.values: evaluation counters", FLEXIBILITY_STATS.reset)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -116,11 +118,9 @@ class FlexibilityValues(ArrayResult, TableMixin):
 
     def plot(self, ax=None, title=None):
         """Re K and Im K against q (or against α when q is fixed)."""
-        from trackstab_exact.plotting import plot_flexibility
-
         a, q, K = self._columns()
         x = np.real(q) if np.ptp(np.real(q)) > 0 or np.ptp(a) == 0 else a
-        fig = plot_flexibility(x, K, title=title or self.table_title, ax=ax)
+        fig = draw("plot_flexibility", x, K, title=title or self.table_title, ax=ax)
         if x is a:
             fig.axes[-1].set_xlabel("α")
         return fig

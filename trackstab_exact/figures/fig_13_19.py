@@ -25,7 +25,7 @@ from pathlib import Path
 
 from matplotlib.figure import Figure
 
-import trackstab_exact as ts
+from trackstab_exact import api as ts
 from trackstab_exact.figures.output import save_figure
 from trackstab_exact import plotting
 from trackstab_exact.paper_values import CASE4_LIMIT, LOW_DAMPING_BRANCHES, TABLE3_PCV

@@ -28,7 +28,7 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.ticker import LogLocator, ScalarFormatter
 
-import trackstab_exact as ts
+from trackstab_exact import api as ts
 from trackstab_exact.figures.output import save_figure
 from trackstab_exact.errors import IncompleteResultError
 from trackstab_exact.results import TableMixin

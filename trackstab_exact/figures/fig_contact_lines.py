@@ -23,7 +23,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 
-import trackstab_exact as ts
+from trackstab_exact import api as ts
 from trackstab_exact.figures.output import save_figure
 from trackstab_exact import plotting
 from trackstab_exact.results import TableMixin

@@ -21,7 +21,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-import trackstab_exact as ts  # noqa: E402
+from trackstab_exact import api as ts  # noqa: E402
 from trackstab_exact import plotting  # noqa: E402
 
 

@@ -27,7 +27,7 @@ from fractions import Fraction
 
 import mpmath
 
-import trackstab_exact as ts
+from trackstab_exact import api as ts
 from trackstab_exact.figures import fig_13_19
 from trackstab_exact.paper_values import CASE3_STABILITY, CASE4_LIMIT
 from trackstab_exact.results import TableMixin

@@ -14,7 +14,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact.core.checks import check_alpha, check_params, positive
+from trackstab_exact.core.checks import check_alpha, positive
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.polyroots import companion_roots, horner, horner_derivs, newton_polish
 from trackstab_exact.green.arguments import vehicle_argument
 from trackstab_exact.green.ddecomposition import d_decomposition

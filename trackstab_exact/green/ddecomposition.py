@@ -9,7 +9,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact.core.checks import check_alpha, check_params, positive
+from trackstab_exact.core.checks import check_alpha, positive
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.numbers import to_fraction
 from trackstab_exact.core.polyroots import companion_roots, horner, horner_derivs
 from trackstab_exact.green.arguments import vehicle_argument

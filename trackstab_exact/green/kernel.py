@@ -21,7 +21,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact.core.checks import check_alpha, check_params, positive
+from trackstab_exact.core.checks import check_alpha, positive
+from trackstab_exact.guards import check_params
 from trackstab_exact.green.pathsampling import path_values
 from trackstab_exact.green.sums import checked_float_sums
 from trackstab_exact.guards import require_damped

@@ -9,7 +9,6 @@ and the λ-coefficients of H and R are stored from λ^0 up.
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass
 from fractions import Fraction
 
@@ -18,6 +17,7 @@ import numpy as np
 from trackstab_exact import _generated as gen
 from trackstab_exact.core.polyroots import derivative_coeffs, horner
 from trackstab_exact.params import TrackParams
+from trackstab_exact.core.caches import memoized
 
 __all__ = ["QPoly", "GreenModel", "green_model"]
 
@@ -116,7 +116,7 @@ class GreenModel:
         return self._evalq(self.R, qbar)
 
 
-@functools.lru_cache(maxsize=64)
+@memoized("green.model: coefficient tables of H and R", maxsize=64)
 def green_model(params: TrackParams, alpha: Fraction) -> GreenModel:
     """The coefficient tables of H and R for one (params, α) (cached)."""
     x = QPoly([Fraction(0), Fraction(1)])

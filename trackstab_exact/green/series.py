@@ -19,7 +19,8 @@ from fractions import Fraction
 
 import numpy as np
 
-from trackstab_exact.core.checks import check_alpha, check_params, positive
+from trackstab_exact.core.checks import check_alpha, positive
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.checks import check_rtol
 from trackstab_exact.green.kernel import GreenKernel, green_kernel
 from trackstab_exact.green.pathsampling import lagrange4
@@ -27,7 +28,8 @@ from trackstab_exact.green.stepping import ContactProblem, step_series
 from trackstab_exact.errors import AccuracyWarning
 from trackstab_exact.params import TrackParams, short_text
 from trackstab_exact.progress import resolve as resolve_progress
-from trackstab_exact.results import TableMixin
+from trackstab_exact.core.caches import register
+from trackstab_exact.results import TableMixin, draw
 
 __all__ = ["GreenTimeSeries", "green_time_series"]
 
@@ -148,14 +150,13 @@ class GreenTimeSeries(TableMixin):
 
     def plot(self, ax=None, **kw):
         """w̃(0, τ) against τ (:func:`trackstab_exact.plotting.plot_green_series`); returns the figure."""
-        from trackstab_exact.plotting import plot_green_series
-
         kw.setdefault("every", max(1, self.tau.size // 20000))
         kw.setdefault("title", self.table_title)
-        return plot_green_series([self], ax, **kw).figure
+        return draw("plot_green_series", [self], ax, **kw).figure
 
 
 _COARSE_KERNELS: dict = {}
+register("green.series: kernels at 2Δτ of the step check", _COARSE_KERNELS.clear, lambda: len(_COARSE_KERNELS))
 
 
 def _coarse_kernel(params, a_ex, dt, n, weights):

@@ -52,7 +52,8 @@ import flint
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact.core.checks import check_alpha, check_digits, check_params, check_rtol, positive
+from trackstab_exact.core.checks import check_alpha, check_digits, check_rtol, positive
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.numbers import GaussianRational, to_acb, to_arb, to_complex_fraction
 from trackstab_exact.core.polyroots import continued_roots, horner, horner_derivs
 from trackstab_exact.core.precision import PrecisionNotReached, bits_for_digits, digits_for_rtol, escalate, workprec

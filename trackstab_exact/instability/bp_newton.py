@@ -4,7 +4,6 @@ poles p colliding) from nearby starts, and dq_b/dα there; one scalar loop per p
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
@@ -12,6 +11,7 @@ import numpy as np
 from trackstab_exact.core import jit
 
 from .settings import EPS64
+from trackstab_exact.core.caches import memoized
 
 
 def _coefficients(T, q, a, c, cq, ca):
@@ -84,7 +84,7 @@ def _newton(T, a, p, q, iters, rtol, eps, ok, dqda):
 SOURCES = (__file__, jit.__file__)
 
 
-@functools.lru_cache(maxsize=None)
+@memoized("instability.bp_newton: binding of the compiled Newton step", maxsize=None, kind="compiled")
 def _kernel():
     """:func:`_newton` compiled (its callees compiled into it): from the ahead-of-time module
     where it is built, else numba's JIT (which then builds the module); itself without numba."""

@@ -4,13 +4,12 @@ parts): exact undamped roots moved to the damped model by Newton on d3 = ∂d3/�
 from __future__ import annotations
 
 from fractions import Fraction
-import functools
 import math
 
 import flint
 import numpy as np
 
-from trackstab_exact import polynomials as gen
+from trackstab_exact import _generated as gen
 from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.core.precision import workprec
 from trackstab_exact.equivalent_flexibility.float_roots import companion_roots
@@ -24,9 +23,10 @@ from trackstab_exact.params import TrackParams
 from . import bp_newton as _bp_kernel
 from .bp_newton import bp_newton
 from .checks import check_alpha, check_params
+from trackstab_exact.core.caches import memoized
 
 
-@functools.lru_cache(maxsize=64)
+@memoized("instability.branch_points: undamped d3 polynomials", maxsize=64)
 def _undamped_d3_mpoly(params: TrackParams):
     """The undamped d3 as an exact polynomial in (p, q, a) (python-flint)."""
     P0 = params.undamped_copy()
@@ -39,13 +39,13 @@ def _undamped_d3_mpoly(params: TrackParams):
     return d
 
 
-@functools.lru_cache(maxsize=64)
+@memoized("instability.branch_points: undamped discriminants", maxsize=64)
 def _undamped_disc_mpoly(params: TrackParams):
     """Disc_p of the undamped d3 as an exact polynomial in (q, a) (once per parameter set)."""
     return _undamped_d3_mpoly(params).discriminant("p")
 
 
-@functools.lru_cache(maxsize=2048)
+@memoized("instability.branch_points: undamped discriminant zeros", maxsize=2048)
 def _undamped_disc_roots(params: TrackParams, alpha: Fraction) -> tuple:
     """All complex zeros q of the discriminant in p of the undamped d3(p; q, α) (an exact
     polynomial in q; its zeros isolated by python-flint)."""
@@ -152,7 +152,7 @@ def bp_newton_table(T, alpha_f, p, q, iters=30, rtol=1e-12):
     return bp_newton(T, alpha_f, p, q, iters, rtol)
 
 
-@functools.lru_cache(maxsize=2048)
+@memoized("instability.branch_points: damped branch points", maxsize=2048)
 def branch_points_full(params: TrackParams, alpha: Fraction) -> tuple:
     """((q_b…), (p_b…), (singular…)): damped discriminant zeros (those near the positive axis
     moved by Newton to the damped model and classified by :func:`singular_flags`)."""

@@ -1,4 +1,5 @@
-"""Argument checks of the instability analysis, on top of :mod:`trackstab_exact.core.checks`:
+"""Argument checks of the instability analysis, on top of :mod:`trackstab_exact.core.checks` and
+:func:`trackstab_exact.guards.check_params`:
 damped parameters inside the supported damping range (``DAMPING_RANGE``), α up to ``ALPHA_MAX``,
 ηM inside ``ETA_M_RANGE``."""
 
@@ -7,6 +8,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from fractions import Fraction
 
+from trackstab_exact import guards
 from trackstab_exact.core import checks as core_checks
 from trackstab_exact.core.numbers import real_range
 from trackstab_exact.params import TrackParams
@@ -23,7 +25,7 @@ _WHERE = "the instability analysis"
 
 def check_params(params) -> TrackParams:
     """A damped, statically stable TrackParams whose damping ratios lie in ``DAMPING_RANGE``."""
-    params = core_checks.check_params(params, stable=False)
+    params = guards.check_params(params, stable=False)
     if params.eta_p <= 0 or params.eta_b <= 0 or params.eta_f <= 0:
         raise ValueError(
             "params must be damped (eta_p, eta_b, eta_f > 0): K(0, q) has poles on the real p-axis "
@@ -36,7 +38,7 @@ def check_params(params) -> TrackParams:
                 f"{name} = {float(d):.3g} is outside the supported damping range [{float(lo):g}, "
                 f"{float(hi):g}] of {_WHERE} (below it the singular structure of K "
                 "is finer than the bounded-time search resolves) — use params.with_damping(eta)")
-    return core_checks.check_params(params)
+    return guards.check_params(params)
 
 
 def check_alpha(alpha, name="alpha") -> Fraction:

@@ -15,7 +15,7 @@ from .level_crossing import CrossingNotCertified
 from .level_crossing import certify_level_crossing
 from trackstab_exact.params import TrackParams
 from trackstab_exact.progress import resolve as _resolve_progress
-from trackstab_exact.results import TableMixin
+from trackstab_exact.results import SequenceResult, TableMixin
 
 from .argument import OnStabilityBoundary, stability_by_argument
 from .checks import check_mass_search
@@ -45,7 +45,7 @@ class UnstableInterval:
 
 
 @dataclass(frozen=True)
-class UnstableIntervals(TableMixin):
+class UnstableIntervals(SequenceResult, TableMixin):
     """Result of :func:`unstable_intervals`: every α-interval of instability in the range.
 
     ``intervals`` are maximal intervals of constant N > 0; ``checked`` is True when the count
@@ -71,14 +71,7 @@ class UnstableIntervals(TableMixin):
 
     table_title = "unstable α-intervals"
 
-    def __len__(self):
-        return len(self.intervals)
-
-    def __iter__(self):
-        return iter(self.intervals)
-
-    def __getitem__(self, i):
-        return self.intervals[i]
+    items_field = "intervals"
 
     def table_rows(self):
         d = self.digits

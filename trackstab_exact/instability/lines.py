@@ -15,7 +15,7 @@ from trackstab_exact.core.numbers import real_arg
 from trackstab_exact.core.numbers import real_range
 from trackstab_exact.params import TrackParams
 from trackstab_exact.progress import resolve as _resolve_progress
-from trackstab_exact.results import TableMixin
+from trackstab_exact.results import RecordRows, SequenceResult, TableMixin
 
 from .checks import DIGITS_CAP, check_alpha_range, check_digits, check_params
 from .problem import RIGID, problem_for, problem_for_contact
@@ -93,7 +93,7 @@ class UnresolvedPiece:
 
 
 @dataclass(frozen=True)
-class InstabilityLines(TableMixin):
+class InstabilityLines(SequenceResult, TableMixin):
     """Result of :func:`instability_lines`: the branches in the α–ηM window.
 
     ``slices`` are the α of the complete scans that seeded and checked the continuation;
@@ -140,14 +140,7 @@ class InstabilityLines(TableMixin):
     def n_closed(self) -> int:
         return sum(1 for b in self.branches if b.closed)
 
-    def __len__(self):
-        return len(self.branches)
-
-    def __iter__(self):
-        return iter(self.branches)
-
-    def __getitem__(self, i):
-        return self.branches[i]
+    items_field = "branches"
 
     def table_rows(self):
         rows = []
@@ -172,8 +165,6 @@ class InstabilityLines(TableMixin):
         speeds of α (``speed_min_kmh``, ``speed_kmh`` …), the masses of ηM (``mass_min_kg``,
         ``mass_kg``) and the frequencies of q (``f_Hz``)
         (:meth:`trackstab_exact.results.TableMixin.to_physical`)."""
-        from trackstab_exact.physical_view import RecordRows
-
         if not samples:
             return TableMixin.to_physical(self, scaling, load=load)
         rows = RecordRows(tuple(self.sample_records()), "instability-line samples")

@@ -18,7 +18,7 @@ from trackstab_exact.core.precision import workprec
 from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.core.numbers import acb_mid_mpc, arb_mid_mpf, real_arg
 from trackstab_exact.params import TrackParams
-from trackstab_exact.results import TableMixin
+from trackstab_exact.results import SequenceResult, TableMixin
 
 from .problem import RIGID, problem_for, problem_for_contact
 from .checks import DIGITS_CAP, check_alpha, check_digits, check_params
@@ -112,7 +112,7 @@ def polish_point(params, alpha: Fraction, q0: float, digits: int, problem=RIGID)
 
 
 @dataclass(frozen=True)
-class InstabilityPoints(TableMixin):
+class InstabilityPoints(SequenceResult, TableMixin):
     """All real q > 0 with Im K(0, q) = 0 at one α (result of :func:`instability_points`).
 
     Iterate over it (or index it) for the :class:`InstabilityPoint` s, sorted by q.
@@ -137,14 +137,7 @@ class InstabilityPoints(TableMixin):
 
     table_title = "instability points (Im K(0, q) = 0)"
 
-    def __len__(self):
-        return len(self.points)
-
-    def __iter__(self):
-        return iter(self.points)
-
-    def __getitem__(self, i):
-        return self.points[i]
+    items_field = "points"
 
     def unstable_count(self, eta_M) -> int:
         """N = 2 Σ_{0<ηM_k<ηM} −sign(d Im K/dq): unstable mass-induced frequencies at this ηM

@@ -19,6 +19,7 @@ from .points import points_from_scan
 from .problem import RIGID
 from .scan import scan_slice
 from .settings import LADDER_RATIO, MAX_CORE_WIDTH, SCAN_RTOL
+from trackstab_exact.core.caches import register
 
 
 @dataclass(frozen=True)
@@ -254,6 +255,8 @@ _SCANNED_MAX = 4096
 
 #: slice scans started ahead by :func:`prefetch`, by the key of :data:`_SCANNED`: their futures
 _PENDING: dict = {}
+register("instability.slices: complete slice scans", _SCANNED.clear, lambda: len(_SCANNED))
+register("instability.slices: prefetched slice scans", _PENDING.clear, lambda: len(_PENDING))
 
 
 def _item(params, a, gf, problem):

@@ -3,7 +3,7 @@ mass-induced frequencies as an ``int`` that prints as a table and locates its ro
 
 from __future__ import annotations
 
-from trackstab_exact.results import TableMixin, cell_text
+from trackstab_exact.results import TableMixin, cell_text, draw
 
 
 class StabilityVerdict(int):
@@ -108,7 +108,7 @@ class StabilityVerdict(int):
         if self.stable:
             return self
         from trackstab_exact.green import characteristic_root, d_decomposition
-        from trackstab_exact.instability import instability_points
+        from .points import instability_points
 
         kc = self.kappa_c
         who = self.eta_M if self.vehicle is None else self.vehicle  # a vehicle names its own contact
@@ -134,6 +134,4 @@ class StabilityVerdict(int):
     def plot(self, ax=None, **kw):
         """The curve f(q) = π − 2ηM q² K(0, q) for real q ≥ 0 and its mirror (its winding about 0
         is the count; see :func:`trackstab_exact.plotting.plot_stability`)."""
-        from trackstab_exact.plotting import plot_stability
-
-        return plot_stability(self, ax=ax, **kw)
+        return draw("plot_stability", self, ax=ax, **kw)

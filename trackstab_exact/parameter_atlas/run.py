@@ -424,7 +424,7 @@ def _open_store(store, plan: AtlasPlan, chunks_given: bool, damping, command: st
 
 
 def _version() -> str:
-    from trackstab_exact import __version__
+    from trackstab_exact.version import __version__
 
     return __version__
 

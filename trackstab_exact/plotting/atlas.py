@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-import trackstab_exact as ts
+from trackstab_exact import api as ts
 
 __all__ = ["plot_atlas", "select_slice"]
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-import trackstab_exact as ts
+from trackstab_exact import api as ts
 
 __all__ = ["plot_d_decomposition", "plot_green_series", "plot_green_kernel"]
 

@@ -18,7 +18,7 @@ from matplotlib.artist import Artist
 from matplotlib.text import Text
 from matplotlib.ticker import MaxNLocator
 
-import trackstab_exact as ts
+from trackstab_exact import api as ts
 
 __all__ = ["plot_instability_lines", "plot_qm", "branch_description", "damping_label"]
 

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-import trackstab_exact as ts
+from trackstab_exact import api as ts
 
 __all__ = ["plot_dispersion"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-import trackstab_exact as ts
+from trackstab_exact import api as ts
 
 __all__ = ["plot_stability"]
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-import trackstab_exact as ts
+from trackstab_exact import api as ts
 
 __all__ = ["plot_parametric", "plot_parametric_family", "plot_finite_beam_response", "plot_finite_beam_growth"]
 

@@ -80,7 +80,8 @@ from __future__ import annotations
 
 from trackstab_exact.errors import DegenerateResonanceError, ResonanceCountError
 from trackstab_exact.resonance.algebra import to_fmpz_poly
-from trackstab_exact.resonance.exact import critical_velocities, static_stability_limit_ok
+from trackstab_exact.guards import static_stability_limit_ok  # the exact test of Eq. 67 (a physics guard)
+from trackstab_exact.resonance.exact import critical_velocities
 from trackstab_exact.resonance.modal import alpha_branches, dispersion_branches, modal_critical_velocities
 from trackstab_exact.resonance.system import (DoubleRoot, FactorInfo, FieldSource, GenericSource, RationalSource,
                                               ResonanceSystem, complex_double_roots, resonance_system)

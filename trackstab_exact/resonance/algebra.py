@@ -15,7 +15,7 @@ import flint
 
 from trackstab_exact import _generated as gen
 from trackstab_exact.core.numbers import fraction_to_fmpq
-from trackstab_exact.core.polyroots import horner
+from trackstab_exact.core.polyroots import horner, to_fmpz_poly
 from trackstab_exact.params import TrackParams
 
 __all__ = ["F_rows", "x_derivative", "primitive", "prem", "poly_x_at", "to_fmpz_poly", "arb_poly",
@@ -23,7 +23,12 @@ __all__ = ["F_rows", "x_derivative", "primitive", "prem", "poly_x_at", "to_fmpz_
 
 
 def F_rows(params: TrackParams) -> list:
-    """F(p̄, ᾱ) as rows j (power of p̄) of fmpq_poly in ᾱ (generated ``F_undamped``)."""
+    """F(p̄, ᾱ) as rows j (power of p̄) of fmpq_poly in ᾱ (generated ``F_undamped``).
+
+    >>> from trackstab_exact import TrackParams
+    >>> [row.degree() for row in F_rows(TrackParams.preset("case1"))]
+    [0, 1, 2, 3, 2]
+    """
     table = gen.F_undamped(*params.as_tuple())
     return [flint.fmpq_poly([fraction_to_fmpq(Fraction(c)) for c in row]) for row in table]
 
@@ -80,17 +85,6 @@ def prem(A: list, B: list) -> list:
 def poly_x_at(A: list, a0: flint.fmpq) -> flint.fmpq_poly:
     """Specialize a polynomial in x with coefficients in ℚ[ᾱ] at a rational ᾱ."""
     return flint.fmpq_poly([c(a0) for c in A]) if A else flint.fmpq_poly([])
-
-
-def to_fmpz_poly(q: flint.fmpq_poly) -> flint.fmpz_poly:
-    """The integer polynomial q·den(q) (same roots as q).
-
-    >>> to_fmpz_poly(flint.fmpq_poly([flint.fmpq(1, 2), 1]))
-    2*x + 1
-    """
-    if q.is_zero():
-        return flint.fmpz_poly([])
-    return flint.fmpz_poly([int(x) for x in (q * q.denom()).numer().coeffs()])
 
 
 def arb_poly(q: flint.fmpq_poly) -> flint.arb_poly:

@@ -14,7 +14,8 @@ import flint
 import mpmath
 
 from trackstab_exact import _generated as gen
-from trackstab_exact.core.checks import check_digits, check_params
+from trackstab_exact.core.checks import check_digits
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.numbers import arb_fraction_bounds, fraction_to_fmpq
 from trackstab_exact.core.precision import (GUARD_BITS, PRECISION_CAP, PrecisionNotReached, bits_for_digits,
                                             escalate, precision_cap)
@@ -24,7 +25,7 @@ from trackstab_exact.resonance.system import (ResonanceSystem, positive_real_roo
                                               resonance_system)
 from trackstab_exact.resonance.table import Resonance, ResonanceTable, check_resonance_structure
 
-__all__ = ["critical_velocities", "static_stability_limit_ok"]
+__all__ = ["critical_velocities"]
 
 
 def _cap(digits: int, max_prec, maxprec) -> int:
@@ -194,20 +195,3 @@ def _certified_decimal(x: flint.arb, digits: int):
     with mpmath.workprec(64):
         err_m = mpmath.mpf(err.numerator) / err.denominator * (1 + mpmath.mpf(2) ** -50)
     return val, err_m
-
-
-def static_stability_limit_ok(params: TrackParams) -> bool:
-    """True when det S(p) > 0 for every p ≥ 0, i.e. all three branches ϖ_k(p)² > 0 (Eq. 67).
-
-    False when the axial compression ηN exceeds the static buckling limit of the beam on its
-    foundation for some wavenumber (the moving-force problem then has no meaning).
-    """
-    params = check_params(params, stable=False)
-    X = F_rows(params)
-    e0 = flint.fmpq_poly([c.coeffs()[0] if not c.is_zero() else 0 for c in X])  # F(p̄, 0) = det S
-    if e0.degree() <= 0:
-        return True
-    sqf = e0 / e0.gcd(e0.derivative())
-    # 0 is never a root (det S(0) = 4κpκb), so 64 bits decide at once in practice
-    return escalate(lambda bits: not positive_real_roots(sqf), None, start_bits=64, cap=PRECISION_CAP,
-                    what="static_stability_limit_ok")

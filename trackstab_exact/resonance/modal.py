@@ -15,7 +15,8 @@ import mpmath
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact.core.checks import check_digits, check_params
+from trackstab_exact.core.checks import check_digits
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.polyroots import companion_roots, derivative_coeffs, horner, horner_derivs, newton_polish
 from trackstab_exact.params import TrackParams
 from trackstab_exact.resonance.table import Resonance, ResonanceTable, check_resonance_structure

@@ -27,11 +27,10 @@ from dataclasses import dataclass
 import flint
 
 from trackstab_exact.core.precision import PrecisionNotReached, workprec
-from trackstab_exact.core.polyroots import horner
+from trackstab_exact.core.polyroots import horner, positive_real_roots, to_fmpz_poly
 from trackstab_exact.errors import DegenerateResonanceError
 from trackstab_exact.params import TrackParams
-from trackstab_exact.resonance.algebra import (F_rows, arb_poly, field_gcd, poly_x_at, prem, primitive,
-                                               to_fmpz_poly, x_derivative)
+from trackstab_exact.resonance.algebra import F_rows, arb_poly, field_gcd, poly_x_at, prem, primitive, x_derivative
 
 __all__ = ["ResonanceSystem", "FactorInfo", "GenericSource", "FieldSource", "RationalSource", "DoubleRoot",
            "resonance_system", "real_double_roots", "complex_double_roots", "positive_real_roots"]
@@ -161,20 +160,6 @@ def resonance_system(params: TrackParams, *, force_field_gcd: bool = False) -> R
             if len(G) > 1:
                 sources.append(FieldSource(g, G))
     return ResonanceSystem(params, X, dX, x_derivative(dX), tuple(sources), tuple(info))
-
-
-def positive_real_roots(poly: flint.fmpq_poly) -> list:
-    """Certified real roots > 0 of a squarefree rational polynomial, as arb at the working
-    precision; :class:`~trackstab_exact.errors.PrecisionNotReached` if a sign is undecided."""
-    out = []
-    for r, _m in to_fmpz_poly(poly).complex_roots():
-        if not r.imag.is_zero():
-            continue
-        if r.real > 0:
-            out.append(r.real)
-        elif not r.real < 0:
-            raise PrecisionNotReached(reason="sign of a real root")
-    return out
 
 
 def _keep_positive(a0, x0, out: list) -> None:

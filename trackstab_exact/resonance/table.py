@@ -10,7 +10,7 @@ import mpmath
 
 from trackstab_exact.errors import ResonanceCountError
 from trackstab_exact.params import TrackParams
-from trackstab_exact.results import TableMixin, conversions_of, physical_records
+from trackstab_exact.results import SequenceResult, TableMixin, conversions_of, physical_records
 
 __all__ = ["Resonance", "ResonanceTable", "check_resonance_structure", "resonance_agreement"]
 
@@ -62,7 +62,7 @@ class Resonance:
 
 
 @dataclass(frozen=True)
-class ResonanceTable(TableMixin):
+class ResonanceTable(SequenceResult, TableMixin):
     """The sorted resonant pairs (α, p) of the undamped moving force (Sec. 3.3, Table 3).
 
     Iterable, indexable; ``print(table)`` gives an aligned table, ``to_records()``,
@@ -100,14 +100,7 @@ class ResonanceTable(TableMixin):
         return ("convergence check: log grid scan of the dispersion branches refined in mpmath at "
                 "digits + 15; not certified (the cross-check)")
 
-    def __len__(self):
-        return len(self.resonances)
-
-    def __iter__(self):
-        return iter(self.resonances)
-
-    def __getitem__(self, i):
-        return self.resonances[i]
+    items_field = "resonances"
 
     @property
     def table_title(self) -> str:  # type: ignore[override]

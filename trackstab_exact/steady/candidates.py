@@ -23,7 +23,8 @@ import mpmath
 import numpy as np
 
 from trackstab_exact import _generated as gen
-from trackstab_exact.core.checks import check_digits, check_params
+from trackstab_exact.core.checks import check_digits
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.numbers import acb_mid_mpc
 from trackstab_exact.core.precision import bits_for_digits
 from trackstab_exact.params import TrackParams

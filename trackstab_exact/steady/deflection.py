@@ -42,7 +42,8 @@ from typing import ClassVar
 import flint
 import numpy as np
 
-from trackstab_exact.core.checks import check_digits, check_params
+from trackstab_exact.core.checks import check_digits
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.numbers import real_arg
 from trackstab_exact.core.precision import bits_for_digits, workprec
 from trackstab_exact.equivalent_flexibility import residue_integral

@@ -17,10 +17,10 @@ from typing import ClassVar, NamedTuple
 
 import numpy as np
 
-from trackstab_exact.core.checks import check_params
+from trackstab_exact.guards import check_params
 from trackstab_exact.core.numbers import real_arg, real_range
 from trackstab_exact.params import TrackParams
-from trackstab_exact.results import TableMixin
+from trackstab_exact.results import SequenceResult, TableMixin
 from trackstab_exact.steady.arguments import check_layer
 from trackstab_exact.steady.candidates import WINDOW_FACTOR, pseudocritical_candidates
 from trackstab_exact.steady.sweep import SteadySweep, parametric_sweep
@@ -96,7 +96,7 @@ class PseudocriticalVelocity:
 
 
 @dataclass(frozen=True, eq=False)
-class PseudocriticalAnalysis(TableMixin):
+class PseudocriticalAnalysis(SequenceResult, TableMixin):
     """The CVs, FCVs and PCVs of one parameter set (a sequence of :class:`PseudocriticalVelocity`).
 
     Attributes
@@ -121,14 +121,7 @@ class PseudocriticalAnalysis(TableMixin):
     guarantee: ClassVar[str] = ("convergence check: extremes located on α-grids of step, refine and "
                                 "refine/10; the CV and FCV resonances inside are certified")
 
-    def __len__(self):
-        return len(self.items)
-
-    def __iter__(self):
-        return iter(self.items)
-
-    def __getitem__(self, i):
-        return self.items[i]
+    items_field = "items"
 
     @property
     def table_title(self) -> str:  # type: ignore[override]

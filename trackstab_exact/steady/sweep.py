@@ -17,7 +17,7 @@ import numpy as np
 from trackstab_exact.params import TrackParams
 from trackstab_exact.progress import resolve as resolve_progress
 from trackstab_exact.results import TableMixin
-from trackstab_exact.core.checks import check_params
+from trackstab_exact.guards import check_params
 from trackstab_exact.steady.arguments import check_layer, real_array
 from trackstab_exact.steady.deflection import steady_deflection
 from trackstab_exact.steady.extremes import beam_extremes
