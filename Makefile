@@ -4,7 +4,7 @@ VENV   ?= .venv
 PY     := $(VENV)/bin/python
 STAMP  := $(VENV)/.installed-stamp
 
-.PHONY: demo test test-slow derive derive-check bench figures notebooks readme-table atlas-demo wheel-check clean venv
+.PHONY: demo test test-slow test-cluster derive derive-check bench figures notebooks readme-table atlas-demo wheel-check clean venv
 
 $(STAMP): pyproject.toml derivations/requirements.txt
 	test -x $(PY) || $(PYTHON) -m venv $(VENV)
@@ -24,6 +24,11 @@ test: $(STAMP)
 ## Only the tests marked slow.
 test-slow: $(STAMP)
 	$(PY) -m pytest -q -m slow
+
+## The atlas on a real cluster (slow, ~1 min, in CI): a dask scheduler and two workers on localhost,
+## one SIGKILLed mid-run, the store compared with a serial run (tests/parameter_atlas/test_atlas_cluster.py).
+test-cluster: $(STAMP)
+	$(PY) -m pytest -q -m slow tests/parameter_atlas/test_atlas_cluster.py
 
 ## Build the sdist and the wheel, install the wheel into a fresh venv (not .venv) and run the CLI
 ## from outside the checkout (scripts/wheel_check.sh; PYTHON picks the interpreter).

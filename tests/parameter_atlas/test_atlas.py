@@ -278,6 +278,23 @@ def test_chunk_without_status_is_recomputed(client, tmp_path):
     _same(ds, full, ["force_cv", "status"])
 
 
+def test_damaged_status_chunks_are_recomputed(client, tmp_path):
+    """A status chunk whose file was cut short (a write stopped on a store that does not write
+    files whole) fails its checksum; one holding a value that is no status code is not trusted
+    either: both chunks are computed and written again, the others kept."""
+    store = tmp_path / "d.zarr"
+    full = _force_only(store, client, chunks=(2, 2))
+    f = store / "status" / "1.1"
+    f.write_bytes(f.read_bytes()[: f.stat().st_size // 2])  # chunk (1, 1) cut short
+    with pytest.raises(RuntimeError):
+        zarr.open_group(store, mode="r")["status"][2:4, 2:4]
+    zarr.open_group(store, mode="r+")["status"][0:2, 0:2] = 49  # chunk (0, 0): no status code
+    seen = []
+    ds = _force_only(store, client, chunks=(2, 2), _on_chunk=lambda cid, _c: seen.append(cid))
+    assert sorted(seen) == [(0, 0), (1, 1)] and ds.attrs["complete"]
+    _same(ds, full, ["force_cv", "force_cv_err", "force_cv_label", "status"])
+
+
 def test_killed_worker_loses_nothing(tmp_path):
     axes = {"kappa_p": log_axis("0.03", 30, 20), "kappa_b": linear_axis(1, 5, 30)}
     killed = []
@@ -303,6 +320,33 @@ def test_killed_worker_loses_nothing(tmp_path):
         for j, kb in enumerate(axes["kappa_b"]):
             a = ts.critical_velocities(base.with_(kappa_p=kp, kappa_b=kb), digits=12)[0].alpha
             assert float(ds.force_cv.values[i, j]) == pytest.approx(float(a), rel=1e-12, abs=0)
+
+
+def test_killed_only_worker_loses_nothing(tmp_path):
+    """A one-worker cluster whose worker is killed (its nanny starts another): the chunks still to
+    run need the plan, which must be recomputed, not lost with the worker that held it."""
+    axes = {"kappa_p": log_axis("0.03", 30, 10), "kappa_b": linear_axis(1, 5, 30)}  # 3 chunks
+    killed = []
+
+    def kill_it(cid, client):
+        if not killed:
+            (victim,) = client.nthreads()
+            os.kill(client.run(os.getpid)[victim], signal.SIGKILL)
+            killed.append(victim)
+    cluster = _cluster(n=1)
+    try:
+        with Client(cluster) as c:
+            ds = _force_only(tmp_path / "k1.zarr", c, axes=axes, chunks=(10, 10), _on_chunk=kill_it)
+            assert killed and killed[0] not in c.nthreads()  # the victim died; another took its place
+    finally:
+        cluster.close()
+    assert ds.attrs["complete"] and (ds.status.values == OK).all()
+    runs = json.loads(ds.attrs["runs"])
+    assert [(r["chunks_computed"], r["chunks_lost"]) for r in runs] == [(3, 0)]
+    base = ts.TrackParams.preset("case3")
+    for i, j in ((0, 0), (4, 17), (9, 29)):
+        a = ts.critical_velocities(base.with_(kappa_p=axes["kappa_p"][i], kappa_b=axes["kappa_b"][j]), digits=12)[0]
+        assert float(ds.force_cv.values[i, j]) == pytest.approx(float(a.alpha), rel=1e-12, abs=0)
 
 
 def _stored_points(store) -> int:

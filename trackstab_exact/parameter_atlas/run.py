@@ -476,12 +476,26 @@ def _record_run(store, plan: AtlasPlan, run: AtlasRun) -> None:
                          "last_run_chunks_skipped": run.chunks_skipped})
 
 
-def _submit_chunks(client, plan: AtlasPlan, todo) -> list:
-    """One task per chunk, in ``todo``'s order (earlier ones first), the plan scattered once."""
-    plan_f = client.scatter(plan, broadcast=True, hash=False)
+def _plan_value(plan: AtlasPlan) -> AtlasPlan:
+    """The plan itself: the task whose result every chunk task reads (see :func:`_submit_chunks`)."""
+    return plan
+
+
+def _submit_chunks(client, plan: AtlasPlan, todo) -> tuple:
+    """(plan future, chunk futures): one task per chunk, in ``todo``'s order (earlier ones first).
+
+    The plan is sent once, as a task of its own that every chunk depends on, its result copied
+    to every worker (so the chunks are spread over all of them from the start).  It is not
+    scattered: scattered data whose every holder dies cannot be recovered, and dask cancels
+    every chunk still to run (a one-worker cluster whose worker is killed and restarted by its
+    nanny, or all the holders lost at once), whereas a lost task result is recomputed from its
+    task.  The caller holds the plan future for the whole run, so the scheduler keeps the task."""
     token = f"{time.time_ns():x}"
-    return [client.submit(compute_chunk, plan_f, cid, key=f"atlas-{token}-{'-'.join(map(str, cid))}",
-                          priority=-order, pure=False) for order, cid in enumerate(todo)]
+    plan_f = client.submit(_plan_value, plan, key=f"atlas-{token}-plan", pure=False, priority=1)
+    client.replicate([plan_f])  # on every worker, so the chunks are spread over all from the start
+    chunks = [client.submit(compute_chunk, plan_f, cid, key=f"atlas-{token}-{'-'.join(map(str, cid))}",
+                            priority=-order, pure=False) for order, cid in enumerate(todo)]
+    return plan_f, chunks
 
 
 def _run_on_cluster(plan, store, todo, done, settings: ClusterSettings, run: AtlasRun, stack) -> None:
@@ -489,19 +503,20 @@ def _run_on_cluster(plan, store, todo, done, settings: ClusterSettings, run: Atl
     from tqdm.auto import tqdm
 
     client, cluster, own = _connect(settings.client, settings.workers, stack)
-    futures = []
+    futures = []  # every future of the run, the plan's first: cancelled at the end
     bar = None
     try:
         _check_threads(client)
         run.scheduler = client.scheduler.address
         run.workers = len(client.nthreads())
-        futures = _submit_chunks(client, plan, todo)
+        plan_f, chunk_futures = _submit_chunks(client, plan, todo)
+        futures = [plan_f, *chunk_futures]
         done_pts = sum(math.prod(plan.region_shape(c)) for c in done)
         bar = tqdm(total=plan.n_points, initial=done_pts, unit="pt", desc="atlas", disable=not settings.progress,
                    dynamic_ncols=True)
-        cid_of = {f.key: cid for f, cid in zip(futures, todo)}
+        cid_of = {f.key: cid for f, cid in zip(chunk_futures, todo)}
         writer = ChunkWriter(store, plan)
-        for fut in as_completed(futures):
+        for fut in as_completed(chunk_futures):
             cid = cid_of[fut.key]
             try:
                 res = fut.result()

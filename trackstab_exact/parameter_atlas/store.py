@@ -10,8 +10,13 @@ kept as JSON in the attribute ``trackstab_atlas_settings``.
 
 Lossless resumption.  The template (metadata only, no chunk data) is written first.  A finished
 chunk is written by two region writes: every data variable except ``status``, then ``status``.
-A chunk counts as done when its ``status`` has no 0 (``not_computed``), so a writer killed
-between the two writes leaves the chunk to be recomputed, never half-counted.
+A chunk counts as done when every point of its ``status`` holds a status code other than 0
+(``not_computed``), so a writer killed between the two writes leaves the chunk to be recomputed,
+never half-counted.  The ``status`` chunks carry a CRC-32 checksum (numcodecs' ``crc32`` filter,
+read by every Zarr implementation), so a status chunk whose file was cut short — possible on a
+store that does not write each file whole, unlike Zarr's local store (a temporary file, then a
+rename) or an object store — fails its check and counts as not done, instead of decoding to
+arbitrary bytes; a rerun computes and writes that chunk again.
 """
 
 from __future__ import annotations
@@ -24,7 +29,7 @@ import numpy as np
 
 from trackstab_exact.parameter_atlas.axes import SYMBOLS, VEHICLE_AXES, VEHICLE_DESCRIPTIONS
 from trackstab_exact.parameter_atlas.plan import AtlasPlan, ChunkResult
-from trackstab_exact.parameter_atlas.point import NOT_COMPUTED
+from trackstab_exact.parameter_atlas.point import NOT_COMPUTED, STATUS_NAMES
 from trackstab_exact.errors import AtlasStoreError
 
 __all__ = ["AtlasStoreError", "SETTINGS_ATTR", "read_settings", "check_settings", "differing_parts", "create_store",
@@ -131,6 +136,7 @@ def _coords(plan: AtlasPlan) -> dict:
 def create_store(store, plan: AtlasPlan, attrs: dict) -> None:
     """Write the template: coordinates, empty (lazy) data variables, attributes."""
     import dask.array as da
+    import numcodecs
     import xarray as xr
 
     dims = plan.dims
@@ -142,21 +148,39 @@ def create_store(store, plan: AtlasPlan, attrs: dict) -> None:
         arr = da.full(shape, v.fill, dtype=v.dtype, chunks=chunks)
         data[v.name] = (dims + (("eta_M",) if v.per_eta else ()), arr, v.attrs())
         encoding[v.name] = {"chunks": chunks}
+    encoding["status"]["filters"] = [numcodecs.CRC32()]  # the commit mark checks itself (done_chunks)
     ds = xr.Dataset(data, coords=_coords(plan), attrs=attrs)
     ds.to_zarr(store, mode="w", compute=False, zarr_format=ZARR_FORMAT, consolidated=True,
                encoding=encoding)
 
 
 def done_chunks(store, plan: AtlasPlan) -> set:
-    """The chunk ids whose every point has a status (written completely)."""
+    """The chunk ids whose every point has a status (written completely).
+
+    A status chunk that cannot be read back (its checksum or its decompression fails: a write
+    cut short) or that holds a value that is no status code counts as not done."""
     import zarr
 
-    status = np.asarray(zarr.open_group(store, mode="r")["status"][...])
+    status = zarr.open_group(store, mode="r")["status"]
+    try:
+        whole = np.asarray(status[...])
+    except RuntimeError:  # numcodecs' error for a chunk that fails its check: read chunk by chunk
+        whole = None
     done = set()
     for cid in plan.chunk_ids():
-        if np.all(status[plan.region(cid)] != NOT_COMPUTED):
+        region = plan.region(cid)
+        codes = whole[region] if whole is not None else _readable_status(status, region)
+        if codes is not None and np.all((codes > NOT_COMPUTED) & (codes < len(STATUS_NAMES))):
             done.add(cid)
     return done
+
+
+def _readable_status(status, region):
+    """The stored status codes of one chunk, or None when its chunk cannot be decoded."""
+    try:
+        return np.asarray(status[region])
+    except RuntimeError:
+        return None
 
 
 class ChunkWriter:
