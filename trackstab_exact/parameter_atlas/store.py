@@ -12,11 +12,11 @@ Lossless resumption.  The template (metadata only, no chunk data) is written fir
 chunk is written by two region writes: every data variable except ``status``, then ``status``.
 A chunk counts as done when every point of its ``status`` holds a status code other than 0
 (``not_computed``), so a writer killed between the two writes leaves the chunk to be recomputed,
-never half-counted.  The ``status`` chunks carry a CRC-32 checksum (numcodecs' ``crc32`` filter,
-read by every Zarr implementation), so a status chunk whose file was cut short — possible on a
-store that does not write each file whole, unlike Zarr's local store (a temporary file, then a
-rename) or an object store — fails its check and counts as not done, instead of decoding to
-arbitrary bytes; a rerun computes and writes that chunk again.
+never half-counted.  The ``status`` chunks carry a CRC-32 checksum (numcodecs' ``crc32``
+filter, which zarr-python, and so ``xarray.open_zarr``, reads), so a status chunk whose file
+was cut short — possible on a store that does not write each file whole, unlike Zarr's local
+store (a temporary file, then a rename) or an object store — fails its check and counts as not
+done, instead of decoding to arbitrary bytes; a rerun computes and writes that chunk again.
 """
 
 from __future__ import annotations
