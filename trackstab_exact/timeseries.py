@@ -48,22 +48,31 @@ and the value it needs, and records the estimates in the result).  By Poisson's 
 trapezoidal sum is exactly Σ_m e^{−2πma/dq} w̃(τ + 2πm/dq): the terms m < 0 vanish only while
 τ < 2π/dq (causality), so **dq < 2π/τ_max** is required, and the first alias m = 1 is below
 ``rtol`` (relative, for a bounded motion) when **dq ≤ 2πa/ln(1/rtol)**.  The truncated tail
-contributes at most ηC/(π ηM q_max²) (|∫_Q^∞ sin(qτ)/q³ dq| ≤ 1/(2Q²)), compared with the size
-of the response (max |w̃|, or the static deflection 4ηC K(0, 0)/π): **q_max ≥ (π ηM rtol
-w_scale/ηC)^(−1/2)**; with a spring the rail's tail is |K/K_c| times the mass's, which is the
-rigid one.  For an unstable motion the abscissa a must also exceed the growth rate: a pole of
-W̃ right of the contour is left out of the inverse transform (the series misses the growing mode
-and is not zero before τ = 0: the inverse transform then returns minus that mode at τ < 0).  The
-series is therefore also evaluated at a few τ in [−max(τ_max, 1), −1] (within a quarter of the
-period 2π/dq), where the true response is zero; a value there (``error_causality``, relative to
-the size of the response) above ``rtol`` and three times the tail and alias bounds warns that
-``a`` is below the growth rate.  This is a check, not a bound: a growing mode too weakly excited
-to show at τ < 0 is not seen.
+contributes at most (ηC/(π ηM q_max²)) e^{aτ} min(1, 4/(τ q_max)) at τ (|∫_Q^∞ sin(qτ)/q³ dq| ≤
+1/(2Q²), and ≤ 2/(τQ³) by parts; the factor e^{aτ} of Eq. 120 amplifies it at large aτ), whose
+maximum over [0, τ_max] (:func:`tail_amplification`) is compared with the size of the response
+(max |w̃|, or the static deflection 4ηC K(0, 0)/π): at small aτ_max this asks for **q_max ≥
+(π ηM rtol w_scale/ηC)^(−1/2)**; with a spring the rail's tail is |K/K_c| times the mass's, which
+is the rigid one.  The rounding errors of the sum are amplified by e^{aτ} as well: the bound of
+:mod:`trackstab_exact.core.fourier_sums` times e^{aτ}/π, relative to the size of the response
+(``error_rounding``), must stay below ``rtol``.
+
+For an unstable motion the abscissa a must also exceed the growth rate: a pole of W̃ right of the
+contour is left out of the inverse transform (the series misses the growing mode and is not zero
+before τ = 0: the inverse transform then returns minus that mode at τ < 0).  The series is
+therefore also evaluated at a few τ in [−max(τ_max, 1), −1] (within a quarter of the period
+2π/dq), where the true response is zero; a value there (``error_causality``, relative to the size
+of the response) above ``rtol`` and three times the tail (its τ = 0 bound: e^{aτ} < 1 there) and
+alias bounds warns that ``a`` is below the growth rate.  This is a check, not a bound: a growing
+mode too weakly excited to show at τ < 0 is not seen.
 
 The undamped track is refused, as by the Green's-function route (:func:`trackstab_exact.green_kernel`):
-both methods are defined here as the limit of vanishing damping (``params.with_damping(small)``).  Every τ is independent: the K values are computed once
-(vectorized float path of :func:`trackstab_exact.equivalent_flexibility.flexibility`, with its automatic
-precision fallback) and reused.
+both methods are defined here as the limit of vanishing damping (``params.with_damping(small)``).  The K values
+are computed once (vectorized float path of :func:`trackstab_exact.equivalent_flexibility.flexibility`, with its
+automatic precision fallback) and reused for every τ.  The sums over the nodes: on a uniform grid of τ (16
+distinct values or more, as ``np.arange`` gives) by the chirp-z transform in O((N + M) log(N + M)) for N nodes
+and M times, other τ directly (N·M cosines and sines), both from
+:mod:`trackstab_exact.core.fourier_sums` with their rounding bounds; every τ is computed independently.
 """
 
 from __future__ import annotations
@@ -77,6 +86,7 @@ from typing import ClassVar
 import numpy as np
 
 from trackstab_exact.core.checks import check_params, check_rtol, positive
+from trackstab_exact.core.fourier_sums import chirp_sums, direct_sums, uniform_grid
 from trackstab_exact.core.numbers import to_fraction
 from trackstab_exact.green.arguments import contact_stiffness
 from trackstab_exact.guards import require_damped
@@ -94,6 +104,9 @@ WHAT = ("rail", "mass")
 
 #: number of τ < 0 at which the series is evaluated for the causality check
 _N_PROBE = 24
+
+#: up to this many (τ, q_r) pairs the series is summed directly, above on a uniform τ grid by FFTs
+_DIRECT_MAX = 200_000
 
 
 def _grid(a, q_max, dq):
@@ -196,15 +209,18 @@ class SamTimeSeries(ArrayResult, TableMixin):
     ``what`` ("rail": w̃(0, τ), column ``w``; "mass": z̃(τ), column ``z``), ``a``, ``q_max``,
     ``dq``, ``rtol``, ``error_alias`` (first alias e^{−2πa/dq}, or inf when τ_max ≥ 2π/dq),
     ``error_truncation`` (tail bound relative to ``w_scale``), ``error_causality`` (max |series|
-    at τ < 0 relative to ``w_scale``, where the true response is 0), ``ok`` (no check failed).
+    at τ < 0 relative to ``w_scale``, where the true response is 0), ``error_rounding`` (bound of
+    the summation's rounding error, amplified by e^{aτ}, relative to ``w_scale``), ``ok`` (no
+    check failed).
 
     ``to_physical(scaling, load=None)`` gives the series in seconds and millimetres (columns
     ``t_s``, ``w_mm`` or ``z_mm``), the load P defaulting to the weight M g of the moving mass
     (:meth:`trackstab_exact.results.TableMixin.to_physical`).
     """
 
-    guarantee: ClassVar[str] = ("a-posteriori: alias, causality and tail bounds (error_alias, "
-                                "error_truncation, error_causality, ok); K from flexibility float mode to its rtol")
+    guarantee: ClassVar[str] = ("a-posteriori: alias, causality, tail and rounding bounds (error_alias, "
+                                "error_truncation, error_causality, error_rounding, ok); K from flexibility "
+                                "float mode to its rtol")
 
     @property
     def _column(self) -> str:
@@ -229,7 +245,8 @@ class SamTimeSeries(ArrayResult, TableMixin):
     @property
     def table_title(self) -> str:  # type: ignore[override]
         m = self._meta
-        flag = "" if m["ok"] else "  [accuracy warning: see error_alias, error_truncation, error_causality]"
+        flag = "" if m["ok"] else ("  [accuracy warning: see error_alias, error_truncation, error_causality, "
+                                   "error_rounding]")
         kc = m.get("kappa_c")
         contact = "" if kc is None else f", κc = {short_text(kc)}"
         return (f"semi-analytical {self._symbol} (Eq. 120) at α = {short_text(m['alpha'])}, "
@@ -254,14 +271,48 @@ class SamTimeSeries(ArrayResult, TableMixin):
         return ax.figure
 
 
+def tail_amplification(a: float, q_max: float, tau_max: float) -> float:
+    """max over τ ∈ [0, τ_max] of e^{aτ} min(1, 4/(τ q_max)): the factor by which the truncated
+    tail of Eq. 120 at τ exceeds its bound at τ = 0 (module docstring).
+
+    The tail integral of W ~ 2i/(ηM q³) is bounded by 1/(2 q_max²) and, integrated by parts, by
+    2/(τ q_max³); the series multiplies it by e^{aτ}.  The product rises up to τ = 4/q_max; beyond,
+    e^{aτ} 4/(τ q_max) has one critical point, τ = 1/a, a minimum, so the maximum over [0, τ_max]
+    is at τ = 4/q_max or at τ_max.
+
+    >>> tail_amplification(1e-4, 2.5, 5000.0) == math.exp(1e-4 * 1.6)
+    True
+    """
+    if tau_max <= 0:
+        return 1.0
+    t1 = min(4.0 / q_max, tau_max)
+    return max(math.exp(a * t1), math.exp(a * tau_max) * min(1.0, 4.0 / (tau_max * q_max)))
+
+
+def _q_max_needed(a, tau_max, base, rtol):
+    """The smallest q_max with tail_amplification(a, q_max, τ_max) · base / q_max² ≤ rtol (bisection
+    in log q_max between the bounds that amplification 1 and e^{aτ_max} give)."""
+    lo = math.sqrt(base / rtol)
+    hi = lo * math.exp(a * tau_max / 2) * 1.0001
+    for _ in range(60):
+        mid = math.sqrt(lo * hi)
+        if tail_amplification(a, mid, tau_max) * base / (mid * mid) <= rtol:
+            hi = mid
+        else:
+            lo = mid
+    return hi
+
+
 def sam_accuracy(params, alpha, eta_M, tau_max: float, a: float, q_max: float, dq: float, rtol: float,
-                 w_scale: float, *, eta_C=1, tail_factor: float = 1.0) -> dict:
+                 w_scale: float, *, eta_C=1, tail_factor: float = 1.0, rounding: float = 0.0) -> dict:
     """The a-priori error estimates of :func:`sam_time_series` (module docstring) and the settings
     they call for: a dict with ``error_alias``, ``error_truncation``, ``dq_needed``,
-    ``q_max_needed`` and ``messages`` (one per violated condition).
+    ``q_max_needed`` and ``messages`` (one per violated condition, ``rounding`` included: the
+    bound of the summation's rounding error relative to ``w_scale``).
 
     ``tail_factor`` scales the tail ηC/(π ηM q_max²) of the rigid contact (|K/K_c| near q_max
-    for the rail under a contact spring).
+    for the rail under a contact spring); the tail at τ is amplified by e^{aτ}
+    (:func:`tail_amplification`).
     """
     eM = float(to_fraction(eta_M, "eta_M"))
     eC = float(to_fraction(eta_C, "eta_C"))
@@ -272,8 +323,9 @@ def sam_accuracy(params, alpha, eta_M, tau_max: float, a: float, q_max: float, d
     dq_needed = 0.99 * min(dq_alias, dq_past)
     err_alias = math.inf if tau_max >= period else math.exp(-2 * math.pi * a / dq)
     scale = max(w_scale / (eC * tail_factor), 1e-300)
-    err_trunc = 1 / (math.pi * eM * q_max * q_max) / scale
-    q_needed = math.sqrt(1 / (math.pi * eM * rtol * scale))
+    amp = tail_amplification(a, q_max, tau_max)
+    err_trunc = amp / (math.pi * eM * q_max * q_max) / scale
+    q_needed = _q_max_needed(a, tau_max, 1 / (math.pi * eM * scale), rtol)
     msgs = []
     if tau_max >= period:
         msgs.append(f"dq = {dq:g} is too coarse for τ up to {tau_max:g}: the trapezoidal rule repeats "
@@ -283,24 +335,38 @@ def sam_accuracy(params, alpha, eta_M, tau_max: float, a: float, q_max: float, d
         msgs.append(f"dq = {dq:g} is too coarse for rtol = {rtol:g}: the first alias e^(-2πa/dq) = "
                     f"{err_alias:.2g} (a = {a:g}); use dq ≤ {dq_needed:.3g} (or a larger a)")
     if err_trunc > rtol:
+        more = f" (amplified by e^(aτ) up to {amp:.3g}: a smaller a helps)" if amp > 2 else ""
         msgs.append(f"q_max = {q_max:g} is too small for rtol = {rtol:g}: the truncated tail of "
-                    f"W ~ 2i/(ηM q³) may contribute {err_trunc:.2g} of the response; use q_max ≥ {q_needed:.3g}")
+                    f"W ~ 2i/(ηM q³) may contribute {err_trunc:.2g} of the response{more}; "
+                    f"use q_max ≥ {q_needed:.3g}")
+    if rounding > rtol:
+        msgs.append(f"the rounding errors of the sum, amplified by e^(aτ) = {math.exp(a * tau_max):.3g} at "
+                    f"τ = {tau_max:g}, may reach {rounding:.2g} of the response; use a smaller abscissa a "
+                    f"(above the growth rate) or a shorter range of τ")
     return dict(error_alias=err_alias, error_truncation=err_trunc, dq_needed=dq_needed,
-                q_max_needed=q_needed, messages=msgs)
+                q_max_needed=q_needed, tail_amplification=amp, messages=msgs)
 
 
 def _inverse(W, qr, wts, a, taus, chunk):
-    """(e^{aτ}/π) Σ_k wts_k Re[W_k e^{i q_k τ}] at every τ of the flat array ``taus`` (Eq. 120)."""
-    Wr = W.real * wts
-    Wi = W.imag * wts
-    out = np.empty(taus.size)
-    step = max(1, int(chunk) // qr.size)
-    for s in range(0, taus.size, step):
-        tt = taus[s:s + step]
-        ph = np.outer(tt, qr)
-        out[s:s + step] = np.cos(ph) @ Wr - np.sin(ph) @ Wi
-    out *= np.exp(a * taus) / np.pi
-    return out
+    """(e^{aτ}/π) Σ_k wts_k Re[W_k e^{i q_k τ}] at every τ of the flat array ``taus`` (Eq. 120),
+    and the bound of its rounding error at each τ.
+
+    τ on a uniform grid (of at least 16 distinct values): the chirp-z transform
+    (:func:`~trackstab_exact.core.fourier_sums.chirp_sums`), whose rounding bound takes in the
+    grid's deviation from t_0 + j h (q_max · dev Σ|c_k|); other τ: the direct sums."""
+    c = np.empty(qr.size, dtype=complex)
+    c.real, c.imag = W.real * wts, W.imag * wts
+    dq = float(qr[1])
+    grid = uniform_grid(taus) if taus.size * qr.size > _DIRECT_MAX else None
+    if grid is None:
+        out, bound = direct_sums(c, dq, taus, chunk, real=True)
+    else:
+        t0, h, m, j, dev = grid
+        S, bound = chirp_sums(c, dq, t0, h, m)
+        out = S.real[j]
+        bound += float(qr[-1]) * dev * float(np.sum(np.abs(c)))
+    scale = np.exp(a * taus) / np.pi
+    return out * scale, bound * scale
 
 
 def _causality_probe(W, qr, wts, a, tau_max, chunk) -> np.ndarray:
@@ -309,7 +375,7 @@ def _causality_probe(W, qr, wts, a, tau_max, chunk) -> np.ndarray:
     dq = float(qr[1] - qr[0])
     far = min(max(tau_max, 1.0), 0.25 * 2 * math.pi / dq)
     t = -np.geomspace(min(1.0, far), far, _N_PROBE)
-    return _inverse(W, qr, wts, a, t, chunk)
+    return _inverse(W, qr, wts, a, t, chunk)[0]
 
 
 def sam_time_series(params, alpha, eta_M, taus, a=DEFAULT_A, q_max=DEFAULT_Q_MAX, dq=DEFAULT_DQ, *, eta_C=1,
@@ -349,7 +415,8 @@ def sam_time_series(params, alpha, eta_M, taus, a=DEFAULT_A, q_max=DEFAULT_Q_MAX
     method : {"residue", "green"}, optional
         How K(0, q) is computed (see :func:`sam_transform`).
     chunk : int, optional
-        Number of (τ, q_r) pairs evaluated at once (memory).
+        Number of (τ, q_r) pairs evaluated at once by the direct sums (memory); a uniform grid of
+        τ goes through the chirp-z transform instead (module docstring).
     rtol : float, optional
         Requested relative accuracy: a dq or q_max too coarse for it, or a value at τ < 0 above
         it (an abscissa below the growth rate; module docstring), gives an
@@ -360,7 +427,7 @@ def sam_time_series(params, alpha, eta_M, taus, a=DEFAULT_A, q_max=DEFAULT_Q_MAX
     SamTimeSeries
         A numpy array of the series, the shape of ``taus``, with the settings (``kappa_c``,
         ``what``, ``a``, ``q_max``, ``dq``, ``eta_C``) and the error estimates (``error_alias``,
-        ``error_truncation``, ``error_causality``, ``ok``) as attributes.
+        ``error_truncation``, ``error_causality``, ``error_rounding``, ``ok``) as attributes.
 
     Examples
     --------
@@ -389,7 +456,7 @@ def sam_time_series(params, alpha, eta_M, taus, a=DEFAULT_A, q_max=DEFAULT_Q_MAX
     kcf = None if kc is None else float(kc)
     W = _transform_from_k(K, q, eM, eC, kcf, what)
     flat = t.ravel()
-    out = _inverse(W, qr, wts, a_, flat, chunk)
+    out, rounding = _inverse(W, qr, wts, a_, flat, chunk)
     tau_max = float(flat.max()) if flat.size else 0.0
     # the size of the response: the series itself, or its static value 4 ηC K(0, 0)/π (+ 2ηC/κc)
     K0 = complex(_k00(params, alpha))
@@ -399,12 +466,13 @@ def sam_time_series(params, alpha, eta_M, taus, a=DEFAULT_A, q_max=DEFAULT_Q_MAX
     if kcf is not None and what == "rail":  # W = (K/K_c) Z and Z has the rigid tail
         top = qr >= qr[-1] / 2
         tail = float(np.max(np.abs(K[top] / (K[top] + np.pi / (2 * kcf)))))
+    err_round = float(np.max(rounding)) / max(w_scale, 1e-300) if flat.size else 0.0
     acc = sam_accuracy(params, alpha, eta_M, tau_max, a_, float(qr[-1]), float(qr[1] - qr[0]), rtol, w_scale,
-                       eta_C=eta_C, tail_factor=tail)
+                       eta_C=eta_C, tail_factor=tail, rounding=err_round)
     probe = _causality_probe(W, qr, wts, a_, tau_max, chunk)
     err_causal = float(np.max(np.abs(probe))) / max(w_scale, 1e-300)
-    # at τ < 0 the quadrature's own errors remain: the tail (oscillatory) and the first alias
-    allowed = max(rtol, 3 * acc["error_truncation"], 3 * min(acc["error_alias"], 1.0))
+    # at τ < 0 the quadrature's own errors remain: the tail (oscillatory, not amplified) and the first alias
+    allowed = max(rtol, 3 * acc["error_truncation"] / acc["tail_amplification"], 3 * min(acc["error_alias"], 1.0))
     msgs = list(acc["messages"])
     if err_causal > allowed:
         msgs.append(f"the series is {err_causal:.2g} of its size at τ < 0, where the response is zero: a pole "
@@ -417,7 +485,7 @@ def sam_time_series(params, alpha, eta_M, taus, a=DEFAULT_A, q_max=DEFAULT_Q_MAX
                          eta_M=to_fraction(eta_M, "eta_M"), tau=t.copy(), kappa_c=kc, what=what, a=a_,
                          q_max=float(qr[-1]), dq=float(qr[1] - qr[0]), eta_C=to_fraction(eta_C, "eta_C"),
                          rtol=rtol, error_alias=acc["error_alias"], error_truncation=acc["error_truncation"],
-                         error_causality=err_causal, dq_needed=acc["dq_needed"],
+                         error_causality=err_causal, error_rounding=err_round, dq_needed=acc["dq_needed"],
                          q_max_needed=acc["q_max_needed"], w_scale=w_scale, ok=not msgs)
 
 

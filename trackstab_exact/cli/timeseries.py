@@ -135,7 +135,8 @@ class SeriesSet:
             row = {"kappa_c": label, "steps": self.taus.size, "contact_lost_steps": "",
                    "w(last)": float(sam[-1]), "static": ""}
             if self.green:
-                row["step_error"] = f"{max(sam.error_alias, sam.error_truncation, sam.error_causality):.1e}"
+                err = max(sam.error_alias, sam.error_truncation, sam.error_causality, sam.error_rounding)
+                row["step_error"] = f"{err:.1e}"
                 row["rms_diff_vs_SAM_%"] = 0.0 if id(sam) in used else ""
                 row["SAM_ref"] = ""
             rows.append(row)

@@ -10,6 +10,9 @@ module                     job
 :mod:`.checks`             argument checks: params, digits, positive numbers, α
 :mod:`.polyroots`          Horner (ascending coefficients, batched) and the batched
                            companion-matrix root finder with Newton polish
+:mod:`.fourier_sums`       trigonometric sums Σ c_k e^{ik δ t} on a uniform frequency grid:
+                           direct, or on a uniform t grid by the chirp-z transform (FFTs),
+                           each with its rounding bound
 =========================  =====================================================================
 
 Data flows one way: params → generated → core → stages; nothing here imports a stage (the
