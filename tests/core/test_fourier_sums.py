@@ -42,14 +42,14 @@ def test_each_bound_holds_against_30_digit_sums(t0):
     t = t0 + np.arange(m) * h
     s1, e1 = direct_sums(c, dq, t)
     s2, e2 = chirp_sums(c, dq, t0, h, m)
-    mpmath.mp.dps = 30
-    dqm = mpmath.mpf(dq)
-    cm = [mpmath.mpc(float(x.real), float(x.imag)) for x in c]
-    for j in (0, 1, 77, m - 1):
-        tau = mpmath.mpf(t0) + j * mpmath.mpf(h)
-        exact = mpmath.fsum(cm[k] * mpmath.expj(k * dqm * tau) for k in range(n))
-        assert abs(complex(exact) - s1[j]) <= e1
-        assert abs(complex(exact) - s2[j]) <= e2
+    with mpmath.workdps(30):
+        dqm = mpmath.mpf(dq)
+        cm = [mpmath.mpc(float(x.real), float(x.imag)) for x in c]
+        for j in (0, 1, 77, m - 1):
+            tau = mpmath.mpf(t0) + j * mpmath.mpf(h)
+            exact = complex(mpmath.fsum(cm[k] * mpmath.expj(k * dqm * tau) for k in range(n)))
+            assert abs(exact - s1[j]) <= e1
+            assert abs(exact - s2[j]) <= e2
     assert e2 < 1e-11 * np.sum(np.abs(c)) and e1 < 1e-11 * np.sum(np.abs(c))
 
 
