@@ -30,16 +30,16 @@ RUNS = 5
 
 _SETUP = """
 import time
-t0 = time.perf_counter()
+t0, c0 = time.perf_counter(), time.process_time()
 import numpy as np
 import trackstab_exact as ts
 from trackstab_exact.paper_values import CASE3_STABILITY, FIG21
-t1 = time.perf_counter()
+t1, c1 = time.perf_counter(), time.process_time()
 P = ts.TrackParams.preset("case3").with_damping(CASE3_STABILITY["damping"])
 taus = np.arange(0.0, 5001, 5.0)
 args = (P, FIG21["alpha"], CASE3_STABILITY["eta_M"], taus, FIG21["a"], FIG21["q_max"], FIG21["dq"])
 s = ts.sam_time_series(*args)
-t2 = time.perf_counter()
+t2, c2 = time.perf_counter(), time.process_time()
 """
 
 _PARTS = _SETUP + """
@@ -48,16 +48,18 @@ import sys
 from trackstab_exact.core.fourier_sums import chirp_sums, direct_sums
 dq = float(FIG21["dq"])
 qr = np.arange(50001) * dq
-t3 = time.perf_counter()
+t3, c3 = time.perf_counter(), time.process_time()
 K = ts.flexibility(P, float(FIG21["alpha"]), qr - 1e-4j)
-t4 = time.perf_counter()
+t4, c4 = time.perf_counter(), time.process_time()
 c = np.asarray(K) / (1 + qr)
 chirp_sums(c, dq, 0.0, 5.0, taus.size)
-t5 = time.perf_counter()
+t5, c5 = time.perf_counter(), time.process_time()
 if sys.argv[1:] == ["direct"]:
     direct_sums(c, dq, taus, real=True)
-t6 = time.perf_counter()
+t6, c6 = time.perf_counter(), time.process_time()
 print(json.dumps({"import": t1 - t0, "series": t2 - t1, "K": t4 - t3, "chirp": t5 - t4, "direct": t6 - t5,
+                  "import_cpu": c1 - c0, "series_cpu": c2 - c1, "K_cpu": c4 - c3, "chirp_cpu": c5 - c4,
+                  "direct_cpu": c6 - c5,
                   "ok": bool(s.ok), "rounding": s.error_rounding, "truncation": s.error_truncation}))
 """
 
@@ -89,7 +91,7 @@ def run():
     parts = [json.loads(_child(_PARTS, *(["direct"] if i == 0 else []))[2]) for i in range(RUNS)]
 
     def med(key):
-        return parts[0][key] if key == "direct" else statistics.median(p[key] for p in parts)
+        return parts[0][key] if key.startswith("direct") else statistics.median(p[key] for p in parts)
 
     rows = [{"task": f"whole process: import + SAM Fig. 21b (median of {RUNS})",
              "wall_s": f"{statistics.median(w for w, _ in whole):.2f}",
@@ -98,7 +100,8 @@ def run():
                       ("K", "  of which K(0, q) at the 50,001 nodes (float tier)"),
                       ("chirp", "  sums on the 1001-point τ grid: chirp-z transform"),
                       ("direct", "  the same sums directly (not used on a grid; one run)")):
-        rows.append({"task": what, "wall_s": f"{med(key):.3f}", "cpu_s": "", "load": _load()})
+        rows.append({"task": what, "wall_s": f"{med(key):.3f}", "cpu_s": f"{med(key + '_cpu'):.3f}",
+                     "load": _load()})
     note = {"task": "stated errors of the series", "wall_s": "", "cpu_s": "",
             "load": f"ok={parts[0]['ok']}, rounding {parts[0]['rounding']:.1e}, "
                     f"truncation {parts[0]['truncation']:.1e}"}
