@@ -3,7 +3,11 @@
 * float mode: arrays of 10⁴ and 10⁵ sorted q in [−5, 5] (one call each), per Table 3 case and
   damping 1e-2 / 1e-10, with the tier counts (float64 / tier 2: double-double, or longdouble for ξ ≠ 0 / precision fallback);
 * precision mode at 20, 30 and 50 digits: a loop of scalar calls over exact q in [−2.5, 2.5];
-* the naive route: mpmath.polyroots (dps = 30) + residues d2/d3' in mpmath, for a ratio.
+* the naive route: mpmath.polyroots (dps = 30) + residues d2/d3' in mpmath, for a ratio;
+* values/s at 30 digits: one array call over 2,000 exact q in [−2.5, 2.5] (the poles of all
+  points seeded together, float Newton discs) against scalar calls at the same q, each timed in
+  a fresh subprocess around the call only; with ``FLEX_BENCH_BASELINE=/path/to/other/checkout``
+  the same rows are measured there too (the figure to compare against).
 
 Wall-clock and CPU (process) time are both reported, with the load average: the machine is
 shared, so wall numbers are pessimistic.  Run: ``.venv/bin/python bench/run.py flexibility``
@@ -12,9 +16,13 @@ shared, so wall numbers are pessimistic.  Run: ``.venv/bin/python bench/run.py f
 
 from __future__ import annotations
 
+import json
 import os
+import subprocess
+import sys
 import time
 from fractions import Fraction
+from pathlib import Path
 
 import mpmath
 import numpy as np
@@ -40,6 +48,60 @@ def _load() -> str:
         return "%.2f %.2f %.2f" % os.getloadavg()
     except OSError:
         return "?"
+
+
+#: a checkout of the code to compare against (run in a subprocess with it first on the path)
+BASELINE = os.environ.get("FLEX_BENCH_BASELINE")
+ROOT = str(Path(__file__).resolve().parent.parent)
+
+#: one timed precision-mode workload in a fresh interpreter: prints [wall s, cpu s] of the call
+_RATE_SCRIPT = """
+import json, sys, time
+from fractions import Fraction
+import trackstab_exact
+assert trackstab_exact.__file__.startswith(sys.path[0] or __import__("os").getcwd())
+from trackstab_exact import TrackParams
+from trackstab_exact.equivalent_flexibility import flexibility
+case, eta, alpha, n, digits, how = sys.argv[1:]
+P = TrackParams.preset(case).with_damping(eta)
+qs = [Fraction(k, int(n)) * 5 - Fraction(5, 2) for k in range(int(n))]
+a, d = Fraction(alpha), int(digits)
+flexibility(P, a, qs[:8], digits=d)
+w, c = time.perf_counter(), time.process_time()
+K = flexibility(P, a, qs, digits=d) if how == "array" else [flexibility(P, a, q, digits=d) for q in qs]
+w, c = time.perf_counter() - w, time.process_time() - c
+assert len(K) == len(qs) and min(k.rel_accuracy_bits() for k in K) >= 3.32 * d
+print(json.dumps([w, c]))
+"""
+
+
+def subprocess_rate(tree, case, eta, alpha, n, digits, how):
+    """(values/s wall, values/s cpu) of ``how`` ("array": one call; "scalar": a call per q) with
+    the code of checkout ``tree`` (first on the path and the working directory), in a fresh
+    subprocess (imports and caches warmed first)."""
+    env = dict(os.environ, PYTHONPATH=tree)
+    out = subprocess.run([sys.executable, "-c", _RATE_SCRIPT, case, eta, str(alpha), str(n), str(digits), how],
+                         env=env, cwd=tree, capture_output=True, text=True, check=True)
+    w, c = json.loads(out.stdout.strip().splitlines()[-1])
+    return n / w, n / c
+
+
+def bench_thirty_digits():
+    """Values/s at 30 digits, array call and scalar calls, this checkout (and the baseline)."""
+    rows = []
+    n = 400 if QUICK else 2000
+    for case, alpha in CASES.items():
+        for eta in DAMPINGS:
+            for how in ("array", "scalar"):
+                w, c = subprocess_rate(ROOT, case, eta, alpha, n, 30, how)
+                row = {"case": case, "damping": eta, "call": how, "N": n, "K/s wall": f"{w:,.0f}",
+                       "K/s cpu": f"{c:,.0f}"}
+                if BASELINE:
+                    bw, bc = subprocess_rate(BASELINE, case, eta, alpha, n, 30, how)
+                    row.update({"baseline K/s wall": f"{bw:,.0f}", "baseline K/s cpu": f"{bc:,.0f}",
+                                "cpu speed-up": f"{c / bc:.2f}x"})
+                rows.append(row)
+    return rows
 
 
 def naive_K(params, alpha, q, dps=30):
@@ -135,7 +197,9 @@ def run():
     return [(f"flexibility float mode, q = linspace(-5, 5, N) [{note}]", rows_f),
             ("flexibility precision mode (scalar calls, exact q in [-2.5, 2.5])", rows_p),
             ("naive route: mpmath.polyroots (dps 30) + residues", rows_n),
-            ("flexibility_point: one (α, q) per call, seeded walk (the continuation's use)", bench_point())]
+            ("flexibility_point: one (α, q) per call, seeded walk (the continuation's use)", bench_point()),
+            ("precision mode at 30 digits: values/s, one array call against scalar calls"
+             + (f" (baseline: {BASELINE})" if BASELINE else ""), bench_thirty_digits())]
 
 
 if __name__ == "__main__":

@@ -16,10 +16,12 @@ from trackstab_exact.results import certified
 
 from trackstab_exact.core.checks import check_digits, check_params, check_rtol
 from .args import exact_complex, exact_real, gauss_binary
-from .ball import CAP_HINT, acb_from_gauss, acb_ok, flexibility_balls, residue_terms_ball, roots_and_sides
+from .ball import (CAP_HINT, acb_from_gauss, acb_ok, flexibility_balls, residue_terms_ball,
+                   roots_and_sides)
 from trackstab_exact.core.precision import bits_for_digits, cap_for, digits_for_rtol, escalate
 from trackstab_exact.errors import PrecisionNotReached
 from .float_batch import flexibility_float, float_core
+from .float_discs import pole_seeds
 from .model import model_for
 from .values import FLEXIBILITY_STATS, FlexibilityValues
 
@@ -94,22 +96,30 @@ class _BallEvaluator:
     maxprec: int
 
     def value(self, alpha, q):
-        """Certified ball (or tuple of balls) at one exact (α, q)."""
-        a = exact_real(alpha, "alpha", nonnegative=True)
-        qq = exact_complex(q, "q")
+        """Certified ball (or tuple of balls) at one (α, q) (exact, or read exactly)."""
+        return self.exact_value(exact_real(alpha, "alpha", nonnegative=True), exact_complex(q, "q"))
+
+    def exact_value(self, a, qq, seeds=None):
+        """The same at the exact α = ``a`` (Fraction) and q = ``qq`` (GaussianRational);
+        ``seeds``: float approximations of the poles there
+        (:class:`~trackstab_exact.equivalent_flexibility.float_discs.PoleSeeds`), or None."""
         return _balls(flexibility_balls(self.model, a, qq, self.xi, self.digits, self.derivative,
-                                        self.radiation, self.maxprec), self.digits)
+                                        self.radiation, self.maxprec, seeds), self.digits)
 
     def values(self, alpha, q, progress):
-        """One value for scalar α and q, else a flat list over the broadcast (α, q) pairs."""
+        """One value for scalar α and q, else a flat list over the broadcast (α, q) pairs (the
+        poles of all points at one α seeded together, :func:`pole_seeds`)."""
         if np.ndim(alpha) == 0 and np.ndim(q) == 0:
             return self.value(alpha, q)
         A, Q = np.broadcast_arrays(np.asarray(alpha, dtype=object), np.asarray(q, dtype=object))
-        it = list(zip(A.ravel(), Q.ravel()))
+        alphas = [exact_real(a_, "alpha", nonnegative=True) for a_ in A.ravel()]
+        qs = [exact_complex(q_, "q") for q_ in Q.ravel()]
+        seeds = pole_seeds(self.model, alphas, qs)
+        it = range(len(qs))
         if progress:
             from tqdm import tqdm
             it = tqdm(it, desc="flexibility", leave=False)
-        return [self.value(a_, q_) for a_, q_ in it]
+        return [self.exact_value(alphas[i], qs[i], seeds[i]) for i in it]
 
 
 def _float_array(x, name, dtype, exact):

@@ -20,6 +20,7 @@ from trackstab_exact.core.checks import check_params
 from .args import exact_complex, exact_real
 from trackstab_exact.core.precision import bits_for_digits, escalate, workprec
 from trackstab_exact.errors import PoleOnRealAxisError, PrecisionNotReached
+from .float_discs import PoleSeeds
 from .float_roots import companion_roots
 from .model import Model, model_for
 from .values import FLEXIBILITY_STATS
@@ -50,30 +51,59 @@ def _rad(x):
     return r1 if r1 >= r2 else r2
 
 
-def _krawczyk(den: acb_poly, dden: acb_poly, m, rho_start, rho_max=None, tries: int = 10):
+def _krawczyk(den: acb_poly, dden: acb_poly, m, rho_start, rho_max=None, tries: int = 10, Y=None):
     """Certify a root near the exact point ``m``: the smallest box B = m ± ρ (ρ from ``rho_start``
     growing ×16) with K(B) = m − Y den(m) + (1 − Y den'(B))(B − m) ⊂ B, Y ≈ 1/den'(m).
 
     K(B) ⊂ B proves that z ↦ z − Y den(z) maps B into itself (for z ∈ B, den(z) − den(m) ∈
     (z − m)·hull den'(B) and the box enclosure of den'(B) is convex), hence a root in B (Brouwer);
     (Uniqueness is not needed: deg pairwise disjoint such balls hold all the roots, one each.)
-    Returns the ball K(B) or None.
+    ``Y``: an exact approximation of 1/den'(m) to use (any value is valid; the box is then
+    contracted only if it is close).  Returns the ball K(B) or None.
     """
-    d = dden(m)
-    if d.contains(0):
-        return None
-    Y = acb((1 / d).mid())
-    f = den(m)
-    rho = rho_start
+    if Y is None:
+        d = dden(m)
+        if d.contains(0):
+            return None
+        Y = acb((1 / d).mid())
+    Yf = Y * den(m)
+    centre = m - Yf
+    shift = abs(Yf).upper()
+    rho = rho_start if rho_start > shift else 2 * shift  # B must hold the centre m − Y den(m)
     for _ in range(tries):
         if rho_max is not None and rho > rho_max:
             return None
         B = m + acb(arb(0, rho), arb(0, rho))
-        Kb = m - Y * f + (1 - Y * dden(B)) * (B - m)
+        Kb = centre + (1 - Y * dden(B)) * (B - m)
         if B.contains(Kb):
             return Kb
         rho = rho * 16
     return None
+
+
+#: below this the stopping rule of :func:`_newton_point` is kept in arb (floats would underflow)
+_FLOAT_FLOOR = arb(2) ** -900
+
+
+def _floor_rel(prec: int):
+    """2^(8 − prec): the relative size of a Newton step at the rounding level of ``prec`` bits."""
+    out = _FLOORS.get(prec)
+    if out is None:
+        out = _FLOORS[prec] = arb(2) ** (8 - prec)
+    return out
+
+
+_FLOORS: dict = {}
+
+
+def _step_and_limit(step, m, floor_rel, rel):
+    """The Newton step and its stopping limit ``floor_rel``·|m| as floats where both are finite
+    normal numbers (``rel``: ``floor_rel`` as a float, 0 where it underflows), else as arbs."""
+    if rel > 0:
+        s, lim = float(step), rel * abs(complex(m))
+        if 0 < lim < math.inf and s < math.inf:
+            return s, lim
+    return step, floor_rel * abs(m).upper()
 
 
 def _newton_point(den: acb_poly, dden: acb_poly, z, floor_rel, max_iter: int = 12):
@@ -81,11 +111,13 @@ def _newton_point(den: acb_poly, dden: acb_poly, z, floor_rel, max_iter: int = 1
 
     Stops when the step is below ``floor_rel``·|m|, when the quadratic-convergence prediction of
     the next step (s_k³/s_{k−1}²) is, or when the steps stop halving (rounding level).  The
-    returned error guess only seeds the Krawczyk radius; nothing relies on it being rigorous.
+    returned error guess only seeds the Krawczyk radius; nothing relies on it being rigorous
+    (the stopping rule is evaluated in floats where they hold the numbers).
     """
     m = z
     prev = None
     step = None
+    rel = float(floor_rel) if floor_rel > _FLOAT_FLOOR else 0.0
     for _ in range(max_iter):
         d = dden(m)
         if d.contains(0):
@@ -93,17 +125,17 @@ def _newton_point(den: acb_poly, dden: acb_poly, z, floor_rel, max_iter: int = 1
         dm = den(m) / d
         step = abs(dm).upper()
         m = acb((m - dm).mid())
-        lim = floor_rel * abs(m).upper()
-        if step <= lim:
+        s, lim = _step_and_limit(step, m, floor_rel, rel)
+        if s <= lim:
             return m, step
         if prev is not None:
-            if not step < 0.5 * prev:
+            if not s < 0.5 * prev:
                 return m, step
             if prev > 0:
-                pred = step * step * step / (prev * prev)
+                pred = s * (s / prev) * (s / prev)
                 if pred <= lim:
-                    return m, max(pred, lim)
-        prev = step
+                    return m, arb(max(pred, lim))
+        prev = s
     return m, step
 
 
@@ -114,6 +146,14 @@ def _disjoint(balls) -> bool:
             if balls[i].overlaps(balls[j]):
                 return False
     return True
+
+
+def _usable_seeds(seeds, n: int) -> bool:
+    """Whether ``seeds`` are n finite complex numbers (approximations of the n roots)."""
+    if seeds is None or len(seeds) != n:
+        return False
+    z = seeds.z if isinstance(seeds, PoleSeeds) else np.asarray([complex(x) for x in seeds])
+    return bool(np.isfinite(z).all())
 
 
 def _float_seeds(den: acb_poly):
@@ -133,7 +173,7 @@ def _float_seeds(den: acb_poly):
 def _refine_within(den: acb_poly, dden: acb_poly, box, prec: int):
     """A small certified ball of the single root in ``box`` (Newton from its midpoint, Krawczyk
     with growing radius, accepted only inside ``box``); ``box`` itself if that fails."""
-    floor_rel = arb(2) ** (-prec + 8)
+    floor_rel = _floor_rel(prec)
     res = _newton_point(den, dden, acb(box.mid()), floor_rel, max_iter=60)
     if res is None:
         return box
@@ -170,6 +210,16 @@ def _real_root_proved(balls, i) -> bool:
     return all(not H.overlaps(o) for j, o in enumerate(balls) if j != i)
 
 
+def _newton_disc(den: acb_poly, dden: acb_poly, z, n: int):
+    """The box around the Newton inclusion disc |w − z| ≤ n |den(z)/den'(z)| of the exact point
+    ``z`` (it holds a root), or None if den' may vanish there."""
+    d = dden(z)
+    if d.contains(0):
+        return None
+    r = n * abs(den(z) / d).upper()
+    return z + acb(arb(0, r), arb(0, r))
+
+
 def _newton_disc_balls(den: acb_poly, dden: acb_poly, mids):
     """Inclusion discs for all roots from approximations ``mids`` (exact acb points).
 
@@ -183,30 +233,147 @@ def _newton_disc_balls(den: acb_poly, dden: acb_poly, mids):
         return None
     out = []
     for z in mids:
-        d = dden(z)
-        if d.contains(0):
+        b = _newton_disc(den, dden, z, n)
+        if b is None:
             return None
-        r = n * abs(den(z) / d).upper()
-        out.append(z + acb(arb(0, r), arb(0, r)))
+        out.append(b)
     if not _disjoint(out):
         return None
     return out
 
 
+def _float_disc_balls(den: acb_poly, dden: acb_poly, seeds: PoleSeeds, prec: int, want: int):
+    """Root balls from proved float discs (``seeds.r``, :mod:`.float_discs`: n pairwise disjoint
+    discs, one root each).  A disc on the side not summed becomes its box; a disc across the
+    real axis first gets the ball Newton disc of its own point, kept when that lies inside the
+    float disc (so it holds that disc's root) on the side not summed; the others, on the side
+    ``want`` or still undecided, are refined: point Newton, then the ball Newton disc of the
+    refined point, accepted when it lies inside the float disc.
+    Returns (balls, sides: ±1 where the float disc or the kept ball decides it, None for a
+    refined ball to decide), or None if a refinement is not accepted (the caller then proves
+    all discs in ball arithmetic)."""
+    n = len(seeds.z)
+    if n != den.degree():
+        return None
+    balls, sides = [], []
+    for z, r in zip(seeds.z.tolist(), seeds.r.tolist()):
+        up, down = z.imag > r, z.imag < -r
+        if (up and want < 0) or (down and want > 0):
+            balls.append(acb(arb(z.real, r), arb(z.imag, r)))
+            sides.append(-want)
+            continue
+        zc = acb(z)
+        if not (up or down):
+            b = _newton_disc(den, dden, zc, n)
+            if b is not None and abs(b - zc) < r and (b.imag > 0 if want < 0 else b.imag < 0):
+                balls.append(b)
+                sides.append(-want)
+                continue
+        b = _step_and_krawczyk(den, dden, zc, prec)
+        if b is None or not abs(b - zc) < r:
+            b = _newton_disc(den, dden, _newton_mid(den, dden, zc, prec), n)
+        if b is None or not abs(b - zc) < r:
+            return None
+        balls.append(b)
+        sides.append(want if up or down else None)
+    return balls, sides
+
+
+def _step_and_krawczyk(den: acb_poly, dden: acb_poly, z, prec: int):
+    """A small certified ball of the root near the float seed ``z`` (exact acb): one point Newton
+    step m = z − Y den(z), Y ≈ 1/den'(z), then Krawczyk at m with that Y, from the radius the
+    quadratic convergence predicts (4·|step|²/|m|, at least 2^(8−prec)·|m|), growing ×16 at most
+    three times.  None if it does not contract."""
+    d = dden(z)
+    if d.contains(0):
+        return None
+    Y = acb((1 / d).mid())
+    m = acb((z - Y * den(z)).mid())
+    zf, mf = complex(z), complex(m)
+    step, size = abs(mf - zf), abs(mf)
+    if not (0 < size < math.inf and step < math.inf):
+        return None
+    rho = max(4 * step * step / size, 2.0 ** (8 - prec) * size) if prec < 1000 else 0.0
+    if not rho > 0:
+        return None
+    return _krawczyk(den, dden, m, arb(rho), tries=4, Y=Y)
+
+
 def _newton_mid(den: acb_poly, dden: acb_poly, z, prec: int):
     """Point Newton refinement of an exact approximation ``z`` to about the working precision
     (returns the new exact midpoint; never used as a proof)."""
-    res = _newton_point(den, dden, z, arb(2) ** (-prec + 8))
+    res = _newton_point(den, dden, z, _floor_rel(prec))
     return z if res is None else res[0]
+
+
+def _seeded_balls(den: acb_poly, dden: acb_poly, zs, prec: int, want: int):
+    """Ball Newton discs of all roots from float seeds ``zs``: point Newton first on the seeds of
+    the side ``want``, then on those whose side the discs leave open or put on that side; None
+    if the discs overlap."""
+    n = len(zs)
+    mids = [acb(z) for z in zs]
+    refined = [False] * n
+    for i, z in enumerate(zs):
+        if (z.imag > 0) == (want > 0) and z.imag != 0:
+            mids[i] = _newton_mid(den, dden, mids[i], prec)
+            refined[i] = True
+    balls = _newton_disc_balls(den, dden, mids)
+    for _ in range(3):
+        if balls is None:
+            break
+        todo = [i for i, b in enumerate(balls) if not refined[i] and (
+            not (b.imag > 0 or b.imag < 0) or (b.imag > 0) == (want > 0))]
+        if not todo:
+            break
+        for i in todo:
+            mids[i] = _newton_mid(den, dden, mids[i], prec)
+            refined[i] = True
+        balls = _newton_disc_balls(den, dden, mids)
+    return balls
+
+
+def _axis_side(balls, i, dden: acb_poly, prec: int, maxprec: int, *, real_poly: bool,
+               radiation: bool, direction_poly):
+    """The side (±1) of root ball ``i``, which straddles the real axis: proved real for a real
+    polynomial (:func:`_real_root_proved`), then, or at ``maxprec``, the radiation rule (sign of
+    Im dp/dη = −∂_η den/∂_p den); :class:`PrecisionNotReached` while more precision may decide,
+    :class:`PoleOnRealAxisError` when none can."""
+    b = balls[i]
+    is_real = real_poly and _real_root_proved(balls, i)
+    if not is_real and prec < maxprec:
+        raise PrecisionNotReached()
+    where = complex(b.mid())
+    if not radiation:
+        if is_real:
+            raise PoleOnRealAxisError(
+                f"a pole of the integrand lies on the real p-axis (p = {where.real:.15g}); the model "
+                "is undamped at real q. Pass radiation=True for the limit of vanishing positive "
+                "damping, or give damping.")
+        raise PoleOnRealAxisError(
+            f"cannot decide the side of the pole p ≈ {where:.15g} relative to the real axis at "
+            f"{prec} bits (|Im p| below the enclosure); pass radiation=True for the limit of "
+            "vanishing positive damping, or raise maxprec.")
+    v = -direction_poly(b) / dden(b)
+    if v.imag > 0:
+        return 1
+    if v.imag < 0:
+        return -1
+    if prec < maxprec:
+        raise PrecisionNotReached()
+    raise PoleOnRealAxisError(
+        f"the pole p ≈ {where:.15g} lies on the real axis and its first-order damping shift "
+        "Im dp/dη is not decided: the radiation limit is undetermined at first order")
 
 
 def roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int, real_poly: bool,
                      radiation: bool, direction_poly=None):
     """Certified root balls of ``den`` and their sides (+1 upper, −1 lower half plane).
 
-    Float seeds (given, or numpy companion eigenvalues) are refined by point Newton steps where it
-    matters — roots on the side ``want`` (whose residues are summed) and roots whose side the
-    first enclosure leaves open — and all roots are enclosed together by Newton inclusion discs
+    Seeds with proved float discs (:class:`PoleSeeds` from :func:`pole_seeds`) give the roots
+    not summed directly (the boxes of their discs) and are refined where it matters
+    (:func:`_float_disc_balls`).  Otherwise float seeds (given, or numpy companion eigenvalues)
+    are refined by point Newton steps where it matters — roots on the side ``want`` (whose
+    residues are summed) and roots whose side the first enclosure leaves open — and all roots are enclosed together by Newton inclusion discs
     (:func:`_newton_disc_balls`); if those overlap, python-flint isolation plus Krawczyk
     refinement is used instead.  A ball straddling the real axis: for a real polynomial
     it is proved real (:func:`_real_root_proved`); then, or at ``maxprec``, the radiation rule
@@ -215,67 +382,32 @@ def roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int,
     """
     dden = den.derivative()
     n = den.degree()
-    if seeds is None:
-        seeds = _float_seeds(den)
-    balls = None
-    if seeds is not None and len(seeds) == n and all(
-            math.isfinite(complex(z).real) and math.isfinite(complex(z).imag) for z in seeds):
-        zs = [complex(z) for z in seeds]
-        mids = [acb(z) for z in zs]
-        refined = [False] * n
-        for i, z in enumerate(zs):
-            if (z.imag > 0) == (want > 0) and z.imag != 0:
-                mids[i] = _newton_mid(den, dden, mids[i], prec)
-                refined[i] = True
-        balls = _newton_disc_balls(den, dden, mids)
-        for _ in range(3):
-            if balls is None:
-                break
-            todo = [i for i, b in enumerate(balls) if not refined[i] and (
-                not (b.imag > 0 or b.imag < 0) or (b.imag > 0) == (want > 0))]
-            if not todo:
-                break
-            for i in todo:
-                mids[i] = _newton_mid(den, dden, mids[i], prec)
-                refined[i] = True
-            balls = _newton_disc_balls(den, dden, mids)
+    balls = known = None
+    if isinstance(seeds, PoleSeeds) and seeds.r is not None and len(seeds) == n:
+        res = _float_disc_balls(den, dden, seeds, prec, want)
+        if res is not None:
+            balls, known = res
+            FLEXIBILITY_STATS.float_disc_points += 1
+    if balls is None:
+        if not _usable_seeds(seeds, n):
+            seeds = _float_seeds(den)
+        if _usable_seeds(seeds, n):
+            balls = _seeded_balls(den, dden, [complex(z) for z in seeds], prec, want)
     if balls is None:
         balls = [_refine_within(den, dden, b, prec) for b in _flint_isolate(den, prec)]
     sides = []
-    for i in range(len(balls)):
-        b = balls[i]
+    for i, b in enumerate(balls):
+        if known is not None and known[i] is not None:
+            sides.append(known[i])
+            continue
         im = b.imag
         if im > 0:
             sides.append(1)
-            continue
-        if im < 0:
+        elif im < 0:
             sides.append(-1)
-            continue
-        is_real = real_poly and _real_root_proved(balls, i)
-        if not is_real and prec < maxprec:
-            raise PrecisionNotReached()
-        where = complex(b.mid())
-        if not radiation:
-            if is_real:
-                raise PoleOnRealAxisError(
-                    f"a pole of the integrand lies on the real p-axis (p = {where.real:.15g}); the model "
-                    "is undamped at real q. Pass radiation=True for the limit of vanishing positive "
-                    "damping, or give damping.")
-            raise PoleOnRealAxisError(
-                f"cannot decide the side of the pole p ≈ {where:.15g} relative to the real axis at "
-                f"{prec} bits (|Im p| below the enclosure); pass radiation=True for the limit of "
-                "vanishing positive damping, or raise maxprec.")
-        v = -direction_poly(b) / dden(b)
-        if v.imag > 0:
-            sides.append(1)
-        elif v.imag < 0:
-            sides.append(-1)
-        elif prec < maxprec:
-            raise PrecisionNotReached()
         else:
-            raise PoleOnRealAxisError(
-                f"the pole p ≈ {where:.15g} lies on the real axis and its first-order damping shift "
-                "Im dp/dη is not decided: the radiation limit is undetermined at first order")
+            sides.append(_axis_side(balls, i, dden, prec, maxprec, real_poly=real_poly,
+                                    radiation=radiation, direction_poly=direction_poly))
     return balls, sides, dden
 
 
@@ -366,7 +498,7 @@ def _ball_residues(polys: _BallPolys, xi, prec, maxprec, seeds, bits, *, real_po
     """[K, ∂K…] by residues in ball arithmetic from the polynomials of one evaluation (exact
     coefficients, or balls covering a box of (α, q)); ``bits`` = None accepts any finite
     enclosure (box mode), else :class:`PrecisionNotReached` until the relative accuracy is ``bits``.
-    Returns (values, root midpoints for seeding)."""
+    Returns (values, the root balls: their midpoints seed a retry)."""
     den, num = polys.den, polys.num
     close_up = xi >= 0
     xa = arb(_fmpq(xi)) if xi != 0 else None
@@ -411,7 +543,7 @@ def _ball_residues(polys: _BallPolys, xi, prec, maxprec, seeds, bits, *, real_po
                 g = (g + r * acb(0, 1) * xa * dp) * e
             G += g
         out.append(accurate(sgn * G))
-    return out, [complex(r.mid()) for r in roots]
+    return out, roots
 
 
 def flexibility_box(params, alpha, q, *, prec=128):

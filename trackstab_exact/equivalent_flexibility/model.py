@@ -37,6 +37,12 @@ HAVE_LD = EPS_LD < 1e-17
 POLY_NAMES = ("d3", "d2", "d3_dq", "d2_dq", "d3_dalpha", "d2_dalpha")
 
 
+def _alpha_key(alpha):
+    """The cache key of an exact α: (numerator, denominator) of a Fraction (hashed much faster
+    than the Fraction), any other number as itself."""
+    return (alpha.numerator, alpha.denominator) if type(alpha) is Fraction else alpha
+
+
 def _to_real_dtype(x, dtype):
     """An fmpq correctly rounded (to ~1 ulp) to a numpy float type (float64 or longdouble)."""
     if x == 0:
@@ -212,7 +218,7 @@ class Model:
     def alpha_numerators(self, name, alpha: Fraction) -> "ExactArrays":
         """The q-polynomial coefficients of ``name`` at the exact α, in powers of p, as
         :class:`ExactArrays` (cached per α)."""
-        key = (name, alpha, "num")
+        key = (name, _alpha_key(alpha), "num")
         out = self._alpha_cache.get(key)
         if out is None:
             if len(self._alpha_cache) > 4096:
@@ -223,7 +229,7 @@ class Model:
     def shifted_numerators(self, name, alpha: Fraction) -> "ExactArrays":
         """The same in powers of x = p − q/α (α ≠ 0), cached per α: near s = q − αp = 0 (the
         poles that cluster around p = q/α) this basis is far better conditioned than powers of p."""
-        key = (name, alpha, "shift num")
+        key = (name, _alpha_key(alpha), "shift num")
         out = self._alpha_cache.get(key)
         if out is None:
             if alpha == 0:
@@ -234,7 +240,7 @@ class Model:
     def alpha_polys(self, name, alpha: Fraction):
         """Exact q-polynomial coefficients at fixed α: list over p-power k of list over q-power
         of (re, im) fmpq pairs (trailing zero k entries kept as empty lists)."""
-        key = (name, alpha)
+        key = (name, _alpha_key(alpha))
         out = self._alpha_cache.get(key)
         if out is None:
             out = self._alpha_cache[key] = self.alpha_numerators(name, alpha).fmpq_lists()
@@ -243,14 +249,14 @@ class Model:
     def shifted_polys(self, name, alpha: Fraction):
         """Exact coefficients of ``name`` in the variable x = p − q/α (α ≠ 0) as polynomials in q:
         list over x-power j of list over q-power of (re, im) (see :meth:`shifted_numerators`)."""
-        key = (name, alpha, "shift")
+        key = (name, _alpha_key(alpha), "shift")
         out = self._alpha_cache.get(key)
         if out is None:
             out = self._alpha_cache[key] = self.shifted_numerators(name, alpha).fmpq_lists()
         return out
 
     def shifted_polys_float(self, name, alpha: Fraction, dtype=complex):
-        key = (name, alpha, "shift", np.dtype(dtype).str)
+        key = (name, _alpha_key(alpha), "shift", np.dtype(dtype).str)
         B = self._alpha_cache.get(key)
         if B is None:
             B = self._alpha_cache[key] = self.shifted_numerators(name, alpha).rounded(dtype)
@@ -258,7 +264,7 @@ class Model:
 
     def alpha_polys_acb(self, name, alpha: Fraction, prec: int):
         """The q-polynomials at fixed α as acb_poly (or acb constants) at working precision ``prec``."""
-        key = (name, alpha, prec)
+        key = (name, _alpha_key(alpha), prec)
         out = self._alpha_cache.get(key)
         if out is None:
             out = []
@@ -274,7 +280,7 @@ class Model:
 
     def alpha_polys_float(self, name, alpha: Fraction, dtype=complex):
         """Complex-float array B[k, iq] (q-polynomial coefficients at fixed α), correctly rounded."""
-        key = (name, alpha, np.dtype(dtype).str)
+        key = (name, _alpha_key(alpha), np.dtype(dtype).str)
         B = self._alpha_cache.get(key)
         if B is None:
             B = self._alpha_cache[key] = self.alpha_numerators(name, alpha).rounded(dtype)

@@ -27,6 +27,7 @@ class _Stats:
     compiled_points: int = 0
     double_double_points: int = 0
     precision_calls: int = 0
+    float_disc_points: int = 0
 
     def reset(self):
         for f in dataclasses.fields(self):
