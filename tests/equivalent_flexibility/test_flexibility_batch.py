@@ -121,18 +121,22 @@ def test_float_coefficient_bounds_and_discs_hold(case, k, num, den):
         for z, r in zip(seeds.z, seeds.r):
             newton = deg * abs(poly(flint.acb(z)) / dpoly(flint.acb(z)))
             assert newton < r and math.isfinite(r) and r < 1e-4 * max(abs(z), 1.0)
-    r = newton_disc_radii(C, delta, seeds.z[None])
-    assert disjoint_rows(seeds.z[None], r)[0]
+    fd = newton_disc_radii(C, delta, seeds.z[None])
+    assert disjoint_rows(seeds.z[None], fd.r)[0]
+    with flint.ctx.workprec(300):
+        for z, lo in zip(seeds.z, fd.d_low[0]):
+            assert 0 < lo < abs(dpoly(flint.acb(z)))
 
 
 def test_float_discs_refuse_overlap_and_bad_input():
     """Discs around two seeds of one root overlap (refused); non-finite coefficients give inf."""
     C = np.array([[2.0, -3.0, 1.0]], dtype=complex)  # (p − 1)(p − 2)
     delta = np.zeros_like(C.real)
-    r = newton_disc_radii(C, delta, np.array([[1.0 + 1e-9j, 1.0 - 1e-9j]]))
+    r = newton_disc_radii(C, delta, np.array([[1.0 + 1e-9j, 1.0 - 1e-9j]])).r
     assert not disjoint_rows(np.array([[1.0 + 1e-9j, 1.0 - 1e-9j]]), r)[0]
     good = np.array([[1.0 + 0j, 2.0 + 0j]])
-    r = newton_disc_radii(C, delta, good)
-    assert disjoint_rows(good, r)[0] and (r < 1e-12).all()
+    fd = newton_disc_radii(C, delta, good)
+    assert disjoint_rows(good, fd.r)[0] and (fd.r < 1e-12).all()
+    assert (fd.d_low > 0.99).all() and (fd.d_low <= 1).all()  # |f'(1)| = |f'(2)| = 1
     bad = newton_disc_radii(np.array([[np.nan, 1.0, 1.0]], dtype=complex), delta, good)
-    assert np.isinf(bad).all()
+    assert np.isinf(bad.r).all() and (bad.d_low == 0).all()

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 from fractions import Fraction
 import dataclasses
+import functools
 import math
 
 from flint import acb
@@ -20,7 +21,7 @@ from trackstab_exact.core.checks import check_params
 from .args import exact_complex, exact_real
 from trackstab_exact.core.precision import bits_for_digits, escalate, workprec
 from trackstab_exact.errors import PoleOnRealAxisError, PrecisionNotReached
-from .float_discs import PoleSeeds
+from .float_discs import PoleSeeds, valid_seeds
 from .float_roots import companion_roots
 from .model import Model, model_for
 from .values import FLEXIBILITY_STATS
@@ -85,15 +86,10 @@ def _krawczyk(den: acb_poly, dden: acb_poly, m, rho_start, rho_max=None, tries: 
 _FLOAT_FLOOR = arb(2) ** -900
 
 
+@functools.lru_cache(maxsize=64)
 def _floor_rel(prec: int):
     """2^(8 − prec): the relative size of a Newton step at the rounding level of ``prec`` bits."""
-    out = _FLOORS.get(prec)
-    if out is None:
-        out = _FLOORS[prec] = arb(2) ** (8 - prec)
-    return out
-
-
-_FLOORS: dict = {}
+    return arb(2) ** (8 - prec)
 
 
 def _step_and_limit(step, m, floor_rel, rel):
@@ -146,14 +142,6 @@ def _disjoint(balls) -> bool:
             if balls[i].overlaps(balls[j]):
                 return False
     return True
-
-
-def _usable_seeds(seeds, n: int) -> bool:
-    """Whether ``seeds`` are n finite complex numbers (approximations of the n roots)."""
-    if seeds is None or len(seeds) != n:
-        return False
-    z = seeds.z if isinstance(seeds, PoleSeeds) else np.asarray([complex(x) for x in seeds])
-    return bool(np.isfinite(z).all())
 
 
 def _float_seeds(den: acb_poly):
@@ -256,20 +244,22 @@ def _float_disc_balls(den: acb_poly, dden: acb_poly, seeds: PoleSeeds, prec: int
     if n != den.degree():
         return None
     balls, sides = [], []
-    for z, r in zip(seeds.z.tolist(), seeds.r.tolist()):
+    for z, r, glo, d in zip(seeds.z.tolist(), seeds.r.tolist(), seeds.d_low.tolist(), seeds.d.tolist()):
         up, down = z.imag > r, z.imag < -r
         if (up and want < 0) or (down and want > 0):
             balls.append(acb(arb(z.real, r), arb(z.imag, r)))
             sides.append(-want)
             continue
         zc = acb(z)
+        fz = den(zc)
         if not (up or down):
-            b = _newton_disc(den, dden, zc, n)
-            if b is not None and abs(b - zc) < r and (b.imag > 0 if want < 0 else b.imag < 0):
-                balls.append(b)
+            # the Newton disc at z with |den(z)| in balls: inside the float disc, on one side?
+            rho = n * float(abs(fz).upper()) / glo * _INFLATE
+            if rho < r and (z.imag > rho if want < 0 else z.imag < -rho):
+                balls.append(acb(arb(z.real, rho), arb(z.imag, rho)))
                 sides.append(-want)
                 continue
-        b = _step_and_krawczyk(den, dden, zc, prec)
+        b = _step_and_krawczyk(den, dden, zc, fz, 1 / d, prec)
         if b is None or not abs(b - zc) < r:
             b = _newton_disc(den, dden, _newton_mid(den, dden, zc, prec), n)
         if b is None or not abs(b - zc) < r:
@@ -279,24 +269,37 @@ def _float_disc_balls(den: acb_poly, dden: acb_poly, seeds: PoleSeeds, prec: int
     return balls, sides
 
 
-def _step_and_krawczyk(den: acb_poly, dden: acb_poly, z, prec: int):
-    """A small certified ball of the root near the float seed ``z`` (exact acb): one point Newton
-    step m = z − Y den(z), Y ≈ 1/den'(z), then Krawczyk at m with that Y, from the radius the
-    quadratic convergence predicts (4·|step|²/|m|, at least 2^(8−prec)·|m|), growing ×16 at most
-    three times.  None if it does not contract."""
-    d = dden(z)
-    if d.contains(0):
+#: 1 + 8u: covers the roundings of the float Newton radius n·|den(z)|/|den'(z)| (two float
+#: conversions rounded to nearest, a product and a quotient, each ≤ u)
+_INFLATE = 1 + 2.0 ** -50
+
+
+def _step_and_krawczyk(den: acb_poly, dden: acb_poly, z, fz, y: complex, prec: int):
+    """A small certified ball of the root near the float seed ``z`` (exact acb; ``fz`` = den(z)
+    in balls): chord steps m ← m − Y den(m) with the fixed Y = ``y`` ≈ 1/den'(z) (a float
+    approximation: any value is valid, a close one contracts by about its relative error) until
+    the predicted error, contracted once more by Krawczyk (assumed by at least 2⁻⁴⁰), is at the
+    rounding level 2^(8−prec)·|m|; then Krawczyk at m with that Y from 4× the predicted error,
+    growing ×16 at most three times.  None if it does not contract (or prec ≥ 1000)."""
+    if not (math.isfinite(y.real) and math.isfinite(y.imag)) or y == 0 or prec >= 1000:
         return None
-    Y = acb((1 / d).mid())
-    m = acb((z - Y * den(z)).mid())
-    zf, mf = complex(z), complex(m)
-    step, size = abs(mf - zf), abs(mf)
-    if not (0 < size < math.inf and step < math.inf):
-        return None
-    rho = max(4 * step * step / size, 2.0 ** (8 - prec) * size) if prec < 1000 else 0.0
-    if not rho > 0:
-        return None
-    return _krawczyk(den, dden, m, arb(rho), tries=4, Y=Y)
+    Y = acb(y)
+    m, f = z, fz
+    size = abs(complex(z))
+    need = 2.0 ** (8 - prec) * size
+    prev = None
+    for _ in range(1 + prec // 40):
+        dm = Y * f
+        m = acb((m - dm).mid())
+        step = abs(complex(dm))
+        if not (0 < size < math.inf and step < math.inf):
+            return None
+        pred = step * max(step / size, step / prev if prev else 0.0)
+        if pred * 2.0 ** -40 <= need or pred == 0:
+            break
+        prev = step
+        f = den(m)
+    return _krawczyk(den, dden, m, arb(max(4 * pred, need)), tries=4, Y=Y)
 
 
 def _newton_mid(den: acb_poly, dden: acb_poly, z, prec: int):
@@ -389,9 +392,9 @@ def roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int,
             balls, known = res
             FLEXIBILITY_STATS.float_disc_points += 1
     if balls is None:
-        if not _usable_seeds(seeds, n):
+        if not valid_seeds(seeds, n):
             seeds = _float_seeds(den)
-        if _usable_seeds(seeds, n):
+        if valid_seeds(seeds, n):
             balls = _seeded_balls(den, dden, [complex(z) for z in seeds], prec, want)
     if balls is None:
         balls = [_refine_within(den, dden, b, prec) for b in _flint_isolate(den, prec)]

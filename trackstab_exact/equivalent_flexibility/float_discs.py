@@ -17,8 +17,9 @@ and below in floating point, with the errors of every step bounded:
 * the bounds themselves are sums of non-negative terms, evaluated with relative errors below
   2 (n + 1) u and inflated by 1 + 2γ (or deflated by 1 − 2γ) to cover them.
 
-Inputs with a coefficient of float magnitude outside [1e-280, 1e280] (subnormal or overflowing
-sums) are not bounded here (radius inf): the ball path takes them.
+Inputs with a number of float magnitude outside [1e-280, 1e280] (a coefficient, q, a sum of
+magnitudes: where rounding is no longer relative) are not bounded here (radius inf): the ball
+path takes them.
 """
 
 from __future__ import annotations
@@ -61,14 +62,29 @@ def coefficient_rows(B, qf):
     bad = bool(np.any((aB != 0) & ((aB < _TINY) | (aB > _HUGE))))
     if bad:
         delta[:] = np.inf
-    delta[~np.isfinite(C).all(axis=1) | ~(H < _HUGE).all(axis=1)] = np.inf
+    aq = np.abs(qf)
+    outside = ((aq != 0) & ((aq < _TINY) | (aq > _HUGE))) | ~(H < _HUGE).all(axis=1)
+    outside |= ((H != 0) & (H < _TINY)).any(axis=1) | ~np.isfinite(C).all(axis=1)
+    delta[outside] = np.inf
     return C, delta
 
 
-def newton_disc_radii(C, delta, Z):
+@dataclasses.dataclass(frozen=True)
+class FloatDiscs:
+    """The float Newton discs of :func:`newton_disc_radii` at points Z (N, n): radii ``r`` (inf
+    where not proved), lower bounds ``d_low`` of |f'(Z)| of the exact polynomial (0 where
+    none), and the float values ``d`` of f'(Z) (approximations)."""
+
+    r: np.ndarray
+    d_low: np.ndarray
+    d: np.ndarray
+
+
+def newton_disc_radii(C, delta, Z) -> FloatDiscs:
     """Radii r (N, n) such that the exact polynomial (coefficients within ``delta`` of the rows
     of ``C``, exact degree n) has a root within r of each point of ``Z`` (N, n); inf where the
-    derivative is not bounded away from 0 or the magnitudes leave the bounded range."""
+    derivative is not bounded away from 0 or the magnitudes leave the bounded range.  Also the
+    bounds |f'(Z)| ≥ d_low they rest on (:class:`FloatDiscs`)."""
     n = C.shape[1] - 1
     gamma = 16.0 * (n + 1) * U
     x = np.abs(Z)
@@ -76,18 +92,18 @@ def newton_disc_radii(C, delta, Z):
     d1 = derivative_coeffs(delta)
     with np.errstate(all="ignore"):
         f = np.abs(horner(C, Z))
-        g = np.abs(horner(C1, Z))
+        dv = horner(C1, Z)
         S0 = horner(np.abs(C), x)
         S1 = horner(np.abs(C1), x)
         D0 = horner(delta, x)
         D1 = horner(d1, x)
         f_up = (f + gamma * S0 + D0) * (1 + 2 * gamma)
         g_err = (gamma * S1 + D1) * (1 + 2 * gamma)
-        g_lo = (g * (1 - 4 * U) - g_err) * (1 - 4 * U)
+        g_lo = (np.abs(dv) * (1 - 4 * U) - g_err) * (1 - 4 * U)
         r = n * f_up / g_lo * (1 + 2 * gamma)
     ok = (g_lo > 0) & (S0 < _HUGE) & (S1 < _HUGE) & (x < _HUGE) & np.isfinite(r)
     ok &= ((C == 0) | (np.abs(C) >= _TINY)).all(axis=1)[:, None]
-    return np.where(ok, r, np.inf)
+    return FloatDiscs(np.where(ok, r, np.inf), np.where(ok, g_lo, 0.0), dv)
 
 
 def disjoint_rows(Z, r):
@@ -108,16 +124,28 @@ def disjoint_rows(Z, r):
 class PoleSeeds:
     """Float approximations ``z`` of the n poles at one point and radii ``r`` of pairwise
     disjoint float Newton inclusion discs around them (proved, :func:`newton_disc_radii`), or None
-    where not proved.  Iterates over ``z`` like a plain list of seeds."""
+    where not proved; with them the lower bounds ``d_low`` of |d3'(z)| and the float values
+    ``d`` of d3'(z).  Iterates over ``z`` like a plain list of seeds."""
 
     z: np.ndarray
     r: np.ndarray | None = None
+    d_low: np.ndarray | None = None
+    d: np.ndarray | None = None
 
     def __len__(self) -> int:
         return len(self.z)
 
     def __iter__(self):
         return iter(self.z)
+
+
+def valid_seeds(seeds, n: int) -> bool:
+    """Whether ``seeds`` (a sequence, an array or :class:`PoleSeeds`) are n finite complex
+    numbers that can start the Newton polish of the n poles."""
+    if seeds is None or len(seeds) != n:
+        return False
+    z = seeds.z if isinstance(seeds, PoleSeeds) else np.asarray(seeds, dtype=complex)
+    return bool(np.isfinite(z).all())
 
 
 #: points of one α per companion-eigenvalue anchor in :func:`pole_seeds` (sorted along q)
@@ -153,8 +181,8 @@ def pole_seeds(model, alphas, qs) -> list:
         C, delta = coefficient_rows(model.alpha_polys_float("d3", a)[:deg + 1], qf[order])
         with np.errstate(all="ignore"):
             R, _ = continued_roots(C, SEED_COARSE)
-        r = newton_disc_radii(C, delta, R)
-        proved = disjoint_rows(R, r)
-        for j, row, rr, ok in zip(order, R, r, proved):
-            out[idx[j]] = PoleSeeds(row, rr if ok else None)
+        fd = newton_disc_radii(C, delta, R)
+        proved = disjoint_rows(R, fd.r)
+        for k, (j, ok) in enumerate(zip(order, proved)):
+            out[idx[j]] = PoleSeeds(R[k], fd.r[k], fd.d_low[k], fd.d[k]) if ok else PoleSeeds(R[k])
     return out

@@ -18,15 +18,11 @@ from . import point_kernel
 from . import point_kernel_dd
 from .ball import flexibility_balls
 from .float_batch import float_sums, group_eval, residue_terms_float
+from .float_discs import valid_seeds
 from .float_roots import companion_roots, powers, root_error, separation
 from .model import EPS, EPS_LD, HAVE_LD, model_for
 from .stack import point_stack, point_stack_dd
 from .values import FLEXIBILITY_STATS, FlexibilityPoint
-
-
-def valid_seeds(seeds, n: int) -> bool:
-    """Whether ``seeds`` can start the Newton polish of the n poles (n finite values)."""
-    return seeds is not None and len(seeds) == n and bool(np.isfinite(seeds).all())
 
 
 def _point_terms(model, af: float, q: complex, seeds=None, dtype=complex):
