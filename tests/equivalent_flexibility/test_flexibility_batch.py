@@ -37,7 +37,7 @@ def _enough(K, digits) -> bool:
     return mid > 0 and rad <= 10.0 ** -digits * mid
 
 
-@settings(max_examples=10, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(case=st.sampled_from(sorted(CASES) + ["track"]), k=st.integers(6, 10),
        da=st.integers(-40, 40), q0=st.integers(-250, 250), step=st.sampled_from([1, 7, 40]),
        digits=st.sampled_from([12, 30, 45]))
@@ -81,6 +81,23 @@ def test_array_balls_through_every_path():
     batch = flexibility(P, alphas, Fraction(1, 4), digits=30)
     for a, K in zip(alphas, batch):
         assert K.overlaps(flexibility(P, a, Fraction(1, 4), digits=30))
+
+
+def test_array_balls_with_derivatives_xi_and_radiation():
+    """The same agreement for (K, ∂K/∂q, ∂K/∂α), for ξ < 0 (the poles of the lower half plane
+    summed) and ξ > 0, and for the undamped model with the radiation rule (real poles)."""
+    P = TrackParams.preset("case2").with_damping("1e-9")
+    qs = [Fraction(k, 7) for k in range(-3, 4)]
+    runs = [(P, {"derivative": "both"}), (P, {"xi": Fraction(-1, 2)}), (P, {"xi": Fraction(7, 10)}),
+            (TrackParams.preset("case2").undamped_copy(), {"radiation": True})]
+    for params, kw in runs:
+        FLEXIBILITY_STATS.reset()
+        batch = flexibility(params, Fraction("0.3"), qs, digits=25, **kw)
+        assert FLEXIBILITY_STATS.float_disc_points >= 4, kw
+        for q, B in zip(qs, batch):
+            one = flexibility(params, Fraction("0.3"), q, digits=25, **kw)
+            for x, y in zip(B if isinstance(B, tuple) else (B,), one if isinstance(one, tuple) else (one,)):
+                assert _enough(x, 25) and x.overlaps(y), (kw, q, x, y)
 
 
 def _exact_coefficients(model, alpha, q: Fraction):
