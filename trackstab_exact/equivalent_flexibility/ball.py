@@ -232,11 +232,12 @@ def _newton_disc_balls(den: acb_poly, dden: acb_poly, mids):
 
 def _float_disc_balls(den: acb_poly, dden: acb_poly, seeds: PoleSeeds, prec: int, want: int):
     """Root balls from proved float discs (``seeds.r``, :mod:`.float_discs`: n pairwise disjoint
-    discs, one root each).  A disc on the side not summed becomes its box; a disc across the
-    real axis first gets the ball Newton disc of its own point, kept when that lies inside the
-    float disc (so it holds that disc's root) on the side not summed; the others, on the side
-    ``want`` or still undecided, are refined: point Newton, then the ball Newton disc of the
-    refined point, accepted when it lies inside the float disc.
+    discs, one root each).  A disc on the side not summed becomes its box.  A disc across the
+    real axis first gets the Newton disc of its own point with |den(z)| bounded in balls and
+    |den'(z)| from below by the float bound ``seeds.d_low``, kept when it lies inside the float
+    disc (so it holds that disc's root) on the side not summed.  The others, on the side
+    ``want`` or still undecided, are refined (:func:`_chord_krawczyk`, else point Newton and the
+    ball Newton disc) and accepted when the ball lies inside the float disc.
     Returns (balls, sides: ±1 where the float disc or the kept ball decides it, None for a
     refined ball to decide), or None if a refinement is not accepted (the caller then proves
     all discs in ball arithmetic)."""
@@ -259,7 +260,7 @@ def _float_disc_balls(den: acb_poly, dden: acb_poly, seeds: PoleSeeds, prec: int
                 balls.append(acb(arb(z.real, rho), arb(z.imag, rho)))
                 sides.append(-want)
                 continue
-        b = _step_and_krawczyk(den, dden, zc, fz, 1 / d, prec)
+        b = _chord_krawczyk(den, dden, zc, fz, 1 / d, prec)
         if b is None or not abs(b - zc) < r:
             b = _newton_disc(den, dden, _newton_mid(den, dden, zc, prec), n)
         if b is None or not abs(b - zc) < r:
@@ -274,7 +275,7 @@ def _float_disc_balls(den: acb_poly, dden: acb_poly, seeds: PoleSeeds, prec: int
 _INFLATE = 1 + 2.0 ** -50
 
 
-def _step_and_krawczyk(den: acb_poly, dden: acb_poly, z, fz, y: complex, prec: int):
+def _chord_krawczyk(den: acb_poly, dden: acb_poly, z, fz, y: complex, prec: int):
     """A small certified ball of the root near the float seed ``z`` (exact acb; ``fz`` = den(z)
     in balls): chord steps m ← m − Y den(m) with the fixed Y = ``y`` ≈ 1/den'(z) (a float
     approximation: any value is valid, a close one contracts by about its relative error) until
@@ -372,12 +373,13 @@ def roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int,
                      radiation: bool, direction_poly=None):
     """Certified root balls of ``den`` and their sides (+1 upper, −1 lower half plane).
 
-    Seeds with proved float discs (:class:`PoleSeeds` from :func:`pole_seeds`) give the roots
-    not summed directly (the boxes of their discs) and are refined where it matters
-    (:func:`_float_disc_balls`).  Otherwise float seeds (given, or numpy companion eigenvalues)
-    are refined by point Newton steps where it matters — roots on the side ``want`` (whose
-    residues are summed) and roots whose side the first enclosure leaves open — and all roots are enclosed together by Newton inclusion discs
-    (:func:`_newton_disc_balls`); if those overlap, python-flint isolation plus Krawczyk
+    Seeds with proved float discs (:class:`~.float_discs.PoleSeeds` from
+    :func:`~.float_discs.pole_seeds`) give the roots not summed directly (the boxes of their
+    discs); the others are proved in balls inside their discs (:func:`_float_disc_balls`).
+    Otherwise float seeds (given, or numpy companion eigenvalues) are refined by point Newton
+    steps where it matters — roots on the side ``want`` (whose residues are summed) and roots
+    whose side the first enclosure leaves open — and all roots are enclosed together by Newton
+    inclusion discs (:func:`_newton_disc_balls`); if those overlap, python-flint isolation plus Krawczyk
     refinement is used instead.  A ball straddling the real axis: for a real polynomial
     it is proved real (:func:`_real_root_proved`); then, or at ``maxprec``, the radiation rule
     decides (sign of Im dp/dη = −∂_η den/∂_p den) or :class:`PoleOnRealAxisError` is raised;
