@@ -255,8 +255,9 @@ def _float_disc_balls(den: acb_poly, dden: acb_poly, seeds: PoleSeeds, prec: int
         fz = den(zc)
         if not (up or down):
             # the Newton disc at z with |den(z)| in balls: inside the float disc, on one side?
-            rho = n * float(abs(fz).upper()) / glo * _INFLATE
-            if rho < r and (z.imag > rho if want < 0 else z.imag < -rho):
+            fu = float(abs(fz).upper())
+            rho = n * fu / glo * _INFLATE
+            if _TINY <= fu and rho < r and (z.imag > rho if want < 0 else z.imag < -rho):
                 balls.append(acb(arb(z.real, rho), arb(z.imag, rho)))
                 sides.append(-want)
                 continue
@@ -271,8 +272,10 @@ def _float_disc_balls(den: acb_poly, dden: acb_poly, seeds: PoleSeeds, prec: int
 
 
 #: 1 + 8u: covers the roundings of the float Newton radius n·|den(z)|/|den'(z)| (two float
-#: conversions rounded to nearest, a product and a quotient, each ≤ u)
+#: conversions rounded to nearest, a product and a quotient, each ≤ u; |den(z)| ≥ _TINY, so
+#: its conversion is relative)
 _INFLATE = 1 + 2.0 ** -50
+_TINY = 1e-280
 
 
 def _chord_krawczyk(den: acb_poly, dden: acb_poly, z, fz, y: complex, prec: int):

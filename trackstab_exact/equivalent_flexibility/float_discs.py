@@ -101,7 +101,7 @@ def newton_disc_radii(C, delta, Z) -> FloatDiscs:
         g_err = (gamma * S1 + D1) * (1 + 2 * gamma)
         g_lo = (np.abs(dv) * (1 - 4 * U) - g_err) * (1 - 4 * U)
         r = n * f_up / g_lo * (1 + 2 * gamma)
-    ok = (g_lo > 0) & (S0 < _HUGE) & (S1 < _HUGE) & (x < _HUGE) & np.isfinite(r)
+    ok = (g_lo >= _TINY) & (S0 < _HUGE) & (S1 < _HUGE) & (x < _HUGE) & np.isfinite(r)
     ok &= ((C == 0) | (np.abs(C) >= _TINY)).all(axis=1)[:, None]
     return FloatDiscs(np.where(ok, r, np.inf), np.where(ok, g_lo, 0.0), dv)
 
