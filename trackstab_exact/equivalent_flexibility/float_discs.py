@@ -173,16 +173,29 @@ def pole_seeds(model, alphas, qs) -> list:
     for i, a in enumerate(alphas):
         groups.setdefault(a, []).append(i)
     for a, idx in groups.items():
-        deg = model.alpha_numerators("d3", a).degree() if len(idx) > 1 else 0
-        if deg < 1:
-            continue
-        qf = np.array([complex(float(qs[i].re), float(qs[i].im)) for i in idx])
-        order = np.lexsort((qf.imag, qf.real))
-        C, delta = coefficient_rows(model.alpha_polys_float("d3", a)[:deg + 1], qf[order])
-        with np.errstate(all="ignore"):
-            R, _ = continued_roots(C, SEED_COARSE)
-        fd = newton_disc_radii(C, delta, R)
-        proved = disjoint_rows(R, fd.r)
-        for k, (j, ok) in enumerate(zip(order, proved)):
-            out[idx[j]] = PoleSeeds(R[k], fd.r[k], fd.d_low[k], fd.d[k]) if ok else PoleSeeds(R[k])
+        if len(idx) > 1:
+            try:
+                seeds = _group_seeds(model, a, [qs[i] for i in idx])
+            except (OverflowError, ValueError, ZeroDivisionError):  # a float outside its range
+                continue
+            for i, sd in zip(idx, seeds):
+                out[i] = sd
+    return out
+
+
+def _group_seeds(model, a, qs) -> list:
+    """:func:`pole_seeds` at one exact α (list aligned with ``qs``; empty if d3 is constant)."""
+    deg = model.alpha_numerators("d3", a).degree()
+    if deg < 1:
+        return []
+    qf = np.array([complex(float(q.re), float(q.im)) for q in qs])
+    order = np.lexsort((qf.imag, qf.real))
+    C, delta = coefficient_rows(model.alpha_polys_float("d3", a)[:deg + 1], qf[order])
+    with np.errstate(all="ignore"):
+        R, _ = continued_roots(C, SEED_COARSE)
+    fd = newton_disc_radii(C, delta, R)
+    proved = disjoint_rows(R, fd.r)
+    out = [None] * len(qs)
+    for k, (j, ok) in enumerate(zip(order, proved)):
+        out[j] = PoleSeeds(R[k], fd.r[k], fd.d_low[k], fd.d[k]) if ok else PoleSeeds(R[k])
     return out
