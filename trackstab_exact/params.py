@@ -105,7 +105,7 @@ def _short_eq(symbol: str, f: Fraction, sig: int = 7) -> str:
 
 
 
-# the former private spellings, kept for the modules that still import them
+# private aliases of the number-text helpers, for the modules that import them under these names
 _terminating, _fmt, _short = is_terminating, exact_text, short_text
 
 @dataclass(frozen=True)

@@ -26,7 +26,7 @@ Results that are arrays (``flexibility`` on arrays, ``sam_time_series``) are num
 the same methods (:class:`ArrayResult`); ``stability`` returns an ``int`` with the details
 (:class:`StabilityVerdict`); a precision-mode flexibility is an Arb ball that prints the digits
 it certifies (:class:`CertifiedBall`).  The bare values stay what they were: arithmetic,
-comparisons, indexing and ``isinstance`` checks behave as before.
+comparisons, indexing and ``isinstance`` checks behave as on the bare value.
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
-"""errors.py holds (or re-exports) every error class of the package; the core's docstring examples run."""
+"""errors.py holds (or re-exports) every error class of the package (the docstring examples run in
+tests/interfaces/test_doctests.py)."""
 
-import doctest
 import importlib
 import inspect
 import pkgutil
@@ -37,16 +37,3 @@ def test_top_level_names_are_the_same_classes():
         assert getattr(ts, name) is getattr(errors, name)
     with pytest.raises(AttributeError):
         errors.NoSuchError  # noqa: B018
-
-
-@pytest.mark.parametrize("module", [
-    "trackstab_exact.core.numbers", "trackstab_exact.core.precision", "trackstab_exact.core.checks",
-    "trackstab_exact.core.polyroots", "trackstab_exact.errors", "trackstab_exact.params",
-    "trackstab_exact.guards", "trackstab_exact.resonance.algebra", "trackstab_exact.resonance.system",
-    "trackstab_exact.resonance.exact", "trackstab_exact.resonance.modal", "trackstab_exact.vehicles",
-    "trackstab_exact.vehicles.base", "trackstab_exact.vehicles.characteristic", "trackstab_exact.vehicles.models",
-    "trackstab_exact.records", "trackstab_exact.results", "trackstab_exact.scaling",
-])
-def test_docstring_examples(module):
-    res = doctest.testmod(importlib.import_module(module))
-    assert res.attempted > 0 and res.failed == 0

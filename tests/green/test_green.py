@@ -341,8 +341,9 @@ def test_bad_arguments_misc():
 
 
 def test_green_sum_precision_cap_grows_with_digits():
-    """The cap is core.precision.precision_cap(digits): 1300 digits used to start above the former
-    fixed 4096-bit cap and fail with a message beginning "None (maxprec 4096 bits reached …)"."""
+    """The cap is core.precision.precision_cap(digits): 1300 digits start above 4096 bits and
+    succeed; a root of H on the axis is refused with the digits and bits named (a message that
+    does not begin with "None")."""
     s = ts.green_sum(CASE3, A3, 0.3j, digits=1300)
     assert s.is_finite() and s.rel_accuracy_bits() >= 1300 * math.log2(10)
     with pytest.raises(PrecisionCapReached) as info:

@@ -160,7 +160,7 @@ def test_case4_limit_all_15_digits_and_precision_convergence():
 @pytest.mark.parametrize("digits", [0, -1, 2.5, 15.0, "15", 4986])
 def test_certify_level_crossing_checks_digits(digits):
     """digits is checked first (core.checks.check_digits, at most 5000 − 15 since the work runs at
-    digits + 15): digits = 0 used to fail deep inside with "alpha must be a ball of positive numbers"."""
+    digits + 15): digits = 0 is refused before the work starts, never deep inside ("alpha must be a ball of positive numbers")."""
     with pytest.raises(ValueError, match=r"^digits must be an integer between 1 and 4985"):
         certify_level_crossing(CASE4, 60, 0.4517, 0.1, digits=digits)
 

@@ -59,7 +59,7 @@ def test_case1_window_ends_by_the_argument_principle(case1_intervals):
         assert _N(CASE1_10, lo - d, 60) == 0 and _N(CASE1_10, lo + d, 60) == 2
         assert _N(CASE1_10, hi - d, 60) == 2 and _N(CASE1_10, hi + d, 60) == 0
         assert _N(CASE1_10, (lo + hi) / 2, 60) == 2
-    # the points of the issue's report: stable at 0.1531 and 0.1548, unstable inside
+    # points on both sides of the ends: stable at 0.1531 and 0.1548, unstable inside
     for a, n in (("0.1531", 0), ("0.15313", 2), ("0.1535", 2), ("0.1540", 2), ("0.1546", 2), ("0.1548", 0)):
         assert _N(CASE1_10, a, 60) == n, a
 
@@ -179,7 +179,7 @@ def test_argument_principle_decides_next_to_a_crossing_or_refuses():
 ])
 def test_outside_the_supported_range_refuses_at_once(call):
     """Bounded time: damping outside [1e-12, 1] and α beyond the supported range are refused with
-    a one-line error naming the parameter (d_decomposition at α = 100 used to run unbounded)."""
+    a one-line error naming the parameter (d_decomposition at α = 100 included, which would otherwise run unbounded)."""
     with pytest.raises(ValueError) as err:
         call()
     msg = str(err.value)
@@ -209,11 +209,11 @@ CASE4_10 = ts.TrackParams.preset("case4").with_damping("1e-10")
 @pytest.mark.parametrize("alpha, q", [(0.43929965420458345, 0.0015621900935050962),
                                       (0.46077737571216487, 0.003706297889808571)])
 def test_krawczyk_certifies_crossings_where_q_is_small(alpha, q):
-    """Case 4 at 1e-10, ηM = 60: crossings with q ≈ 0.002 ≪ α ≈ 0.45.  The Krawczyk boxes used
-    to start at 10^-(digits+6) relative, whose q-side is too thin for the α-error the Jacobian
-    leaks into it: they were never certified, and unstable_intervals said checked=False (and
-    missed the N = 4 interval above the second).  Certified now, the direction equal to the
-    jump of N by the argument principle."""
+    """Case 4 at 1e-10, ηM = 60: crossings with q ≈ 0.002 ≪ α ≈ 0.45.  A Krawczyk box
+    starting at 10^-(digits+6) relative has a q-side too thin for the α-error the Jacobian leaks
+    into it: it is never certified (unstable_intervals would say checked=False and miss the N = 4
+    interval above the second).  Both are certified, the direction equal to the jump of N by the
+    argument principle."""
     c = certify_level_crossing(CASE4_10, 60, alpha, q, digits=12)
     assert 0 < c.alpha_err < 1e-25 and abs(float(c.alpha) - alpha) < 1e-12
     d = Fraction(1, 10 ** 9)
@@ -249,11 +249,11 @@ _WINDOWS = {"case1": (("0.14", "0.63"), 1e5), "case3": (("0.25", "0.8"), 1e4), "
 @pytest.mark.parametrize("case", ["case1", "case3", "case4"])
 @pytest.mark.parametrize("eta", ["1e-4", "1e-6", "1e-10"])
 def test_refinement_convergence_in_the_figure_windows(case, eta):
-    """Issue 11, item 4: in the windows of Figs. 17–19, halving the slice spacing and the q-grid
+    """In the windows of Figs. 17–19, halving the slice spacing and the q-grid
     factor, and taking the square root of the ladder ratio (twice the rungs), changes neither the branch count, the closed-branch count nor the crossings of
     ηM = 10, 60, 600 (10 digits); both runs are complete (no unresolved piece); the argument
-    principle sees N change across every crossing.  (Two crossings the traces used to miss were
-    found this way: Case 4 at 1e-10, ηM = 10, α = 0.4456058659, where a chord search returned
+    principle sees N change across every crossing.  (Two crossings a coarser trace misses are
+    held this way: Case 4 at 1e-10, ηM = 10, α = 0.4456058659, where a chord search returned
     an unconverged point; Case 3 at 1e-10, α ≈ 0.63946 and 0.64440, where a branch ended at a
     zero of Re K from a last sample below the level.)"""
     P = ts.TrackParams.preset(case).with_damping(eta)
@@ -280,8 +280,8 @@ def test_refinement_convergence_in_the_figure_windows(case, eta):
 def test_asymptote_through_an_undecidable_K_is_left_unclassified():
     """Found by the atlas (Case 3 with κp = 0.3, κb = 2.0309176209, damping 1e-4): classifying
     where a branch leaves the window took a Newton step to a point where K's poles cannot be
-    separated within the precision cap; that raised out of mass_critical_velocity.  Now the
-    asymptote is left unclassified and the answer is certified as usual."""
+    separated within the precision cap; such an asymptote is left
+    unclassified (nothing raises out of mass_critical_velocity) and the answer is certified as usual."""
     P = ts.TrackParams.preset("case3").with_(kappa_p="0.3", kappa_b="2.0309176209").with_damping("1e-4")
     r = ts.mass_critical_velocity(P, 60)
     assert r.complete and mpmath.nstr(r.alpha, 15) == "0.794549501319623" and r.alpha_err < 1e-20
@@ -297,8 +297,8 @@ def test_every_resonance_in_the_window_gets_slices_down_to_its_core(case, eta, w
     """At a CV or FCV a branch point goes through q = 0 (K's structure there is ~η wide in α):
     the lines must put complete slices next to its core.  The resonances come from the exact
     route (:func:`critical_velocities`), the slices from the lines' own core prediction.  (A
-    branch-point Newton that asked for 1e-12 relative accuracy of q next to q = 0 used to fail at
-    random there, and the core of Case 4's CV2 0.43695 got no ladder.)"""
+    branch-point Newton asking for 1e-12 relative accuracy of q next to q = 0 fails at random
+    there; the core of Case 4's CV2 0.43695 must get its ladder.)"""
     P = ts.TrackParams.preset(case).with_damping(eta)
     L = ts.instability_lines(P, window, 60, executor="serial", slice_step="0.01")
     lo, hi = (float(x) for x in window)

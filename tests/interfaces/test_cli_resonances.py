@@ -1,4 +1,4 @@
-"""Tests of the ``trackstab critical-velocities`` subcommand (alias: ``resonances``, its former name)."""
+"""Tests of the ``trackstab critical-velocities`` subcommand (alias: ``resonances``)."""
 
 from __future__ import annotations
 

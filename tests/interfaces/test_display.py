@@ -1,8 +1,7 @@
-"""Results that print, convert and plot (issue 12), with the bare values still reachable."""
+"""Results that print, convert and plot , with the bare values still reachable."""
 
 from __future__ import annotations
 
-import doctest
 import pickle
 import re
 
@@ -91,7 +90,7 @@ def test_cli_stability_limit_prints_earned_digits(capsys):
 
 
 def test_library_calls_draw_no_progress_bars(capsys):
-    ts.parametric_sweep(CASE3, np.linspace(0.3, 0.4, 3))       # default progress used to be on
+    ts.parametric_sweep(CASE3, np.linspace(0.3, 0.4, 3))       # library calls default to no progress bar
     ts.d_decomposition(CASE3, "0.46369", 60)
     assert capsys.readouterr().err == ""
     from trackstab_exact.progress import progress_default, resolve
@@ -100,11 +99,3 @@ def test_library_calls_draw_no_progress_bars(capsys):
     with progress_default(True):
         ts.parametric_sweep(CASE3, np.linspace(0.3, 0.4, 3))
     assert capsys.readouterr().err == ""
-
-
-@pytest.mark.parametrize("module", ["trackstab_exact.params", "trackstab_exact.guards", "trackstab_exact.progress"])
-def test_docstring_examples(module):
-    import importlib
-
-    res = doctest.testmod(importlib.import_module(module))
-    assert res.attempted > 0 and res.failed == 0

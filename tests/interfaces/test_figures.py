@@ -203,13 +203,3 @@ def test_line_plots_refuse_an_unknown_legend_place(draw, lines):
         fig = draw(lines, legend=place)
         assert (fig.axes[0].get_legend() is None) == (place is False)
         matplotlib.pyplot.close(fig)
-
-
-@pytest.mark.parametrize("module", ["trackstab_exact.plotting.instability", "trackstab_exact.figures",
-                                    "trackstab_exact.figures.fig_13_19", "trackstab_exact.figures.low_damping"])
-def test_docstring_examples(module):
-    import doctest
-    import importlib
-
-    res = doctest.testmod(importlib.import_module(module))
-    assert res.attempted > 0 and res.failed == 0

@@ -2,8 +2,8 @@
 
 Data flows one way (params → _generated → core → stages → results → plots/CLI) through public
 names only.  A module may use its own private names; it may not reach into another module's
-(``_``-prefixed functions, classes, constants, or ``_``-prefixed modules) — that is what made the
-seams of issue 14 (``steady`` calling ``resonance._build_system``, ``resonance`` importing
+(``_``-prefixed functions, classes, constants, or ``_``-prefixed modules) — seams such as
+(``steady`` calling ``resonance._build_system``, ``resonance`` importing
 ``params._fmt``, …).  Checked statically on the source (``ast``), so it also sees imports inside
 functions:
 

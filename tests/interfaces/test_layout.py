@@ -1,4 +1,4 @@
-"""The layout rules of issue 14 for the whole package: modules of one job and at most ~600 lines,
+"""The layout rules for the whole package: modules of one job and at most ~600 lines,
 functions a reader can hold in their head (at most 80 lines, the docstring aside).  The
 generated code (``trackstab_exact/_generated``, written by ``make derive``) is exempt."""
 

@@ -1,11 +1,10 @@
-"""The critical-velocity atlas (issue 13): dask.distributed, Zarr region writes, resumption,
+"""The critical-velocity atlas: dask.distributed, Zarr region writes, resumption,
 fault tolerance, refusals, the stored layout, the CLI.
 
 Clusters here have at most 2 worker processes and are always closed by the test that made
 them.  Mass-CV tests use damping 0.1 and a narrow α-range (cheap points).
 """
 
-import doctest
 import json
 import math
 import os
@@ -30,7 +29,6 @@ import trackstab_exact as ts  # noqa: E402
 from trackstab_exact.parameter_atlas import (STATUS_NAMES, AtlasStoreError, linear_axis, log_axis,  # noqa: E402
                                              table2_axis)
 from trackstab_exact.parameter_atlas import axes as axes_mod  # noqa: E402
-from trackstab_exact.parameter_atlas import plan as plan_mod  # noqa: E402
 from trackstab_exact.parameter_atlas import point as point_mod  # noqa: E402
 from trackstab_exact.parameter_atlas.layout import variables_for  # noqa: E402
 from trackstab_exact.parameter_atlas.plan import AtlasPlan, auto_chunks, snake  # noqa: E402
@@ -76,7 +74,7 @@ def _same(a, b, names):
 
 # --------------------------------------------------------------------------- helpers, plan
 def test_no_function_shadows_the_package():
-    """``ts.atlas`` is the function; its package is ``trackstab_exact.parameter_atlas`` (issue 14)."""
+    """``ts.atlas`` is the function; its package is ``trackstab_exact.parameter_atlas``."""
     import importlib
     import inspect
 
@@ -97,12 +95,6 @@ def test_run_record_is_what_the_store_keeps():
     assert list(rec) == ["start", "command", "chunks_skipped", "chunks_computed", "chunks_lost", "scheduler",
                          "workers", "end"]
     assert rec["chunks_skipped"] == 2 and "lost" not in rec and json.loads(json.dumps(rec)) == rec
-
-
-def test_module_doctests():
-    for mod in (axes_mod, plan_mod):
-        r = doctest.testmod(mod)
-        assert r.attempted > 0 and r.failed == 0, mod.__name__
 
 
 def test_axis_helpers():

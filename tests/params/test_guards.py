@@ -1,4 +1,4 @@
-"""Guards for invalid physics and bad input (issue 12): static buckling refused at once by every
+"""Guards for invalid physics and bad input: static buckling refused at once by every
 public function with one message, errors in the caller's words, time-series steps checked."""
 
 from __future__ import annotations
@@ -144,7 +144,7 @@ def test_unwritable_outputs_are_one_line_errors(tmp_path, capsys):
 
 # ------------------------------------------------------------------------------ time steps
 def test_coarse_green_step_warns_with_the_step_needed():
-    """Δτ = 5 at κc = 94 (one step per contact period): far off, and now it says so."""
+    """Δτ = 5 at κc = 94 (one step per contact period): far off, and the warning says so."""
     with pytest.warns(ts.AccuracyWarning, match=r"use dtau ≤ 0\.\d+") as w:
         r = ts.green_time_series(CASE3, "0.46369", 60, 94, 1000, 5)
     assert r.dtau_error > r.rtol and 0 < r.dtau_needed < 1

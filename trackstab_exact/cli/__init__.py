@@ -5,8 +5,8 @@ Each subcommand lives in its own module ``trackstab_exact/cli/<name>.py`` defini
 aliases) and ``register(subparsers)``, which adds the subparser and sets
 ``func=handler(args) -> int``.  A subcommand is named with the API's word for what it computes
 (``critical-velocities`` calls ``ts.critical_velocities``, ``mass-critical-velocity`` calls
-``ts.mass_critical_velocity``, ``d-decomposition`` calls ``ts.d_decomposition``); the former
-names (``resonances``, ``critical``, ``stability``, ``instability``) are kept as aliases.
+``ts.mass_critical_velocity``, ``d-decomposition`` calls ``ts.d_decomposition``); the aliases
+``resonances``, ``critical``, ``stability`` and ``instability`` answer like these commands.
 The CLI uses only the public API (``trackstab_exact``'s top-level names).
 
 Every error is one line on stderr, ``trackstab COMMAND: error: …``, naming the options: exit
@@ -57,7 +57,7 @@ def build_parser() -> argparse.ArgumentParser:
         epilog="Examples:\n  trackstab critical-velocities --preset case1 --digits 30\n"
                "  trackstab mass-critical-velocity --preset case4 --damping 1e-6 --eta-M 60\n"
                "  trackstab d-decomposition --preset case3 --damping 0.01 --alpha 0.46369 --eta-M 60\n"
-               "Former names, kept as aliases: resonances = critical-velocities, critical = "
+               "Aliases: resonances = critical-velocities, critical = "
                "mass-critical-velocity,\n  stability = d-decomposition, instability = instability-lines.\n",
     )
     ap.add_argument("--version", action="version", version=f"trackstab_exact {__version__}")

@@ -1,5 +1,5 @@
 """What the subcommands share: how a subcommand is registered (its name, the API function it
-calls and the former names it still answers to), the parameter set (preset, dimensionless or
+calls and its aliases), the parameter set (preset, dimensionless or
 physical), the moving mass (ηM or kg), the two-mass oscillator (ratios or SI units) and the
 contact spring (κc or N/m), velocities in physical units, and error messages in the command
 line's own words (the parser and its refusals: :mod:`.parser`; output files: :mod:`.outputs`)."""
@@ -39,7 +39,7 @@ _REQUIRED_PHYS = ("EI", "m", "m_s", "m_b", "k_p", "k_b", "k_f")
 @dataclass(frozen=True)
 class Command:
     """One subcommand: its name (the API's word for what it computes), the public function(s) it
-    calls, a one-line help, and the former names it still answers to (aliases)."""
+    calls, a one-line help, and the other names it answers to (aliases)."""
 
     name: str
     api: str
@@ -48,7 +48,7 @@ class Command:
 
     def help_line(self) -> str:
         """The line of ``trackstab --help``: what it computes, the API it calls, its aliases."""
-        alias = f"; alias: {', '.join(self.aliases)}, the former name" if self.aliases else ""
+        alias = f"; alias: {', '.join(self.aliases)}" if self.aliases else ""
         return f"{self.help} [{self.api}{alias}]"
 
     def alias_note(self) -> str:
@@ -56,8 +56,8 @@ class Command:
         if not self.aliases:
             return ""
         names = " and ".join(f"`trackstab {a}`" for a in self.aliases)
-        return (f"\n\n`trackstab {self.name}` calls {self.api}. {names} (its former name) still works: an "
-                "alias of this command.")
+        return (f"\n\n`trackstab {self.name}` calls {self.api}. {names} is an alias of this command: "
+                "the same options, the same output.")
 
 
 def add_command(subparsers, command: Command, description: str, examples: list) -> argparse.ArgumentParser:

@@ -1,4 +1,4 @@
-"""The numerical core shared by every stage (issue 14): one of each building block.
+"""The numerical core shared by every stage: one of each building block.
 
 =========================  =====================================================================
 module                     job

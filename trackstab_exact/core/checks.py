@@ -5,7 +5,7 @@ argument.
   (not buckled) unless ``stable=False``.
 * :func:`check_digits` — an integer (``int``, numpy integer or any ``numbers.Integral``; not a
   bool, not a float even if integral: ``15.0`` is refused, so a typo never passes silently)
-  with ``1 <= digits <= DIGITS_CAP`` (5000, the exact route's former bound; 5000 digits need
+  with ``1 <= digits <= DIGITS_CAP`` (5000, the exact resonance route's bound; 5000 digits need
   16 626 bits, within :func:`~trackstab_exact.core.precision.precision_cap` (5000) = 324 096);
   ``allow_none=True`` where ``None`` selects the float mode.
 * :func:`positive` — a real number > 0, returned as an exact Fraction.

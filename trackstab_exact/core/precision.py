@@ -11,8 +11,8 @@ Rules
 * digits → bits: :func:`bits_for_digits`, ⌈digits · log2 10⌉ + 16 guard bits.
 * the cap: :data:`PRECISION_CAP` = 8192 bits for every request up to 64 digits, and
   :func:`precision_cap` = 64·digits + 4096 above (the exact resonance route's rule, which lets
-  a 5000-digit request escalate): one formula, ``max(8192, 64·digits + 4096)``.  8192 is the
-  largest of the former fixed caps (flexibility 8192, Green's sum 4096) and equals the exact
+  a 5000-digit request escalate): one formula, ``max(8192, 64·digits + 4096)``.  8192 bits
+  suffice for flexibility and Green's sums at up to 64 digits and equal the exact
   route's 64·64 + 4096 at 64 digits, so no default request loses head-room; the keyword is
   ``maxprec`` everywhere (``critical_velocities`` keeps ``max_prec`` as its public spelling).
 * retry: :func:`escalate` runs ``attempt(bits)`` inside ``workprec(bits)``; the attempt raises
@@ -69,7 +69,7 @@ def precision_cap(digits: int | None = None) -> int:
     """The default precision cap in bits for a request of ``digits`` digits.
 
     ``max(PRECISION_CAP, 64·digits + 4096)``: 8192 bits up to 64 digits, then growing like the
-    exact resonance route's former cap; ``None`` (no digit target) gives :data:`PRECISION_CAP`.
+    exact resonance route's rule; ``None`` (no digit target) gives :data:`PRECISION_CAP`.
     """
     if digits is None:
         return PRECISION_CAP

@@ -247,8 +247,8 @@ def _longdouble_tier(pt: _Point, R) -> FlexibilityPoint | None:
     """Tier 2 (numpy longdouble) after the float64 roots ``R``; None if its estimate exceeds rtol."""
     FLEXIBILITY_STATS.longdouble_points += 1
     if pt.xi == 0:
-        # seeded by the float64 roots (R is (1, n): its row); was R itself, which the seed check
-        # refused, so tier 2 recomputed the companion eigenvalues
+        # seeded by the float64 roots (R is (1, n): its row, the shape the seed check accepts, so
+        # tier 2 does not recompute the companion eigenvalues)
         T = _point_terms(pt.model, pt.af, pt.q, R[0], dtype=np.clongdouble)
         if T is None:
             return None

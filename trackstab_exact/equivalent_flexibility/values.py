@@ -85,7 +85,7 @@ class FlexibilityValues(ArrayResult, TableMixin):
     """Float-mode K(ξ, q) on arrays (result of :func:`flexibility`): a complex numpy array that
     also prints (q, α, Re K, Im K; long arrays by head and tail), converts (``to_frame()``,
     ``to_csv()``) and plots (:meth:`plot`).  ``values`` is the bare array; arithmetic and numpy
-    functions give plain arrays, as before.
+    functions give plain arrays.
     """
 
     guarantee: ClassVar[str] = ("a-posteriori: each value's estimated relative error is at most rtol "

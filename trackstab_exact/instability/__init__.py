@@ -109,7 +109,7 @@ the lower half plane gives N = −2 w, w the winding of f(q), q ∈ [0, ∞), ar
 crossings of the negative real axis.  Those are the crossings with 0 < ηM_k < ηM and each adds
 sign(d Im K/dq) to w, so
 
-    N = 2 Σ_{0 < ηM_k < ηM} −sign(d Im K/dq)(q_k)       (verified; the issue's formula is right).
+    N = 2 Σ_{0 < ηM_k < ηM} −sign(d Im K/dq)(q_k)       (checked against the argument principle).
 """
 
 from __future__ import annotations

@@ -121,7 +121,7 @@ def nearest_reference(track, poles, af, q):
 
 
 def reference_point(track, poles, af, bid):
-    """(q_b, dq_b/dα) of reference ``bid`` at α (None when a branch point is no longer followed)."""
+    """(q_b, dq_b/dα) of reference ``bid`` at α (None when the track does not follow that branch point at α)."""
     if bid >= 0:
         return track.get(af, bid)
     if bid == -1:

@@ -79,7 +79,7 @@ def _ref_at(ref, af):
 
 def _converged(G, tol, d, d_prev, d_ok) -> bool:
     """Newton on G = Im K/|K| has converged: |G| is below its noise level ``tol`` and the next
-    step ``d`` is either below ``d_ok`` or no longer shrinking (it stagnates at the rounding
+    step ``d`` is either below ``d_ok`` or not shrinking (it stagnates at the rounding
     level of K: as close as the arithmetic gets).  A small |G| alone is not enough: next to
     q = 0 at a CV, G changes by 1e-11 over a step of 1e-4 in v."""
     return abs(G) < tol and (abs(d) <= d_ok or abs(d) > 0.5 * d_prev)

@@ -8,7 +8,7 @@ from trackstab_exact.results import TableMixin, cell_text
 
 class StabilityVerdict(int):
     """Result of :func:`trackstab_exact.stability`: the count N of unstable mass-induced
-    frequencies (Im q_M < 0), **as an int** (``N == 0``, ``int(N)``, ``N > 0`` work as before),
+    frequencies (Im q_M < 0), **as an int** (``N == 0``, ``int(N)``, ``N > 0`` work as on an int),
     with the inputs and the verdict.
 
     Attributes
@@ -95,7 +95,7 @@ class StabilityVerdict(int):
         return f"StabilityVerdict(N={int(self)}, {self.verdict}, alpha={a}, eta_M={e}, method={self.method!r})"
 
     def __format__(self, spec: str) -> str:
-        return format(int(self), spec)  # f"{N}" is the number, as before
+        return format(int(self), spec)  # f"{N}" is the number
 
     def locate_roots(self) -> "StabilityVerdict":
         """A copy with the unstable roots q_M (Im q_M < 0) located by the Green's route.

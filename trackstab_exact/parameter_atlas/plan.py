@@ -15,7 +15,7 @@ reused across the ηM values of a point (measured, Case 3 at damping 1e-4: ηM =
 alone and 2.9 s after ηM = 60; ηM = 60 takes 2.6 s alone and 1.9 s after ηM = 10).
 Warm starts of the α-search from a neighbour's answer are deliberately not used: the mass CV
 is the *lowest* unstable α, so the range below a neighbour's answer must be shown stable
-anyway, and that search is the whole cost; a neighbour's α could only be trusted, not used to
+anyway, and that search is the whole cost; a neighbour's α could only be trusted, it cannot
 skip work, and nothing in the atlas is trusted.
 """
 
