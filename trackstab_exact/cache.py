@@ -49,6 +49,20 @@ def cached_call(func, *args, use_cache: bool = True, directory=None, **kwargs):
 
     Arguments named ``executor`` or ``progress`` do not enter the key (they do not change
     the result).  ``use_cache=False`` computes afresh and overwrites the entry.
+
+    Examples
+    --------
+    A second call with the same arguments reads the stored result (here in a temporary folder):
+
+    >>> import tempfile
+    >>> from trackstab_exact import TrackParams, critical_velocities
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     first = cached_call(critical_velocities, P, 20, directory=d)
+    ...     stored = sorted(p.suffix for p in Path(d).iterdir())
+    ...     again = cached_call(critical_velocities, P, 20, directory=d)
+    >>> stored, again == first
+    (['.pkl'], True)
     """
     d = Path(directory) if directory is not None else cache_dir()
     path = d / f"{_key(func, args, kwargs)}.pkl"

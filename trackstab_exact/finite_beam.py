@@ -105,6 +105,13 @@ class FiniteBeamModes(TableMixin):
 
         Checked per n over the three modes of that n (different n are orthogonal through the
         sines).  Returns ``(mass_error, stiffness_error)``.
+
+        Examples
+        --------
+        >>> from trackstab_exact import TrackParams
+        >>> m = finite_beam_modes(TrackParams.preset("case4"), 20, n_modes=8)
+        >>> max(m.orthogonality_error()) < 1e-12
+        True
         """
         Pt = self.params.as_tuple(float)
         Mp = np.diag([1.0, float(self.params.mu_s), float(self.params.mu_b)])
@@ -183,6 +190,17 @@ def finite_beam_modes(params: TrackParams, length, *, n_modes: int | None = None
     FiniteBeamModes
         p_n = n π / L̃, ϖ_nk from the cubic det(S(p_n) − ϖ² M) = 0 (Eq. 68) and
         M′-normalized shapes (W, V, U).
+
+    Examples
+    --------
+    The first eigenfrequencies of an undamped Case 4 beam of length 20 (three per wave number
+    p = nπ/L, Sec. 3.4):
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> m = finite_beam_modes(P.undamped_copy(), 20, n_modes=8)
+    >>> round(float(m.p[0]), 10), [round(float(w), 6) for w in m.omega[0]]
+    (0.1570796327, [0.1303, 0.227173, 0.338969])
     """
     params = _check_params(params, ignore_damping)
     L = float(real_arg(length, "length", positive=True))
@@ -327,6 +345,16 @@ def finite_beam_response(params: TrackParams, alpha, *, length=None, tau=None, x
     Returns
     -------
     FiniteBeamResponse
+
+    Examples
+    --------
+    The deflection under a load crossing a beam of length 20 at α = 0.3 (20 instants, 8 modes):
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> r = finite_beam_response(P.undamped_copy(), "0.3", length=20, n_modes=8, n_tau=20)
+    >>> r.tau.size, round(float(r.tau[-1]), 6), round(float(r.w[10]), 4)
+    (20, 60.0, 24.6449)
     """
     if modes is None and length is None:
         raise ValueError("length is required (or pass modes=)")
@@ -354,6 +382,18 @@ def finite_beam_field(params: TrackParams, alpha, tau, x, *, length=None, x0=Non
     """Deflection shapes (w, u_s, u_b) along the beam at one time τ: array of shape (3, len(x)).
 
     Same model and arguments as :func:`finite_beam_response`; ``x`` are positions in [0, L̃].
+
+    Examples
+    --------
+    The three layers at x = 5 and x = 10 when the load is at x = 9 (τ = 30, α = 0.3; rows
+    w, u_s, u_b):
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> finite_beam_field(P.undamped_copy(), "0.3", 30, [5.0, 10.0], length=20, n_modes=8).round(4)
+    array([[ 4.793 , 28.2422],
+           [ 5.7164,  6.2337],
+           [ 0.9264,  0.2413]])
     """
     if modes is None and length is None:
         raise ValueError("length is required (or pass modes=)")

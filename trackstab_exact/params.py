@@ -182,23 +182,48 @@ class TrackParams:
 
     @property
     def kappa_eff(self) -> Fraction:
-        """Series stiffness 1/κ_eff = 1/κp + 1/κb + 1 of the three springs."""
+        """Series stiffness 1/κ_eff = 1/κp + 1/κb + 1 of the three springs.
+
+        Examples
+        --------
+        >>> TrackParams.preset("case4").kappa_eff
+        Fraction(3, 133)
+        """
         return 1 / (1 / self.kappa_p + 1 / self.kappa_b + 1)
 
     def in_table2(self) -> bool:
-        """True when μs, μb, κp, κb, ηs lie in the paper's admissible ranges (Table 2)."""
+        """True when μs, μb, κp, κb, ηs lie in the paper's admissible ranges (Table 2).
+
+        Examples
+        --------
+        >>> TrackParams.preset("case4").in_table2(), TrackParams.preset("case4").with_(mu_s=1000).in_table2()
+        (True, False)
+        """
         return all(lo <= getattr(self, n) <= hi for n, (lo, hi) in TABLE2_RANGES.items())
 
     # ---------------------------------------------------------------- variants
     def with_(self, **changes) -> "TrackParams":
-        """A copy with some fields changed (validated again)."""
+        """A copy with some fields changed (validated again).
+
+        Examples
+        --------
+        >>> print(TrackParams.preset("case4").with_(eta_s=35, kappa_p="0.3"))
+        TrackParams(μs=3, μb=10, κp=0.3, κb=0.1, ηs=35, ηN=0, ηp=0, ηb=0, ηf=0)
+        """
         bad = set(changes) - set(FIELDS)
         if bad:
             raise ValueError(f"unknown parameter(s) {sorted(bad)}; known: {list(FIELDS)}")
         return dataclasses.replace(self, **changes)
 
     def with_damping(self, eta) -> "TrackParams":
-        """A copy with ηp = ηb = ηf = ``eta`` (the paper's 'equal damping')."""
+        """A copy with ηp = ηb = ηf = ``eta`` (the paper's 'equal damping').
+
+        Examples
+        --------
+        >>> P = TrackParams.preset("case4").with_damping("1e-2")
+        >>> P.damping, P.undamped, P.undamped_copy().undamped
+        ((Fraction(1, 100), Fraction(1, 100), Fraction(1, 100)), False, True)
+        """
         e = to_fraction(eta, "eta")
         if e < 0:
             raise ValueError(f"eta (damping ratio) must be >= 0, got {exact_text(e)}")
@@ -227,6 +252,13 @@ class TrackParams:
         damping ηp = 2.2e-3, ηb = 1.8e-3, ηf = 0.9e-3.
         ``"case1"`` … ``"case4"``: Table 3 (μs, μb, κp, κb, ηs), undamped; set the damping
         with :meth:`with_damping`.
+
+        Examples
+        --------
+        >>> print(TrackParams.preset("case4"))
+        TrackParams(μs=3, μb=10, κp=0.03, κb=0.1, ηs=0, ηN=0, ηp=0, ηb=0, ηf=0)
+        >>> TrackParams.preset("track").damping
+        (Fraction(11, 5000), Fraction(9, 5000), Fraction(9, 10000))
         """
         key = name.strip().lower().replace(" ", "").replace("_", "")
         if key not in PRESETS:

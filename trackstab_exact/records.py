@@ -69,6 +69,15 @@ def format_table(rows: list[dict], title: str | None = None, *, footer: str | No
     """Aligned plain-text table of a list of dicts (columns from the first row).
 
     A row may be ``None``: it prints as a line of ``...`` (the elided middle of a long table).
+
+    Examples
+    --------
+    >>> print(format_table([{"label": "CV2", "alpha": 0.43695}, {"label": "FCV", "alpha": 0.44158}], "resonances"))
+    resonances
+    label  alpha
+    -----  -------
+    CV2    0.43695
+    FCV    0.44158
     """
     out = []
     if title:

@@ -175,6 +175,17 @@ def sam_transform(params, alpha, eta_M, q, *, eta_C=1, kappa_c=None, what: str =
     -------
     numpy.ndarray
         Complex values of the shape of ``q``.
+
+    Examples
+    --------
+    The transform of the rail deflection under a mass ηM = 10 at α = 0.5 (Case 4, damping 0.01)
+    at two frequencies, the integrand of :func:`sam_time_series`:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> w = sam_transform(P, "0.5", 10, [0.5, 1.0])
+    >>> [complex(round(z.real, 6), round(z.imag, 6)) for z in w]
+    [(-0.336825+1.409855j), (-0.026317+0.177073j)]
     """
     params = check_params(params)
     eM = float(positive(eta_M, "eta_M"))
@@ -465,6 +476,17 @@ def sam_convergence(params, alpha, eta_M, taus, settings, *, reference=0, eta_C=
     ``z(last)`` for the mass).
     ``final_value`` is the long-time value of a stable motion: 4 ηC K(0, 0)/π for the rail,
     plus 2ηC/κc for the mass on a spring.
+
+    Examples
+    --------
+    Halving dq changes the rail's series under Fig. 20's mass (Case 3, damping 0.01,
+    α = 0.46369, ηM = 60) by a few 1e-6 of its size:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case3").with_damping("0.01")
+    >>> c = sam_convergence(P, "0.46369", 60, [100.0, 200.0], [("1e-2", "2.5", "5e-3"), ("1e-2", "2.5", "2.5e-3")])
+    >>> [r["points"] for r in c.rows], [round(r["w(last)"], 3) for r in c.rows], 0 < c.rows[1]["rms_diff_rel"] < 1e-5
+    ([501, 1001], [17.11, 17.11], True)
     """
     t = np.asarray(taus, dtype=float).ravel()
     if not settings:

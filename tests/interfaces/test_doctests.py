@@ -63,7 +63,7 @@ def test_the_stages_have_examples():
         module = importlib.import_module(name)
         stage = name.split(".")[1] if "." in name else ""
         counts[stage] = counts.get(stage, 0) + sum(len(t.examples) for t in finder.find(module))
-    for stage in ("cli", "core", "equivalent_flexibility", "figures", "green", "parameter_atlas",
+    for stage in ("cli", "core", "equivalent_flexibility", "figures", "green", "instability", "parameter_atlas",
                   "plotting", "resonance", "steady", "vehicles"):
         assert counts.get(stage, 0) > 0, stage
-    assert sum(counts.values()) > 200
+    assert sum(counts.values()) > 400

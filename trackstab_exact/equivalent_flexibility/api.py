@@ -66,6 +66,32 @@ def flexibility(params, alpha, q, xi=0, *, digits=None, derivative=False, radiat
     Float mode reads float α, q exactly as binary numbers (the fallback evaluates at the same
     binary value); precision mode reads floats through their shortest repr (0.1 → 1/10), like
     every other exact input.
+
+    Returns
+    -------
+    complex, FlexibilityValues, CertifiedBall, list or tuple
+        Float mode: a complex number for scalar ``alpha`` and ``q``, else a
+        :class:`~trackstab_exact.equivalent_flexibility.values.FlexibilityValues` array of their
+        broadcast shape; with ``derivative`` the tuple (K, ∂K/∂q) or (K, ∂K/∂q, ∂K/∂α); with
+        ``return_info`` the pair (result, :class:`FlexibilityInfo`).  Precision mode: an ``acb``
+        ball that prints the digits it certifies (with ``derivative`` a tuple of balls) for scalar
+        ``alpha`` and ``q``, else a flat list of them over the broadcast (α, q) pairs.
+
+    Examples
+    --------
+    Case 4 at damping 0.01, α = 0.5: the flexibility under the load at q = 1, certified to 15
+    digits, then float values along q and the q-derivative (the inputs of the stability analysis):
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> flexibility(P, "0.5", 1, digits=15)
+    [-0.434173050401261 +/- ...] + [-0.678675184553422 +/- ...]j
+    >>> K = flexibility(P, 0.5, [0.5, 1.0, 2.0])
+    >>> [complex(round(z.real, 6), round(z.imag, 6)) for z in K.values]
+    [(-0.649397-2.263367j), (-0.434173-0.678675j), (-0.176345-0.21698j)]
+    >>> K, Kq = flexibility(P, 0.5, 1.0, derivative=True)
+    >>> f"{K:.6g}  {Kq:.6g}"
+    '-0.434173-0.678675j  0.505073+1.1543j'
     """
     check_params(params)
     progress = _resolve_progress(progress)
@@ -213,6 +239,17 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e
     Returns
     -------
     complex, ndarray or acb.
+
+    Examples
+    --------
+    ∫ e^{ipξ}/(1 + p²) dp = π e^{−|ξ|}: π at ξ = 0 (a certified ball, then a float), π/e at ξ = 1.
+
+    >>> residue_integral([1], [1, 0, 1], digits=15)
+    [3.14159265358979 +/- ...]
+    >>> round(residue_integral([1], [1, 0, 1]).real, 12)
+    3.14159265359
+    >>> round(residue_integral([1], [1, 0, 1], 1).real, 12)
+    1.155727349791
     """
     xi_f = exact_real(xi, "xi", binary_float=digits is None)
     if len(den) < 2:

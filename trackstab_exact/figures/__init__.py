@@ -26,7 +26,16 @@ def _modules():
 
 
 def available_figures() -> dict:
-    """Map figure number (int) or name (str) → the module that draws it."""
+    """Map figure number (int) or name (str) → the module that draws it.
+
+    Examples
+    --------
+    The paper's figure numbers this package reproduces, each with its module:
+
+    >>> figs = available_figures()
+    >>> 5 in figs and 20 in figs, figs[20].__name__
+    (True, 'trackstab_exact.figures.fig_20')
+    """
     out = {}
     for mod in _modules():
         for key in getattr(mod, "PROVIDES", ()):

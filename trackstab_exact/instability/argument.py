@@ -23,7 +23,18 @@ def stability_by_argument(params, alpha: Fraction, eta_M: float, *, grid_factor=
     """N from the argument principle on the lower half q-plane (see :func:`stability`), for
     f = π − 2ηM q² E, E the effective flexibility of ``problem``
     (:mod:`~trackstab_exact.instability.problem`; default the rigid mass on ``kappa_c``:
-    E = K + π/(2κc)), ηM its level; for an undamped oscillator on f̃ = d·f (no pole)."""
+    E = K + π/(2κc)), ηM its level; for an undamped oscillator on f̃ = d·f (no pole).
+
+    Examples
+    --------
+    The bare count behind :func:`stability`:
+
+    >>> from fractions import Fraction
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> stability_by_argument(P, Fraction(1, 2), 10.0), stability_by_argument(P, Fraction(1, 2), 100.0)
+    (0, 2)
+    """
     problem = problem_for_contact(kappa_c) if problem is None else problem
     spring = problem.vehicle.kappa_c is not None
     af = float(alpha)
@@ -182,6 +193,19 @@ def stability(params, alpha, eta_M, *, method="argument", grid_factor=GRID_FACTO
     ------
     OnStabilityBoundary
         When f vanishes on the real axis (ηM exactly on an instability line).
+
+    Examples
+    --------
+    Case 4 at damping 0.01, α = 0.5: a mass ηM = 10 is stable, ηM = 100 has two unstable
+    frequencies (the level ≈ 49.48 of :func:`instability_points` lies between them):
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> stability(P, "0.5", 10)
+    StabilityVerdict(N=0, stable, alpha=0.5, eta_M=10, method='argument')
+    >>> N = stability(P, "0.5", 100)
+    >>> N == 2, N.stable
+    (True, False)
     """
     params = check_params(params)
     a = check_alpha(alpha)

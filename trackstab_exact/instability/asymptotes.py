@@ -14,7 +14,19 @@ class TraceExits:
     the tracer's ``K3``, ``sample``, ``shift`` and ``q_cap``)."""
 
     def asymptote_q0(self, af):
-        """α* with Im ∂K/∂q(0, 0; α*) = 0 near ``af`` (a branch meets q = 0, ηM → ∞)."""
+        """α* with Im ∂K/∂q(0, 0; α*) = 0 near ``af`` (a branch meets q = 0, ηM → ∞).
+
+        Examples
+        --------
+        Case 4 at damping 0.01: started next to its critical velocity CV2 ≈ 0.43695, the secant
+        finds where Im ∂K/∂q(0, 0; α) vanishes:
+
+        >>> from trackstab_exact.instability.continuation import Tracer
+        >>> from trackstab_exact import TrackParams
+        >>> P = TrackParams.preset("case4").with_damping("1e-2")
+        >>> round(Tracer(P, 0.4, 0.6, 100).asymptote_q0(0.437), 8)
+        0.44129513
+        """
         def h(a):
             return self.K3(a, 0.0)[1].imag
         try:

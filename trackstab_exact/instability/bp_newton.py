@@ -103,7 +103,23 @@ def _kernel():
 
 def bp_newton(T, alpha_f, p, q, iters=30, rtol=1e-12):
     """Newton on d3 = ∂d3/∂p = 0 in (p, q) at α = ``alpha_f`` from the starts (p, q) (arrays):
-    (p, q, ok, dq/dα) at the solutions (``ok``: converged to rtol)."""
+    (p, q, ok, dq/dα) at the solutions (``ok``: converged to rtol).
+
+    Examples
+    --------
+    A branch point (d3 = ∂d3/∂p = 0) of Case 4 at α = 0.5, refined from a rough start
+    (the start from :func:`~trackstab_exact.instability.branch_points.branch_points_full`):
+
+    >>> from fractions import Fraction
+    >>> from trackstab_exact.instability.branch_points import branch_points_full, d3_table
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> qs, ps, _ = branch_points_full(P, Fraction(1, 2))
+    >>> k = int(np.argmin([abs(q - 0.0338) for q in qs]))
+    >>> p, q, ok, dq = bp_newton(d3_table(P), 0.5, np.array([ps[k] * 1.001]), np.array([qs[k] * 1.001]))
+    >>> bool(ok[0]), round(float(abs(q[0] - qs[k])), 12)
+    (True, 0.0)
+    """
     return _call(_kernel(), T, alpha_f, p, q, iters, rtol)
 
 

@@ -13,7 +13,19 @@ from .settings import VIRTUAL_W
 class BranchPointTrack:
     """Singular branch points near the positive real q-axis, followed in α with stable ids
     (Newton on the d3 table from a first-order prediction; re-isolated exactly when a point
-    jumps or the α step is large)."""
+    jumps or the α step is large).
+
+    Examples
+    --------
+    The singular branch points of Case 4 at α = 0.5, then followed to α = 0.51 with their ids:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> t = BranchPointTrack(P)
+    >>> t.at(0.5); ids = list(t.ids); t.at(0.51)
+    >>> list(t.ids) == ids, bool(np.all(t.q.real > 0))
+    (True, True)
+    """
 
     def __init__(self, params):
         self.params = params

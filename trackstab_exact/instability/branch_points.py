@@ -125,7 +125,15 @@ def prepare_tables(params: TrackParams) -> None:
 
 def d3_table(params: TrackParams) -> np.ndarray:
     """Dense complex table T[k, i, j] with d3 = Σ_k p^k Σ_{i,j} T[k, i, j] q^i α^j: the model's
-    (:meth:`~trackstab_exact.equivalent_flexibility.model.Model.dense`, one table per parameter set)."""
+    (:meth:`~trackstab_exact.equivalent_flexibility.model.Model.dense`, one table per parameter set).
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> d3_table(P).ndim
+    3
+    """
     return model_for(params).dense("d3")
 
 
@@ -223,6 +231,14 @@ def branch_points(params, alpha) -> np.ndarray:
 
     The zeros of the undamped discriminant Disc_p d3(p; q, α) are exact (python-flint); those near
     the positive real q-axis are moved to the damped model by Newton on d3 = ∂d3/∂p = 0.
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> bps = branch_points(P, "0.5")
+    >>> bps.size, [round(float(abs(b)), 6) for b in sorted(bps, key=abs)[:2]]
+    (32, [0.033809, 0.036284])
     """
     params = check_params(params)
     return np.array(branch_points_cached(params, check_alpha(alpha)), dtype=complex)
@@ -233,6 +249,16 @@ def singular_frequencies(params, alpha) -> np.ndarray:
 
     These are where the zeros of Im K(0, q) cluster at low damping (the damped branch points sit
     at distance ≈ η above them).
+
+    Examples
+    --------
+    The branch points of Case 4 at α = 0.5 next to the positive q-axis, where the slice scans
+    refine their grids:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> singular_frequencies(P, "0.5").round(6)
+    array([0.033809, 0.043042, 0.043116])
     """
     if not isinstance(params, TrackParams):
         raise ValueError("params must be a TrackParams")
@@ -247,13 +273,27 @@ def singular_frequencies(params, alpha) -> np.ndarray:
 
 
 def bp_distance(q, bps):
-    """Distance from real q to the nearest branch point (vectorized over q)."""
+    """Distance from real q to the nearest branch point (vectorized over q).
+
+    Examples
+    --------
+    >>> bp_distance(np.array([0.0, 2.0]), np.array([1 + 1j, 3 + 0j]))
+    array([1.41421356, 1.        ])
+    """
     if bps.size == 0:
         return np.full(np.shape(q), np.inf)
     return np.min(np.abs(np.asarray(q, dtype=float)[..., None] - bps[None, :]), axis=-1)
 
 
 def q_max(bps) -> float:
+    """The top of a slice scan: four times the largest modulus of the branch points ``bps`` with
+    Re q > 0, at least 2.
+
+    Examples
+    --------
+    >>> q_max(np.array([0.3 + 0.1j, -5.0])), q_max(np.array([1.0 + 0.5j]))
+    (2.0, 4.47213595499958)
+    """
     pos = bps[bps.real > 0] if bps.size else bps
     r = float(np.max(np.abs(pos))) if pos.size else 0.0
     return max(4.0 * r, 2.0)

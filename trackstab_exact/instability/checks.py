@@ -22,7 +22,18 @@ _WHERE = "the instability analysis"
 
 
 def check_params(params) -> TrackParams:
-    """A damped, statically stable TrackParams whose damping ratios lie in ``DAMPING_RANGE``."""
+    """A damped, statically stable TrackParams whose damping ratios lie in ``DAMPING_RANGE``.
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> check_params(TrackParams.preset("case4").with_damping("1e-2")).eta_p
+    Fraction(1, 100)
+    >>> check_params(TrackParams.preset("case4"))
+    Traceback (most recent call last):
+        ...
+    ValueError: ...
+    """
     params = core_checks.check_params(params, stable=False)
     if params.eta_p <= 0 or params.eta_b <= 0 or params.eta_f <= 0:
         raise ValueError(
@@ -40,12 +51,24 @@ def check_params(params) -> TrackParams:
 
 
 def check_alpha(alpha, name="alpha") -> Fraction:
-    """α > 0 as an exact Fraction, at most ``ALPHA_MAX``."""
+    """α > 0 as an exact Fraction, at most ``ALPHA_MAX``.
+
+    Examples
+    --------
+    >>> check_alpha("0.46369"), check_alpha(0.5)
+    (Fraction(46369, 100000), Fraction(1, 2))
+    """
     return core_checks.check_alpha(alpha, name, maximum=ALPHA_MAX, where=_WHERE)
 
 
 def check_alpha_range(lo, hi):
-    """Refuse an α-range that ends above ``ALPHA_MAX`` (its ends are checked by ``real_range``)."""
+    """Refuse an α-range that ends above ``ALPHA_MAX`` (its ends are checked by ``real_range``).
+
+    Examples
+    --------
+    >>> check_alpha_range(Fraction(1, 2), Fraction(3, 5)) is None
+    True
+    """
     if hi > ALPHA_MAX:
         raise ValueError(f"alpha_range ends at {float(hi):g}, above the supported α ≤ {ALPHA_MAX} of "
                          f"{_WHERE}")
@@ -54,7 +77,14 @@ def check_alpha_range(lo, hi):
 def check_level(problem):
     """The traced ``problem`` (:func:`~trackstab_exact.instability.problem.problem_for`) when its level
     ηM (a vehicle's static mass) lies in ``ETA_M_RANGE``; else a one-line ValueError naming eta_M
-    and the range."""
+    and the range.
+
+    Examples
+    --------
+    >>> from trackstab_exact.instability.problem import problem_for
+    >>> check_level(problem_for(60)).level
+    Fraction(60, 1)
+    """
     lo, hi = ETA_M_RANGE
     if not lo <= problem.level <= hi:
         what = "eta_M" if problem.kind == "rigid" else "eta_M (the vehicle's static mass)"
@@ -78,7 +108,16 @@ class MassSearch:
 def check_mass_search(params, eta_M, alpha_range, digits, kappa_c=None) -> MassSearch:
     """The arguments of :func:`mass_critical_velocity` / :func:`unstable_intervals`, checked;
     ``eta_M`` a mass ratio (with ``kappa_c``) or a vehicle object, whose level ηM is its static
-    mass (:func:`~trackstab_exact.instability.problem.problem_for`)."""
+    mass (:func:`~trackstab_exact.instability.problem.problem_for`).
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> s = check_mass_search(P, 60, ("0.4", "0.5"), 12)
+    >>> s.eta_M, s.lo, s.hi, s.digits
+    (Fraction(60, 1), Fraction(2, 5), Fraction(1, 2), 12)
+    """
     params = check_params(params)
     problem = check_level(problem_for(eta_M, kappa_c))
     lo, hi = real_range(alpha_range, "alpha_range", positive=True)

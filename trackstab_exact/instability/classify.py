@@ -62,6 +62,20 @@ def classify(lines, resonances, *, pcv=()) -> Classification:
     but the last both ends of a branch go to infinite ηM (q → 0, or out through the top of the
     window), in the last region the left end goes to infinite ηM and the right end to ηM → 0
     (it leaves the window at its α-end with ηM decreasing).
+
+    Examples
+    --------
+    Case 4 at damping 0.01 in 0.4 ≤ α ≤ 0.6: properties (i)–(iii) of Sec. 5.3 hold; (iv) does
+    not, as the detail says (the branch of the last region, above CV3 ≈ 0.456, ends at the
+    window's top ηM = 20):
+
+    >>> from trackstab_exact import TrackParams, critical_velocities, instability_lines
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> c = classify(instability_lines(P, ("0.4", "0.6"), 20, digits=10), critical_velocities(P))
+    >>> [row["holds"] for row in c.table_rows()], c.regular
+    ([True, True, True, False], False)
+    >>> c.table_rows()[3]["detail"]
+    "(iv) η=0.01: branch 0 in the last region ends ('alpha_max', 'eta_M_max')"
     """
     levels = [lines] if isinstance(lines, InstabilityLines) else list(lines)
     if not levels or not all(isinstance(L, InstabilityLines) for L in levels):

@@ -83,7 +83,15 @@ class Contact:
 
 
 def as_contact(kappa_c) -> Contact:
-    """A :class:`Contact` from ``kappa_c`` (None: rigid; a number κc > 0; a Contact as it is)."""
+    """A :class:`Contact` from ``kappa_c`` (None: rigid; a number κc > 0; a Contact as it is).
+
+    Examples
+    --------
+    A rigid contact shifts nothing; a spring κc = 500 shifts K by π/(2κc):
+
+    >>> as_contact(None).rigid, as_contact(500).kappa_c, round(as_contact(500).shift, 12)
+    (True, Fraction(500, 1), 0.003141592654)
+    """
     if isinstance(kappa_c, Contact):
         return kappa_c
     if kappa_c is None:

@@ -119,7 +119,20 @@ class Tracer(TraceExits):
     def K3(self, af, q, rtol=None):
         """Q, ∂Q/∂q, ∂Q/∂α at (α, q) (Q = K for a rigid mass) from :func:`flexibility_point`
         (seeded with the poles of the previous evaluation); the relative error bound is kept in
-        ``last_err``."""
+        ``last_err``.
+
+        Examples
+        --------
+        The values a trace steps on (here K(0, 1; 0.5) of Case 4 at damping 0.01, as
+        :func:`~trackstab_exact.flexibility` gives it):
+
+        >>> from trackstab_exact import TrackParams
+        >>> P = TrackParams.preset("case4").with_damping("1e-2")
+        >>> tr = Tracer(P, 0.4, 0.6, 100)
+        >>> K, Kq, Ka = tr.K3(0.5, 1.0)
+        >>> f"{K:.6g}", tr.n_eval
+        ('-0.434173-0.678675j', 1)
+        """
         self.n_eval += 1
         v = self.ev_problem.point(self.params, af, q, rtol=min(rtol or 1.0, self.rtol), seeds=self._seeds,
                                   min_tier=self.min_tier)

@@ -121,6 +121,17 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
         When the motion is stable in the whole range (or unstable at its lower end).
     IncompleteResultError
         See ``strict``.
+
+    Examples
+    --------
+    The lowest unstable α of a mass ηM = 15 on Case 4 at damping 0.01, searched in
+    [0.5, 0.6] (certified ends; the crossing of :meth:`InstabilityLines.level_crossings`):
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> m = mass_critical_velocity(P, 15, ("0.5", "0.6"), digits=10, executor="serial")
+    >>> round(float(m.alpha), 10), m.unstable_components, m.complete
+    (0.5667752761, 2, True)
     """
     a = check_mass_search(params, eta_M, alpha_range, digits, kappa_c)
     params, e, lo, hi, digits = a.params, a.eta_M, a.lo, a.hi, a.digits

@@ -26,7 +26,21 @@ def level_events(params, e: float, lo, hi, lines) -> list:
     at every clipped end "eta_M_max" the crossing is bracketed by two traced samples (inside and
     outside the window) and solved (:func:`solve_level_crossing`); duplicates merged.  The level
     is that of the lines' contact (``lines.kappa_c``).  Returns (events, failed): the α of the
-    ends whose crossing could not be solved."""
+    ends whose crossing could not be solved.
+
+    Examples
+    --------
+    The crossings of ηM = 15 by the lines of Case 4 at damping 0.01 (the events that
+    :func:`~trackstab_exact.instability.unstable_intervals` certifies):
+
+    >>> from trackstab_exact import instability_lines
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> L = instability_lines(P, ("0.5", "0.6"), 15, digits=10)
+    >>> events, failed = level_events(P, 15.0, "0.5", "0.6", L)
+    >>> [(round(e.alpha, 8), round(e.q, 8)) for e in events], failed
+    ([(0.56677528, 0.10993804)], [])
+    """
     problem = lines.problem
     found, failed = [], []
     for b in lines.branches:
@@ -50,7 +64,17 @@ def open_asymptotic_ends(b, e: float) -> list:
     """Indices (0, -1) of the ends of branch ``b`` that go to ηM → ∞ (q → 0 or Re K → 0) from a
     last sample below the level e: a crossing of e lies beyond the samples there.  (The tracer
     approaches both asymptotes until ηM exceeds the window's cap, so this is empty unless a
-    trace gave up at its smallest step.)"""
+    trace gave up at its smallest step.)
+
+    Examples
+    --------
+    >>> from trackstab_exact import instability_lines
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> L = instability_lines(P, ("0.5", "0.6"), 20, digits=10)
+    >>> open_asymptotic_ends(L.branches[0], 15.0)
+    []
+    """
     return [idx for end, idx in ((b.ends[0], 0), (b.ends[1], -1))
             if end in ("q->0", "K->0") and 0 < b.eta_M[idx] < e]
 

@@ -254,6 +254,19 @@ def unstable_intervals(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, digit
 
     ``strict=True`` raises :class:`IncompleteResultError` when a trace could not be resolved or
     the counts disagree; otherwise the result says so (``complete`` / ``checked``).
+
+    Examples
+    --------
+    A mass ηM = 15 on Case 4 at damping 0.01 is unstable (N = 2) from α ≈ 0.56678 to the end of
+    the searched range:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> u = unstable_intervals(P, 15, ("0.5", "0.6"), digits=10, executor="serial")
+    >>> [(round(float(i.alpha_lo), 10), float(i.alpha_hi), i.N) for i in u.intervals]
+    [(0.5667752761, 0.6, 2)]
+    >>> u.range_marks(u.intervals[0])
+    {'lo_is_range_start': False, 'hi_is_range_end': True}
     """
     a = check_mass_search(params, eta_M, alpha_range, digits, kappa_c)
     params, e, lo, hi, digits = a.params, a.eta_M, a.lo, a.hi, a.digits

@@ -93,6 +93,16 @@ def level_newton_float(params, eta_M, alpha, q, *, iters=40, rtol=1e-12, problem
     noise level of K) once they are below 1e-9 relative: a start for the ball Newton of
     :func:`certify_level_crossing`, which proves the digits.  Returns (α, q) as floats, or None
     if Newton leaves α > 0, q > 0 or does not settle.
+
+    Examples
+    --------
+    The float start of that certification:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> a, q = level_newton_float(P, 15, 0.56, 0.11)
+    >>> round(a, 10), round(q, 10)
+    (0.5667752761, 0.1099380357)
     """
     e = float(eta_M)
     a, q = float(alpha), float(q)
@@ -207,6 +217,17 @@ def certify_level_crossing(params, eta_M, alpha, q, *, digits=15, kappa_c=None) 
     ValueError
         ``digits`` is not an integer in 1 … 4985 (the work runs at ``digits + 15``, and
         :func:`~trackstab_exact.equivalent_flexibility.flexibility` accepts at most 5000).
+
+    Examples
+    --------
+    The crossing of the level ηM = 15 near (α, q) ≈ (0.56678, 0.10994) of Case 4 at damping
+    0.01, certified to 12 digits; N grows by 2 across it:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> c = certify_level_crossing(P, 15, 0.56678, 0.10994, digits=12)
+    >>> round(float(c.alpha), 12), round(float(c.q), 12), c.dN, c.alpha_err < 1e-12
+    (0.566775276142, 0.109938035675, 2, True)
     """
     digits = check_digits(digits, cap=DIGITS_CAP - _EXTRA_DIGITS)
     problem = problem_for(eta_M, kappa_c)

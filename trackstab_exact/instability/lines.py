@@ -186,7 +186,7 @@ class InstabilityLines(TableMixin):
         π − 2ηM q² (K(0, q; α) + π/(2κc)) = 0 (the lines' contact; floats, ~1e-15 relative; certify one with
         :func:`trackstab_exact.instability.level_crossing.certify_level_crossing`).  Raises
         :class:`IncompleteResultError` (``partial``: the crossings solved so far) where a
-        bracketed crossing cannot be solved: none is dropped."""
+        bracketed crossing cannot be solved: none is dropped (example: :func:`instability_lines`)."""
         e = float(real_arg(eta_M, "eta_M", positive=True))
         if e > self.eta_M_max:
             raise ValueError(f"eta_M = {e:g} is above the window top eta_M_max = {self.eta_M_max:g}")
@@ -214,7 +214,7 @@ class InstabilityLines(TableMixin):
 
     def unstable_count(self, alpha, eta_M) -> int:
         """N = 2 Σ −sign over the branch points at α with 0 < ηM_k < ηM (from the traced lines;
-        α and ηM must lie inside the window)."""
+        α and ηM must lie inside the window; example: :func:`instability_lines`)."""
         if self.problem.kind == "real":
             raise ValueError("the branch count of an undamped oscillator needs every point of Im K = 0 "
                              "at α, not only the window's: use stability(params, alpha, vehicle)")
@@ -349,6 +349,19 @@ def instability_lines(params, alpha_range, eta_M_max, *, digits=None, executor=N
     (pseudo-arclength / local parametrization in the coordinates of the module docstring);
     every crossing of another slice is matched against that slice's points, so every scanned
     point is used once and a branch that returns to its seed is closed.
+
+    Examples
+    --------
+    The lines of Case 4 at damping 0.01 for 0.5 ≤ α ≤ 0.6 below ηM = 20: one branch, entering
+    the window at ηM ≈ 10.2; a mass ηM = 15 crosses it once and is unstable (N = 2) beyond:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> L = instability_lines(P, ("0.5", "0.6"), 20, digits=10)
+    >>> L.n_branches, L.complete, round(L.branches[0].eta_M_min, 6)
+    (1, True, 10.212653)
+    >>> [(round(c.alpha, 8), round(c.q, 8)) for c in L.level_crossings(15)], L.unstable_count("0.59", 15)
+    ([(0.56677528, 0.10993804)], 2)
     """
     params = check_params(params)
     progress = _resolve_progress(progress)

@@ -83,7 +83,19 @@ def _point_from_values(alpha, q, K, Kq, Ka, problem=RIGID) -> InstabilityPoint:
 def polish_point(params, alpha: Fraction, q0: float, digits: int, problem=RIGID) -> InstabilityPoint:
     """Newton on the traced function (Im K, or Im Q of a damped oscillator) = 0 in ball
     arithmetic at ``digits`` + 10 digits; the level is that of ``problem``
-    (:mod:`~trackstab_exact.instability.problem`)."""
+    (:mod:`~trackstab_exact.instability.problem`).
+
+    Examples
+    --------
+    The point of Im K = 0 near q = 0.0587 at α = 1/2 (Case 4, damping 0.01), to 20 digits:
+
+    >>> from fractions import Fraction
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> p = polish_point(P, Fraction(1, 2), 0.0587, 20)
+    >>> mpmath.nstr(p.q, 15), mpmath.nstr(p.eta_M, 15), p.sign
+    ('0.0586657653377805', '49.4769469553818', -1)
+    """
     ev = problem.scan_problem
 
     wd = digits + 10
@@ -148,7 +160,16 @@ class InstabilityPoints(TableMixin):
 
     def unstable_count(self, eta_M) -> int:
         """N = 2 Σ_{0<ηM_k<ηM} −sign(d Im K/dq): unstable mass-induced frequencies at this ηM
-        (for an undamped oscillator :func:`undamped_branch_count`)."""
+        (for an undamped oscillator :func:`undamped_branch_count`).
+
+        Examples
+        --------
+        >>> from trackstab_exact import TrackParams
+        >>> P = TrackParams.preset("case4").with_damping("1e-2")
+        >>> pts = instability_points(P, "0.5", digits=10)
+        >>> [pts.unstable_count(e) for e in (10, 49, 50, 600)]
+        [0, 0, 2, 2]
+        """
         e = float(real_arg(eta_M, "eta_M", positive=True))
         if self.problem.kind == "real":
             return undamped_branch_count(self.params, self.alpha, self.points, e, self.problem)
@@ -237,6 +258,19 @@ def instability_points(params, alpha, *, digits=None, grid_factor=GRID_FACTOR,
         sign(d Im K/dq) and slopes along the branch.  The completeness argument is in the module
         docstring: the scan starts at q = 0, is refined near every branch point, checks Hermite
         interpolants for near-double roots and proves the free-beam tail above ``q_max``.
+
+    Examples
+    --------
+    Case 4 at damping 0.01, α = 0.5: one point of Im K = 0, crossed by the level ηM ≈ 49.48
+    with a negative slope — a mass above it has two unstable frequencies:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> pts = instability_points(P, "0.5", digits=10)
+    >>> [(round(float(p.q), 10), round(float(p.eta_M), 8), p.sign) for p in pts.points]
+    [(0.0586657653, 49.47694696, -1)]
+    >>> pts.unstable_count(10), pts.unstable_count(60)
+    (0, 2)
     """
     params = check_params(params)
     a = check_alpha(alpha)

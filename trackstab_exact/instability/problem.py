@@ -351,7 +351,13 @@ RIGID = TracedProblem(RigidMass(1))
 
 def problem_for_contact(kappa_c=None) -> TracedProblem:
     """The problem of a rigid mass on the contact ``kappa_c`` (its level is not used: the lines
-    and scans of a rigid mass do not depend on ηM)."""
+    and scans of a rigid mass do not depend on ηM).
+
+    Examples
+    --------
+    >>> problem_for_contact().kind, float(problem_for_contact(500).contact.kappa_c)
+    ('rigid', 500.0)
+    """
     return RIGID if kappa_c is None else TracedProblem(RigidMass(1, kappa_c=as_contact(kappa_c).kappa_c))
 
 
@@ -364,6 +370,15 @@ def problem_for(eta_M, kappa_c=None) -> TracedProblem:
         For an oscillator with a damping ratio above 0 but below :data:`SUSPENSION_DAMPING_MIN`
         (its resonance within rounding of the real axis), or a resonance above
         :data:`VEHICLE_Q_MAX`.
+
+    Examples
+    --------
+    >>> from trackstab_exact import TwoMassOscillator
+    >>> problem_for(60).kind, problem_for(60).level
+    ('rigid', Fraction(60, 1))
+    >>> p = problem_for(TwoMassOscillator(30, 30, "0.5", "0.2"))
+    >>> p.kind, p.level
+    ('complex', Fraction(60, 1))
     """
     v = as_vehicle(eta_M, kappa_c)
     p = TracedProblem(v)

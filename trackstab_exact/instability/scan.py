@@ -78,7 +78,16 @@ class _Samples:
 
 def evaluate_samples(params, alpha_f, q, rtol=SCAN_RTOL, problem=RIGID):
     """Q (K for a rigid mass) and ∂Q/∂q at the float points q, with their relative error bounds
-    (:class:`~trackstab_exact.instability.problem.TracedProblem`)."""
+    (:class:`~trackstab_exact.instability.problem.TracedProblem`).
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> s = evaluate_samples(P, 0.5, [0.5, 1.0])
+    >>> [complex(round(k.real, 6), round(k.imag, 6)) for k in s.K], bool(np.all(s.rel <= SCAN_RTOL))
+    ([(-0.649397-2.263367j), (-0.434173-0.678675j)], True)
+    """
     q = np.asarray(q, dtype=float)
     (K, Kq), rel = problem.values(params, alpha_f, q, derivative=True, rtol=rtol, return_info=True)
     K = np.atleast_1d(np.asarray(K, dtype=complex))
@@ -90,7 +99,16 @@ def evaluate_samples(params, alpha_f, q, rtol=SCAN_RTOL, problem=RIGID):
 
 def sign_certain(params, alpha: Fraction, q: float, what="K", problem=RIGID) -> int:
     """Sign of Im Q(α, q) (what="K") or of Im ∂Q/∂q (what="Kq", used at q = 0) in ball
-    arithmetic (Q = K for a rigid mass)."""
+    arithmetic (Q = K for a rigid mass).
+
+    Examples
+    --------
+    >>> from fractions import Fraction
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> sign_certain(P, Fraction(1, 2), 0.05), sign_certain(P, Fraction(1, 2), 0.07)
+    (1, -1)
+    """
     for digits in (12, 25, 50, 100):
         K, Kq = problem.ball(params, alpha, Fraction(q), digits=digits, derivative=True)
         x = (K if what == "K" else Kq).imag
@@ -191,7 +209,20 @@ def scan_slice(params, alpha: Fraction, *, grid_factor=GRID_FACTOR, rtol=SCAN_RT
                problem=RIGID):
     """Every real q > 0 with Im Q(α, q) = 0 at one α (Q = K for a rigid mass; the module
     docstring of :mod:`trackstab_exact.instability` says why none is missed).  The grid is
-    refined around the track's branch points and the vehicle's poles alike."""
+    refined around the track's branch points and the vehicle's poles alike.
+
+    Examples
+    --------
+    The slice at α = 1/2 of Case 4 at damping 0.01: one zero of Im K on q > 0 (the point of
+    :func:`~trackstab_exact.instability.instability_points`):
+
+    >>> from fractions import Fraction
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> s = scan_slice(P, Fraction(1, 2))
+    >>> [round(float(q), 6) for q in refine_roots(P, 0.5, s)]
+    [0.058666]
+    """
     af = float(alpha)
     bps = np.array(branch_points_cached(params, alpha), dtype=complex)
     if not problem.passes_through:

@@ -86,7 +86,16 @@ def local_pool(params):
 @contextlib.contextmanager
 def executor_for(params, executor):
     """``executor`` as given, or for None a :func:`local_pool` for the duration of the block
-    (shut down after it)."""
+    (shut down after it).
+
+    Examples
+    --------
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> with executor_for(P, "serial") as ex:
+    ...     ex
+    'serial'
+    """
     own = local_pool(params) if executor is None else None
     try:
         yield own or executor

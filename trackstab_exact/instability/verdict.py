@@ -104,6 +104,14 @@ class StabilityVerdict(int):
         of the D-decomposition curve to (1, 0) and from every crossing of the real axis; the
         distinct roots with Im q_M < 0 are kept.  Float accuracy; ``len(roots)`` may be below N
         when a root is not reached from these starts (the count N stays the certified answer).
+
+        Examples
+        --------
+        >>> from trackstab_exact import TrackParams, stability
+        >>> P = TrackParams.preset("case4").with_damping("1e-2")
+        >>> N = stability(P, "0.5", 100).locate_roots()
+        >>> int(N), [complex(round(q.real, 4), round(q.imag, 4)) for q in N.roots]
+        (2, [(0.0451-0.0069j)])
         """
         if self.stable:
             return self

@@ -201,6 +201,16 @@ def static_stability_limit_ok(params: TrackParams) -> bool:
 
     False when the axial compression ηN exceeds the static buckling limit of the beam on its
     foundation for some wavenumber (the moving-force problem then has no meaning).
+
+    Examples
+    --------
+    Case 4 is statically stable; an axial compression ηN = 1, beyond the buckling load (≈ 0.15) of
+    its beam on the foundation, is not:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> static_stability_limit_ok(P), static_stability_limit_ok(P.with_(eta_N=1))
+    (True, False)
     """
     params = check_params(params, stable=False)
     X = F_rows(params)

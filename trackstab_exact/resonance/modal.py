@@ -62,6 +62,16 @@ def dispersion_branches(params: TrackParams, p) -> np.ndarray:
     """ϖ_k(p) for k = 1, 2, 3 (columns, ascending), from det(S(p) − ϖ²M) = 0 (Eqs. 67–68).
 
     Float evaluation for plotting and scans; NaN where ϖ_k² < 0 (beyond the buckling limit).
+
+    Examples
+    --------
+    The three branches ω(p) of Case 4 at the wave numbers p = 0.5 and 1 (rows: p):
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> dispersion_branches(P, [0.5, 1.0]).round(6)
+    array([[0.157872, 0.243066, 0.339048],
+           [0.193646, 0.338472, 0.53035 ]])
     """
     params = check_params(params, stable=False)
     lam, _ = _modal_float(params, np.asarray(p, dtype=float))
@@ -70,7 +80,18 @@ def dispersion_branches(params: TrackParams, p) -> np.ndarray:
 
 
 def alpha_branches(params: TrackParams, p) -> np.ndarray:
-    """α_k(p) = ϖ_k(p)/p (Sec. 3.4): the velocity ratio at which the force excites ϖ_k at p."""
+    """α_k(p) = ϖ_k(p)/p (Sec. 3.4): the velocity ratio at which the force excites ϖ_k at p.
+
+    Examples
+    --------
+    The phase-velocity ratios α = ω/p of the same branches (Fig. 5's curves):
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> alpha_branches(P, [0.5, 1.0]).round(6)
+    array([[0.315744, 0.486133, 0.678096],
+           [0.193646, 0.338472, 0.53035 ]])
+    """
     p = np.asarray(p, dtype=float)
     return dispersion_branches(params, p) / p[..., None]
 
@@ -258,6 +279,17 @@ def modal_critical_velocities(params: TrackParams, digits: int = 30, *, n_grid: 
 
     Independent of :func:`critical_velocities` (no resultant); the result is not certified —
     it is the cross-check.  Raises like :func:`critical_velocities`.
+
+    Examples
+    --------
+    The modal route agrees with the exact one (:func:`critical_velocities`) on Case 4's three
+    critical velocities:
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> modal = modal_critical_velocities(P, 15, n_grid=300)
+    >>> [(r.label, round(float(r.alpha), 10)) for r in modal.resonances]
+    [('CV2', 0.4369501801), ('FCV', 0.4415837877), ('CV3', 0.4559357936)]
     """
     params = check_params(params)
     digits = check_digits(digits)

@@ -197,6 +197,16 @@ def resonance_agreement(a: ResonanceTable, b: ResonanceTable) -> dict:
     same order) and ``digits``: the smallest number of agreeing significant digits over all α
     and p, −log10 of the largest relative difference (``math.inf`` if identical; ``0`` if the
     counts differ).
+
+    Examples
+    --------
+    The modal route at 15 digits against the exact route (30 digits) for Case 4:
+
+    >>> from trackstab_exact import TrackParams, critical_velocities, modal_critical_velocities
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> ok = resonance_agreement(critical_velocities(P), modal_critical_velocities(P, 15, n_grid=300))
+    >>> ok["count_agree"], ok["labels_agree"], ok["digits"] > 14
+    (True, True, True)
     """
     count = len(a) == len(b)
     labels = count and all(x.kind == y.kind and x.branch == y.branch for x, y in zip(a, b))

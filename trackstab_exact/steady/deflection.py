@@ -280,6 +280,17 @@ def steady_shape(params: TrackParams, alpha, xi) -> SteadyShape:
     """Beam, sleeper and ballast steady deflections at one α over an array of ξ.
 
     Same definitions as :func:`steady_deflection` (which this calls per layer).
+
+    Examples
+    --------
+    The steady-state shapes of rail, sleeper and ballast behind, under and ahead of a load
+    moving at α = 0.3 on Case 4 (damping 0.01):
+
+    >>> from trackstab_exact import TrackParams
+    >>> P = TrackParams.preset("case4").with_damping("1e-2")
+    >>> s = steady_shape(P, "0.3", [-2.0, 0.0, 2.0])
+    >>> [round(float(w), 6) for w in s.w], [round(float(u), 6) for u in s.u_b]
+    ([31.339046, 29.450472, 7.454668], [1.758118, 0.427085, -0.453314])
     """
     a = float(real_array(alpha, "alpha", nonnegative=True))
     x = real_array(xi, "xi").reshape(-1)
