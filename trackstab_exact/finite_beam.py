@@ -385,8 +385,8 @@ def finite_beam_field(params: TrackParams, alpha, tau, x, *, length=None, x0=Non
 
     Examples
     --------
-    The three layers at x = 5 and x = 10 when the load is at x = 9 (τ = 30, α = 0.3; rows
-    w, u_s, u_b):
+    The three layers at x = 5 and x = 10 when the load, starting at x = 2, is at x = 11
+    (τ = 30, α = 0.3; rows w, u_s, u_b):
 
     >>> from trackstab_exact import TrackParams
     >>> P = TrackParams.preset("case4").with_damping("1e-2")

@@ -179,7 +179,7 @@ def sam_transform(params, alpha, eta_M, q, *, eta_C=1, kappa_c=None, what: str =
     Examples
     --------
     The transform of the rail deflection under a mass ηM = 10 at α = 0.5 (Case 4, damping 0.01)
-    at two frequencies, the integrand of :func:`sam_time_series`:
+    at two frequencies, the transform that :func:`sam_time_series` inverts:
 
     >>> from trackstab_exact import TrackParams
     >>> P = TrackParams.preset("case4").with_damping("1e-2")

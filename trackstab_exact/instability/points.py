@@ -261,8 +261,8 @@ def instability_points(params, alpha, *, digits=None, grid_factor=GRID_FACTOR,
 
     Examples
     --------
-    Case 4 at damping 0.01, α = 0.5: one point of Im K = 0, crossed by the level ηM ≈ 49.48
-    with a negative slope — a mass above it has two unstable frequencies:
+    Case 4 at damping 0.01, α = 0.5: one point of Im K = 0, at the level ηM ≈ 49.48, with
+    d Im K/dq < 0 there — a mass above that level has two unstable frequencies:
 
     >>> from trackstab_exact import TrackParams
     >>> P = TrackParams.preset("case4").with_damping("1e-2")

@@ -283,8 +283,8 @@ def steady_shape(params: TrackParams, alpha, xi) -> SteadyShape:
 
     Examples
     --------
-    The steady-state shapes of rail, sleeper and ballast behind, under and ahead of a load
-    moving at α = 0.3 on Case 4 (damping 0.01):
+    The steady-state shapes of rail (w) and ballast (u_b) at ξ = −2, 0 and 2 from a load moving
+    at α = 0.3 on Case 4 (damping 0.01):
 
     >>> from trackstab_exact import TrackParams
     >>> P = TrackParams.preset("case4").with_damping("1e-2")
