@@ -8,7 +8,7 @@ from trackstab_exact.results import TableMixin, cell_text, draw
 
 class StabilityVerdict(int):
     """Result of :func:`trackstab_exact.stability`: the count N of unstable mass-induced
-    frequencies (Im q_M < 0), **as an int** (``N == 0``, ``int(N)``, ``N > 0`` work as before),
+    frequencies (Im q_M < 0), **as an int** (``N == 0``, ``int(N)``, ``N > 0`` work as on an int),
     with the inputs and the verdict.
 
     Attributes
@@ -95,7 +95,7 @@ class StabilityVerdict(int):
         return f"StabilityVerdict(N={int(self)}, {self.verdict}, alpha={a}, eta_M={e}, method={self.method!r})"
 
     def __format__(self, spec: str) -> str:
-        return format(int(self), spec)  # f"{N}" is the number, as before
+        return format(int(self), spec)  # f"{N}" is the number
 
     def locate_roots(self) -> "StabilityVerdict":
         """A copy with the unstable roots q_M (Im q_M < 0) located by the Green's route.
@@ -104,6 +104,14 @@ class StabilityVerdict(int):
         of the D-decomposition curve to (1, 0) and from every crossing of the real axis; the
         distinct roots with Im q_M < 0 are kept.  Float accuracy; ``len(roots)`` may be below N
         when a root is not reached from these starts (the count N stays the certified answer).
+
+        Examples
+        --------
+        >>> from trackstab_exact import TrackParams, stability
+        >>> P = TrackParams.preset("case4").with_damping("1e-2")
+        >>> N = stability(P, "0.5", 100).locate_roots()
+        >>> int(N), [complex(round(q.real, 4), round(q.imag, 4)) for q in N.roots]
+        (2, [(0.0451-0.0069j)])
         """
         if self.stable:
             return self
