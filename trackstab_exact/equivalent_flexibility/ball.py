@@ -6,7 +6,6 @@ from __future__ import annotations
 
 from fractions import Fraction
 import dataclasses
-import functools
 import math
 
 from flint import acb
@@ -19,6 +18,7 @@ from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 
 from trackstab_exact.guards import check_params
 from .args import exact_complex, exact_real
+from trackstab_exact.core.caches import memoized
 from trackstab_exact.core.precision import bits_for_digits, escalate, workprec
 from trackstab_exact.errors import PoleOnRealAxisError, PrecisionNotReached
 from .float_discs import PoleSeeds, valid_seeds
@@ -86,7 +86,7 @@ def _krawczyk(den: acb_poly, dden: acb_poly, m, rho_start, rho_max=None, tries: 
 _FLOAT_FLOOR = arb(2) ** -900
 
 
-@functools.lru_cache(maxsize=64)
+@memoized("equivalent_flexibility.ball: rounding floors by precision", maxsize=64)
 def _floor_rel(prec: int):
     """2^(8 − prec): the relative size of a Newton step at the rounding level of ``prec`` bits."""
     return arb(2) ** (8 - prec)

@@ -18,7 +18,7 @@ and below in floating point, with the errors of every step bounded:
   2 (n + 1) u and inflated by 1 + 2γ (or deflated by 1 − 2γ) to cover them.
 
 Inputs with a number of float magnitude outside [1e-280, 1e280] (a coefficient, q, a sum of
-magnitudes: where rounding is no longer relative) are not bounded here (radius inf): the ball
+magnitudes: where rounding is not relative) are not bounded here (radius inf): the ball
 path takes them.
 """
 
