@@ -38,11 +38,12 @@ import math
 
 import numpy as np
 
+from trackstab_exact.core.precision import UNIT_ROUNDOFF64, UNIT_ROUNDOFF_LONGDOUBLE
+
 __all__ = ["direct_sums", "chirp_sums", "uniform_grid", "fft_length"]
 
-EPS = 2.0 ** -53
-#: unit roundoff of numpy's longdouble (2^-64 on x86-64 Linux, 2^-53 where it is float64)
-EPS_LONG = float(np.finfo(np.longdouble).eps) / 2
+#: the unit roundoffs of float64 and of numpy's longdouble (core/precision's)
+EPS, EPS_LONG = UNIT_ROUNDOFF64, UNIT_ROUNDOFF_LONGDOUBLE
 
 
 def fft_length(n: int) -> int:

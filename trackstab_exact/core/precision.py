@@ -42,10 +42,12 @@ from collections.abc import Callable
 from typing import TypeVar
 
 import flint
+import numpy as np
 
 from trackstab_exact.errors import PrecisionCapReached, PrecisionNotReached
 
-__all__ = ["GUARD_BITS", "PRECISION_CAP", "DIGITS_CAP", "bits_for_digits", "precision_cap", "cap_for", "digits_for_rtol", "workprec", "escalate",
+__all__ = ["GUARD_BITS", "PRECISION_CAP", "DIGITS_CAP", "EPS64", "UNIT_ROUNDOFF64", "EPS_LONGDOUBLE",
+           "UNIT_ROUNDOFF_LONGDOUBLE", "HAVE_LONGDOUBLE", "bits_for_digits", "precision_cap", "cap_for", "digits_for_rtol", "workprec", "escalate",
            "PrecisionNotReached", "PrecisionCapReached"]
 
 T = TypeVar("T")
@@ -56,6 +58,16 @@ GUARD_BITS = 16
 PRECISION_CAP = 8192
 #: the largest number of significant digits any function accepts
 DIGITS_CAP = 5000
+
+#: machine epsilon of float64 (2⁻⁵², numpy's ``finfo(float).eps``) and its unit roundoff (2⁻⁵³)
+EPS64 = 2.0 ** -52
+UNIT_ROUNDOFF64 = 2.0 ** -53
+#: machine epsilon of numpy's longdouble (2⁻⁶³ on x86-64 Linux, 2⁻⁵² where it is float64) and its
+#: unit roundoff
+EPS_LONGDOUBLE = float(np.finfo(np.longdouble).eps)
+UNIT_ROUNDOFF_LONGDOUBLE = EPS_LONGDOUBLE / 2
+#: whether numpy's longdouble is wider than float64 here (x86 80-bit): the second float tier of K
+HAVE_LONGDOUBLE = EPS_LONGDOUBLE < 1e-17
 
 
 def bits_for_digits(digits: int) -> int:

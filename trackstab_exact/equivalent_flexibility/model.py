@@ -19,18 +19,12 @@ from trackstab_exact import _generated as gen
 from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.params import TrackParams
 
-from trackstab_exact.core.precision import workprec
+from trackstab_exact.core.precision import EPS64, EPS_LONGDOUBLE, HAVE_LONGDOUBLE, workprec
 from trackstab_exact.core.caches import memoized, register
 
 
-EPS = np.finfo(float).eps
-
-
-EPS_LD = float(np.finfo(np.longdouble).eps)
-
-
-#: numpy longdouble is wider than float64 here (x86 80-bit): used as the second float tier
-HAVE_LD = EPS_LD < 1e-17
+#: the float tiers' machine epsilons and whether longdouble is a tier (core/precision's constants)
+EPS, EPS_LD, HAVE_LD = EPS64, EPS_LONGDOUBLE, HAVE_LONGDOUBLE
 
 
 

@@ -34,6 +34,7 @@ import math
 import numpy as np
 
 from trackstab_exact.core import jit
+from trackstab_exact.core.precision import EPS64
 from . import error_formulas as ef
 from .stack import AlphaStack, tiny_point_stack
 from trackstab_exact.core.caches import memoized
@@ -76,7 +77,7 @@ def compile_kernel() -> bool:
         return True
     compile_steps()
     st = tiny_point_stack()
-    _point_float64(st, 0.5, 0.5 + 0j, None, 2.0 ** -52, True, lambda c: np.zeros(1, np.complex128))
+    _point_float64(st, 0.5, 0.5 + 0j, None, EPS64, True, lambda c: np.zeros(1, np.complex128))
     _warm_rows(st)
     jit.build_aot("point_kernel", {e: g[n] for e, n in _ENTRIES.items()}, SOURCES)
     return True
@@ -485,7 +486,7 @@ def _warm_rows(st) -> None:
     """Compile (or load) :func:`rows_float64` on the tiny tables ``st`` (see :func:`warm`)."""
     A = AlphaStack(np.ascontiguousarray(st.T[:, :, 0]), np.ones((st.A3.shape[0], 1)), 1)
     _rows_float64(st, A, lambda: A, np.array([0.5 + 0j, 0.6 + 0j]), np.array([1 + 0j, 1.2 + 0j]),
-                  2.0 ** -52, True, 0.0, lambda C: np.zeros((C.shape[0], st.n), np.complex128), 3)
+                  EPS64, True, 0.0, lambda C: np.zeros((C.shape[0], st.n), np.complex128), 3)
 
 
 #: the names the steps call, uncompiled until :func:`compile_kernel` replaces them

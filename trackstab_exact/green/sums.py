@@ -56,7 +56,7 @@ from trackstab_exact.core.checks import check_alpha, check_digits, check_rtol, p
 from trackstab_exact.guards import check_params
 from trackstab_exact.core.numbers import GaussianRational, to_acb, to_arb, to_complex_fraction
 from trackstab_exact.core.polyroots import continued_roots, horner, horner_derivs
-from trackstab_exact.core.precision import PrecisionNotReached, bits_for_digits, digits_for_rtol, escalate, workprec
+from trackstab_exact.core.precision import EPS64, PrecisionNotReached, bits_for_digits, digits_for_rtol, escalate, workprec
 from trackstab_exact.green.arguments import complex_array, vehicle_argument
 from trackstab_exact.green.model import GreenModel, green_model
 from trackstab_exact.params import TrackParams
@@ -65,7 +65,7 @@ from trackstab_exact.vehicles.characteristic import poly_value
 __all__ = ["green_sum", "green_flexibility", "z_function", "green_characteristic", "FloatSums", "float_sums",
            "ball_sum", "checked_float_sums", "recompute_doubtful", "z_from_sum", "characteristic_from_sum"]
 
-_EPS = float(np.finfo(float).eps)
+_EPS = EPS64
 
 
 # =============================================================================== float core

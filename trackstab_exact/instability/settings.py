@@ -7,6 +7,8 @@ from fractions import Fraction
 
 import numpy as np
 
+from trackstab_exact.core.precision import EPS64  # noqa: F401  (the tiers' epsilon, core/precision's)
+
 
 GRID_FACTOR = 0.15
 
@@ -64,7 +66,6 @@ ALPHA_MAX = 20
 ETA_M_RANGE = (Fraction(1, 10 ** 3), Fraction(10 ** 12))
 
 
-EPS64 = float(np.finfo(float).eps)
 
 
 VIRTUAL_W = 1e-6  # the origin as a virtual reference: v = asinh(q / 1e-6) ≈ log-scale in q
