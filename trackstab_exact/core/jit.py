@@ -161,6 +161,30 @@ def build_aot(name: str, entries: dict, sources) -> bool:
         return False
 
 
+def bind_kernel(name: str, sources, entries: dict, namespace: dict, compile_steps, warm_up) -> bool:
+    """Bind the compiled entry points of a kernel module — the one way every kernel is bound.
+
+    From the ahead-of-time module ``name`` of ``sources`` where it is built (:func:`load_aot`);
+    else numba's JIT: ``compile_steps()`` compiles the module's steps into ``namespace``,
+    ``warm_up()`` calls them once (each entry point gets its one signature), and the
+    ahead-of-time module is built from them for the next processes (:func:`build_aot`).
+    ``entries`` maps the module's export names to the names they are bound to in ``namespace``
+    (the module's globals).  False without numba (:data:`AVAILABLE`): the module's Python
+    functions stay in use.
+    """
+    if not AVAILABLE:
+        return False
+    aot = load_aot(name, sources)
+    if aot is not None:
+        for export, bound in entries.items():
+            namespace[bound] = getattr(aot, export)
+        return True
+    compile_steps()
+    warm_up()
+    build_aot(name, {export: namespace[bound] for export, bound in entries.items()}, sources)
+    return True
+
+
 #: the causes of failed ahead-of-time builds already reported in this process
 _REPORTED_FAILURES: set = set()
 register("core.jit: ahead-of-time build failures reported", _REPORTED_FAILURES.clear, lambda: len(_REPORTED_FAILURES),

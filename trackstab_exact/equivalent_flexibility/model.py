@@ -113,6 +113,22 @@ class Model:
         self._alpha_cache = {}
         self._box_tables = {}
 
+    def derived(self, key, make, *, family_limit: int | None = None):
+        """A table derived from this model's (the stacks of the float tiers), cached on the model
+        under ``key`` (a tuple or a string): ``make()`` builds it the first time.  With
+        ``family_limit``, the cached keys that share ``key[0]`` (the per-α stacks) are dropped
+        when that many are held."""
+        got = self._dense.get(key)
+        if got is None:
+            got = make()
+            if family_limit is not None:
+                family = [k for k in self._dense if isinstance(k, tuple) and k[:1] == key[:1]]
+                if len(family) >= family_limit:
+                    for k in family:
+                        del self._dense[k]
+            self._dense[key] = got
+        return got
+
     # dense complex-float arrays A[k, iq, ja] for the float path
     def dense(self, name, dtype=complex):
         key = (name, dtype)

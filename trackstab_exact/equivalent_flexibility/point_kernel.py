@@ -63,24 +63,20 @@ SOURCES = (ef.__file__, __file__)
 
 @memoized("equivalent_flexibility.point_kernel: binding of the compiled entry points", maxsize=None, kind="compiled")
 def compile_kernel() -> bool:
-    """Bind the compiled entry points: from the ahead-of-time module where it is built
-    (:func:`trackstab_exact.core.jit.load_aot`), else numba's JIT (:func:`compile_steps`), which
-    then builds the module for the next processes.  False when the kernel is not
+    """Bind the compiled entry points: from the ahead-of-time module where it is built, else
+    numba's JIT (:func:`compile_steps`), which then builds the module for the next processes
+    (:func:`trackstab_exact.core.jit.bind_kernel`).  False when the kernel is not
     :data:`AVAILABLE`."""
     if not AVAILABLE:
         return False
-    g = globals()
-    aot = jit.load_aot("point_kernel", SOURCES)
-    if aot is not None:
-        for export, name in _ENTRIES.items():
-            g[name] = getattr(aot, export)
-        return True
-    compile_steps()
+    return jit.bind_kernel("point_kernel", SOURCES, _ENTRIES, globals(), compile_steps, _warm_up)
+
+
+def _warm_up() -> None:
+    """One call of every entry point (its signature), on the tiny stack."""
     st = tiny_point_stack()
     _point_float64(st, 0.5, 0.5 + 0j, None, EPS64, True, lambda c: np.zeros(1, np.complex128))
     _warm_rows(st)
-    jit.build_aot("point_kernel", {e: g[n] for e, n in _ENTRIES.items()}, SOURCES)
-    return True
 
 
 @memoized("equivalent_flexibility.point_kernel: JIT of the steps", maxsize=None, kind="compiled")

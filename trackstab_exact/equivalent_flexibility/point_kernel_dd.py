@@ -236,21 +236,16 @@ SOURCES = (ef.__file__, dd.__file__, point_kernel.__file__, __file__)
 @memoized("equivalent_flexibility.point_kernel_dd: binding of the compiled tier", maxsize=None, kind="compiled")
 def compile_kernel() -> bool:
     """Bind the compiled tier: from the ahead-of-time module where it is built, else numba's JIT
-    (:func:`compile_steps`), which then builds the module; False without numba
-    (:data:`jit.AVAILABLE`)."""
-    if not jit.AVAILABLE:
-        return False
-    global _point_c
-    aot = jit.load_aot("point_kernel_dd", SOURCES)
-    if aot is not None:
-        _point_c = aot.point
-        return True
-    compile_steps()
+    (:func:`compile_steps`), which then builds the module
+    (:func:`trackstab_exact.core.jit.bind_kernel`); False without numba (:data:`jit.AVAILABLE`)."""
+    return jit.bind_kernel("point_kernel_dd", SOURCES, {"point": "_point_c"}, globals(), compile_steps, _warm_up)
+
+
+def _warm_up() -> None:
+    """One call of the entry point (its signature), on the tiny stack."""
     st = tiny_point_stack()
     _point_dd(PointStackDD(st.T, st.T * 0, st.A3, st.n, st.m, st.nqa3, st.dl, st.df), 0.5,
               0.5 + 0j, np.zeros(1, np.complex128), True)
-    jit.build_aot("point_kernel_dd", {"point": _point_c}, SOURCES)
-    return True
 
 
 @memoized("equivalent_flexibility.point_kernel_dd: JIT of the steps", maxsize=None, kind="compiled")

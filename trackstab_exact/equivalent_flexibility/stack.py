@@ -39,10 +39,11 @@ def _stacked(tabs, rows, dtype):
 
 
 def point_stack(model, dtype=complex) -> PointStack:
-    key = ("_point_stack", np.dtype(dtype).str)
-    st = model._dense.get(key)
-    if st is not None:
-        return st
+    """:class:`PointStack` of ``model`` in ``dtype`` (cached on the model)."""
+    return model.derived(("_point_stack", np.dtype(dtype).str), lambda: _build_point_stack(model, dtype))
+
+
+def _build_point_stack(model, dtype) -> PointStack:
     tabs = [model.dense(name, dtype) for name in POLY_NAMES]
     offs = np.cumsum([0] + [t.shape[0] for t in tabs])
     T = _stacked(tabs, [t.shape[0] for t in tabs], dtype)
@@ -67,10 +68,8 @@ def point_stack(model, dtype=complex) -> PointStack:
     D = D.reshape(11 * (n + 1), -1)
     dl = np.where(D.any(axis=1), np.argmax(D != 0, axis=1), -1).astype(np.int64)
     df = D[np.arange(D.shape[0]), np.maximum(dl, 0)] * (dl >= 0)
-    st = PointStack(T, A3, D.astype(np.abs(tabs[0]).dtype), n, m,
-                     tabs[0].shape[1] + tabs[0].shape[2], dl, df.astype(float))
-    model._dense[key] = st
-    return st
+    return PointStack(T, A3, D.astype(np.abs(tabs[0]).dtype), n, m,
+                      tabs[0].shape[1] + tabs[0].shape[2], dl, df.astype(float))
 
 
 def tiny_point_stack() -> PointStack:
@@ -98,16 +97,16 @@ class PointStackDD:
 
 
 def point_stack_dd(model) -> PointStackDD:
-    st = model._dense.get("_point_stack_dd")
-    if st is not None:
-        return st
+    """:class:`PointStackDD` of ``model`` (cached on the model)."""
+    return model.derived("_point_stack_dd", lambda: _build_point_stack_dd(model))
+
+
+def _build_point_stack_dd(model) -> PointStackDD:
     base = point_stack(model)
     his, los = zip(*(model.dense_dd(name) for name in POLY_NAMES))
     rows = [t.shape[0] for t in his]
-    st = PointStackDD(_stacked(his, rows, complex), _stacked(los, rows, complex), base.A3, base.n,
-                      base.m, base.nqa3, base.dl, base.df)
-    model._dense["_point_stack_dd"] = st
-    return st
+    return PointStackDD(_stacked(his, rows, complex), _stacked(los, rows, complex), base.A3, base.n,
+                        base.m, base.nqa3, base.dl, base.df)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -125,10 +124,11 @@ class AlphaStack:
 def alpha_stack(model, alpha, shifted: bool = False, nsum: int = 3) -> AlphaStack:
     """:class:`AlphaStack` of ``model`` at the exact α (cached per α, the last 256).  ``nsum``: 1
     (K only), 2 (and ∂K/∂q) or 3 (and ∂K/∂α): the derivative tables not needed are left zero."""
-    key = ("_alpha_stack", alpha, shifted, nsum)
-    got = model._dense.get(key)
-    if got is not None:
-        return got
+    return model.derived(("_alpha_stack", alpha, shifted, nsum), lambda: _build_alpha_stack(model, alpha, shifted, nsum),
+                         family_limit=256)
+
+
+def _build_alpha_stack(model, alpha, shifted: bool, nsum: int) -> AlphaStack:
     get = model.shifted_polys_float if shifted else model.alpha_polys_float
     needed = {"d3": 1, "d2": 1, "d3_dq": 2, "d2_dq": 2, "d3_dalpha": 3, "d2_dalpha": 3}
     sizes = [model.dense(name).shape[0] for name in POLY_NAMES]
@@ -138,10 +138,4 @@ def alpha_stack(model, alpha, shifted: bool = False, nsum: int = 3) -> AlphaStac
     NQ = Tq.shape[1]
     A3q = np.zeros((sizes[0], NQ))
     A3q[:, :tabs[0].shape[1]] = np.abs(tabs[0])
-    st = AlphaStack(Tq, A3q, tabs[0].shape[1])
-    stale = [k for k in model._dense if isinstance(k, tuple) and k[:1] == ("_alpha_stack",)]
-    if len(stale) >= 256:
-        for k in stale:
-            del model._dense[k]
-    model._dense[key] = st
-    return st
+    return AlphaStack(Tq, A3q, tabs[0].shape[1])

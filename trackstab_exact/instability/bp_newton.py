@@ -87,18 +87,27 @@ SOURCES = (__file__, jit.__file__)
 @memoized("instability.bp_newton: binding of the compiled Newton step", maxsize=None, kind="compiled")
 def _kernel():
     """:func:`_newton` compiled (its callees compiled into it): from the ahead-of-time module
-    where it is built, else numba's JIT (which then builds the module); itself without numba."""
-    if not jit.AVAILABLE:
+    where it is built, else numba's JIT (which then builds the module;
+    :func:`trackstab_exact.core.jit.bind_kernel`); itself without numba."""
+    if not jit.bind_kernel("bp_newton", SOURCES, {"newton": "_newton_c"}, globals(), _compile_steps, _warm_up):
         return _newton
-    aot = jit.load_aot("bp_newton", SOURCES)
-    if aot is not None:
-        return aot.newton
-    global _coefficients, _at_pole, _finite
+    return _newton_c
+
+
+def _compile_steps() -> None:
+    """numba's JIT of the Newton step and its callees (compiled into it)."""
+    global _coefficients, _at_pole, _finite, _newton_c
     _coefficients, _at_pole, _finite = (jit.compiled(f) for f in (_coefficients, _at_pole, _finite))
-    k = jit.compiled(_newton, SOURCES)
-    _call(k, np.ones((3, 1, 1), complex), 0.5, [0.1j], [0.2j], 1, 1e-12)
-    jit.build_aot("bp_newton", {"newton": k}, SOURCES)
-    return k
+    _newton_c = jit.compiled(_newton, SOURCES)
+
+
+def _warm_up() -> None:
+    """One call of the compiled step (its signature)."""
+    _call(_newton_c, np.ones((3, 1, 1), complex), 0.5, [0.1j], [0.2j], 1, 1e-12)
+
+
+#: the compiled Newton step once bound (:func:`_kernel`)
+_newton_c = None
 
 
 def bp_newton(T, alpha_f, p, q, iters=30, rtol=1e-12):
