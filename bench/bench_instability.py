@@ -5,6 +5,8 @@
    < 15 s each), with the certified error bound and whether the search is complete; the Case 4
    1e-6 run also in fresh processes (default executor: the pool, the compiled kernels' loading
    and the tables all inside the timing, after ``import trackstab_exact``), three runs.
+   Whole processes (``python -c``: import, the call, exit; the pool's CPU included): Case 4 at
+   1e-6 ηM 60 (target < 1 s) and every Table 3 case at 1e-10 (target < 5 s each).
 2. Instability lines: Case 1 at 1e-10 over α ∈ [0.14, 0.63], ηM ≤ 1e5 (target < 3 min); Case 4
    at 1e-4, 1e-6, 1e-10 over [0.25, 0.8], ηM ≤ 1e4 (target < 10 s together), with branch counts,
    unresolved pieces and what the continuation's values of K cost per tier (float64,
@@ -76,6 +78,41 @@ def bench_fresh(runs=3):
     return rows
 
 
+#: one whole process: import, the call with the default executor, exit (no result cache)
+WHOLE = r'''
+import sys, trackstab_exact as ts
+P = ts.TrackParams.preset(sys.argv[1]).with_damping(sys.argv[2])
+r = ts.mass_critical_velocity(P, int(sys.argv[3]))
+print(repr(r.alpha), r.alpha_err, r.complete)
+'''
+
+#: the whole-process runs: Case 4 at 1e-6 (target < 1 s) and every Table 3 case at 1e-10
+#: (target < 5 s each), ηM = 60 and, for Case 1, ηM = 10
+WHOLE_RUNS = [("case4", "1e-6", 60)] + [(c, "1e-10", 60) for c in ("case1", "case2", "case3", "case4")] + [
+    ("case1", "1e-10", 10)]
+
+
+def bench_whole_process(runs=WHOLE_RUNS):
+    """Wall and CPU seconds (the process and its pool workers, from the OS accounting of
+    reaped children) of ``python -c WHOLE case damping ηM``, each run once after one warm-up run
+    of the first (the compiled kernels on disk, the byte code cached)."""
+    import resource
+    subprocess.run([sys.executable, "-c", WHOLE, *map(str, runs[0])], capture_output=True, check=True)
+    rows = []
+    for case, eta, eM in runs:
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        t = time.perf_counter()
+        p = subprocess.run([sys.executable, "-c", WHOLE, case, eta, str(eM)], capture_output=True,
+                           text=True, check=True)
+        wall = time.perf_counter() - t
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+        alpha, err, complete = p.stdout.split()
+        rows.append({"case": case, "damping": eta, "eta_M": eM, "alpha_cr": alpha, "alpha_err": err,
+                     "complete": complete, "wall s": f"{wall:.2f}", "cpu s": f"{cpu:.2f}", "load": _load()})
+    return rows
+
+
 def _lines_row(case, eta, window, emax):
     P = ts.TrackParams.preset(case).with_damping(eta)
     dt, L = _t(lambda: ts.instability_lines(P, window, emax, executor="serial"))
@@ -117,6 +154,8 @@ def run():
          "1e-10 < 15 s)", bench_critical()),
         ("the same, Case 4 1e-6 ηM 60, each run in a fresh process (default executor; target < 1.5 s)",
          bench_fresh()),
+        ("whole processes (import + call + exit, default executor; targets: Case 4 1e-6 < 1 s, "
+         "1e-10 < 5 s)", bench_whole_process()),
         ("instability lines (targets: Case 1 1e-10 < 3 min; Case 4 three levels < 10 s)", bench_lines()),
         ("one complete slice scan (instability_points) by damping", bench_slice()),
     ]

@@ -19,16 +19,19 @@ from .settings import ARGUMENT_RTOL, GRID_FACTOR, HERMITE_EPS, SCAN_RTOL
 
 
 def stability_by_argument(params, alpha: Fraction, eta_M: float, *, grid_factor=GRID_FACTOR,
-                          rtol=SCAN_RTOL, max_rounds=80, kappa_c=None, problem=None) -> int:
+                          rtol=SCAN_RTOL, max_rounds=80, kappa_c=None, problem=None, scan=None) -> int:
     """N from the argument principle on the lower half q-plane (see :func:`stability`), for
     f = π − 2ηM q² E, E the effective flexibility of ``problem``
     (:mod:`~trackstab_exact.instability.problem`; default the rigid mass on ``kappa_c``:
-    E = K + π/(2κc)), ηM its level; for an undamped oscillator on f̃ = d·f (no pole)."""
+    E = K + π/(2κc)), ηM its level; for an undamped oscillator on f̃ = d·f (no pole).
+    ``scan``: the slice scan of Im E = 0 at this α (``scan_slice`` with the same ``grid_factor``,
+    ``rtol`` and ``problem.scan_problem``) when it is made already; None: it is made here."""
     problem = problem_for_contact(kappa_c) if problem is None else problem
     spring = problem.vehicle.kappa_c is not None
     af = float(alpha)
     ev = problem.scan_problem
-    scan = scan_slice(params, alpha, grid_factor=grid_factor, rtol=rtol, problem=ev)
+    if scan is None:
+        scan = scan_slice(params, alpha, grid_factor=grid_factor, rtol=rtol, problem=ev)
     s = scan.samples
     q_end = max([scan.q_max] + [4 * z for z in problem.resonances()])
     if q_end > scan.q_max:  # an undamped body's resonance beyond the scan: f̃ out to 4 q_s

@@ -21,7 +21,7 @@ from .checks import check_mass_search
 from .intervals import EndCounts, events_and_intervals
 from .lines import instability_lines
 from .settings import GRID_FACTOR
-from .slices import executor_for, prefetch
+from .slices import executor_for, prefetch, slice_count
 
 
 @dataclass(frozen=True)
@@ -155,14 +155,18 @@ def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, 
     step = real_arg(slice_step, "slice_step", positive=True)
     while a < hi:
         b = min(hi, a + width)
+        prefetch(params, a, b, step, float(GRID_FACTOR), executor, problem.scan_problem,
+                 _counted(problem, e, a, b, a == lo))
         lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
                                   slice_step=slice_step, vehicle=problem.vehicle)
         if not lines.branches and b < hi:  # no crossing here: the next chunk will be needed
-            prefetch(params, b, min(hi, b + width), step, float(GRID_FACTOR), executor,
-                     problem.scan_problem)
+            c = min(hi, b + width)
+            prefetch(params, b, c, step, float(GRID_FACTOR), executor, problem.scan_problem,
+                     _counted(problem, e, b, c, False))
         ends = EndCounts(lo=ends.hi)  # the count just below a, from the chunk before
         ivs, bad, _ev, crossings = events_and_intervals(params, e, a, b, lines, digits,
-                                                        executor=executor, ends=ends)
+                                                        executor=executor, ends=ends,
+                                                        known=_known(params, problem, e, a, b, a == lo))
         stats.slices += len(lines.slices)
         if ivs:
             first = ivs[0]
@@ -191,6 +195,31 @@ def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, 
             f"but {len(stats.unresolved)} trace(s) stalled and {stats.unmatched} slice crossing(s) "
             "were unmatched: the search is not complete")
     raise ValueError(f"no instability of ηM = {float(e)} in alpha_range = ({float(lo)}, {float(hi)})")
+
+
+def _level(problem, e):
+    """The rigid mass (ηM, κc) whose counts the slice scans make (None for other vehicles)."""
+    return (float(e), problem.contact.kappa_c) if problem.kind == "rigid" else None
+
+
+def _counted(problem, e, a, b, first):
+    """{α: levels} for :func:`prefetch`: the argument-principle counts of the chunk [a, b] made
+    on its slice scans — at b, at the middle (a slice when the chunk has an even number of
+    steps), at a for the first chunk (the others take it from the chunk before)."""
+    lv = _level(problem, e)
+    if lv is None:
+        return None
+    return {x: (lv,) for x in ([a] if first else []) + [(a + b) / 2, b]}
+
+
+def _known(params, problem, e, a, b, first):
+    """The counts :func:`_counted` asked for, as made (``known`` of :func:`events_and_intervals`)."""
+    lv = _level(problem, e)
+    if lv is None:
+        return None
+    gf = float(GRID_FACTOR)
+    return {"lo": slice_count(params, a, gf, lv) if first else None,
+            "mid": slice_count(params, (a + b) / 2, gf, lv), "hi": slice_count(params, b, gf, lv)}
 
 
 def _mass_result(params, e, c, N, digits, rng, stats, strict, problem):

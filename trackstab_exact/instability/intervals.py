@@ -120,12 +120,15 @@ class EndCounts:
     hi: tuple | None = None
 
 
-def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None, ends=None):
+def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None, ends=None, known=None):
     """N on each interval between consecutive cuts: the branch count, confirmed by the
     argument principle at the midpoint (``check``), and at both ends of the range (just inside
     them: a level crossing missed in the first or last interval would show there; the lower
     one from ``ends.lo`` when given, see :class:`EndCounts`); the argument
-    counts run on ``executor`` (see :func:`~trackstab_exact.core.jobs.run_jobs`).  Returns
+    counts run on ``executor`` (see :func:`~trackstab_exact.core.jobs.run_jobs`), those that
+    ``known`` holds excepted: argument-principle counts made on the slice scans at the range's
+    ends ("lo", "hi") and at its exact middle ("mid", standing for the midpoint count when no
+    crossing cuts the range) — the same count at a point of the same interval.  Returns
     (counts, first_bad): the lowest α from which a count disagrees (inf if none)."""
     spans = list(zip(cuts[:-1], cuts[1:]))
     by_branches = lines.problem.kind != "real"  # else the count needs points outside the window
@@ -139,8 +142,8 @@ def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None, 
     hi_pt = cuts[-1] - 1e-9 * (cuts[-1] - cuts[-2])
     pts += ([] if known_lo else [lo_pt]) + [hi_pt]
     extra = () if lines.problem.kind == "rigid" else (lines.problem,)
-    got = run_jobs(_argument_job, [(params, a, e, lines.kappa_c) + extra for a in pts], executor, False,
-                   "argument counts")
+    got = _counts_at(params, e, pts, lines.kappa_c, extra, executor,
+                     _stand_ins(known, len(spans), len(at), not known_lo))
     if known_lo:
         got = got[:-1] + [known_lo[1], got[-1]]
     if ends is not None:
@@ -160,6 +163,31 @@ def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None, 
     return counts, bad
 
 
+def _stand_ins(known, n_spans, n_mid, with_lo) -> dict:
+    """{index into the count points: N} of the points ``known`` stands for (see
+    :func:`_interval_counts`: the midpoints, then the lower end when asked for, then the upper)."""
+    known = {k: v for k, v in (known or {}).items() if v is not None}
+    out = {}
+    if n_spans == 1 and n_mid == 1 and "mid" in known:
+        out[0] = known["mid"]
+    if with_lo and "lo" in known:
+        out[n_mid] = known["lo"]
+    if "hi" in known:
+        out[n_mid + int(with_lo)] = known["hi"]
+    return out
+
+
+def _counts_at(params, e, pts, kappa_c, extra, executor, given) -> list:
+    """The argument-principle counts at ``pts``: those in ``given`` (index → N) as they are, the
+    others as jobs on ``executor``."""
+    todo = [i for i in range(len(pts)) if i not in given]
+    got = run_jobs(_argument_job, [(params, pts[i], e, kappa_c) + extra for i in todo], executor, False,
+                   "argument counts")
+    out = dict(given)
+    out.update(zip(todo, got))
+    return [out[i] for i in range(len(pts))]
+
+
 def _who(eta_M, lines):
     """The (eta_M, kappa_c) arguments that name the lines' vehicle to certify_level_crossing."""
     if lines.problem.kind == "rigid":
@@ -168,18 +196,19 @@ def _who(eta_M, lines):
 
 
 def events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=True, executor=None,
-                         ends=None):
+                         ends=None, known=None):
     """Level crossings ηM_k(α) = ηM on the traced branches → intervals of constant N.
 
     Every crossing that bounds an interval is certified (Krawczyk, :func:`certify_level_crossing`)
     and its direction (±2) must equal the jump of N there (the argument-principle counts run on
-    ``executor``; ``ends``: :class:`EndCounts`).  Returns (intervals, first_bad,
+    ``executor``; ``ends``: :class:`EndCounts`; ``known``: counts made on slice scans, see
+    :func:`_interval_counts`).  Returns (intervals, first_bad,
     events, crossings): ``first_bad`` is the lowest α from which the counts or the crossing
     directions disagree (inf when everything agrees)."""
     e = float(eta_M)
     events, failed = level_events(params, e, lo, hi, lines)
     cuts = [float(lo)] + [ev.alpha for ev in events] + [float(hi)]
-    counts, bad = _interval_counts(params, e, cuts, lines, check, executor, ends)
+    counts, bad = _interval_counts(params, e, cuts, lines, check, executor, ends, known)
     bad = min([bad] + failed)  # above an unsolved crossing nothing is known
     crossings = {}
 

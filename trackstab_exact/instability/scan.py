@@ -144,6 +144,12 @@ def replace_samples(s: _Samples, t: _Samples) -> _Samples:
 
 
 def merge_samples(s: _Samples, t: _Samples) -> _Samples:
+    """s and t as one sorted set of samples (at a q in both, s's values)."""
+    return merged_with_origin(s, t)[0]
+
+
+def merged_with_origin(s: _Samples, t: _Samples):
+    """(:func:`merge_samples` of s and t, the index into t of each merged sample, −1 for s's)."""
     q = np.concatenate([s.q, t.q])
     order = np.argsort(q, kind="stable")
     q = q[order]
@@ -153,7 +159,7 @@ def merge_samples(s: _Samples, t: _Samples) -> _Samples:
     def cat(a, b):
         return np.concatenate([a, b])[idx]
 
-    return _Samples(q[keep], cat(s.K, t.K), cat(s.Kq, t.Kq), cat(s.rel, t.rel))
+    return _Samples(q[keep], cat(s.K, t.K), cat(s.Kq, t.Kq), cat(s.rel, t.rel)), idx - s.q.size
 
 
 @dataclass
@@ -170,16 +176,26 @@ class SliceScan:
     problem: object = RIGID  # what was scanned: Im Q = 0 (Q = K for a rigid mass)
 
 
-def _interval_bounds(s: _Samples, bps, grid_factor):
-    """Hermite error bound for g on each interval [q_j, q_{j+1}] (see module docstring)."""
-    q = s.q
+def sample_rho(q, bps):
+    """ρ at the samples q: the distance to the nearest branch point (q itself, at least 1, when
+    there is none)."""
     rho = bp_distance(q, bps)
-    rho = np.where(np.isfinite(rho), rho, np.maximum(q, 1.0))
-    M = np.abs(s.K) + rho * np.abs(s.Kq)
-    h = np.diff(q)
-    Mi = np.maximum(M[:-1], M[1:])
-    rho_i = np.minimum(rho[:-1], rho[1:])
-    qa = q[:-1]
+    return np.where(np.isfinite(rho), rho, np.maximum(q, 1.0))
+
+
+def _interval_bounds(s: _Samples, bps, grid_factor, rho=None, at=None):
+    """Hermite error bound for g on each interval [q_j, q_{j+1}] (see module docstring), and
+    the scale Mg of g there; ``rho``: :func:`sample_rho` of the samples when known; ``at``: the
+    intervals wanted (default all; each interval's values depend on its two ends only)."""
+    q = s.q
+    rho = sample_rho(q, bps) if rho is None else rho
+    j = np.arange(q.size - 1) if at is None else np.asarray(at, dtype=int)
+    M0 = np.abs(s.K[j]) + rho[j] * np.abs(s.Kq[j])
+    M1 = np.abs(s.K[j + 1]) + rho[j + 1] * np.abs(s.Kq[j + 1])
+    h = q[j + 1] - q[j]
+    Mi = np.maximum(M0, M1)
+    rho_i = np.minimum(rho[j], rho[j + 1])
+    qa = q[j]
     denom = np.maximum(qa, h)
     Mg = Mi / denom
     Mg = np.where(qa == 0, np.maximum(Mg, np.abs(s.Kq[0])), Mg)
@@ -199,64 +215,106 @@ def scan_slice(params, alpha: Fraction, *, grid_factor=GRID_FACTOR, rtol=SCAN_RT
     q_hi = q_max(bps)
     grid = _scan_grid(bps, q_hi, grid_factor)
     s = evaluate_samples(params, af, grid, rtol, problem)
-    # ---- tail beyond q_max: Q must be within a factor 1/2 of the free-beam value (Im Q < 0)
+    s, q_hi = _with_tail(params, af, s, bps, q_hi, grid_factor, rtol, problem)
+    sg = _certified_signs(params, alpha, s, problem)
+    s, sg, rho = _refine(params, alpha, s, sg, bps, grid_factor, rtol, max_rounds, problem)
+    near = _near_misses(s, sg, rho, bps, grid_factor)
+    return SliceScan(alpha, s, sg, bps, q_hi, _brackets(s, sg), near, problem)
+
+
+def _with_tail(params, af, s, bps, q_hi, grid_factor, rtol, problem):
+    """The tail beyond q_max: Q must be within a factor 1/2 of the free-beam value (Im Q < 0) on
+    a grid out to 30 q_max, else the scan is extended; (samples, q_max)."""
     for _ in range(6):
         tail = q_hi * np.geomspace(1.25, 30, 10)
         st = evaluate_samples(params, af, tail, rtol, problem)
         dev = np.abs(st.K / problem.tail_reference(tail) - 1)
         bad = (dev >= 0.5) | (st.K.imag >= 0)
         if not bad.any():
-            break
+            return s, q_hi
         q_new = float(tail[np.nonzero(bad)[0][-1]]) * 2
         extra = _scan_grid(bps, q_new, grid_factor, h_cap=q_new / 40)
         extra = extra[extra > q_hi]
         s = merge_samples(s, evaluate_samples(params, af, extra, rtol, problem))
         q_hi = float(s.q[-1])
-    else:  # pragma: no cover - never seen for admissible parameters
-        raise RuntimeError(f"K(0, q) does not approach the free-beam limit up to q = {q_hi:g} at α = {af}")
-    sg = _certified_signs(params, alpha, s, problem)
-    # ---- refinement of intervals whose Hermite interpolant comes close to zero
+    raise RuntimeError(f"K(0, q) does not approach the free-beam limit up to q = {q_hi:g} at α = {af}")  # pragma: no cover
+
+
+def _refine(params, alpha, s, sg, bps, grid_factor, rtol, max_rounds, problem):
+    """Bisect the intervals without a sign change whose Hermite interpolant comes within its
+    error bound of zero, round by round, until none does; (samples, signs, ρ at the samples).
+
+    An interval's test depends on its two ends only, and a round only adds midpoints of the
+    intervals it flags: an interval that passed once passes again as long as it is not split,
+    so each round tests the new intervals (and those flagged before) only; the signs of the
+    samples kept are kept too (:func:`_certified_signs` is a function of the sample)."""
+    af = float(alpha)
+    rho = sample_rho(s.q, bps)
+    passed = np.zeros(s.q.size - 1, dtype=bool)
     for _ in range(max_rounds):
         same = (sg[:-1] == sg[1:]) & (sg[:-1] != 0)
         idx = np.nonzero(same)[0]
         if idx.size == 0:
             break
-        bound, _Mg = _interval_bounds(s, bps, grid_factor)
+        idx = idx[~passed[idx]]
+        bound, _Mg = _interval_bounds(s, bps, grid_factor, rho, idx)
         H, _t = _hermite_min(s.q[idx], s.q[idx + 1], s.g[idx], s.g[idx + 1], s.gp[idx], s.gp[idx + 1])
         m = (H * sg[idx][:, None]).min(axis=1)
         width_ok = (s.q[idx + 1] - s.q[idx]) > 1e-13 * np.maximum(s.q[idx + 1], 1e-300)
-        sus = (m < bound[idx]) & width_ok
+        sus = (m < bound) & width_ok
         if not sus.any():
             break
+        passed[idx[~sus]] = True
         j = idx[sus]
-        mids = 0.5 * (s.q[j] + s.q[j + 1])
-        t = evaluate_samples(params, af, mids, rtol, problem)
-        s = merge_samples(s, t)
-        sg = _certified_signs(params, alpha, s, problem)
-    # ---- near misses: interior extrema of g that come close to zero (for closed branches)
+        t = evaluate_samples(params, af, 0.5 * (s.q[j] + s.q[j + 1]), rtol, problem)
+        s, sg, rho, passed = _merge_refined(params, alpha, s, sg, rho, passed, t, bps, problem)
+    return s, sg, rho
+
+
+def _merge_refined(params, alpha, s, sg, rho, passed, t, bps, problem):
+    """The refinement's state with the new samples t merged in: the signs and ρ of the new
+    samples computed, those of the old ones kept, an interval marked passed while not split."""
+    m, src = merged_with_origin(s, t)
+    new = src >= 0
+    old = np.nonzero(~new)[0]  # the positions of s's samples (all kept, in order)
+    fresh = _Samples(m.q[new], m.K[new], m.Kq[new], m.rel[new])
+    sg2 = np.empty(m.q.size, dtype=sg.dtype)
+    sg2[old] = sg
+    sg2[new] = _certified_signs(params, alpha, fresh, problem)
+    rho2 = np.empty(m.q.size)
+    rho2[old] = rho
+    rho2[new] = sample_rho(fresh.q, bps)
+    passed2 = np.zeros(m.q.size - 1, dtype=bool)
+    whole = old[1:] == old[:-1] + 1  # s's interval i is not split
+    passed2[old[:-1][whole]] = passed[whole]
+    return m, sg2, rho2, passed2
+
+
+def _near_misses(s, sg, rho, bps, grid_factor):
+    """Interior extrema of g that come close to zero (for closed branches): (q, g, scale)."""
     near = []
     same = (sg[:-1] == sg[1:]) & (sg[:-1] != 0)
     idx = np.nonzero(same & (s.gp[:-1] * s.gp[1:] < 0) & (s.gp[:-1] * sg[:-1] < 0))[0]
     if idx.size:
-        _bound, Mg = _interval_bounds(s, bps, grid_factor)
+        _bound, Mg = _interval_bounds(s, bps, grid_factor, rho, idx)
         H, t = _hermite_min(s.q[idx], s.q[idx + 1], s.g[idx], s.g[idx + 1], s.gp[idx], s.gp[idx + 1])
         k = np.argmin(H * sg[idx][:, None], axis=1)
         for n, j in enumerate(idx):
             gmin = float(H[n, k[n]])
-            if abs(gmin) < 0.3 * Mg[j]:
+            if abs(gmin) < 0.3 * Mg[n]:
                 qm = float(s.q[j] + t[k[n]] * (s.q[j + 1] - s.q[j]))
-                near.append((qm, gmin, float(Mg[j])))
-    # ---- brackets of sign changes (and exact zeros)
-    brackets = []
-    for j in range(len(s.q) - 1):
-        a, b = sg[j], sg[j + 1]
-        if s.q[j + 1] <= 0:
-            continue
-        if a * b < 0:
-            brackets.append((j, j + 1))
-        elif b == 0 and j + 1 < len(s.q) - 1:
-            brackets.append((j + 1, j + 1))
-    return SliceScan(alpha, s, sg, bps, q_hi, brackets, near, problem)
+                near.append((qm, gmin, float(Mg[n])))
+    return near
+
+
+def _brackets(s, sg):
+    """Brackets (j, j + 1) of the sign changes of g, and (j, j) at the exact zeros inside."""
+    n = s.q.size
+    j = np.arange(n - 1)
+    change = sg[:-1] * sg[1:] < 0
+    zero = (sg[1:] == 0) & (j + 1 < n - 1)
+    at = np.nonzero((s.q[1:] > 0) & (change | zero))[0]
+    return [(int(k), int(k) + 1) if change[k] else (int(k) + 1, int(k) + 1) for k in at]
 
 
 def _hermite_root(lo, hi, ga, gb, ma, mb, steps=30):

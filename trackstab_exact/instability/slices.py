@@ -14,11 +14,13 @@ import numpy as np
 
 from trackstab_exact.core.jobs import run_jobs, shutdown_pool
 
+from .argument import stability_by_argument
 from .branch_points import bp_distance, bp_newton_table, branch_points_full, d3_table, prepare_tables
 from .points import points_from_scan
 from .problem import RIGID
 from .scan import scan_slice
-from .settings import LADDER_RATIO, MAX_CORE_WIDTH, SCAN_RTOL
+from .settings import GRID_FACTOR, LADDER_RATIO, MAX_CORE_WIDTH, SCAN_RTOL
+from trackstab_exact.errors import OnStabilityBoundary
 
 
 @dataclass(frozen=True)
@@ -38,14 +40,19 @@ class _SliceData:
     bp_dq: tuple = ()  # their dq_b/dα
     bp_p: tuple = ()   # the double root p_b of each
     q_max: float = math.inf  # above it the scan proved K free-beam-like (no crossing)
+    counts: tuple = ()  # ((ηM, κc), N) of a rigid mass, N from this scan by the argument principle
 
 
 def _slice_job(args) -> _SliceData:
     """Complete scan at one α (pure function of picklable inputs: any executor can run it); the
-    work item is (params, α, grid_factor) or (params, α, grid_factor, problem)."""
+    work item is (params, α, grid_factor), (params, α, grid_factor, problem), or (params, α,
+    grid_factor, RIGID, levels) with ``levels`` ((ηM, κc), …) of rigid masses whose N the
+    argument principle counts on this scan (:func:`slice_count`)."""
     params, alpha, grid_factor = args[:3]
     problem = args[3] if len(args) > 3 else RIGID
     scan = scan_slice(params, alpha, grid_factor=grid_factor, problem=problem)
+    counted = len(args) > 4 and problem == RIGID and float(grid_factor) == GRID_FACTOR
+    counts = tuple((lv, _count(params, alpha, lv, scan)) for lv in (args[4] if counted else ()))
     pts = points_from_scan(params, alpha, scan)
     bps = scan.bps
     near = []
@@ -67,7 +74,17 @@ def _slice_job(args) -> _SliceData:
                       tuple(p.sign for p in pts), tuple(p.dq_dalpha for p in pts),
                       tuple(p.deta_M_dalpha for p in pts), rho, tuple(near), len(scan.samples.q),
                       tuple(complex(z) for z in bq), tuple(complex(z) for z in bdq),
-                      tuple(complex(z) for z in bp), float(scan.q_max))
+                      tuple(complex(z) for z in bp), float(scan.q_max), counts)
+
+
+def _count(params, alpha, level, scan):
+    """N of the rigid mass ``level`` = (ηM, κc) at α by the argument principle on ``scan`` (the
+    scan it would make itself), None where it cannot be decided (the point is on a line)."""
+    e, kappa_c = level
+    try:
+        return stability_by_argument(params, Fraction(alpha), e, kappa_c=kappa_c, scan=scan)
+    except (OnStabilityBoundary, RuntimeError):  # pragma: no cover
+        return None
 
 
 def local_pool(params):
@@ -264,17 +281,39 @@ def _item(params, a, gf, problem):
     return (params, a, gf, problem), (params, a, gf) + problem.key
 
 
-def prefetch(params, lo, hi, step, gf, executor, problem=RIGID) -> None:
+def prefetch(params, lo, hi, step, gf, executor, problem=RIGID, counts=None) -> None:
     """Start the seeding slice scans of the window [lo, hi] (``step``, grid factor ``gf``) on
     ``executor`` without waiting: for a search that knows it needs them next, so that its
     workers take them while this process waits for other work; :func:`_scans` collects them.
-    Nothing for "serial"."""
-    if executor is None or executor == "serial":
-        return
+    ``counts`` (rigid mass only): {α: levels} of seeding slices whose scans also count N of
+    the rigid masses ``levels`` ((ηM, κc), …) by the argument principle (:func:`slice_count`);
+    with "serial" those slices are scanned now, the others are left to :func:`_scans`."""
+    counts = counts if counts and problem.passes_through else {}
+    serial = executor is None or executor == "serial"
     for a in _slice_alphas(lo, hi, step):
         item, key = _item(params, a, gf, problem)
-        if key not in _SCANNED and key not in _PENDING:
+        if key in _SCANNED or key in _PENDING or (serial and a not in counts):
+            continue
+        if a in counts:
+            item = (params, a, gf, RIGID, tuple(counts[a]))
+        if serial:
+            _store({key: _slice_job(item)})
+        else:
             _PENDING[key] = executor.submit(_slice_job, item)
+
+
+def slice_count(params, alpha, gf, level):
+    """N of the rigid mass ``level`` = (ηM, κc) at the slice α counted on its scan (see
+    :func:`prefetch`), None when that scan did not count it (or could not decide)."""
+    d = _SCANNED.get((params, alpha, gf))
+    return next((n for lv, n in (d.counts if d is not None else ()) if lv == level), None)
+
+
+def _store(done: dict) -> None:
+    """Keep the scans ``done`` (key → data) in :data:`_SCANNED` (cleared when it is full)."""
+    if len(_SCANNED) + len(done) > _SCANNED_MAX:
+        _SCANNED.clear()
+    _SCANNED.update(done)
 
 
 def _prefetched(key):
@@ -296,9 +335,8 @@ def _scans(params, alphas, gf, executor, progress, desc, problem=RIGID):
     for a, d in zip(todo, run_jobs(_slice_job, [items[a][0] for a in todo], executor,
                                    progress, desc)):
         have[a] = d
-    if len(_SCANNED) + len(todo) > _SCANNED_MAX:
-        _SCANNED.clear()
-    _SCANNED.update((items[a][1], have[a]) for a in todo)
+    # (a prefetched scan is kept too: its counts are looked up after this call)
+    _store({items[a][1]: have[a] for a in alphas if items[a][1] not in _SCANNED})
     return [have[a] for a in alphas]
 
 
