@@ -90,11 +90,26 @@ def _owner(name: str, mods) -> str | None:
     return name or None
 
 
+def _lazy_table_imports(tree, mods) -> set:
+    """The modules named by a lazy re-export table: a module-level ``SOURCES`` (module → names)
+    or ``MODULES`` (name → module) dict whose modules are relative to the package (PEP 562
+    ``__getattr__`` imports them at first use: api.py, the package top)."""
+    out = set()
+    for node in tree.body:
+        if isinstance(node, ast.Assign) and any(getattr(t, "id", None) in ("SOURCES", "MODULES") for t in node.targets) \
+                and isinstance(node.value, ast.Dict):
+            for c in [*node.value.keys, *node.value.values]:
+                if isinstance(c, ast.Constant) and isinstance(c.value, str) and c.value.startswith("."):
+                    out.add(_owner(PACKAGE + c.value, mods))
+    return out
+
+
 def module_imports(name: str, source: str, is_package: bool, mods) -> set:
-    """The modules of ``mods`` that the source of module ``name`` imports (top-level and lazy)."""
+    """The modules of ``mods`` that the source of module ``name`` imports (top-level and lazy,
+    including the lazy re-export tables of :func:`_lazy_table_imports`)."""
     tree = ast.parse(source)
     skip = _type_checking_nodes(tree)
-    out = set()
+    out = _lazy_table_imports(tree, mods)
     for node in ast.walk(tree):
         if id(node) in skip:
             continue
@@ -204,6 +219,10 @@ def test_the_reader_sees_lazy_relative_and_type_checking_imports():
            "def f():\n    from trackstab_exact.cli import main\n    import trackstab_exact.green.sums\n")
     found = module_imports("trackstab_exact.core.checks", src, False, mods)
     assert found == {"trackstab_exact.core.numbers", "trackstab_exact.cli", "trackstab_exact.green.sums"}
+    lazy = module_imports("trackstab_exact.api", 'SOURCES = {".figures": ("x",)}\nMODULES = {"p": "._generated"}\n',
+                          False, mods)
+    assert lazy == {"trackstab_exact.figures", "trackstab_exact._generated"}
+    assert "trackstab_exact.instability" in imports()["trackstab_exact.api"]
     assert layer_of("trackstab_exact.cli") > layer_of("trackstab_exact.core.checks")
 
 
