@@ -6,8 +6,10 @@ from __future__ import annotations
 
 from fractions import Fraction
 import importlib
+import types
 
 import mpmath
+
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, example, given, settings
@@ -95,5 +97,5 @@ def test_branch_point_newton(P, alpha):
 
 @pytest.mark.skipif(not jit.AVAILABLE, reason="numba not available")
 def test_kernel_is_compiled():
-    k = bn._kernel()  # the ahead-of-time export or numba's dispatcher: no Python code object
-    assert k is not bn._newton and not hasattr(k, "__code__")
+    k = bn._kernel()  # the ahead-of-time export or numba's dispatcher, never the Python function
+    assert k is not bn._newton and not isinstance(k, types.FunctionType)
