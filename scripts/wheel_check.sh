@@ -19,8 +19,8 @@ fail() { printf 'wheel-check: FAILED: %s\n' "$*" >&2; exit 1; }
 # run "$@" quietly; print its output if it fails
 quiet() { local log="$WORK/last.log"; "$@" >"$log" 2>&1 || { cat "$log" >&2; fail "$*"; }; }
 
-VERSION="$(sed -n 's/^__version__ = "\(.*\)"$/\1/p' "$ROOT/trackstab_exact/__init__.py")"
-[ -n "$VERSION" ] || fail "no __version__ = \"...\" line in trackstab_exact/__init__.py"
+VERSION="$(sed -n 's/^__version__ = "\(.*\)"$/\1/p' "$ROOT/trackstab_exact/version.py")"
+[ -n "$VERSION" ] || fail "no __version__ = \"...\" line in trackstab_exact/version.py"
 step "trackstab_exact $VERSION, $("$PYTHON" -V 2>&1), in $WORK"
 
 # 1. a clean copy: the files git tracks or would add (no .venv, caches, egg-info or build/)
