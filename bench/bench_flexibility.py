@@ -149,6 +149,37 @@ def bench_point():
     return rows
 
 
+def bench_tiers():
+    """The cost of each rung of the ladder (``equivalent_flexibility/tiers.py``): CPU time per
+    call of flexibility_point at 200 random (α, q) of Case 4, damping 1e-4, with the rtol / ξ /
+    min_tier that send the points to each tier (the tier counts say where they ended), and per
+    point of one array call of 2,000 q at one α and at mixed α (float64)."""
+    P = TrackParams.preset("case4").with_damping("1e-4")
+    rng = np.random.default_rng(1)
+    A, Q = rng.uniform(0.1, 1, 200), rng.uniform(0.001, 1, 200)
+    rows = []
+    q = np.linspace(0.001, 1.0, 2000)
+    for label, alpha in (("array call, one α", 0.45), ("array call, mixed α", np.linspace(0.3, 0.6, 2000))):
+        flexibility(P, alpha, q)
+        (_, info), _w, c = _timed(lambda: flexibility(P, alpha, q, return_info=True))
+        t = np.bincount(info.tier.ravel(), minlength=4)
+        rows.append({"path": label, "settings": "rtol 1e-10", "µs per point (cpu)": f"{c / q.size * 1e6:.1f}",
+                     "tiers 1/2/3": f"{t[1]}/{t[2]}/{t[3]}"})
+    for settings in ({}, {"rtol": 1e-15}, {"xi": 0.1}, {"xi": 0.1, "rtol": 1e-12},
+                     {"min_tier": 3}, {"xi": 0.1, "rtol": 1e-17}):
+        flexibility_point(P, A[0], Q[0], **settings)
+        t = [0, 0, 0, 0]
+
+        def calls():
+            for a, qq in zip(A, Q):
+                t[flexibility_point(P, a, qq, **settings).tier] += 1
+
+        _, _w, c = _timed(calls)
+        rows.append({"path": "flexibility_point", "settings": ", ".join(f"{k} {v:g}" for k, v in settings.items()) or "rtol 1e-10",
+                     "µs per point (cpu)": f"{c / len(A) * 1e6:.0f}", "tiers 1/2/3": f"{t[1]}/{t[2]}/{t[3]}"})
+    return rows
+
+
 def run():
     rows_f, rows_p, rows_n = [], [], []
     sizes = (10_000,) if QUICK else (10_000, 100_000)
@@ -198,6 +229,7 @@ def run():
             ("flexibility precision mode (scalar calls, exact q in [-2.5, 2.5])", rows_p),
             ("naive route: mpmath.polyroots (dps 30) + residues", rows_n),
             ("flexibility_point: one (α, q) per call, seeded walk (the continuation's use)", bench_point()),
+            ("the ladder of K: the cost of each tier (Case 4, damping 1e-4)", bench_tiers()),
             ("precision mode at 30 digits: values/s, one array call against scalar calls"
              + (f" (baseline: {BASELINE})" if BASELINE else ""), bench_thirty_digits())]
 

@@ -67,3 +67,27 @@ def test_the_stages_have_examples():
                   "plotting", "resonance", "steady", "vehicles"):
         assert counts.get(stage, 0) > 0, stage
     assert sum(counts.values()) > 400
+
+
+# Public functions without a ``>>>`` example, each with its reason.
+NO_EXAMPLE = {
+    "clear_caches": "empties the process caches; computes nothing",
+    "process_caches": "lists the process caches; computes nothing",
+    "set_progress_default": "a session setting",
+    "progress_default": "a session setting",
+    "reproduce_all": "draws every figure of the paper (minutes); run by tests/figures",
+    "reproduce_figure": "draws one figure (seconds to minutes); run by tests/figures",
+    "open_atlas": "needs a store written by an atlas run; run by tests/parameter_atlas",
+}
+
+
+def test_every_public_function_has_an_example():
+    """Each function of ``ts.__all__`` shows a ``>>>`` example, or is listed above with its reason."""
+    import inspect
+
+    missing = []
+    for name in trackstab_exact.__all__:
+        obj = getattr(trackstab_exact, name)
+        if inspect.isfunction(obj) and ">>>" not in (inspect.getdoc(obj) or ""):
+            missing.append(name)
+    assert sorted(missing) == sorted(NO_EXAMPLE)

@@ -41,7 +41,8 @@ working precision (raised until everything below holds, restored afterwards):
 Float mode (default)
 --------------------
 Vectorized numpy over arrays of q (and α); the float64 value is accepted only where an
-a-posteriori bound says its relative error is below ``rtol`` (default 1e-10).  Tiers:
+a-posteriori bound says its relative error is below ``rtol`` (default 1e-10).  Tiers (the
+ladder of :mod:`.tiers`, which the single point and the array call both climb):
 
 1. float64: coefficients by Horner in q from the exact tables (correctly rounded); roots by
    batched companion eigenvalues at every 64th point of the sorted q and Newton continuation

@@ -10,15 +10,13 @@ from flint import acb_poly
 from flint import arb
 import numpy as np
 
-from trackstab_exact.core.numbers import fraction_to_fmpq as _fmpq
 from trackstab_exact.progress import resolve as _resolve_progress
 from trackstab_exact.results import certified
 
 from trackstab_exact.core.checks import check_digits, check_rtol
 from trackstab_exact.guards import check_params
 from .args import exact_complex, exact_real, gauss_binary
-from .ball import (CAP_HINT, acb_from_gauss, acb_ok, flexibility_balls, residue_terms_ball,
-                   roots_and_sides)
+from .ball import CAP_HINT, BallPolys, acb_from_gauss, ball_residues, flexibility_balls
 from trackstab_exact.core.precision import bits_for_digits, cap_for, digits_for_rtol, escalate
 from trackstab_exact.errors import PrecisionNotReached
 from .float_batch import flexibility_float, float_core
@@ -249,7 +247,9 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e
 
     Returns
     -------
-    complex, ndarray or acb.
+    complex, ndarray or CertifiedBall
+        Float mode: a complex number (an array for array coefficients); precision mode: an
+        ``acb`` ball that prints the digits it certifies.
 
     Examples
     --------
@@ -257,6 +257,8 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e
 
     >>> residue_integral([1], [1, 0, 1], digits=15)
     [3.14159265358979 +/- ...]
+    >>> residue_integral([1], [1, 0, 1], digits=30)
+    [3.14159265358979323846264338328 +/- ...] + [+/- ...]j
     >>> round(residue_integral([1], [1, 0, 1]).real, 12)
     3.14159265359
     >>> round(residue_integral([1], [1, 0, 1], 1).real, 12)
@@ -274,8 +276,9 @@ def residue_integral(num, den, xi=0, *, digits=None, radiation_dir=None, rtol=1e
 def _residue_integral_ball(num, den, xi_f, digits, radiation_dir, maxprec):
     """Precision mode of :func:`residue_integral`: ball attempts at rising precision up to ``maxprec``."""
     bits = bits_for_digits(digits)
-    return escalate(lambda prec: _residue_attempt(num, den, xi_f, radiation_dir, prec, bits, maxprec),
-                    digits, start_bits=bits + 32, cap=maxprec, hint=CAP_HINT)
+    K = escalate(lambda prec: _residue_attempt(num, den, xi_f, radiation_dir, prec, bits, maxprec),
+                 digits, start_bits=bits + 32, cap=maxprec, hint=CAP_HINT)
+    return certified(K, digits)
 
 
 def _acb_coeffs(cs, name):
@@ -320,16 +323,9 @@ def _residue_attempt(num, den, xi_f, radiation_dir, prec, bits, maxprec):
     Nn = acb_poly(nc) if nc else acb_poly([0])
     real_poly = all(c.imag.is_zero() for c in dc)
     Rd = acb_poly(_acb_coeffs(radiation_dir, "radiation_dir")) if radiation_dir is not None else None
-    roots, sides, _dD = roots_and_sides(D, prec, maxprec, None, want=1 if close_up else -1,
-                                        real_poly=real_poly, radiation=Rd is not None,
-                                        direction_poly=Rd)
-    xa = arb(_fmpq(xi_f)) if xi_f != 0 else None
-    S = residue_terms_ball(Nn, D, roots, sides, xa, close_up)
-    two_pi_i = acb(0, 2) * arb.pi()
-    K = two_pi_i * S if close_up else -two_pi_i * S
-    if not acb_ok(K, bits):
-        raise PrecisionNotReached(prec + max(32, bits - max(K.rel_accuracy_bits(), 0)))
-    return K
+    out, _roots = ball_residues(BallPolys(D, Nn, [], Rd), xi_f, prec, maxprec, None, bits,
+                                real_poly=real_poly, radiation=Rd is not None)
+    return out[0]
 
 
 @dataclasses.dataclass(frozen=True)

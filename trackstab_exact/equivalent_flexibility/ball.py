@@ -419,21 +419,6 @@ def roots_and_sides(den: acb_poly, prec: int, maxprec: int, seeds, *, want: int,
     return balls, sides, dden
 
 
-def residue_terms_ball(num: acb_poly, den: acb_poly, roots, sides, xi_ball, close_up: bool):
-    """Residues d2/d3' e^{ipξ} at the roots on the closing side, and their sum."""
-    dden = den.derivative()
-    S = acb(0)
-    want = 1 if close_up else -1
-    for p, s in zip(roots, sides):
-        if s != want:
-            continue
-        t = num(p) / dden(p)
-        if xi_ball is not None:
-            t = t * (acb(0, 1) * p * xi_ball).exp()
-        S += t
-    return S
-
-
 def _exact_degree(polys, q: GaussianRational) -> int:
     """Exact p-degree of a coefficient list of q-polynomials at the exact point q."""
     k = len(polys) - 1
@@ -478,10 +463,10 @@ def flexibility_balls(model: Model, alpha: Fraction, q: GaussianRational, xi: Fr
         def pcoeffs(name, n=None):
             return _eval_qpolys(model.alpha_polys_acb(name, alpha, prec), qa, n)
 
-        polys = _BallPolys(pcoeffs("d3", deg), pcoeffs("d2"),
+        polys = BallPolys(pcoeffs("d3", deg), pcoeffs("d2"),
                            [(pcoeffs("d3_" + n, deg), pcoeffs("d2_" + n)) for n in names],
                            pcoeffs("d3_deta", deg) if radiation else None)
-        out, seed_box[0] = _ball_residues(polys, xi, prec, maxprec, seed_box[0], bits,
+        out, seed_box[0] = ball_residues(polys, xi, prec, maxprec, seed_box[0], bits,
                                           real_poly=real_poly, radiation=radiation)
         return out[0] if len(out) == 1 else tuple(out)
 
@@ -491,7 +476,7 @@ def flexibility_balls(model: Model, alpha: Fraction, q: GaussianRational, xi: Fr
 
 
 @dataclasses.dataclass
-class _BallPolys:
+class BallPolys:
     """The acb polynomials in p of one evaluation: den = d3, num = d2, (∂d3, ∂d2) pairs of the
     parameter derivatives wanted, and the damping direction of d3 (radiation rule) or None."""
 
@@ -501,7 +486,7 @@ class _BallPolys:
     deta: object = None
 
 
-def _ball_residues(polys: _BallPolys, xi, prec, maxprec, seeds, bits, *, real_poly=False,
+def ball_residues(polys: BallPolys, xi, prec, maxprec, seeds, bits, *, real_poly=False,
                    radiation=False):
     """[K, ∂K…] by residues in ball arithmetic from the polynomials of one evaluation (exact
     coefficients, or balls covering a box of (α, q)); ``bits`` = None accepts any finite
@@ -584,14 +569,14 @@ def flexibility_box(params, alpha, q, *, prec=128):
             qa = acb_from_gauss(exact_complex(q, "q"))
         if not a > 0:
             raise ValueError("alpha must be a ball of positive numbers")
-        polys = _BallPolys(model.box_poly("d3", a, qa), model.box_poly("d2", a, qa),
+        polys = BallPolys(model.box_poly("d3", a, qa), model.box_poly("d2", a, qa),
                            [(model.box_poly("d3_" + n, a, qa), model.box_poly("d2_" + n, a, qa))
                             for n in ("dq", "dalpha")])
         deg = polys.den.degree()
         polys.extras = [(Dv if Dv.degree() <= deg else acb_poly(Dv.coeffs()[:deg + 1]), Nv)
                         for Dv, Nv in polys.extras]
         try:
-            out, _ = _ball_residues(polys, 0, int(prec), int(prec), None, None)
+            out, _ = ball_residues(polys, 0, int(prec), int(prec), None, None)
         except (PrecisionNotReached, PoleOnRealAxisError):
             return None
     return tuple(out)

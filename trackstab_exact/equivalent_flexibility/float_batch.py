@@ -19,6 +19,7 @@ from .error_formulas import derivative_error, derivative_residue, derivative_res
 from .float_roots import SMALL_BATCH, companion_roots, continued_roots, horner_cols, horner_d, powers, root_quality, small_powers
 from .model import EPS, EPS_LD, HAVE_LD
 from .stack import alpha_stack, point_stack
+from .tiers import BALL, FLOAT64, LONGDOUBLE, Rung, climb
 from .values import FLEXIBILITY_STATS, FlexibilityInfo
 
 
@@ -374,32 +375,46 @@ def flexibility_float(model, alpha_arr, q_arr, xi, derivative, radiation, rtol, 
                        maxprec, progress):
     """Vectorized float evaluation with automatic fallbacks; flat arrays in, flat arrays out.
 
-    Tier 1: float64 (roots continued along sorted q or companion eigenvalues).  Tier 2, for points
-    whose error estimate exceeds ``rtol``: the same in numpy longdouble (64-bit mantissa), Newton
-    steps seeded by the float64 roots.  Tier 3: precision mode (acb) at ``fallback_digits``.
+    The ladder of :mod:`.tiers` on the rows of the batch: tier 1, float64 (roots continued along
+    sorted q or companion eigenvalues; compiled where it applies); tier 2, for rows whose error
+    estimate exceeds ``rtol``, the same in numpy longdouble (64-bit mantissa), Newton steps seeded
+    by the float64 roots; tier 3, precision mode (acb) at ``fallback_digits``.
     """
     Npts = q_arr.size
     FLEXIBILITY_STATS.float_points += Npts
     batch = _Batch(model, q_arr, alpha_arr, float(xi), xi >= 0, derivative, radiation, rtol)
     out = _BatchOutputs.empty(Npts, batch.want_q, batch.want_a)
-    for idx, af in _alpha_groups(model, alpha_arr):
-        if idx.size == 0:
-            continue
-        batch.run_group(out, idx, af)
-    fb = ~(out.rel_final <= rtol)
-    nfb = int(np.count_nonzero(fb))
-    if nfb:
-        FLEXIBILITY_STATS.fallback_points += nfb
-        it = np.nonzero(fb)[0]
-        if progress:
-            from tqdm import tqdm
-            it = tqdm(it, desc="flexibility fallback", leave=False)
-        for i in it:
-            batch.ball_fallback(out, i, fallback_digits, maxprec)
+    groups = tuple(_Rows(idx, af, None) for idx, af in _alpha_groups(model, alpha_arr) if idx.size)
+    rungs = [Rung(FLOAT64, lambda g: batch.float64(out, g))]
+    if HAVE_LD:
+        rungs.append(Rung(LONGDOUBLE, lambda g: batch.longdouble(out, g)))
+    rungs.append(Rung(BALL, lambda g: batch.balls(out, g, fallback_digits, maxprec, progress)))
+    climb(rungs, groups, _Rows.count)
+    fb = out.tier == 3  # the rows recomputed in precision mode
     info = FlexibilityInfo(rel_error=out.rel_final, rel_error_float64=out.rel, fallback=fb,
                            min_im_margin=out.margin[:, 0], min_separation=out.margin[:, 1],
                            cancellation=out.cancel, fallback_digits=fallback_digits, tier=out.tier)
     return out.K, out.dKq, out.dKa, info
+
+
+@dataclasses.dataclass(frozen=True)
+class _Rows:
+    """Rows of a batch waiting for a tier: their indices, their exact α (None: mixed α) and
+    their float64 poles (None before tier 1)."""
+
+    idx: np.ndarray
+    af: Fraction | None
+    R: np.ndarray | None
+
+    @staticmethod
+    def count(groups) -> int:
+        """The number of rows in a tuple of groups."""
+        return sum(int(g.idx.size) for g in groups)
+
+    def over(self, rel, rtol) -> "_Rows":
+        """The rows whose estimate ``rel`` (aligned with ``idx``) exceeds ``rtol``."""
+        keep = ~(rel <= rtol)
+        return _Rows(self.idx[keep], self.af, None if self.R is None else self.R[keep])
 
 
 @dataclasses.dataclass(frozen=True)
@@ -505,28 +520,48 @@ class _Batch:
         FLEXIBILITY_STATS.shifted_points += rv.shifted
         return np.sort(idx[order[~ev]]), gi, rv.R[ev]
 
-    def run_group(self, out: _BatchOutputs, idx, af):
-        """Tier 1 (float64; compiled where it applies) on one α-group, tier 2 (longdouble,
-        seeded) on its rows over rtol."""
-        rest, done, Rd = self.compiled_rows(out, idx, af)
-        if done.size:
-            self.longdouble(out, done, af, Rd)
-        if rest.size == 0:
-            return
-        S, r_, m_, c_, ex, R = self.eval(rest, af)
-        out.store_tier1(rest, S, r_, ex, self.sign, m_, c_)
-        self.longdouble(out, rest, af, R)
+    def float64(self, out: _BatchOutputs, groups) -> tuple:
+        """Tier 1 on every group (compiled where it applies, numpy for the rest); returns the
+        rows over rtol with their poles."""
+        left = []
+        for g in groups:
+            rest, done, Rd = self.compiled_rows(out, g.idx, g.af)
+            if done.size:
+                left.append(_Rows(done, g.af, Rd).over(out.rel[done], self.rtol))
+            if rest.size:
+                S, r_, m_, c_, ex, R = self.eval(rest, g.af)
+                out.store_tier1(rest, S, r_, ex, self.sign, m_, c_)
+                left.append(_Rows(rest, g.af, R).over(r_, self.rtol))
+        return tuple(g for g in left if g.idx.size)
 
-    def longdouble(self, out: _BatchOutputs, idx, af, R):
-        """Tier 2 on the rows of ``idx`` whose float64 estimate exceeds rtol (R: their poles)."""
-        bad = np.nonzero(~(out.rel[idx] <= self.rtol) & np.isfinite(R).all(axis=1))[0]
-        if bad.size and HAVE_LD:
-            sub = idx[bad]
-            S2, r2, _m2, _c2, ex2, _R2 = self.eval(sub, af, dtype=np.clongdouble, R0=R[bad])
+    def longdouble(self, out: _BatchOutputs, groups) -> tuple:
+        """Tier 2 (longdouble, seeded by the float64 poles) on the rows with finite poles;
+        returns the rows still over rtol."""
+        left = []
+        for g in groups:
+            fin = np.isfinite(g.R).all(axis=1)
+            left.append(_Rows(g.idx[~fin], g.af, g.R[~fin]))
+            if not fin.any():
+                continue
+            sub, R = g.idx[fin], g.R[fin]
+            S2, r2, _m2, _c2, ex2, _R2 = self.eval(sub, g.af, dtype=np.clongdouble, R0=R)
             good = r2 <= self.rtol
             out.store(sub[good], S2[good], r2[good], [e[good] for e in ex2], self.sign)
             out.tier[sub[good]] = 2
-            FLEXIBILITY_STATS.longdouble_points += int(bad.size)
+            FLEXIBILITY_STATS.longdouble_points += int(sub.size)
+            left.append(_Rows(sub[~good], g.af, R[~good]))
+        return tuple(g for g in left if g.idx.size)
+
+    def balls(self, out: _BatchOutputs, groups, digits, maxprec, progress) -> tuple:
+        """Tier 3 on every row left, in index order (a tqdm bar with ``progress``); answers all."""
+        it = np.sort(np.concatenate([g.idx for g in groups]))
+        FLEXIBILITY_STATS.fallback_points += int(it.size)
+        if progress:
+            from tqdm import tqdm
+            it = tqdm(it, desc="flexibility fallback", leave=False)
+        for i in it:
+            self.ball_fallback(out, i, digits, maxprec)
+        return ()
 
     def ball_fallback(self, out: _BatchOutputs, i, digits, maxprec):
         """Tier 3 at point ``i``: ball arithmetic at ``digits`` digits, midpoints stored in ``out``."""

@@ -23,6 +23,7 @@ from .float_discs import valid_seeds
 from .float_roots import companion_roots, powers, root_error, separation
 from .model import EPS, EPS_LD, HAVE_LD, model_for
 from .stack import point_stack, point_stack_dd
+from .tiers import BALL, DOUBLE_DOUBLE, FLOAT64, LONGDOUBLE, Rung, climb
 from .values import FLEXIBILITY_STATS, FlexibilityPoint
 
 
@@ -127,17 +128,57 @@ def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tie
     if not (math.isfinite(af) and math.isfinite(qc.real) and math.isfinite(qc.imag)):
         raise ValueError("alpha and q must be finite")
     pt = _Point(model_for(params), af, qc, xif, rtol)
-    R = None
+    left = climb(_rungs(pt, seeds, min_tier, maxprec), _Pending(), _Pending.size)
+    return left.point
+
+
+@dataclasses.dataclass(frozen=True)
+class _Pending:
+    """What a rung of :func:`flexibility_point` leaves: the answer once a tier gave one, else
+    the last valid float64 poles (None before tier 1 or when it found none)."""
+
+    point: FlexibilityPoint | None = None
+    roots: np.ndarray | None = None
+
+    def size(self) -> int:
+        """1 while the point waits for a tier, 0 once answered."""
+        return int(self.point is None)
+
+
+def _rungs(pt: "_Point", seeds, min_tier: int, maxprec):
+    """The ladder of :mod:`.tiers` for one point, rung by rung (a generator: the level-2 tier
+    is chosen, and compiled, only when tier 1 leaves the point): float64 (its poles seed the
+    next tiers; answering only when ``min_tier`` is 1), the level-2 tier that applies, balls."""
     if min_tier <= 2:
-        first = _float64_tier(pt, seeds, accept=min_tier == 1)
-        if first.point is not None:
-            return first.point
-        R = first.roots
-        if R is not None and np.isfinite(R).all():
-            second = _second_tier(pt, R)
-            if second is not None:
-                return second
-    return _ball_tier(pt, R, maxprec)
+        yield Rung(FLOAT64, lambda _s: _float64_rung(pt, seeds, min_tier == 1))
+        second = _second_tier_kind(pt)
+        if second is not None:
+            yield Rung(second, lambda s: _second_rung(pt, s, second))
+    yield Rung(BALL, lambda s: _Pending(_ball_tier(pt, s.roots, maxprec), s.roots))
+
+
+def _float64_rung(pt: "_Point", seeds, accept: bool) -> _Pending:
+    """Tier 1 as a rung: its point if accepted, else its poles."""
+    first = _float64_tier(pt, seeds, accept)
+    return _Pending(first.point, first.roots)
+
+
+def _second_tier_kind(pt: "_Point"):
+    """The level-2 tier at this point: double-double (compiled, ξ = 0), longdouble (where it is
+    wider than float64), or None."""
+    if pt.xi == 0 and point_kernel.AVAILABLE and point_kernel_dd.compile_kernel():
+        return DOUBLE_DOUBLE
+    return LONGDOUBLE if HAVE_LD else None
+
+
+def _second_rung(pt: "_Point", s: _Pending, kind) -> _Pending:
+    """Tier 2 (``kind``: DOUBLE_DOUBLE or LONGDOUBLE) from the float64 poles, skipped without
+    valid ones."""
+    R = s.roots
+    if R is None or not np.isfinite(R).all():
+        return s
+    tier = _double_double_tier if kind is DOUBLE_DOUBLE else _longdouble_tier
+    return _Pending(tier(pt, R), R)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -220,14 +261,6 @@ def _compiled_terms(pt: _Point, seed):
         seed = None
     return point_kernel.point_float64(st, pt.af, pt.q, seed, EPS, pt.close_up,
                                       lambda c: companion_roots(c[None, :])[0])
-
-
-def _second_tier(pt: _Point, R) -> FlexibilityPoint | None:
-    """Tier 2 after the float64 roots ``R``: compiled double-double at ξ = 0, else numpy
-    longdouble (where it is wider than float64); None if its estimate exceeds rtol."""
-    if pt.xi == 0 and point_kernel.AVAILABLE and point_kernel_dd.compile_kernel():
-        return _double_double_tier(pt, R)
-    return _longdouble_tier(pt, R) if HAVE_LD else None
 
 
 def _double_double_tier(pt: _Point, R) -> FlexibilityPoint | None:
