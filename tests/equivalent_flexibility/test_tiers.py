@@ -15,17 +15,17 @@ import pytest
 from trackstab_exact import TrackParams, flexibility, flexibility_point
 from trackstab_exact.core.precision import HAVE_LONGDOUBLE
 from trackstab_exact.equivalent_flexibility import tiers
-from trackstab_exact.equivalent_flexibility.tiers import BALL, FLOAT64, LADDER, TIER_COUNTS, Rung, climb
+from trackstab_exact.equivalent_flexibility.tiers import BALL, FLOAT64, LADDER, Rung, clear_tier_counts, climb, tier_counts
 
 DOC = Path(__file__).resolve().parents[2] / "docs" / "precision.md"
 
 
 def _asked(name):
-    return TIER_COUNTS[(name, "asked")]
+    return tier_counts()[(name, "asked")]
 
 
 def _answered(name):
-    return TIER_COUNTS[(name, "answered")]
+    return tier_counts()[(name, "answered")]
 
 
 def test_docs_show_the_ladder_of_the_code():
@@ -46,7 +46,7 @@ def test_ladder_rises():
 def test_climb_gives_each_rung_what_is_left(items, moduli):
     """Each rung answers the items divisible by its modulus; the last answers all: every item
     is answered exactly once, by the first rung that can, and the counts add up."""
-    TIER_COUNTS.clear()
+    clear_tier_counts()
     seen = []
 
     def rung(m):
@@ -65,19 +65,21 @@ def test_climb_gives_each_rung_what_is_left(items, moduli):
     assert sum(_answered(t.name) for t in LADDER) == len(items)
 
 
-def test_climb_stops_without_asking_for_the_next_rung():
-    """A generator of rungs is not advanced once nothing is left (a tier is prepared only when
-    needed)."""
+def test_climb_asks_whether_a_tier_applies_only_when_something_is_left():
+    """A rung's ``applies`` (which may prepare the tier, e.g. compile it) is not called once
+    nothing is left, and a rung that does not apply is neither run nor counted."""
+    clear_tier_counts()
     asked = []
 
-    def rungs():
-        asked.append(1)
-        yield Rung(FLOAT64, lambda xs: [])
-        asked.append(2)
-        yield Rung(BALL, lambda xs: [])
+    def applies(xs):
+        asked.append(list(xs))
+        return False
 
-    assert climb(rungs(), [1, 2], len) == [] and asked == [1]
-    assert climb(rungs(), [], len) == [] and asked == [1]
+    never = Rung(LADDER[1], lambda xs: pytest.fail("a rung that does not apply ran"), applies)
+    assert climb([Rung(FLOAT64, lambda xs: []), never, Rung(BALL, lambda xs: [])], [1, 2], len) == []
+    assert asked == [] and _asked(LADDER[1].name) == 0
+    assert climb([Rung(FLOAT64, lambda xs: xs[1:]), never, Rung(BALL, lambda xs: [])], [1, 2], len) == []
+    assert asked == [[2]] and _asked(LADDER[1].name) == 0 and _answered("ball") == 1
 
 
 P4 = TrackParams.preset("case4").with_damping("1e-4")
@@ -86,7 +88,7 @@ P4 = TrackParams.preset("case4").with_damping("1e-4")
 @pytest.mark.parametrize("kw, level", [({}, 1), ({"rtol": 1e-15}, 2), ({"min_tier": 3}, 3),
                                        ({"rtol": 1e-12, "xi": 0.1}, 2), ({"rtol": 1e-17, "xi": 0.1}, 3)])
 def test_point_path_counts_its_tiers(kw, level):
-    TIER_COUNTS.clear()
+    clear_tier_counts()
     v = flexibility_point(P4, 0.4517, 0.05, **kw)
     assert v.tier == level
     answered = [t for t in LADDER if _answered(t.name)]
@@ -100,9 +102,9 @@ def test_point_path_counts_its_tiers(kw, level):
 
 
 def test_point_path_does_not_prepare_tier_two_when_tier_one_answers():
-    TIER_COUNTS.clear()
+    clear_tier_counts()
     assert flexibility_point(P4, 0.4517, 0.05).tier == 1
-    assert set(k[0] for k, n in TIER_COUNTS.items() if n) == {"float64"}
+    assert set(k[0] for k, n in tier_counts().items() if n) == {"float64"}
 
 
 @pytest.mark.parametrize("rtol", [1e-10, 1e-14, 1e-17])
@@ -111,7 +113,7 @@ def test_array_path_counts_agree_with_the_tiers_it_reports(rtol):
     P = TrackParams.preset("case1").with_damping("1e-8")
     a = rng.uniform(0.05, 1.5, 120)
     q = 10 ** rng.uniform(-4, 0.5, 120)
-    TIER_COUNTS.clear()
+    clear_tier_counts()
     _K, info = flexibility(P, a, q, 0.2, rtol=rtol, return_info=True)
     t = np.bincount(info.tier, minlength=4)
     assert _asked("float64") == a.size and _answered("float64") == t[1]

@@ -127,16 +127,20 @@ def flexibility_point(params, alpha, q, xi=0, *, rtol=1e-10, seeds=None, min_tie
     qc = complex(q) if isinstance(q, (int, float, complex, np.number)) else complex(exact_complex(q, "q"))
     if not (math.isfinite(af) and math.isfinite(qc.real) and math.isfinite(qc.imag)):
         raise ValueError("alpha and q must be finite")
-    pt = _Point(model_for(params), af, qc, xif, rtol)
-    left = climb(_rungs(pt, seeds, min_tier, maxprec), _Pending(), _Pending.size)
-    return left.point
+    pending = _Pending(_Point(model_for(params), af, qc, xif, rtol), seeds, min_tier == 1, maxprec)
+    return climb(_FROM_TIER_1 if min_tier <= 2 else _FROM_TIER_3, pending, _Pending.size).point
 
 
-@dataclasses.dataclass(frozen=True)
+@dataclasses.dataclass(slots=True)
 class _Pending:
-    """What a rung of :func:`flexibility_point` leaves: the answer once a tier gave one, else
-    the last valid float64 poles (None before tier 1 or when it found none)."""
+    """One point on its way up the ladder: its inputs, whether tier 1 may answer (``min_tier``
+    1), the precision cap of the ball tier, the answer once a tier gave one, and the last valid
+    float64 poles (None before tier 1 or when it found none)."""
 
+    pt: "_Point"
+    seeds: object
+    accept_float64: bool
+    maxprec: object
     point: FlexibilityPoint | None = None
     roots: np.ndarray | None = None
 
@@ -144,41 +148,52 @@ class _Pending:
         """1 while the point waits for a tier, 0 once answered."""
         return int(self.point is None)
 
-
-def _rungs(pt: "_Point", seeds, min_tier: int, maxprec):
-    """The ladder of :mod:`.tiers` for one point, rung by rung (a generator: the level-2 tier
-    is chosen, and compiled, only when tier 1 leaves the point): float64 (its poles seed the
-    next tiers; answering only when ``min_tier`` is 1), the level-2 tier that applies, balls."""
-    if min_tier <= 2:
-        yield Rung(FLOAT64, lambda _s: _float64_rung(pt, seeds, min_tier == 1))
-        second = _second_tier_kind(pt)
-        if second is not None:
-            yield Rung(second, lambda s: _second_rung(pt, s, second))
-    yield Rung(BALL, lambda s: _Pending(_ball_tier(pt, s.roots, maxprec), s.roots))
+    def has_roots(self) -> bool:
+        """Whether tier 1 left a valid pole set (the seeds of tier 2)."""
+        return self.roots is not None and bool(np.isfinite(self.roots).all())
 
 
-def _float64_rung(pt: "_Point", seeds, accept: bool) -> _Pending:
-    """Tier 1 as a rung: its point if accepted, else its poles."""
-    first = _float64_tier(pt, seeds, accept)
-    return _Pending(first.point, first.roots)
+def _float64_rung(s: _Pending) -> _Pending:
+    """Tier 1: its point if accepted, else its poles."""
+    first = _float64_tier(s.pt, s.seeds, s.accept_float64)
+    s.point, s.roots = first.point, first.roots
+    return s
 
 
-def _second_tier_kind(pt: "_Point"):
-    """The level-2 tier at this point: double-double (compiled, ξ = 0), longdouble (where it is
-    wider than float64), or None."""
-    if pt.xi == 0 and point_kernel.AVAILABLE and point_kernel_dd.compile_kernel():
-        return DOUBLE_DOUBLE
-    return LONGDOUBLE if HAVE_LD else None
+def _double_double_applies(s: _Pending) -> bool:
+    """Double-double is tier 2 at ξ = 0 with the compiled kernels (compiled here, at its first use)."""
+    return (s.has_roots() and s.pt.xi == 0 and point_kernel.AVAILABLE
+            and point_kernel_dd.compile_kernel())
 
 
-def _second_rung(pt: "_Point", s: _Pending, kind) -> _Pending:
-    """Tier 2 (``kind``: DOUBLE_DOUBLE or LONGDOUBLE) from the float64 poles, skipped without
-    valid ones."""
-    R = s.roots
-    if R is None or not np.isfinite(R).all():
-        return s
-    tier = _double_double_tier if kind is DOUBLE_DOUBLE else _longdouble_tier
-    return _Pending(tier(pt, R), R)
+def _longdouble_applies(s: _Pending) -> bool:
+    """Longdouble is tier 2 elsewhere, where it is wider than float64."""
+    return HAVE_LD and s.has_roots() and not _double_double_applies(s)
+
+
+def _double_double_rung(s: _Pending) -> _Pending:
+    """Tier 2 in double-double from the float64 poles."""
+    s.point = _double_double_tier(s.pt, s.roots)
+    return s
+
+
+def _longdouble_rung(s: _Pending) -> _Pending:
+    """Tier 2 in numpy longdouble from the float64 poles."""
+    s.point = _longdouble_tier(s.pt, s.roots)
+    return s
+
+
+def _ball_rung(s: _Pending) -> _Pending:
+    """Tier 3: ball arithmetic; answers or raises."""
+    s.point = _ball_tier(s.pt, s.roots, s.maxprec)
+    return s
+
+
+#: the ladder of :mod:`.tiers` for one point: float64 (its poles seed the next tiers), the
+#: level-2 tier that applies, balls; ``min_tier`` 3 starts at the balls
+_FROM_TIER_1 = (Rung(FLOAT64, _float64_rung), Rung(DOUBLE_DOUBLE, _double_double_rung, _double_double_applies),
+                Rung(LONGDOUBLE, _longdouble_rung, _longdouble_applies), Rung(BALL, _ball_rung))
+_FROM_TIER_3 = (Rung(BALL, _ball_rung),)
 
 
 @dataclasses.dataclass(frozen=True)

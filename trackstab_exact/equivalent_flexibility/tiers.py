@@ -64,44 +64,61 @@ BALL = Tier(3, "ball", "python-flint acb at digits(rtol) = max(4, ⌈−log₁�
 #: otherwise
 LADDER = (FLOAT64, DOUBLE_DOUBLE, LONGDOUBLE, BALL)
 
-#: how often each tier was asked and how often it answered, per tier name:
-#: ``TIER_COUNTS[("float64", "asked")]`` counts the points (or rows) given to it,
-#: ``TIER_COUNTS[("float64", "answered")]`` those it answered
-TIER_COUNTS: Counter = Counter()
-register("equivalent_flexibility.tiers: tier counters", TIER_COUNTS.clear)
+#: the tallies :func:`climb` keeps, per tier name: [asked, answered] (a list each: one dict
+#: lookup a rung, for a loop that runs once per value of K on the single-point path)
+_TALLY = {t.name: [0, 0] for t in LADDER}
 
 
-@dataclasses.dataclass(frozen=True)
+def tier_counts() -> Counter:
+    """How often each tier was asked and how often it answered since the last clear:
+    ``tier_counts()[("float64", "asked")]`` counts the points (or rows) given to tier 1,
+    ``tier_counts()[("float64", "answered")]`` those it answered."""
+    return Counter({(name, what): v[i] for name, v in _TALLY.items()
+                    for i, what in enumerate(("asked", "answered"))})
+
+
+def clear_tier_counts() -> None:
+    """Set every tally of :func:`tier_counts` to 0."""
+    for v in _TALLY.values():
+        v[0] = v[1] = 0
+
+
+register("equivalent_flexibility.tiers: tier counters", clear_tier_counts)
+
+
+@dataclasses.dataclass(slots=True)
 class Rung:
     """A tier and the step that runs it: ``run(pending)`` evaluates what is pending and returns
-    what is still pending; ``size(pending)`` counts the points in it."""
+    what is still pending; ``applies(pending)``, if given, says whether the tier is taken for
+    it at all (else the rung is passed over, uncounted)."""
 
     tier: Tier
     run: Callable[[object], object]
+    applies: Callable[[object], bool] | None = None
 
 
 def climb(rungs: Iterable[Rung], pending, size: Callable[[object], int]):
     """Walk ``rungs`` from the first up, each on what the rungs below left over, until nothing
-    is pending; returns what is left (nothing, when the last rung answers everything).
-
-    ``rungs`` may be a generator: a rung is asked for only when something is left for it (so
-    a tier that must be prepared, e.g. compiled, is prepared only when it is needed).
+    is pending (``size(pending)`` counts its points); returns what is left (nothing, when the
+    last rung answers everything).  A rung's ``applies`` is asked only when something is left
+    for it (so a tier that must be prepared, e.g. compiled, is prepared only when needed).
 
     >>> half = Rung(FLOAT64, lambda xs: [x for x in xs if x % 2])
     >>> rest = Rung(BALL, lambda xs: [])
     >>> climb([half, rest], [1, 2, 3, 4], len)
     []
     """
-    it = iter(rungs)
     n = size(pending)
-    while n:
-        rung = next(it, None)
-        if rung is None:
+    for rung in rungs:
+        if not n:
             break
+        if rung.applies is not None and not rung.applies(pending):
+            continue
         pending = rung.run(pending)
         left = size(pending)
-        TIER_COUNTS[(rung.tier.name, "asked")] += n
-        TIER_COUNTS[(rung.tier.name, "answered")] += n - left
+        tally = _TALLY[rung.tier.name]
+        tally[0] += n
+        tally[1] += n - left
         n = left
     return pending
 
