@@ -1,4 +1,4 @@
-"""Timings of the steady-state and finite-beam tools (issue 7).
+"""Timings of the steady-state and finite-beam tools.
 
 Rows: steady_deflection per ξ point (float, batched through residue_integral), precision mode
 per point, parametric_sweep per α (undamped radiation limit and damped), the Case 2 PCV search

@@ -2,7 +2,8 @@
 the code does, never cite a tracker number or tell the history of a change (that belongs in
 CHANGELOG.md and the commit log).
 
-The scan covers trackstab_exact/**/*.py, tests/**/*.py, README.md and docs/*.md, except
+The scan covers trackstab_exact/**/*.py, tests/**/*.py, bench/*.py, scripts/*, derivations/*.py,
+README.md and docs/*.md, except
 CHANGELOG.md and docs/errata.md (dated logs of changes: :data:`UNSCANNED`) and this file,
 which has to spell the patterns out.  Only
 phrases are banned: a word with a technical meaning ("now" as in "the step running now", "used
@@ -50,6 +51,8 @@ COMPILED = [(re.compile(p, re.IGNORECASE), why) for p, why in PATTERNS]
 
 def _files():
     files = sorted((ROOT / "trackstab_exact").rglob("*.py")) + sorted((ROOT / "tests").rglob("*.py"))
+    files += sorted((ROOT / "bench").glob("*.py")) + sorted(f for f in (ROOT / "scripts").glob("*") if f.is_file())
+    files += sorted((ROOT / "derivations").glob("*.py"))
     files += [ROOT / "README.md"] + sorted((ROOT / "docs").glob("*.md"))
     return [f for f in files if f.resolve() != Path(__file__).resolve() and f.name not in UNSCANNED]
 
@@ -74,6 +77,7 @@ def test_the_scan_covers_the_package_tests_and_docs():
     names = {f.relative_to(ROOT).as_posix() for f in _files()}
     assert "README.md" in names and "trackstab_exact/__init__.py" in names
     assert any(n.startswith("docs/") for n in names) and any(n.startswith("tests/") for n in names)
+    assert any(n.startswith("bench/") for n in names) and any(n.startswith("scripts/") for n in names)
     assert "tests/interfaces/test_wording.py" not in names
 
 
