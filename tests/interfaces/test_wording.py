@@ -25,6 +25,8 @@ PATTERNS = [
     (r"\b(?:pull request|PR)\s*#?\d+", "a tracker number"),
     (r"(?<![\w&/])#\d{2,}\b(?!\s*[0-9a-f])", "a tracker number"),
     (r"\bthe issue's\b", "a tracker reference"),
+    (r"\b(?:on|against|of) branch `[\w./-]+`", "a development branch"),
+    (r"\bbranch `[\w./-]*(?:redesign|wt-|feature|fix)[\w./-]*`", "a development branch"),
     (r"\bformer(?:ly)?\b", "history"),
     (r"\bas before\b", "history"),
     (r"\bpreviously\b", "history"),
@@ -86,6 +88,7 @@ def test_the_scan_covers_the_package_tests_and_docs():
     "behaves as before", "it previously raised", "it is no longer needed", "it used to fail here",
     "that was R itself", "15.0 is refused now", "now the asymptote is left", "a name was renamed",
     "the old fixed cap", "fixed in PR #12", "which used to start above the cap",
+    "re-checked against branch `redesign-inst`", "merged from branch `wt-k30`",
 ])
 def test_the_patterns_catch_history(line):
     assert list(_hits([line])), line
@@ -96,6 +99,7 @@ def test_the_patterns_catch_history(line):
     "a neighbour's α could be used to skip work", "K with ηM replaced by η_v(q̄)",
     "datetime.now(timezone.utc)", "compile the kernel now, e.g. before forking workers",
     "an issue of precision", "the color #1f77b4", "in place of the rigid mass",
+    "the onset jumps from one branch to another", "the branch `N` counts",
 ])
 def test_the_patterns_spare_technical_words(line):
     assert not list(_hits([line])), line
