@@ -17,9 +17,10 @@ venv: $(STAMP)
 demo: $(STAMP)
 	$(PY) scripts/demo.py
 
-## The default (fast) test suite.
+## The default (fast) test suite, on TEST_WORKERS processes (pytest-xdist; 0 runs it in this one).
+TEST_WORKERS ?= 2
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n $(TEST_WORKERS)
 
 ## Only the tests marked slow.
 test-slow: $(STAMP)
