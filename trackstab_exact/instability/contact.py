@@ -25,6 +25,7 @@ import flint
 
 from trackstab_exact.core.checks import positive
 from trackstab_exact.core.numbers import fraction_to_fmpq
+from trackstab_exact.vehicles.base import contact_compliance
 
 __all__ = ["Contact", "as_contact"]
 
@@ -48,7 +49,8 @@ class Contact:
 
     @property
     def compliance(self) -> Fraction:
-        return Fraction(0) if self.kappa_c is None else 1 / (2 * self.kappa_c)
+        """1/(2κc), exact (0 for the rigid contact)."""
+        return contact_compliance(self.kappa_c)
 
     @property
     def shift(self) -> float:

@@ -34,7 +34,17 @@ from trackstab_exact.core.numbers import to_acb, to_arb
 from trackstab_exact.params import exact_text, short_text
 from trackstab_exact.vehicles.characteristic import characteristic_terms, free_beam_flexibility, poly_value
 
-__all__ = ["Vehicle"]
+__all__ = ["Vehicle", "contact_compliance"]
+
+
+def contact_compliance(kappa_c) -> Fraction:
+    """c = 1/(2κc) of a contact spring, exact (0 for the rigid contact, ``kappa_c`` None): the
+    contact shifts K(0, q) by π c in the characteristic equation.
+
+    >>> contact_compliance(Fraction(100)), contact_compliance(None)
+    (Fraction(1, 200), Fraction(0, 1))
+    """
+    return Fraction(0) if kappa_c is None else 1 / (2 * kappa_c)
 
 
 def _float_args(*xs):
@@ -104,7 +114,7 @@ class Vehicle:
     @property
     def contact_compliance(self) -> Fraction:
         """c = 1/(2κc), exact (0 for a rigid contact): Φ uses K(0, q) + π c."""
-        return Fraction(0) if self.kappa_c is None else 1 / (2 * self.kappa_c)
+        return contact_compliance(self.kappa_c)
 
     @property
     def suspension_real_on_axis(self) -> bool:
