@@ -130,6 +130,20 @@ def test_case3_limit_between_reference_values():
     assert abs(qm.imag) < 1e-14
 
 
+@pytest.mark.parametrize("vehicle, kappa_c", [(60, "94.25049"), (ts.TwoMassOscillator(30, 30, "0.5", "0.2"), None)],
+                         ids=["contact spring", "two-mass oscillator"])
+def test_vehicle_limit_agrees_with_the_certified_mass_cv(vehicle, kappa_c):
+    """Two routes for a vehicle: the Green's-route limit (float secant on Im q_M = 0) and the
+    certified onset of the semi-analytical route (Krawczyk box) agree within the limit's
+    estimated error, and the Green's limit earns at least 12 digits."""
+    m = ts.mass_critical_velocity(CASE3, vehicle, ("0.45", "0.47"), kappa_c=kappa_c, executor="serial")
+    a = float(m.alpha)
+    lim = ts.green_stability_limit(CASE3, vehicle, a - 5e-4, a + 5e-4, kappa_c=kappa_c)
+    assert abs(lim.alpha - a) <= max(lim.alpha_err, 4e-16) and lim.digits >= 12
+    assert lim.kappa_c == m.kappa_c if kappa_c is not None else lim.kappa_c is None
+    assert abs(lim.q_M.imag) < 1e-12 * abs(lim.q_M)
+
+
 def test_case4_reference_verdicts():
     """Case 4, η = 1e-6 (features ~1e-6 wide in q): stable/unstable on either side of the limit."""
     for a, stable in [(CASE4_LIMIT["stable"], True), (CASE4_LIMIT["unstable"], False),

@@ -256,10 +256,6 @@ REFUSALS = [
       "--k-c", K_C], ("--kappa-c", "--k-c")),
     (["stability", "--preset", "case3", "--damping", "0.01", "--alpha", "0.5", "--eta-M", "60", "--k-c", K_C],
      ("--k-c", "physical units")),
-    (["d-decomposition", "--preset", "case3", "--damping", "0.01", "--alpha", "0.5", "--eta-M", "60",
-      "--kappa-c", "2", "--limit", "0.6"], ("--limit", "--kappa-c")),
-    (["d-decomposition", *PHYS, "--damping", "0.01", "--alpha", "0.5", "--eta-M", "60", "--k-c", K_C,
-      "--limit", "0.6"], ("--limit", "--k-c")),
     (["atlas", "run", *PHYS, "--damping", "0.1", "--eta-M", "10", "--axis", "kappa_b", "values", "1",
       "--kappa-c", "2", "--k-c", K_C, "--store", "{store}"], ("--kappa-c", "--k-c")),
     (["atlas", "run", "--preset", "case4", "--damping", "0.1", "--eta-M", "10", "--axis", "kappa_b", "values", "1",
@@ -416,7 +412,6 @@ VEHICLE_REFUSALS = [
     (_IL + OSC_SI, ("--wheel-mass", "physical units")),
     (_IL + OSC + ["--kappa-c", "0"], ("--kappa-c", "> 0")),
     (_DD + OSC + ["--eta-M", "60"], ("--eta-M 60", "--eta-w")),
-    (_DD + OSC + ["--limit", "0.8"], ("--limit", "--eta-w", "green_stability_limit")),
     (_DD + OSC + ["--growth", "10", "100"], ("--growth", "--eta-w", "contact_growth_rates")),
     (_DD, ("give the moving mass", "--eta-M", "--eta-w")),
     (["stability", "--preset", "case3", "--damping", "0.1", "--alpha", "0.7"] + OSC_SI,
@@ -490,3 +485,19 @@ def test_physical_tables_carry_hz_kg_and_speeds(tmp_path, capsys):
     r = rows[len(rows) // 2]
     assert float(r["mass_kg"]) == pytest.approx(float(SCALING.mass_of_eta_M(float(r["eta_M"]))), rel=1e-12)
     assert float(r["f_Hz"]) == pytest.approx(float(SCALING.frequency_hz(float(r["q"]))), rel=1e-12)
+
+
+@pytest.mark.parametrize("mass", [["--eta-M", "60", "--kappa-c", "94.25049"],
+                                  ["--eta-w", "30", "--eta-body", "30", "--kappa-s", "0.5", "--eta-d", "0.2"]],
+                         ids=["contact spring", "two-mass oscillator"])
+def test_limit_of_a_vehicle(mass, capsys):
+    """``d-decomposition --limit`` answers for the mass on a contact spring and for the two-mass
+    oscillator: the limit printed is the library's for that vehicle."""
+    argv = ["d-decomposition", "--preset", "case3", "--damping", "0.01", "--alpha", "0.4610", *mass,
+            "--limit", "0.4640"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    line = next(ln for ln in out.splitlines() if ln.startswith("alpha_limit = "))
+    P = ts.TrackParams.preset("case3").with_damping("0.01")
+    v = ts.RigidMass(60, kappa_c="94.25049") if "--kappa-c" in mass else ts.TwoMassOscillator(30, 30, "0.5", "0.2")
+    assert line.split()[2] == ts.green_stability_limit(P, v, "0.4610", "0.4640").alpha_text

@@ -44,8 +44,8 @@ def register(subparsers) -> None:
     ap.add_argument("--plot", metavar="FILE", help="draw the D-decomposition diagram (whole curve + zoom at (1, 0))")
     ap.add_argument("--csv", metavar="FILE", help="write the sampled curve q, Re Z, Im Z")
     ap.add_argument("--limit", metavar="ALPHA_HI",
-                    help="also find the stability limit between --alpha and ALPHA_HI (Green's route, rigid "
-                         "mass in rigid contact)")
+                    help="also find the stability limit between --alpha and ALPHA_HI (Green's route; the "
+                         "mass, its contact spring or the two-mass oscillator given)")
     ap.add_argument("--growth", nargs="+", metavar="KC",
                     help="tabulate the critical root and its growth rate for these κc (and rigid; rigid mass)")
     ap.set_defaults(func=run)
@@ -56,17 +56,10 @@ def run(args) -> int:
     print_scaling(scaling)
     alpha_from_args(args, scaling)
     oscillator = vehicle_options_given(args)
-    extras = [o for o in ("--limit", "--growth") if getattr(args, o[2:])]
-    if oscillator and extras:
-        api = {"--limit": "ts.green_stability_limit", "--growth": "ts.contact_growth_rates"}
-        raise ValueError(f"{' and '.join(extras)} and the two-mass oscillator ({', '.join(oscillator)}) exclude "
-                         f"each other: {' and '.join(api[o] for o in extras)} take the rigid mass --eta-M; drop "
-                         f"{' and '.join(extras)}, or the oscillator")
+    if oscillator and args.growth:
+        raise ValueError(f"--growth and the two-mass oscillator ({', '.join(oscillator)}) exclude each other: "
+                         "ts.contact_growth_rates takes the rigid mass --eta-M; drop --growth, or the oscillator")
     args.eta_M, kappa_c = moving_mass_from_args(args, scaling)  # ηM and κc, or the oscillator and None
-    if args.limit and kappa_c is not None:
-        spring = "--kappa-c" if args.kappa_c is not None else "--k-c"
-        raise ValueError(f"--limit and {spring} exclude each other: ts.green_stability_limit finds the limit of "
-                         "the rigid contact; drop --limit, or the contact spring")
     res = ts.d_decomposition(params, args.alpha, args.eta_M, kappa_c=kappa_c)
     print(f"{params}")
     print(with_units(res, scaling))
@@ -74,7 +67,7 @@ def run(args) -> int:
     print("verdict:", ("STABLE" if res.stable else f"UNSTABLE ({res.unstable_roots} roots with Im q < 0)")
           + (f" at α = {args.alpha} ({v})" if v else ""))
     if args.limit:
-        lim = ts.green_stability_limit(params, args.eta_M, args.alpha, args.limit)
+        lim = ts.green_stability_limit(params, args.eta_M, args.alpha, args.limit, kappa_c=kappa_c)
         print(with_units(lim, scaling))
         print(f"alpha_limit = {lim.alpha_text}  ({lim.digits} digits earned: estimated error {lim.alpha_err:.1e})"
               + (f"; {velocity_text(lim.alpha_text, scaling, max(1, lim.digits))}" if scaling is not None else ""))

@@ -21,6 +21,7 @@ from trackstab_exact.green.arguments import vehicle_argument
 from trackstab_exact.green.ddecomposition import d_decomposition
 from trackstab_exact.green.model import green_model
 from trackstab_exact.green.sums import characteristic_from_sum
+from trackstab_exact.vehicles import RigidMass
 from trackstab_exact.vehicles.characteristic import poly_value
 from trackstab_exact.guards import require_damped
 from trackstab_exact.results import TableMixin
@@ -163,6 +164,10 @@ class StabilityLimit(TableMixin):
         dIm q_M/dα.  An estimate (float Green's route), not a certified bound.
     digits : int
         Significant digits of ``alpha`` that this estimate supports (what it prints).
+    eta_M, kappa_c : Fraction, Fraction or None
+        ηM and κc of the rigid mass; for another vehicle its static mass η_v(0) and its contact.
+    vehicle : Vehicle or None
+        The vehicle whose root was followed.
     """
 
     alpha: float
@@ -170,6 +175,8 @@ class StabilityLimit(TableMixin):
     alpha_err: float
     digits: int
     eta_M: Fraction
+    kappa_c: Fraction | None = None
+    vehicle: object = None
 
     guarantee: ClassVar[str] = ("convergence check: secant on Im q_M(α) = 0 (Green's route, float); "
                                 "alpha_err and digits are an estimate, not a bound")
@@ -191,11 +198,17 @@ class StabilityLimit(TableMixin):
         return f"{self.alpha:.{max(1, self.digits)}g}"
 
     def table_rows(self) -> list[dict]:
-        return [{"eta_M": self.eta_M, "alpha_limit": self.alpha_text, "alpha_err": f"{self.alpha_err:.1e}",
-                 "digits": self.digits, "Re q_M": self.q_M.real, "Im q_M": self.q_M.imag}]
+        row = {"eta_M": self.eta_M, "alpha_limit": self.alpha_text, "alpha_err": f"{self.alpha_err:.1e}",
+               "digits": self.digits, "Re q_M": self.q_M.real, "Im q_M": self.q_M.imag}
+        if self.kappa_c is not None:
+            row = {"eta_M": self.eta_M, "kappa_c": self.kappa_c, **row}
+        if self.vehicle is not None and not isinstance(self.vehicle, RigidMass):
+            row = {"vehicle": self.vehicle.describe(), **row}
+        return [row]
 
 
-def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, tol: float = 1e-15) -> StabilityLimit:
+def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, kappa_c=None,
+                          tol: float = 1e-15) -> StabilityLimit:
     """The velocity ratio α in [alpha_lo, alpha_hi] where the critical root crosses the real axis.
 
     Secant iteration on Im q_M(α) = 0, q_M from :func:`characteristic_root` started at the
@@ -207,17 +220,26 @@ def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, tol: float = 1e-
     Returns a :class:`StabilityLimit`, which unpacks as (α_limit, q_M) (floats) and says how
     many digits of α_limit are earned (``alpha_err``, ``digits``; printed rounded to them).
 
+    ``eta_M`` is ηM of a rigid mass (on the contact spring ``kappa_c``, None: rigid contact) or a
+    vehicle (:mod:`trackstab_exact.vehicles`), as for :func:`d_decomposition`: the root is that
+    of the vehicle's characteristic equation.
+
     Examples
     --------
-    Between the two D-decomposition verdicts of Fig. 20:
+    Between the two D-decomposition verdicts of Fig. 20, then for the mass on a contact spring
+    (a softer contact: a lower limit):
 
     >>> from trackstab_exact import TrackParams
     >>> P = TrackParams.preset("case3").with_damping("0.01")
     >>> lim = green_stability_limit(P, 60, "0.46369", "0.4637")
     >>> 0.46369 < lim.alpha < 0.4637 and lim.digits >= 10
     True
+    >>> soft = green_stability_limit(P, 60, "0.4630", "0.4637", kappa_c="94.25049")
+    >>> soft.alpha < lim.alpha and soft.digits >= 8, soft.kappa_c
+    (True, Fraction(9425049, 100000))
     """
     params = check_params(params)
+    vehicle = vehicle_argument(eta_M, kappa_c)
     a0 = float(check_alpha(alpha_lo))
     a1 = float(check_alpha(alpha_hi))
     if not a0 < a1:
@@ -226,8 +248,8 @@ def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, tol: float = 1e-
     seeds = {}
 
     def root(a):
-        seeds[a] = d_decomposition(params, a, eta_M).closest_q
-        return characteristic_root(params, a, eta_M, seeds[a])
+        seeds[a] = d_decomposition(params, a, vehicle).closest_q
+        return characteristic_root(params, a, vehicle, seeds[a])
 
     r0, r1 = root(a0), root(a1)
     f0, f1 = r0.imag, r1.imag
@@ -240,19 +262,20 @@ def green_stability_limit(params, eta_M, alpha_lo, alpha_hi, *, tol: float = 1e-
         a0, f0 = a1, f1
         a1, f1, r1 = a2, r2.imag, r2
         if abs(a1 - a0) <= tol * abs(a1) or f1 == 0:
-            return _limit_result(params, eta_M, a0, a1, slope, r1, seeds[a1])
+            return _limit_result(params, vehicle, a0, a1, slope, r1, seeds[a1])
     raise ValueError("green_stability_limit: no convergence")
 
 
-def _limit_result(params, eta_M, a0, a1, slope, r1, seed) -> StabilityLimit:
+def _limit_result(params, vehicle, a0, a1, slope, r1, seed) -> StabilityLimit:
     """The limit with its earned digits: noise of Im q_M over the slope, plus the last step."""
-    r2 = characteristic_root(params, a1, eta_M, complex(seed) * (1 + 1e-6) + 1e-9j)
+    r2 = characteristic_root(params, a1, vehicle, complex(seed) * (1 + 1e-6) + 1e-9j)
     noise = abs(r2.imag - r1.imag) + 4 * 2.2e-16 * abs(r1)  # two solves, plus a few ulps of q_M
     err = abs(a1 - a0) + (noise / slope if slope > 0 else math.inf)
     err = max(err, 2.2e-16 * abs(a1))
     digits = 0 if not math.isfinite(err) else max(0, min(16, int(math.floor(-math.log10(err / abs(a1))))))
     return StabilityLimit(alpha=float(a1), q_M=complex(r1), alpha_err=float(err), digits=digits,
-                          eta_M=positive(eta_M, "eta_M"))
+                          eta_M=vehicle.num_coeffs[0] / vehicle.den_coeffs[0], kappa_c=vehicle.kappa_c,
+                          vehicle=vehicle)
 
 
 @dataclass(frozen=True)
