@@ -412,7 +412,6 @@ VEHICLE_REFUSALS = [
     (_IL + OSC_SI, ("--wheel-mass", "physical units")),
     (_IL + OSC + ["--kappa-c", "0"], ("--kappa-c", "> 0")),
     (_DD + OSC + ["--eta-M", "60"], ("--eta-M 60", "--eta-w")),
-    (_DD + OSC + ["--growth", "10", "100"], ("--growth", "--eta-w", "contact_growth_rates")),
     (_DD, ("give the moving mass", "--eta-M", "--eta-w")),
     (["stability", "--preset", "case3", "--damping", "0.1", "--alpha", "0.7"] + OSC_SI,
      ("stability", "--wheel-mass", "physical units")),
@@ -492,7 +491,8 @@ def test_physical_tables_carry_hz_kg_and_speeds(tmp_path, capsys):
                          ids=["contact spring", "two-mass oscillator"])
 def test_limit_of_a_vehicle(mass, capsys):
     """``d-decomposition --limit`` answers for the mass on a contact spring and for the two-mass
-    oscillator: the limit printed is the library's for that vehicle."""
+    oscillator: the limit printed is the library's for that vehicle (and ``--growth`` tabulates
+    the oscillator's roots on each κc)."""
     argv = ["d-decomposition", "--preset", "case3", "--damping", "0.01", "--alpha", "0.4610", *mass,
             "--limit", "0.4640"]
     assert main(argv) == 0
@@ -501,3 +501,7 @@ def test_limit_of_a_vehicle(mass, capsys):
     P = ts.TrackParams.preset("case3").with_damping("0.01")
     v = ts.RigidMass(60, kappa_c="94.25049") if "--kappa-c" in mass else ts.TwoMassOscillator(30, 30, "0.5", "0.2")
     assert line.split()[2] == ts.green_stability_limit(P, v, "0.4610", "0.4640").alpha_text
+    if "--eta-w" in mass:
+        assert main(argv[:-2] + ["--growth", "1e4", "1e5"]) == 0
+        table = ts.contact_growth_rates(P, "0.4610", v, [1e4, 1e5])
+        assert str(table).splitlines()[0] in capsys.readouterr().out

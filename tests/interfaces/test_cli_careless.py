@@ -72,8 +72,6 @@ COMMAND_PAIRS = [
       "1", "10"], ("--q-range", "--q")),
     (["flexibility", "--preset", "case4", "--damping", "0.1", "--alpha", "0.4", "--alpha", "0.5", "--q", "0.05"],
      ("--alpha 0.4", "--alpha 0.5")),
-    (_DD + ["--eta-w", "5", "--eta-body", "5", "--kappa-s", "0.5", "--eta-d", "0.2", "--growth", "10"],
-     ("--growth", "--eta-w")),
     (_TS + ["--sam", "--dtau", "0.01"], ("--dtau", "--green")),
     (_TS + ["--sam", "--weights", "exact"], ("--weights", "--green")),
     (_TS + ["--green", "100", "--dq", "0.01"], ("--dq", "--sam")),

@@ -7,7 +7,7 @@ D-decomposition diagram (like Figs. 3, 4, 20), finds the stability limit between
 (:func:`trackstab_exact.green_stability_limit`), or tabulates the growth rate of the critical
 root against κc (:func:`trackstab_exact.contact_growth_rates`).  A two-mass oscillator
 (``--eta-w --eta-body --kappa-s --eta-d``) may stand in place of the rigid mass: the curve is then
-Z_v(α, ±iq) of its apparent mass.  With physical units the velocities are also given in m/s and
+Z_v(α, ±iq) of its apparent mass, and the limit and the growth rates are those of its roots.  With physical units the velocities are also given in m/s and
 km/h, the mass may be given in kg (``--mass``), the oscillator in kg, N/m and N s/m
 (``--wheel-mass --body-mass --k-s --c-s``) and the contact spring in N/m (``--k-c``).
 
@@ -20,7 +20,7 @@ import trackstab_exact as ts
 from trackstab_exact.cli.common import (Command, RecordTable, add_alpha_options, add_command, add_contact_options,
                                         add_mass_options, alpha_from_args,
                                         add_params_options, add_vehicle_options, moving_mass_from_args,
-                                        params_from_args, print_scaling, vehicle_options_given, velocity_text,
+                                        params_from_args, print_scaling, velocity_text,
                                         with_units)
 
 COMMAND = Command("d-decomposition", "ts.d_decomposition",
@@ -47,7 +47,8 @@ def register(subparsers) -> None:
                     help="also find the stability limit between --alpha and ALPHA_HI (Green's route; the "
                          "mass, its contact spring or the two-mass oscillator given)")
     ap.add_argument("--growth", nargs="+", metavar="KC",
-                    help="tabulate the critical root and its growth rate for these κc (and rigid; rigid mass)")
+                    help="tabulate the critical root and its growth rate for these κc (and rigid) of the mass "
+                         "or the oscillator's wheel")
     ap.set_defaults(func=run)
 
 
@@ -55,10 +56,6 @@ def run(args) -> int:
     params, scaling = params_from_args(args)
     print_scaling(scaling)
     alpha_from_args(args, scaling)
-    oscillator = vehicle_options_given(args)
-    if oscillator and args.growth:
-        raise ValueError(f"--growth and the two-mass oscillator ({', '.join(oscillator)}) exclude each other: "
-                         "ts.contact_growth_rates takes the rigid mass --eta-M; drop --growth, or the oscillator")
     args.eta_M, kappa_c = moving_mass_from_args(args, scaling)  # ηM and κc, or the oscillator and None
     res = ts.d_decomposition(params, args.alpha, args.eta_M, kappa_c=kappa_c)
     print(f"{params}")

@@ -8,7 +8,7 @@ roots are those of Φ = π den (1 − Z_v) (:mod:`trackstab_exact.green.sums`).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from typing import ClassVar
 from fractions import Fraction
 
@@ -287,11 +287,18 @@ class GrowthRateTable(TableMixin):
     kappa_c: tuple
     roots: tuple
     rigid_root: complex
+    vehicle: object = None
 
     guarantee: ClassVar[str] = ("convergence check: float secant roots of the characteristic equation, "
                                 "continued in κc; no error bound")
 
-    table_title = "critical root of 1 − Z(α, iq) − ηM q²/κc = 0 (growth e^{−Im q τ})"
+    @property
+    def table_title(self) -> str:  # type: ignore[override]
+        """The equation whose root is tabulated (the vehicle's, for a vehicle other than a mass)."""
+        if self.vehicle is None or isinstance(self.vehicle, RigidMass):
+            return "critical root of 1 − Z(α, iq) − ηM q²/κc = 0 (growth e^{−Im q τ})"
+        return (f"critical root of Φ = 0 (growth e^{{−Im q τ}}): {self.vehicle.describe()}, "
+                f"then on the contact κc of each row")
 
     @property
     def growth_rates(self) -> np.ndarray:
@@ -311,26 +318,35 @@ def contact_growth_rates(params, alpha, eta_M, kappa_cs, *, q0=None) -> GrowthRa
     The rigid root (κc = ∞) is found from the D-decomposition's closest approach to (1, 0) (or
     from ``q0``); the spring roots are continued from it in decreasing κc.  Shows how the
     Green's-function model tends to the semi-analytical (rigid-contact) verdict as κc → ∞
-    (Sec. 5.5, Fig. 22): the root moves by O(1/κc).
+    (Sec. 5.5, Fig. 22): the root moves by O(1/κc).  ``eta_M`` is ηM of a rigid mass or a
+    vehicle in rigid contact (the two-mass oscillator: its wheel on each κc in turn).
 
     Examples
     --------
-    >>> from trackstab_exact import TrackParams
+    >>> from trackstab_exact import TrackParams, TwoMassOscillator
     >>> P = TrackParams.preset("case3").with_damping("0.01")
     >>> t = contact_growth_rates(P, "0.4637", 60, [1e4, 1e5])
     >>> d = [abs(r - t.rigid_root) for r in t.roots]          # κc = 1e5, then 1e4
     >>> 9 < d[1] / d[0] < 11                                 # O(1/κc)
     True
+    >>> t = contact_growth_rates(P, "0.4637", TwoMassOscillator(30, 30, "0.5", "0.2"), [1e4, 1e5])
+    >>> d = [abs(r - t.rigid_root) for r in t.roots]
+    >>> 9 < d[1] / d[0] < 11
+    True
     """
     params = check_params(params)
+    vehicle = vehicle_argument(eta_M, None)
+    if vehicle.kappa_c is not None:
+        raise ValueError(f"contact_growth_rates: give the vehicle in rigid contact (it has kappa_c = "
+                         f"{vehicle.kappa_c}); the contact stiffnesses are kappa_cs")
     if q0 is None:
-        q0 = d_decomposition(params, alpha, eta_M).closest_q
-    rigid = characteristic_root(params, alpha, eta_M, q0)
+        q0 = d_decomposition(params, alpha, vehicle).closest_q
+    rigid = characteristic_root(params, alpha, vehicle, q0)
     ks = sorted((positive(k, "kappa_c") for k in kappa_cs), reverse=True)
     roots = []
     prev = rigid
     for k in ks:
-        prev = characteristic_root(params, alpha, eta_M, prev, kappa_c=k)
+        prev = characteristic_root(params, alpha, replace(vehicle, kappa_c=k), prev)
         roots.append(prev)
-    return GrowthRateTable(alpha=check_alpha(alpha), eta_M=positive(eta_M, "eta_M"), kappa_c=tuple(ks),
-                           roots=tuple(roots), rigid_root=rigid)
+    return GrowthRateTable(alpha=check_alpha(alpha), eta_M=vehicle.num_coeffs[0] / vehicle.den_coeffs[0],
+                           kappa_c=tuple(ks), roots=tuple(roots), rigid_root=rigid, vehicle=vehicle)
