@@ -1,5 +1,6 @@
-"""Two source trees timed back to back on the issue-11 workloads (this VM's speed drifts by up
-to 1.5× within minutes, so only interleaved runs compare codes).
+"""Two source trees timed back to back on the mass-critical-velocity and instability-lines
+workloads (this VM's speed drifts by up to 1.5× within minutes, so only interleaved runs compare
+codes).
 
     .venv/bin/python bench/ab_instability.py OLD_TREE [NEW_TREE] [--rounds N]
 

@@ -1,4 +1,4 @@
-"""Diagnostics behind the issue-11 notes (not a benchmark module: ``bench/run.py`` skips it).
+"""Diagnostics of the low-damping mass critical velocity (not a benchmark module: ``bench/run.py`` skips it).
 
     .venv/bin/python bench/diagnose_low_damping.py timeline [CASE DAMPING]   # phases of a mass CV
     .venv/bin/python bench/diagnose_low_damping.py tiers [CASE DAMPING]      # flexibility_point tiers

@@ -21,7 +21,7 @@ ROOT = Path(__file__).resolve().parents[2]
 
 #: (regex, what it catches); matched case-insensitively line by line
 PATTERNS = [
-    (r"\bissues?\s*#?\d+", "a tracker number"),
+    (r"\bissues?[\s_-]*#?\d+", "a tracker number"),
     (r"\b(?:pull request|PR)\s*#?\d+", "a tracker number"),
     (r"(?<![\w&/])#\d{2,}\b(?!\s*[0-9a-f])", "a tracker number"),
     (r"\bthe issue's\b", "a tracker reference"),
@@ -84,7 +84,7 @@ def test_the_scan_covers_the_package_tests_and_docs():
 
 
 @pytest.mark.parametrize("line", [
-    "see issue 14 for the seams", "(Issue #7)", "the issue's formula is right", "the former name",
+    "see issue 14 for the seams", "(Issue #7)", "the issue-11 workloads", "the issue's formula is right", "the former name",
     "behaves as before", "it previously raised", "it is no longer needed", "it used to fail here",
     "that was R itself", "15.0 is refused now", "now the asymptote is left", "a name was renamed",
     "the old fixed cap", "fixed in PR #12", "which used to start above the cap",
