@@ -151,12 +151,12 @@ def bench_point():
 
 def bench_tiers():
     """The cost of each rung of the ladder (``equivalent_flexibility/tiers.py``): CPU time per
-    call of flexibility_point at 200 random (α, q) of Case 4, damping 1e-4, with the rtol / ξ /
-    min_tier that send the points to each tier (the tier counts say where they ended), and per
-    point of one array call of 2,000 q at one α and at mixed α (float64)."""
+    call of flexibility_point at 200 random (α, q) of Case 4, damping 1e-4 — new points for each
+    row, so that no row finds the per-α tables of the ball tier made by the one before — with the
+    rtol / ξ / min_tier that send the points to each tier (the tier counts say where they ended),
+    and per point of one array call of 2,000 q at one α and at mixed α (float64)."""
     P = TrackParams.preset("case4").with_damping("1e-4")
     rng = np.random.default_rng(1)
-    A, Q = rng.uniform(0.1, 1, 200), rng.uniform(0.001, 1, 200)
     rows = []
     q = np.linspace(0.001, 1.0, 2000)
     for label, alpha in (("array call, one α", 0.45), ("array call, mixed α", np.linspace(0.3, 0.6, 2000))):
@@ -166,8 +166,9 @@ def bench_tiers():
         rows.append({"path": label, "settings": "rtol 1e-10", "µs per point (cpu)": f"{c / q.size * 1e6:.1f}",
                      "tiers 1/2/3": f"{t[1]}/{t[2]}/{t[3]}"})
     for settings in ({}, {"rtol": 1e-15}, {"xi": 0.1}, {"xi": 0.1, "rtol": 1e-12},
-                     {"min_tier": 3}, {"xi": 0.1, "rtol": 1e-17}):
-        flexibility_point(P, A[0], Q[0], **settings)
+                     {"min_tier": 3}, {"min_tier": 3, "rtol": 1e-17}, {"xi": 0.1, "rtol": 1e-17}):
+        A, Q = rng.uniform(0.1, 1, 200), rng.uniform(0.001, 1, 200)
+        flexibility_point(P, 0.5, 0.5, **settings)
         t = [0, 0, 0, 0]
 
         def calls():

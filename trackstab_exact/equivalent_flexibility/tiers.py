@@ -47,7 +47,7 @@ _FLOAT_RULE = ("root error bounds err, each pole's side decided (distance to the
                "estimate ≤ rtol")
 
 FLOAT64 = Tier(1, "float64", "IEEE double: numpy, compiled at ξ = 0 (numba)", _FLOAT_RULE,
-               "≈ 9 µs a point in an array call at one α (≈ 22 µs at mixed α); ≈ 0.2 ms a call "
+               "≈ 9 µs a point in an array call at one α (17–22 µs at mixed α); ≈ 0.2 ms a call "
                "alone at ξ = 0, ≈ 0.9 ms at ξ ≠ 0",
                "float_batch.py, point.py, point_kernel.py")
 DOUBLE_DOUBLE = Tier(2, "double-double", "compiled double-double (ξ = 0, one point, from the "
@@ -58,7 +58,8 @@ LONGDOUBLE = Tier(2, "longdouble", "numpy long double (64-bit mantissa on x86), 
                   "float_batch.py, point.py")
 BALL = Tier(3, "ball", "python-flint acb at digits(rtol) = max(4, ⌈−log₁₀ rtol⌉ + 3) digits, "
             "precision raised until reached", "certified: the ball's radius; refuses at the "
-            "precision cap", "≈ 1.5 ms a point at 13 digits, ≈ 2 ms at 20", "ball.py")
+            "precision cap", "≈ 1.6 ms a point at a new α, at 13 and at 20 digits",
+            "ball.py")
 
 #: the tiers from the cheapest up; level 2 is double-double at ξ = 0 with numba, longdouble
 #: otherwise
