@@ -274,7 +274,7 @@ def _limit_result(params, vehicle, a0, a1, slope, r1, seed) -> StabilityLimit:
     err = max(err, 2.2e-16 * abs(a1))
     digits = 0 if not math.isfinite(err) else max(0, min(16, int(math.floor(-math.log10(err / abs(a1))))))
     return StabilityLimit(alpha=float(a1), q_M=complex(r1), alpha_err=float(err), digits=digits,
-                          eta_M=vehicle.num_coeffs[0] / vehicle.den_coeffs[0], kappa_c=vehicle.kappa_c,
+                          eta_M=vehicle.static_mass, kappa_c=vehicle.kappa_c,
                           vehicle=vehicle)
 
 
@@ -348,5 +348,5 @@ def contact_growth_rates(params, alpha, eta_M, kappa_cs, *, q0=None) -> GrowthRa
     for k in ks:
         prev = characteristic_root(params, alpha, replace(vehicle, kappa_c=k), prev)
         roots.append(prev)
-    return GrowthRateTable(alpha=check_alpha(alpha), eta_M=vehicle.num_coeffs[0] / vehicle.den_coeffs[0],
+    return GrowthRateTable(alpha=check_alpha(alpha), eta_M=vehicle.static_mass,
                            kappa_c=tuple(ks), roots=tuple(roots), rigid_root=rigid, vehicle=vehicle)

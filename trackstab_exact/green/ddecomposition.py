@@ -471,8 +471,7 @@ def d_decomposition(params, alpha, eta_M, *, kappa_c=None, q_max=None, zeta=None
     qb = zeta + 1j * q
     Ds, Us = vf.terms(float_sums(model, qb).S, qb)    # for the picture only: float, no fallback
     z_sh = vf.curve(Ds, Us)
-    static_mass = vehicle.num_coeffs[0] / vehicle.den_coeffs[0]
-    return DDecomposition(params=params, alpha=a_ex, eta_M=static_mass, kappa_c=vehicle.kappa_c, q=q, z=z,
+    return DDecomposition(params=params, alpha=a_ex, eta_M=vehicle.static_mass, kappa_c=vehicle.kappa_c, q=q, z=z,
                           zeta=zeta, z_shifted=z_sh, unstable_roots=N, phase_inf=phase_inf, q_tail=float(q[-1]),
                           closest_q=float(q[k]), closest_distance=float(d1[k]), asymptotic_ratio=ratio,
                           vehicle=vehicle)

@@ -103,8 +103,7 @@ class TracedProblem:
 
     @property
     def level(self) -> Fraction:
-        v = self.vehicle
-        return v.eta_M if self.kind == "rigid" else v.num_coeffs[0] / v.den_coeffs[0]
+        return self.vehicle.static_mass
 
     @property
     def contact(self) -> Contact:

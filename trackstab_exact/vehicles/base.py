@@ -122,6 +122,12 @@ class Vehicle:
         return all(c == 0 for c in self.den_coeffs[1::2]) and all(c == 0 for c in self.num_coeffs[1::2])
 
     @property
+    def static_mass(self) -> Fraction:
+        """η_v(0) = num(0)/den(0): the whole mass the track carries at rest (ηM of a rigid mass,
+        ηw + ηb of the two-mass oscillator)."""
+        return self.num_coeffs[0] / self.den_coeffs[0]
+
+    @property
     def high_frequency_mass(self) -> Fraction:
         """η_∞ = lim η_v as |q̄| → ∞: the mass the track feels at high frequency (the wheel)."""
         den, num = self.den_coeffs, self.num_coeffs
