@@ -4,7 +4,8 @@
   over (κp, κb) — Table 2's whole ranges, base Case 3 — on a 2-worker LocalCluster.
 * Mass CV at damping 1e-4, ηM = 60 (base Case 3, κp and κb around it): the same 16 points
   serially, on a plain 2-process pool (no dask: what the machine allows) and on 2 dask workers
-  (speed-up), then a 210-point atlas end to end.
+  (speed-up), then a 210-point atlas end to end; and 4 tracks × 8 contact springs κc serially
+  at damping 1e-4 and 1e-6 (a track's slice scans serve all its springs).
 * The dask overhead per chunk (1-point force-CV chunks: wall × workers − compute, per chunk)
   and the client's Zarr write per chunk.
 * The estimated time of a 10⁶-point 5-D atlas on 100 workers from the measured per-point costs.
@@ -37,6 +38,9 @@ BASE = ts.TrackParams.preset("case3")
 FORCE_AXES = {"kappa_p": log_axis("0.03", 42000, 50), "kappa_b": log_axis("0.04", 6000, 40)}  # 2,000 points
 MASS_SPEEDUP_AXES = {"kappa_p": log_axis("0.02", "0.05", 4), "kappa_b": log_axis(2, 4, 4)}  # 16 points
 MASS_AXES = {"kappa_p": log_axis("0.01", "0.3", 15), "kappa_b": log_axis(1, 10, 14)}  # 210 points
+# 4 tracks × 8 contact springs (the springs innermost: a track's scans serve its springs)
+SPRING_AXES = {"kappa_p": log_axis("0.02", "0.05", 2), "kappa_b": log_axis(2, 4, 2),
+               "kappa_c": log_axis(100, 10000, 8)}
 DAMPING, ETA_M = "1e-4", (60,)
 
 
@@ -131,6 +135,15 @@ def run():
                     "wall [s]": f"{t_mser:.1f}", "points/s": f"{n_mser / t_mser:.3f}",
                     "s/point": f"{t_mser / n_mser:.2f}", "CPU share": f"{cpu_mser:.2f}", "speed-up": "1"})
 
+    spring_cost = {}
+    for damping in (DAMPING, "1e-6"):
+        t_sp, n_sp, cpu_sp = _serial(SPRING_AXES, ("mass_cv",), ETA_M, damping)
+        spring_cost[damping] = t_sp * cpu_sp / n_sp
+        rows_tp.append({"quantity": f"mass CV ({damping}, ηM=60), 4 tracks × 8 springs κc",
+                        "mode": "serial, 1 process", "points": n_sp, "wall [s]": f"{t_sp:.1f}",
+                        "points/s": f"{n_sp / t_sp:.3f}", "s/point": f"{t_sp / n_sp:.2f}",
+                        "CPU share": f"{cpu_sp:.2f}", "speed-up": "1"})
+
     t_pool = _pool(MASS_SPEEDUP_AXES, ("mass_cv",), ETA_M, DAMPING)
     rows_tp.append({"quantity": "mass CV (1e-4, ηM=60)", "mode": f"plain process pool, {WORKERS} (no dask)",
                     "points": n_mser, "wall [s]": f"{t_pool:.1f}", "points/s": f"{n_mser / t_pool:.3f}",
@@ -205,6 +218,10 @@ def run():
         for tag, c in (("dedicated cores (CPU cost)", c_cpu), ("cores shared as here (wall cost)", c_wall)):
             row[f"estimate, {tag}"] = _hms(max(N * c / W, client_writes) + chunks * over / W)
         est.append(row)
+    c = spring_cost[DAMPING]
+    est.append({"atlas": "10⁶ points, 5-D, mass CV, one ηM, 8 springs κc per track (serial CPU cost above)",
+                "workers": W, "s/point (CPU)": f"{c:.4f}",
+                "estimate, dedicated cores (CPU cost)": _hms(N * c / W)})
     return [
         (f"Atlas throughput, serial vs {WORKERS} workers ({load0})", rows_tp),
         (f"Atlases end to end on a {WORKERS}-worker LocalCluster ({_load()})", rows_atlas),

@@ -83,12 +83,39 @@ def test_counts_on_slice_scans_are_the_argument_principle(params, alpha, eta_M, 
         n = slices.slice_count(params, a, 0.15, level)
         assert n == argument.stability_by_argument(params, a, eta_M, kappa_c=kappa_c)
         assert n == ts.stability(params, a, eta_M, kappa_c=kappa_c)
-    assert slices.slice_count(params, alpha, 0.15, (eta_M + 1, kappa_c)) is None  # not counted
+    # a level the job did not count: counted on the scan kept in this process, the same N
+    other = (eta_M + 1, kappa_c)
+    assert slices.slice_count(params, alpha, 0.15, other) == argument.stability_by_argument(
+        params, alpha, eta_M + 1, kappa_c=kappa_c)
+    slices._COUNTING_SCANS.clear()
+    assert slices.slice_count(params, alpha, 0.15, other) is None  # neither counted nor kept
     # a process pool's worker gets the work item pickled: the same counts
     item = pickle.loads(pickle.dumps((params, hi, 0.15, slices.RIGID, (level,))))
     assert slices._slice_job(item).counts == ((level, slices.slice_count(params, hi, 0.15, level)),)
     assert slices.slice_count(params, lo, 0.15, level) is None  # not scanned
     slices._SCANNED.clear()
+
+
+def test_a_second_level_counts_on_the_slice_scans_of_the_first(monkeypatch):
+    """The mass CV of another contact spring on a track searched already: no slice of the search
+    is scanned again (its counts are made on the kept scans), and the answer is that of a
+    process that has computed nothing before."""
+    P = ts.TrackParams.preset("case4").with_damping("1e-2")
+    rng = (Fraction(2, 5), Fraction(3, 5))
+    ts.clear_caches()
+    ts.mass_critical_velocity(P, 15, rng, digits=10, executor="serial")
+    made = []
+    real = scan.scan_slice
+    monkeypatch.setattr(slices, "scan_slice", lambda p, a, **kw: made.append(a) or real(p, a, **kw))
+    monkeypatch.setattr(argument, "scan_slice", lambda p, a, **kw: made.append(a) or real(p, a, **kw))
+    warm = ts.mass_critical_velocity(P, 15, rng, digits=10, executor="serial", kappa_c=200)
+    seeding = np.array([float(a) for a in slices._slice_alphas(rng[0], rng[1], Fraction(1, 100))])
+    again = [a for a in made if np.min(np.abs(seeding - float(a))) < 1e-13]
+    assert made and not again  # scanned: only count points off the slices (the level's own cuts)
+    monkeypatch.undo()
+    ts.clear_caches()
+    cold = ts.mass_critical_velocity(P, 15, rng, digits=10, executor="serial", kappa_c=200)
+    assert repr(warm) == repr(cold)
 
 
 def test_the_package_imports_a_stage_at_its_first_use():

@@ -31,7 +31,7 @@ from trackstab_exact.parameter_atlas import (STATUS_NAMES, AtlasStoreError, line
 from trackstab_exact.parameter_atlas import axes as axes_mod  # noqa: E402
 from trackstab_exact.parameter_atlas import point as point_mod  # noqa: E402
 from trackstab_exact.parameter_atlas.layout import variables_for  # noqa: E402
-from trackstab_exact.parameter_atlas.plan import AtlasPlan, auto_chunks, snake  # noqa: E402
+from trackstab_exact.parameter_atlas.plan import AtlasPlan, auto_chunks, compute_chunk, point_order, snake  # noqa: E402
 from trackstab_exact.parameter_atlas.point import (FAILED, INCOMPLETE, NO_INSTABILITY, OK,  # noqa: E402
                                                    PAST_BUCKLING, UNSTABLE_AT_START, compute_point)
 from trackstab_exact.cli import main  # noqa: E402
@@ -139,6 +139,43 @@ def test_auto_chunks_depend_only_on_the_grid():
     c = auto_chunks((24, 24), ("force_cv", "mass_cv"), 2)  # ~6 s a point: a few points per task
     assert 1 <= math.prod(c) <= 4
     assert auto_chunks((3,), ("force_cv",), 0) == (1,)
+
+
+@given(st.lists(st.integers(1, 4), min_size=1, max_size=4), st.data())
+@settings(max_examples=40, deadline=None)
+def test_vehicle_axes_are_innermost_and_split_last(shape, data):
+    shape = tuple(shape)
+    vdims = tuple(sorted(data.draw(st.sets(st.integers(0, len(shape) - 1)))))
+    order = point_order(shape, vdims)
+    assert sorted(order) == sorted(np.ndindex(*shape))  # every point once
+    track = [k for k in range(len(shape)) if k not in vdims]
+    runs = [tuple(j[k] for k in track) for j in order]
+    # the points of one track follow each other (each track point is one run)
+    assert len([r for i, r in enumerate(runs) if i == 0 or r != runs[i - 1]]) == math.prod(shape[k] for k in track)
+    c = auto_chunks(shape, ("mass_cv",), 1, vdims)
+    assert all(1 <= x <= n for x, n in zip(c, shape))
+    if any(c[k] < shape[k] for k in vdims):  # a vehicle axis split: every track axis is at 1
+        assert all(c[k] == 1 for k in track)
+
+
+def test_points_sharing_a_track_are_the_points_computed_alone():
+    """An atlas chunk over a track axis and the contact spring (the spring innermost: each
+    track's scans serve its springs) gives, bit for bit, what each point gives in a process
+    that has computed nothing before it."""
+    P = CASE4.with_damping("0.1")
+    ax = axes_mod.check_axes(P, {"kappa_b": ["0.1", "0.12"], "kappa_c": [10, 30, 1000]})
+    plan = AtlasPlan(P, ax, (F(10),), ("mass_cv",), 12, MASS_RANGE, (2, 3))
+    ts.clear_caches()
+    shared = compute_chunk(plan, (0, 0)).arrays
+    for j in np.ndindex(2, 3):
+        ts.clear_caches()
+        alone = compute_point(plan.params_at(j), plan.quantities, plan.eta_M, plan.alpha_range, plan.digits,
+                              plan.vehicle_at(j))
+        m = alone.mass[0]
+        assert m.status == OK and shared["mass_cv_status"][j + (0,)] == OK
+        assert (shared["mass_cv"][j + (0,)], shared["mass_cv_err"][j + (0,)], shared["mass_cv_q"][j + (0,)]) \
+            == (m.alpha, m.alpha_err, m.q)
+        assert shared["mass_cv_completeness"][j + (0,)] == m.completeness
 
 
 # --------------------------------------------------------------------------- one point

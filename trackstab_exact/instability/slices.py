@@ -3,6 +3,7 @@ frequency crossings, near-miss slices; the slice jobs and where they run."""
 
 from __future__ import annotations
 
+import collections
 import concurrent.futures
 import contextlib
 from dataclasses import dataclass
@@ -54,6 +55,8 @@ def _slice_job(args) -> _SliceData:
     scan = scan_slice(params, alpha, grid_factor=grid_factor, problem=problem)
     counted = len(args) > 4 and problem == RIGID and float(grid_factor) == GRID_FACTOR
     counts = tuple((lv, _count(params, alpha, lv, scan)) for lv in (args[4] if counted else ()))
+    if counted:
+        _keep_counting_scan((params, alpha, grid_factor), scan)
     pts = points_from_scan(params, alpha, scan)
     bps = scan.bps
     near = []
@@ -316,9 +319,37 @@ def prefetch(params, lo, hi, step, gf, executor, problem=RIGID, counts=None) -> 
 
 def slice_count(params, alpha, gf, level):
     """N of the rigid mass ``level`` = (ηM, κc) at the slice α counted on its scan (see
-    :func:`prefetch`), None when that scan did not count it (or could not decide)."""
-    d = _SCANNED.get((params, alpha, gf))
-    return next((n for lv, n in (d.counts if d is not None else ()) if lv == level), None)
+    :func:`prefetch`): by the slice job that made the scan, or, for a level it was not asked
+    for, on that scan kept in this process (:data:`_COUNTING_SCANS`; the same count the job
+    would have made); None when neither is here (or the count could not decide)."""
+    key = (params, alpha, gf)
+    d = _SCANNED.get(key)
+    n = next((n for lv, n in (d.counts if d is not None else ()) if lv == level), None)
+    if n is not None or (d is not None and any(lv == level for lv, _n in d.counts)):
+        return n
+    scan = _COUNTING_SCANS.get(key)
+    if scan is None:
+        return None
+    _COUNTING_SCANS.move_to_end(key)
+    return _count(params, alpha, level, scan)
+
+
+#: the raw scans of the slices that counted N (a few per chunk of a mass search), the last
+#: :data:`_COUNTING_SCANS_MAX` made in this process, by the key of :data:`_SCANNED`: a mass search
+#: for another level on the same track (another ηM, another contact spring — K is the track's)
+#: counts on them instead of scanning its count points again
+_COUNTING_SCANS: collections.OrderedDict = collections.OrderedDict()
+_COUNTING_SCANS_MAX = 48
+register("instability.slices: scans kept for argument counts", _COUNTING_SCANS.clear,
+         lambda: len(_COUNTING_SCANS))
+
+
+def _keep_counting_scan(key, scan) -> None:
+    """Keep the raw ``scan`` of a counting slice (:data:`_COUNTING_SCANS`, least recent dropped)."""
+    _COUNTING_SCANS[key] = scan
+    _COUNTING_SCANS.move_to_end(key)
+    while len(_COUNTING_SCANS) > _COUNTING_SCANS_MAX:
+        _COUNTING_SCANS.popitem(last=False)
 
 
 def _store(done: dict) -> None:

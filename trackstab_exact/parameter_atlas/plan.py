@@ -8,11 +8,15 @@ with the Zarr chunks of the store), computed by :func:`compute_chunk` — a pure
 ``(plan, chunk id)``.
 
 Order.  Chunks are submitted, and the points of a chunk computed, along a snake
-(boustrophedon) path, so consecutive points are grid neighbours and, at one point, every ηM
-is computed in a row on the same parameters: the package's per-parameter caches (undamped
-discriminant roots and branch points of the α-slices, keyed by the parameter set) are then
-reused across the ηM values of a point (measured, Case 3 at damping 1e-4: ηM = 10 takes 3.6 s
-alone and 2.9 s after ηM = 60; ηM = 60 takes 2.6 s alone and 1.9 s after ηM = 10).
+(boustrophedon) path, so consecutive points are grid neighbours; the vehicle axes (``kappa_c``)
+are the innermost (:func:`point_order`) and are split into chunks last (:func:`auto_chunks`),
+and at one point every ηM is computed in a row.  Every answer on one track then finds that
+track's complete slice scans made (K, and so the scans, are the track's; a vehicle only moves
+the level): the scans of the α-slices and their branch points, and the raw scans of the slices
+that count N by the argument principle, which count the next level without scanning again.
+Each answer still traces its own lines at its own level, certifies its own crossing and states
+its own completeness; the values are those of the answer computed alone (the scans are pure
+functions of the track and the slice).
 Warm starts of the α-search from a neighbour's answer are deliberately not used: the mass CV
 is the *lowest* unstable α, so the range below a neighbour's answer must be shown stable
 anyway, and that search is the whole cost; a neighbour's α could only be trusted, it cannot
@@ -30,12 +34,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from trackstab_exact.parameter_atlas.axes import point_params, point_vehicle
+from trackstab_exact.parameter_atlas.axes import VEHICLE_AXES, point_params, point_vehicle
 from trackstab_exact.parameter_atlas.layout import STR, variables_for
 from trackstab_exact.parameter_atlas.point import compute_point
 from trackstab_exact.params import TrackParams, exact_text
 
-__all__ = ["AtlasPlan", "ChunkResult", "compute_chunk", "auto_chunks", "snake"]
+__all__ = ["AtlasPlan", "ChunkResult", "compute_chunk", "auto_chunks", "snake", "point_order"]
 
 # rough cost of one answer (s) on one core, for the automatic chunk shape only
 _COST = {"force_cv": 0.003, "mass_cv": 3.0, "intervals": 60.0}
@@ -63,18 +67,45 @@ def snake(shape: tuple) -> list:
     return out
 
 
-def auto_chunks(shape: tuple, quantities: tuple, n_eta: int) -> tuple:
+def point_order(shape: tuple, vehicle_dims: tuple = ()) -> list:
+    """The points of a chunk of ``shape`` in the order they are computed: a snake over the track
+    axes, and at each track point a snake over the vehicle axes (``vehicle_dims``, their
+    positions), so that the points of one track follow each other.
+
+    >>> point_order((2, 2), vehicle_dims=(0,))
+    [(0, 0), (1, 0), (1, 1), (0, 1)]
+    """
+    perm = [k for k in range(len(shape)) if k not in vehicle_dims] + list(vehicle_dims)
+    out = []
+    for t in snake(tuple(shape[k] for k in perm)):
+        j = [0] * len(shape)
+        for k, i in zip(perm, t):
+            j[k] = i
+        out.append(tuple(j))
+    return out
+
+
+def auto_chunks(shape: tuple, quantities: tuple, n_eta: int, vehicle_dims: tuple = ()) -> tuple:
     """A chunk shape for ``shape``: about 20 s of work per chunk, at least 16 chunks if the grid
-    has that many points, blocks as square as the grid allows.  Depends only on the grid and the
-    quantities (not on the cluster), so a rerun finds the same chunks."""
+    has that many points, blocks as square as the grid allows.  The vehicle axes (positions
+    ``vehicle_dims``) are kept whole, the track axes split to the target (a track's slice scans
+    serve all its vehicles on one worker, the answers after its first at a fraction of the
+    cost); they are split only where one track's vehicles exceed the largest chunk.  Depends
+    only on the grid and the quantities (not on the cluster), so a rerun finds the same chunks.
+
+    >>> auto_chunks((40, 8), ("mass_cv",), 1, vehicle_dims=(1,))
+    (1, 8)
+    """
     cost = sum(_COST[q] * (n_eta if q != "force_cv" else 1) for q in quantities)
     n_points = math.prod(shape)
     target = max(1, min(_MAX_CHUNK_POINTS, int(_TARGET_CHUNK_SECONDS / cost),
                         math.ceil(n_points / _MIN_CHUNKS)))
     c = list(shape)
-    while math.prod(c) > target:
-        i = max(range(len(c)), key=lambda k: c[k])
-        c[i] = math.ceil(c[i] / 2)
+    for dims, limit in (([k for k in range(len(c)) if k not in vehicle_dims], target),
+                        (list(vehicle_dims), _MAX_CHUNK_POINTS)):
+        while math.prod(c) > limit and any(c[k] > 1 for k in dims):
+            i = max(dims, key=lambda k: c[k])
+            c[i] = math.ceil(c[i] / 2)
     return tuple(c)
 
 
@@ -134,6 +165,11 @@ class AtlasPlan:
         """The vehicle-side keywords of the mass computations at grid point ``index``."""
         vals = tuple(a.values[i] for a, i in zip(self.axes, index))
         return point_vehicle(self.dims, vals, self.vehicle)
+
+    @property
+    def vehicle_dims(self) -> tuple:
+        """The positions of the vehicle axes (:data:`~.axes.VEHICLE_AXES`) among the axes."""
+        return tuple(k for k, a in enumerate(self.axes) if a.name in VEHICLE_AXES)
 
     @property
     def has_contact_spring(self) -> bool:
@@ -217,7 +253,7 @@ def compute_chunk(plan: AtlasPlan, cid: tuple) -> ChunkResult:
     arr = _empty(plan, shape)
     t0 = time.perf_counter()
     with _PROCESS_LOCK:
-        for j in snake(shape):
+        for j in point_order(shape, plan.vehicle_dims):
             index = tuple(s.start + i for s, i in zip(region, j))
             r = compute_point(plan.params_at(index), plan.quantities, plan.eta_M, plan.alpha_range,
                               plan.digits, plan.vehicle_at(index))

@@ -136,7 +136,7 @@ def _digits(digits) -> int:
 
 def _chunks(chunks, dims: tuple, shape: tuple, quantities, n_eta) -> tuple:
     if chunks is None:
-        return auto_chunks(shape, quantities, n_eta)
+        return auto_chunks(shape, quantities, n_eta, tuple(k for k, d in enumerate(dims) if d in VEHICLE_AXES))
     if isinstance(chunks, bool):
         raise ValueError(f"chunks must be None, an int, a mapping or a sequence, got {chunks!r}")
     if isinstance(chunks, int):
