@@ -11,6 +11,8 @@ import math
 import numpy as np
 
 
+from trackstab_exact.equivalent_flexibility.float_batch import COMPILED_ROWS_MAX
+
 from .branch_points import branch_points_cached, q_max, bp_distance
 from .problem import RIGID
 from .settings import GRID_FACTOR, ROOT_RTOL, ROOT_RTOL_FINAL, SCAN_RTOL, HERMITE_EPS
@@ -245,20 +247,39 @@ def scan_slice(params, alpha: Fraction, *, grid_factor=GRID_FACTOR, rtol=SCAN_RT
         bps = np.concatenate([bps, problem.poles()])
     q_hi = q_max(bps)
     grid = _scan_grid(bps, q_hi, grid_factor)
-    s = evaluate_samples(params, af, grid, rtol, problem)
-    s, q_hi = _with_tail(params, af, s, bps, q_hi, grid_factor, rtol, problem)
+    s, tail = _grid_and_tail(params, af, grid, _tail_points(q_hi), rtol, problem)
+    s, q_hi = _with_tail(params, af, s, bps, q_hi, grid_factor, rtol, problem, tail)
     sg = _certified_signs(params, alpha, s, problem)
     s, sg, rho = _refine(params, alpha, s, sg, bps, grid_factor, rtol, max_rounds, problem)
     near = _near_misses(s, sg, rho, bps, grid_factor)
     return SliceScan(alpha, s, sg, bps, q_hi, _brackets(s, sg), near, problem)
 
 
-def _with_tail(params, af, s, bps, q_hi, grid_factor, rtol, problem):
+def _tail_points(q_hi):
+    """The tail grid beyond q_max = ``q_hi``: ten points from 1.25 q_max to 30 q_max."""
+    return q_hi * np.geomspace(1.25, 30, 10)
+
+
+def _grid_and_tail(params, af, grid, tail, rtol, problem):
+    """The samples at the sorted ``grid`` and at the ``tail`` beyond it, in one call of the
+    evaluator (its rows are taken in q order, so the grid's values are those of a call on the
+    grid alone) unless the rows would be too many for one compiled call."""
+    if grid.size + tail.size > COMPILED_ROWS_MAX >= grid.size:
+        return evaluate_samples(params, af, grid, rtol, problem), None
+    both = evaluate_samples(params, af, np.concatenate([grid, tail]), rtol, problem)
+    n = grid.size
+    return (_Samples(both.q[:n], both.K[:n], both.Kq[:n], both.rel[:n]),
+            _Samples(both.q[n:], both.K[n:], both.Kq[n:], both.rel[n:]))
+
+
+def _with_tail(params, af, s, bps, q_hi, grid_factor, rtol, problem, first=None):
     """The tail beyond q_max: Q must be within a factor 1/2 of the free-beam value (Im Q < 0) on
-    a grid out to 30 q_max, else the scan is extended; (samples, q_max)."""
+    a grid out to 30 q_max, else the scan is extended; (samples, q_max).  ``first``: the samples
+    of the first tail grid when they are made already."""
     for _ in range(6):
-        tail = q_hi * np.geomspace(1.25, 30, 10)
-        st = evaluate_samples(params, af, tail, rtol, problem)
+        tail = _tail_points(q_hi)
+        st = first if first is not None else evaluate_samples(params, af, tail, rtol, problem)
+        first = None
         dev = np.abs(st.K / problem.tail_reference(tail) - 1)
         bad = (dev >= 0.5) | (st.K.imag >= 0)
         if not bad.any():
