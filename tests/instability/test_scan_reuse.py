@@ -70,6 +70,22 @@ def test_incremental_refinement_is_the_full_one(params, alpha):
     assert scan._brackets(s1, sg1) == brackets
 
 
+@pytest.mark.parametrize("params, alpha", [(CASE1, "0.1535"), (CASE1, "0.06"), (CASE4, "0.4471"), (CASE4, "2")])
+def test_the_tail_evaluated_with_the_grid_leaves_the_grid_as_it_is(params, alpha):
+    a = Fraction(alpha)
+    bps = np.array(scan.branch_points_cached(params, a), dtype=complex)
+    q_hi = scan.q_max(bps)
+    grid = scan._scan_grid(bps, q_hi, 0.15)
+    tail = scan._tail_points(q_hi)
+    alone = scan.evaluate_samples(params, float(a), grid)
+    with_grid, t = scan._grid_and_tail(params, float(a), grid, tail, scan.SCAN_RTOL, scan.RIGID)
+    for x, y in ((alone.q, with_grid.q), (alone.K, with_grid.K), (alone.Kq, with_grid.Kq), (alone.rel, with_grid.rel)):
+        assert x.tobytes() == y.tobytes()
+    sep = scan.evaluate_samples(params, float(a), tail)
+    assert np.array_equal(t.q, tail)
+    assert np.allclose(t.K, sep.K, rtol=10 * scan.SCAN_RTOL, atol=0)  # within the values' stated error
+
+
 @pytest.mark.parametrize("params, alpha, eta_M, kappa_c",
                          [(CASE4, Fraction(9, 20), 60.0, None), (CASE4, Fraction(2, 5), 600.0, Fraction(50)),
                           (CASE1, Fraction(9, 20), 10.0, None)])

@@ -263,8 +263,8 @@ def _tail_points(q_hi):
 def _grid_and_tail(params, af, grid, tail, rtol, problem):
     """The samples at the sorted ``grid`` and at the ``tail`` beyond it, in one call of the
     evaluator (its rows are taken in q order, so the grid's values are those of a call on the
-    grid alone) unless the rows would be too many for one compiled call."""
-    if grid.size + tail.size > COMPILED_ROWS_MAX >= grid.size:
+    grid alone) when the rows fit in one compiled call; else the grid alone."""
+    if grid.size + tail.size > COMPILED_ROWS_MAX:
         return evaluate_samples(params, af, grid, rtol, problem), None
     both = evaluate_samples(params, af, np.concatenate([grid, tail]), rtol, problem)
     n = grid.size
