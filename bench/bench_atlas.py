@@ -58,6 +58,7 @@ def _serial(axes, quantities, eta_M=(), damping=None) -> tuple[float, int, float
     P = BASE.with_damping(damping) if damping is not None else BASE
     ax = check_axes(P, axes)
     shape = tuple(len(a.values) for a in ax)
+    ts.clear_caches()  # as a fresh worker: no scans of an earlier row's tracks
     plan = AtlasPlan(P, ax, tuple(Fraction(e) for e in eta_M), quantities, 12, (Fraction(1, 20), Fraction(5)), shape)
     t0, c0 = time.perf_counter(), time.process_time()
     compute_chunk(plan, (0,) * len(shape))
