@@ -134,6 +134,21 @@ def test_a_second_level_counts_on_the_slice_scans_of_the_first(monkeypatch):
     assert repr(warm) == repr(cold)
 
 
+def test_the_kept_scans_stay_within_their_budget(monkeypatch):
+    from types import SimpleNamespace
+    monkeypatch.setattr(slices, "_COUNTING_SAMPLES_MAX", 250)
+    monkeypatch.setattr(slices, "_COUNTING_SCANS", type(slices._COUNTING_SCANS)())
+    fake = [SimpleNamespace(samples=SimpleNamespace(q=np.zeros(n))) for n in (100, 100, 100, 400)]
+    for k, f in enumerate(fake[:3]):
+        slices._keep_counting_scan(k, f)
+    assert list(slices._COUNTING_SCANS) == [1, 2]  # the least recent dropped
+    slices._COUNTING_SCANS.move_to_end(1)  # a count made on it: recent again
+    slices._keep_counting_scan(0, fake[0])
+    assert list(slices._COUNTING_SCANS) == [1, 0]
+    slices._keep_counting_scan(3, fake[3])  # one scan over the budget alone is still kept
+    assert list(slices._COUNTING_SCANS) == [3]
+
+
 def test_the_package_imports_a_stage_at_its_first_use():
     code = ("import sys, trackstab_exact as ts\n"
             "eager = {m for m in sys.modules if m.startswith('trackstab_exact.')}\n"

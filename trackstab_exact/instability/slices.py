@@ -334,22 +334,26 @@ def slice_count(params, alpha, gf, level):
     return _count(params, alpha, level, scan)
 
 
-#: the raw scans of the slices that counted N (a few per chunk of a mass search), the last
-#: :data:`_COUNTING_SCANS_MAX` made in this process, by the key of :data:`_SCANNED`: a mass search
-#: for another level on the same track (another ηM, another contact spring — K is the track's)
-#: counts on them instead of scanning its count points again
+#: the raw scans of the slices that counted N (two or three per chunk of a mass search), the
+#: most recent ones made in this process up to :data:`_COUNTING_SAMPLES_MAX` samples in all (72
+#: bytes a sample: about 36 MB; some 500 scans at damping 1e-4, 55 at 1e-10), by the key of
+#: :data:`_SCANNED`: a mass search for another level on the same track (another ηM, another
+#: contact spring — K is the track's) counts on them instead of scanning its count points again
 _COUNTING_SCANS: collections.OrderedDict = collections.OrderedDict()
-_COUNTING_SCANS_MAX = 48
+_COUNTING_SAMPLES_MAX = 500_000
 register("instability.slices: scans kept for argument counts", _COUNTING_SCANS.clear,
          lambda: len(_COUNTING_SCANS))
 
 
 def _keep_counting_scan(key, scan) -> None:
-    """Keep the raw ``scan`` of a counting slice (:data:`_COUNTING_SCANS`, least recent dropped)."""
+    """Keep the raw ``scan`` of a counting slice (:data:`_COUNTING_SCANS`, the least recent
+    dropped while the samples kept exceed the budget)."""
     _COUNTING_SCANS[key] = scan
     _COUNTING_SCANS.move_to_end(key)
-    while len(_COUNTING_SCANS) > _COUNTING_SCANS_MAX:
-        _COUNTING_SCANS.popitem(last=False)
+    kept = sum(s.samples.q.size for s in _COUNTING_SCANS.values())
+    while kept > _COUNTING_SAMPLES_MAX and len(_COUNTING_SCANS) > 1:
+        _k, old = _COUNTING_SCANS.popitem(last=False)
+        kept -= old.samples.q.size
 
 
 def _store(done: dict) -> None:
