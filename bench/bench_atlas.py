@@ -219,10 +219,16 @@ def run():
         for tag, c in (("dedicated cores (CPU cost)", c_cpu), ("cores shared as here (wall cost)", c_wall)):
             row[f"estimate, {tag}"] = _hms(max(N * c / W, client_writes) + chunks * over / W)
         est.append(row)
+    # κc the fifth axis (16 values): a chunk is a track with its springs; the cost a point measured
+    # with 8 springs a track (an upper estimate: 16 springs share a track's scans among more points)
     c = spring_cost[DAMPING]
-    est.append({"atlas": "10⁶ points, 5-D, mass CV, one ηM, 8 springs κc per track (serial CPU cost above)",
-                "workers": W, "s/point (CPU)": f"{c:.4f}",
-                "estimate, dedicated cores (CPU cost)": _hms(N * c / W)})
+    per_chunk = math.prod(auto_chunks((16,) * 5, ("mass_cv",), 1, (4,)))
+    chunks = math.ceil(N / per_chunk)
+    client_writes = chunks * write
+    est.append({"atlas": "10⁶ points, 5-D (16⁴ tracks × 16 springs κc), mass CV, one ηM", "workers": W,
+                "auto chunk": f"{per_chunk} points", "s/point (CPU)": f"{c:.4f}",
+                "client writes (serial)": _hms(client_writes),
+                "estimate, dedicated cores (CPU cost)": _hms(max(N * c / W, client_writes) + chunks * over / W)})
     return [
         (f"Atlas throughput, serial vs {WORKERS} workers ({load0})", rows_tp),
         (f"Atlases end to end on a {WORKERS}-worker LocalCluster ({_load()})", rows_atlas),
