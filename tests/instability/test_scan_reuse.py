@@ -12,12 +12,15 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import trackstab_exact as ts
 
 scan = importlib.import_module("trackstab_exact.instability.scan")
 slices = importlib.import_module("trackstab_exact.instability.slices")
 argument = importlib.import_module("trackstab_exact.instability.argument")
+intervals = importlib.import_module("trackstab_exact.instability.intervals")
 
 CASE1 = ts.TrackParams.preset("case1").with_damping("1e-10")
 CASE4 = ts.TrackParams.preset("case4").with_damping("1e-6")
@@ -132,6 +135,22 @@ def test_a_second_level_counts_on_the_slice_scans_of_the_first(monkeypatch):
     ts.clear_caches()
     cold = ts.mass_critical_velocity(P, 15, rng, digits=10, executor="serial", kappa_c=200)
     assert repr(warm) == repr(cold)
+
+
+@given(st.lists(st.floats(0.0, 1.0), max_size=4, unique=True), st.booleans())
+@settings(max_examples=60, deadline=None)
+def test_the_middle_count_stands_for_the_span_that_holds_it(fracs, with_lo):
+    lo, hi = 0.4, 0.5
+    cuts = [lo] + sorted(lo + f * (hi - lo) for f in fracs if 0 < f < 1) + [hi]
+    spans = list(zip(cuts[:-1], cuts[1:]))
+    out = intervals._stand_ins({"mid": 7, "lo": 1, "hi": 3}, (lo, hi), spans, with_lo)
+    mids = [k for k, v in out.items() if v == 7]
+    assert len(mids) <= 1
+    for k in mids:  # the span holds the middle, away from its crossings
+        assert spans[k][0] + 1e-10 < 0.45 < spans[k][1] - 1e-10
+    if not mids:
+        assert any(abs(c - 0.45) <= 1e-9 * (hi - lo) + 1e-15 for c in cuts)
+    assert out[len(spans) + int(with_lo)] == 3 and (out.get(len(spans)) == 1) == with_lo
 
 
 def test_the_kept_scans_stay_within_their_budget(monkeypatch):

@@ -128,8 +128,8 @@ def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None, 
     one from ``ends.lo`` when given, see :class:`EndCounts`); the argument
     counts run on ``executor`` (see :func:`~trackstab_exact.core.jobs.run_jobs`), those that
     ``known`` holds excepted: argument-principle counts made on the slice scans at the range's
-    ends ("lo", "hi") and at its exact middle ("mid", standing for the midpoint count when no
-    crossing cuts the range) — the same count at a point of the same interval.  Returns
+    ends ("lo", "hi") and at its exact middle ("mid", standing for the midpoint count of the
+    span that holds it, :func:`_stand_ins`) — the same count at a point of the same interval.  Returns
     (counts, first_bad): the lowest α from which a count disagrees (inf if none)."""
     spans = list(zip(cuts[:-1], cuts[1:]))
     by_branches = lines.problem.kind != "real"  # else the count needs points outside the window
@@ -144,7 +144,7 @@ def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None, 
     pts += ([] if known_lo else [lo_pt]) + [hi_pt]
     extra = () if lines.problem.kind == "rigid" else (lines.problem,)
     got = _counts_at(params, e, pts, lines.kappa_c, extra, executor,
-                     _stand_ins(known, len(spans), len(at), not known_lo))
+                     _stand_ins(known, (cuts[0], cuts[-1]), [spans[k] for k in at], not known_lo))
     if known_lo:
         got = got[:-1] + [known_lo[1], got[-1]]
     if ends is not None:
@@ -164,13 +164,24 @@ def _interval_counts(params, e: float, cuts, lines, check: bool, executor=None, 
     return counts, bad
 
 
-def _stand_ins(known, n_spans, n_mid, with_lo) -> dict:
+def _stand_ins(known, rng, spans, with_lo) -> dict:
     """{index into the count points: N} of the points ``known`` stands for (see
-    :func:`_interval_counts`: the midpoints, then the lower end when asked for, then the upper)."""
+    :func:`_interval_counts`: the midpoints of ``spans``, then the lower end when asked for, then
+    the upper).  The count at the middle of the range ``rng`` stands for the midpoint of the span
+    that holds it well inside (farther than 10⁻⁹ of the range from its ends, the crossings there).
+
+    >>> _stand_ins({"mid": 2, "hi": 0}, (0.4, 0.5), [(0.4, 0.43), (0.43, 0.5)], False)
+    {1: 2, 2: 0}
+    """
     known = {k: v for k, v in (known or {}).items() if v is not None}
     out = {}
-    if n_spans == 1 and n_mid == 1 and "mid" in known:
-        out[0] = known["mid"]
+    if "mid" in known and spans:
+        lo, hi = rng
+        mid, margin = 0.5 * (lo + hi), 1e-9 * (hi - lo)
+        inside = [k for k, (a0, a1) in enumerate(spans) if a0 + margin < mid < a1 - margin]
+        if inside:
+            out[inside[0]] = known["mid"]
+    n_mid = len(spans)
     if with_lo and "lo" in known:
         out[n_mid] = known["lo"]
     if "hi" in known:
