@@ -178,9 +178,9 @@ def _stand_ins(known, rng, spans, with_lo) -> dict:
     if "mid" in known and spans:
         lo, hi = rng
         mid, margin = 0.5 * (lo + hi), 1e-9 * (hi - lo)
-        inside = [k for k, (a0, a1) in enumerate(spans) if a0 + margin < mid < a1 - margin]
-        if inside:
-            out[inside[0]] = known["mid"]
+        k = next((k for k, (a0, a1) in enumerate(spans) if a0 + margin < mid < a1 - margin), None)
+        if k is not None:
+            out[k] = known["mid"]
     n_mid = len(spans)
     if with_lo and "lo" in known:
         out[n_mid] = known["lo"]

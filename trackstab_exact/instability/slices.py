@@ -324,9 +324,9 @@ def slice_count(params, alpha, gf, level):
     would have made); None when neither is here (or the count could not decide)."""
     key = (params, alpha, gf)
     d = _SCANNED.get(key)
-    n = next((n for lv, n in (d.counts if d is not None else ()) if lv == level), None)
-    if n is not None or (d is not None and any(lv == level for lv, _n in d.counts)):
-        return n
+    counted = dict(d.counts) if d is not None else {}
+    if level in counted:
+        return counted[level]
     scan = _COUNTING_SCANS.get(key)
     if scan is None:
         return None

@@ -39,7 +39,7 @@ from trackstab_exact.parameter_atlas.layout import STR, variables_for
 from trackstab_exact.parameter_atlas.point import compute_point
 from trackstab_exact.params import TrackParams, exact_text
 
-__all__ = ["AtlasPlan", "ChunkResult", "compute_chunk", "auto_chunks", "snake", "point_order"]
+__all__ = ["AtlasPlan", "ChunkResult", "compute_chunk", "auto_chunks", "snake", "point_order", "vehicle_positions"]
 
 # rough cost of one answer (s) on one core, for the automatic chunk shape only
 _COST = {"force_cv": 0.003, "mass_cv": 3.0, "intervals": 60.0}
@@ -65,6 +65,15 @@ def snake(shape: tuple) -> list:
     for i in range(shape[0]):
         out.extend((i,) + t for t in (inner if i % 2 == 0 else reversed(inner)))
     return out
+
+
+def vehicle_positions(dims: tuple) -> tuple:
+    """The positions of the vehicle axes (:data:`~.axes.VEHICLE_AXES`) among the axis names ``dims``.
+
+    >>> vehicle_positions(("kappa_b", "kappa_c"))
+    (1,)
+    """
+    return tuple(k for k, d in enumerate(dims) if d in VEHICLE_AXES)
 
 
 def point_order(shape: tuple, vehicle_dims: tuple = ()) -> list:
@@ -168,8 +177,8 @@ class AtlasPlan:
 
     @property
     def vehicle_dims(self) -> tuple:
-        """The positions of the vehicle axes (:data:`~.axes.VEHICLE_AXES`) among the axes."""
-        return tuple(k for k, a in enumerate(self.axes) if a.name in VEHICLE_AXES)
+        """The positions of the vehicle axes among the axes (:func:`vehicle_positions`)."""
+        return vehicle_positions(self.dims)
 
     @property
     def has_contact_spring(self) -> bool:

@@ -14,7 +14,7 @@ from fractions import Fraction
 
 from trackstab_exact.core.numbers import real_arg, real_range, to_fraction
 from trackstab_exact.parameter_atlas.axes import VEHICLE_AXES, check_axes, check_vehicle
-from trackstab_exact.parameter_atlas.plan import AtlasPlan, auto_chunks, compute_chunk
+from trackstab_exact.parameter_atlas.plan import AtlasPlan, auto_chunks, compute_chunk, vehicle_positions
 from trackstab_exact.parameter_atlas.processes import check_main_guarded, interrupt_for_this_process_only
 from trackstab_exact.parameter_atlas.point import QUANTITIES, STATUS_NAMES
 from trackstab_exact.parameter_atlas.store import (SETTINGS_ATTR, ChunkWriter, check_settings, create_store,
@@ -136,7 +136,7 @@ def _digits(digits) -> int:
 
 def _chunks(chunks, dims: tuple, shape: tuple, quantities, n_eta) -> tuple:
     if chunks is None:
-        return auto_chunks(shape, quantities, n_eta, tuple(k for k, d in enumerate(dims) if d in VEHICLE_AXES))
+        return auto_chunks(shape, quantities, n_eta, vehicle_positions(dims))
     if isinstance(chunks, bool):
         raise ValueError(f"chunks must be None, an int, a mapping or a sequence, got {chunks!r}")
     if isinstance(chunks, int):
