@@ -211,6 +211,57 @@ def test_unstable_intervals_and_critical_velocity_in_a_window():
     assert r.unstable_components == 2
 
 
+def test_a_crossing_whose_arc_bulges_beyond_both_samples_in_q_is_solved():
+    """Near Case 3 (κp 0.025, κb 2.5, damping 1e-4) the branch crosses ηM = 60 between two traced
+    samples at a q above both (the arc bulges in q): the crossing, solved from the branch's
+    point between the samples, is this one (α between the samples), not a step to another."""
+    from trackstab_exact.instability.crossings import solve_level_crossing
+
+    P = ts.TrackParams.preset("case3").with_damping("1e-4").with_(kappa_p=Fraction("0.025"),
+                                                                  kappa_b=Fraction("2.5"))
+    inside, outside = (0.4130742461257049, 0.013784524615600724), (0.41284811485617695, 0.013786828716771816)
+    r = solve_level_crossing(P, 60.0, inside, outside)
+    assert r is not None and outside[0] < r[0] < inside[0]
+    assert r[1] > max(inside[1], outside[1]) + abs(inside[1] - outside[1])  # beyond the samples' q-window
+    c = certify_level_crossing(P, 60, *r, digits=12)
+    assert abs(float(c.alpha) - r[0]) <= 1e-12 and c.dN == 2
+
+
+def test_the_onset_is_the_same_from_a_wider_chunk():
+    """The mass CV of that track from a chunk starting below the bulging crossing equals the one
+    from a chunk that starts next to it."""
+    P = ts.TrackParams.preset("case3").with_damping("1e-4").with_(kappa_p=Fraction("0.025"),
+                                                                  kappa_b=Fraction("2.5"))
+    near = ts.mass_critical_velocity(P, 60, ("0.4", "0.45"), digits=12, executor="serial")
+    ts.clear_caches()
+    wide = ts.mass_critical_velocity(P, 60, ("0.35", "0.45"), digits=12, executor="serial")
+    assert wide.complete and near.complete
+    assert abs(wide.alpha - near.alpha) <= wide.alpha_err + near.alpha_err
+
+
+def test_a_fold_where_two_singular_frequencies_cross_is_traced():
+    """Case 1 with κp 0.191, κb 7.815 at damping 1e-4, ηM = 9.8: two singular frequencies cross
+    at α ≈ 0.74378 and the branch folds twice (an S) between the ladder's slices, about 1e-4
+    wide in α; ηM leaves the window there and comes back.  The traces follow the fold (no step
+    over it, with the chord's midpoint on the far arm): the mass CV of the chunk is complete,
+    and the stable gap is the same with the slices twice as dense."""
+    P = ts.TrackParams.preset("case1").with_damping("1e-4").with_(kappa_p=Fraction("0.191"),
+                                                                  kappa_b=Fraction("7.815"))
+    m = ts.mass_critical_velocity(P, "9.8", ("0.65", "0.75"), digits=12, executor="serial")
+    assert m.complete and m.unstable_components == 2
+    coarse, fine = [ts.unstable_intervals(P, "9.8", ("0.65", "0.75"), digits=12, executor="serial",
+                                          slice_step=step) for step in ("0.01", "0.005")]
+    for u in (coarse, fine):
+        assert u.checked and u.complete
+        assert [i.N for i in u] == [2, 2]
+        gap = (float(u.intervals[0].alpha_hi), float(u.intervals[1].alpha_lo))
+        assert 0.7435 < gap[0] < gap[1] < 0.745  # the stable gap at the fold
+        assert abs(u.intervals[0].alpha_lo - m.alpha) <= u.intervals[0].lo_err + m.alpha_err
+    for a, b in zip(coarse, fine):
+        assert abs(a.alpha_lo - b.alpha_lo) <= a.lo_err + b.lo_err
+        assert abs(a.alpha_hi - b.alpha_hi) <= a.hi_err + b.hi_err
+
+
 # ----------------------------------------------------------------------------- argument principle
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(a=st.floats(0.30, 0.80), logeta=st.floats(0.0, 4.0))

@@ -306,6 +306,33 @@ class Tracer(TraceExits):
         n = math.hypot(lam * dA, dv)
         return vn, (dA / n, dv / n)
 
+    #: the largest share of its distance to the point that another branch point (or a pole of the
+    #: vehicle) may close in on it during one step, to first order
+    APPROACH = 0.5
+
+    def approach_cap(self, e, t) -> float:
+        """The longest step from ``e`` along ``t`` in which no branch point of K other than the
+        reference (nor a pole of the vehicle) closes in on the traced point by more than
+        :attr:`APPROACH` of its distance, to first order in the step.  The metric (λA, v) keeps
+        the curve round relative to the reference; a second branch point that moves across the
+        curve within a step (two singular frequencies about to cross) can hide a fold of the
+        curve between the step's ends, with the chord's midpoint on the curve again."""
+        qb, dqb = _ref_at(e.ref, e.af)
+        w = abs(qb.imag)
+        dw = math.copysign(1.0, qb.imag) * dqb.imag
+        da = t[0] * S_ALPHA  # per unit step: Δα and Δq of the traced point
+        dq = da * (dqb.real + dw * math.sinh(e.v)) + t[1] * w * math.cosh(e.v)
+        self.track.at(e.af)
+        others = [(z, dz) for bid, z, dz in zip(self.track.ids, self.track.q, self.track.dq)
+                  if int(bid) != e.ref[0]]
+        others += [(z, 0j) for k, z in enumerate(self.poles) if -2 - k != e.ref[0]]
+        cap = math.inf
+        for z, dz in others:
+            rate = abs(da * dz - dq)
+            if rate > 0:
+                cap = min(cap, self.APPROACH * abs(e.q - z) / rate)
+        return cap
+
     def _phys_dir(self, e, t):
         """Direction (dα/ρ, dq/ρ) in the (α, q) plane of tangent t at point e (ρ: the local
         q-scale), for comparing directions across coordinate changes."""
@@ -382,6 +409,7 @@ class Tracer(TraceExits):
         """One predictor-corrector step of the walk ``w``; the (samples, end, α) of the trace
         when it ends here, else None."""
         e = w.e
+        w.h = min(w.h, self.approach_cap(e, w.t))
         xp = (e.A + w.h * w.t[0], e.v + w.h * w.t[1])
         en, its = self.corrector(xp, w.t, e.ref, w.lam)
         if en is not None and not self.problem.inside(en.q, en.K.real):

@@ -88,8 +88,10 @@ def solve_level_crossing(params, e: float, inside, outside, problem=RIGID):
     only: what counts is Newton's converged solution).  A Newton result is kept only next to
     the bracket — q within the samples' q-range widened by their q-distance, α within their
     α-range widened by the same relative amount (the arc can bulge beyond both samples in α at a
-    fold between them) — as a step to another crossing is not this one.  None when no start
-    converges there."""
+    fold between them) — as a step to another crossing is not this one; or next to a start that
+    is a point of the branch between the samples (the chord's or the slices' converged point:
+    the arc may bulge beyond both samples in q too), within 10⁻⁸ of it relatively.  None when no
+    start converges there."""
     (a0, q0), (a1, q1) = inside, outside
     # the arc between the samples may bulge beyond both in α (a fold between them): as far in α,
     # relatively, as the samples are apart in q
@@ -98,18 +100,28 @@ def solve_level_crossing(params, e: float, inside, outside, problem=RIGID):
     chord = _level_on_chord(params, e, inside, outside, problem=problem)
     converged = chord if chord is not None and chord[2] else None
     seed = chord if chord is not None and not chord[2] else None
-    starts = (lambda: converged, lambda: _level_on_slices(params, e, inside, outside, problem=problem),
-              lambda: seed, lambda: inside)
-    for find in starts:
+    starts = ((lambda: converged, True),
+              (lambda: _level_on_slices(params, e, inside, outside, problem=problem), True),
+              (lambda: seed, False), (lambda: inside, False))
+    for find, on_branch in starts:
         start = find()
         if start is None:
             continue
         start = start[:2]
         r = level_newton_float(params, e, *start, problem=problem)
-        if (r is not None and min(a0, a1) - reach <= r[0] <= max(a0, a1) + reach
+        if r is None:
+            continue
+        if (min(a0, a1) - reach <= r[0] <= max(a0, a1) + reach
                 and min(q0, q1) - dq <= r[1] <= max(q0, q1) + dq):
             return r
+        if on_branch and _next_to(r, start, 1e-8):
+            return r
     return None
+
+
+def _next_to(r, start, rtol) -> bool:
+    """Whether the point ``r`` = (α, q) lies within ``rtol`` of ``start``, relatively, in both."""
+    return all(abs(x - x0) <= rtol * abs(x0) for x, x0 in zip(r, start))
 
 
 def dedupe_events(found):
