@@ -262,6 +262,26 @@ def test_a_fold_where_two_singular_frequencies_cross_is_traced():
         assert abs(a.alpha_hi - b.alpha_hi) <= a.hi_err + b.hi_err
 
 
+def test_a_shallow_dip_below_the_level_between_sparse_samples_is_counted_where_it_crosses():
+    """Case 3 with κp 0.0123, κb 2.524 at damping 1e-3, ηM = 47.3: a branch dips 0.3 % below
+    the level for 6·10⁻⁴ in α, with three traced samples there; its level points interpolated
+    from them lie 3·10⁻⁴ inside the certified crossings.  The branch formula counts N between
+    the solved crossings (as the argument principle does): the mass CV is complete, and the
+    intervals are the same with the slices twice as dense."""
+    P = ts.TrackParams.preset("case3").with_damping("1e-3").with_(kappa_p=Fraction("0.0123"),
+                                                                  kappa_b=Fraction("2.524"))
+    m = ts.mass_critical_velocity(P, "47.3", ("0.35", "0.45"), digits=12, executor="serial")
+    assert m.complete
+    coarse, fine = [ts.unstable_intervals(P, "47.3", ("0.35", "0.45"), digits=12, executor="serial",
+                                          slice_step=step) for step in ("0.01", "0.005")]
+    for u in (coarse, fine):
+        assert u.checked and u.complete and [i.N for i in u] == [2, 2]
+        assert abs(u.intervals[0].alpha_lo - m.alpha) <= u.intervals[0].lo_err + m.alpha_err
+    for a, b in zip(coarse, fine):
+        assert abs(a.alpha_lo - b.alpha_lo) <= a.lo_err + b.lo_err
+        assert abs(a.alpha_hi - b.alpha_hi) <= a.hi_err + b.hi_err
+
+
 # ----------------------------------------------------------------------------- argument principle
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(a=st.floats(0.30, 0.80), logeta=st.floats(0.0, 4.0))

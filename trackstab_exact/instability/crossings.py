@@ -3,6 +3,7 @@ or along the chord, certified by a Krawczyk test (level_crossing)."""
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 import math
 
@@ -21,12 +22,13 @@ class LevelEvent:
     q: float
 
 
-def level_events(params, e: float, lo, hi, lines) -> list:
+def level_events(params, e: float, lo, hi, lines, solved=None) -> list:
     """The crossings of the level ηM (= the window top of ``lines``) by the traced branches:
     at every clipped end "eta_M_max" the crossing is bracketed by two traced samples (inside and
     outside the window) and solved (:func:`solve_level_crossing`); duplicates merged.  The level
     is that of the lines' contact (``lines.kappa_c``).  Returns (events, failed): the α of the
-    ends whose crossing could not be solved.
+    ends whose crossing could not be solved.  ``solved``, a dict, receives the solution (α, q)
+    of each end, by (branch index, 0 or −1) (see :func:`through_solved_crossings`).
 
     Examples
     --------
@@ -43,7 +45,7 @@ def level_events(params, e: float, lo, hi, lines) -> list:
     """
     problem = lines.problem
     found, failed = [], []
-    for b in lines.branches:
+    for bi, b in enumerate(lines.branches):
         failed += [float(b.alpha[idx]) for idx in open_asymptotic_ends(b, e)]
         for k, (end, idx) in enumerate(((b.ends[0], 0), (b.ends[1], -1))):
             if end != "eta_M_max":
@@ -55,9 +57,29 @@ def level_events(params, e: float, lo, hi, lines) -> list:
                 r = level_newton_float(params, e, *start, problem=problem)
             if r is None:
                 failed.append(start[0])  # a crossing that could not be solved: never dropped
-            elif float(lo) < r[0] < float(hi):
+                continue
+            if solved is not None:
+                solved[(bi, idx)] = r
+            if float(lo) < r[0] < float(hi):
                 found.append(LevelEvent(*r))
     return dedupe_events(found), failed
+
+
+def through_solved_crossings(lines, solved, e: float):
+    """``lines`` with the end point of each branch that leaves the window through its top moved
+    from the interpolated level point to the solved crossing (α, q) at ηM = e (``solved`` of
+    :func:`level_events`): the branch formula then changes N where the crossings are, not where
+    a coarse pair of samples puts the level (a shallow dip below the level between sparse
+    samples)."""
+    if not solved:
+        return lines
+    branches = list(lines.branches)
+    for (bi, idx), (a, q) in solved.items():
+        b = branches[bi]
+        alpha, qs, eta = b.alpha.copy(), b.q.copy(), b.eta_M.copy()
+        alpha[idx], qs[idx], eta[idx] = a, q, e
+        branches[bi] = dataclasses.replace(b, alpha=alpha, q=qs, eta_M=eta)
+    return dataclasses.replace(lines, branches=tuple(branches))
 
 
 def open_asymptotic_ends(b, e: float) -> list:

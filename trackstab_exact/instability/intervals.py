@@ -19,7 +19,7 @@ from trackstab_exact.results import SequenceResult, TableMixin
 
 from .argument import OnStabilityBoundary, stability_by_argument
 from .checks import check_mass_search
-from .crossings import level_events
+from .crossings import level_events, through_solved_crossings
 from trackstab_exact.errors import IncompleteResultError
 from .lines import instability_lines
 from .settings import GUARANTEE_INTERVALS
@@ -218,9 +218,11 @@ def events_and_intervals(params, eta_M: Fraction, lo, hi, lines, digits, check=T
     events, crossings): ``first_bad`` is the lowest α from which the counts or the crossing
     directions disagree (inf when everything agrees)."""
     e = float(eta_M)
-    events, failed = level_events(params, e, lo, hi, lines)
+    solved = {}
+    events, failed = level_events(params, e, lo, hi, lines, solved)
     cuts = [float(lo)] + [ev.alpha for ev in events] + [float(hi)]
-    counts, bad = _interval_counts(params, e, cuts, lines, check, executor, ends, known)
+    counts, bad = _interval_counts(params, e, cuts, through_solved_crossings(lines, solved, e), check,
+                                   executor, ends, known)
     bad = min([bad] + failed)  # above an unsolved crossing nothing is known
     crossings = {}
 
