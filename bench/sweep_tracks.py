@@ -2,11 +2,16 @@
 ``bench/run.py`` skips it).
 
     .venv/bin/python bench/sweep_tracks.py [--points 80] [--damping 1e-4] [--seed 7]
-                                          [--eta 0.7 2.5] [--workers 2]
+                                          [--eta 0.7 2.5] [--kappa-c 2 4] [--oscillator]
+                                          [--workers 2]
 
 Each point is one of the four Table 3 cases with κp and κb drawn log-uniformly from
 [0.01, 0.3] and [1, 10] (rounded to 4 and 3 digits) and a mass ηM log-uniform over
-10^eta[0] … 10^eta[1]; ``mass_critical_velocity(P, ηM, digits=12, executor="serial")`` runs on
+10^eta[0] … 10^eta[1] (with ``--kappa-c``, on a contact spring κc log-uniform over
+10^kappa_c[0] … 10^kappa_c[1], rounded to 4 digits; with ``--oscillator``, a two-mass oscillator
+of static mass ηM instead: wheel ηw a share of ηM uniform in [0.1, 0.5], body ηb the rest,
+suspension κs log-uniform over [0.01, 1] and ηd uniform in [0, 1]);
+``mass_critical_velocity(P, ηM, digits=12, executor="serial", kappa_c=κc)`` runs on
 a pool of ``--workers`` fresh processes.  Every point prints one line: the case, κp, κb, ηM, the
 critical velocity and ``complete`` — or the error it raised — and its CPU seconds.  Exit status
 0 when every point is complete, 1 otherwise.  The same seed gives the same points.
@@ -34,17 +39,27 @@ class Point:
     kappa_b: str
     damping: str
     eta_M: str
+    kappa_c: str | None = None
+    oscillator: tuple | None = None  # (ηw, ηb, κs, ηd) of a two-mass oscillator
 
 
-def points(n: int, damping: str, seed: int, eta=(0.7, 2.5)) -> list[Point]:
-    """``n`` random points (a function of the seed)."""
+def points(n: int, damping: str, seed: int, eta=(0.7, 2.5), kappa_c=None,
+           oscillator=False) -> list[Point]:
+    """``n`` random points (a function of the seed and of whether springs are drawn)."""
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(n):
         case = str(rng.choice(CASES))
         kp = str(round(10 ** rng.uniform(-2, math.log10(0.3)), 4))
         kb = str(round(10 ** rng.uniform(0, 1), 3))
-        out.append(Point(case, kp, kb, damping, str(round(10 ** rng.uniform(*eta), 1))))
+        e = str(round(10 ** rng.uniform(*eta), 1))
+        kc = None if kappa_c is None else f"{10 ** rng.uniform(*kappa_c):.4g}"
+        osc = None
+        if oscillator:
+            w = Fraction(e) * Fraction(str(round(rng.uniform(0.1, 0.5), 3)))
+            osc = (str(w), str(Fraction(e) - w), f"{10 ** rng.uniform(-2, 0):.3g}",
+                   str(round(rng.uniform(0, 1), 3)))
+        out.append(Point(case, kp, kb, damping, e, kc, osc))
     return out
 
 
@@ -56,7 +71,12 @@ def solve(p: Point) -> tuple[Point, str, bool, float]:
         kappa_p=Fraction(p.kappa_p), kappa_b=Fraction(p.kappa_b))
     t = time.process_time()
     try:
-        m = ts.mass_critical_velocity(P, p.eta_M, digits=12, executor="serial")
+        what = p.eta_M
+        if p.oscillator is not None:
+            w, b, ks, d = p.oscillator
+            what = ts.TwoMassOscillator(eta_w=w, eta_b=b, kappa_s=ks, eta_d=d, kappa_c=p.kappa_c)
+        m = ts.mass_critical_velocity(P, what, digits=12, executor="serial",
+                                      kappa_c=None if p.oscillator else p.kappa_c)
         answer, ok = f"{float(m.alpha):.12g}", m.complete
     except Exception as err:  # every failure is a finding: reported, never hidden
         answer, ok = f"{type(err).__name__}: {str(err)[:160]}", False
@@ -69,14 +89,18 @@ def main(argv=None) -> int:
     ap.add_argument("--damping", default="1e-4")
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--eta", type=float, nargs=2, default=(0.7, 2.5))
+    ap.add_argument("--kappa-c", type=float, nargs=2, default=None)
+    ap.add_argument("--oscillator", action="store_true")
     ap.add_argument("--workers", type=int, default=2)
     a = ap.parse_args(argv)
     bad, cpu = 0, 0.0
     with multiprocessing.get_context("spawn").Pool(a.workers) as pool:
-        for p, answer, ok, sec in pool.imap(solve, points(a.points, a.damping, a.seed, a.eta)):
+        for p, answer, ok, sec in pool.imap(solve, points(a.points, a.damping, a.seed, a.eta, a.kappa_c, a.oscillator)):
             bad += not ok
             cpu += sec
-            print(f"{p.case} κp={p.kappa_p} κb={p.kappa_b} ηM={p.eta_M}: {answer} "
+            spring = "" if p.kappa_c is None else f" κc={p.kappa_c}"
+            spring += "" if p.oscillator is None else " (ηw, ηb, κs, ηd)=({}, {}, {}, {})".format(*p.oscillator)
+            print(f"{p.case} κp={p.kappa_p} κb={p.kappa_b} ηM={p.eta_M}{spring}: {answer} "
                   f"complete={ok} ({sec:.2f} CPU-s)", flush=True)
     print(f"{a.points - bad} of {a.points} complete; {cpu / a.points:.2f} CPU-s a point")
     return 0 if bad == 0 else 1

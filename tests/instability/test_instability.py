@@ -262,6 +262,27 @@ def test_a_fold_where_two_singular_frequencies_cross_is_traced():
         assert abs(a.alpha_hi - b.alpha_hi) <= a.hi_err + b.hi_err
 
 
+def test_a_troubled_chunk_is_searched_again_with_finer_slices(monkeypatch):
+    """Without the step limit near other branch points the trace steps over the fold of the track
+    above and the chunk's counts disagree: the chunk is searched again with the slice step
+    halved, and the result — the same crossing — says so in its completeness text."""
+    from trackstab_exact.instability.continuation import Tracer
+
+    P = ts.TrackParams.preset("case1").with_damping("1e-4").with_(kappa_p=Fraction("0.191"),
+                                                                  kappa_b=Fraction("7.815"))
+    ref = ts.mass_critical_velocity(P, "9.8", ("0.65", "0.75"), digits=12, executor="serial")
+    assert "searched again" not in ref.completeness
+    ts.clear_caches()
+    monkeypatch.setattr(Tracer, "approach_cap", lambda self, e, t: math.inf)
+    m = ts.mass_critical_velocity(P, "9.8", ("0.65", "0.75"), digits=12, executor="serial")
+    assert m.complete and m.completeness.endswith("[0.65, 0.75] with slices every 0.005")
+    assert abs(m.alpha - ref.alpha) <= m.alpha_err + ref.alpha_err
+    ts.clear_caches()
+    monkeypatch.setattr("trackstab_exact.instability.critical.CHUNK_REFINEMENTS", 0)
+    with pytest.raises(ts.IncompleteResultError, match="counts disagree"):
+        ts.mass_critical_velocity(P, "9.8", ("0.65", "0.75"), digits=12, executor="serial")
+
+
 def test_a_shallow_dip_below_the_level_between_sparse_samples_is_counted_where_it_crosses():
     """Case 3 with κp 0.0123, κb 2.524 at damping 1e-3, ηM = 47.3: a branch dips 0.3 % below
     the level for 6·10⁻⁴ in α, with three traced samples there; its level points interpolated

@@ -311,17 +311,12 @@ class Tracer(TraceExits):
     APPROACH = 0.5
 
     def approach_cap(self, e, t) -> float:
-        """The longest step from ``e`` along ``t`` in which no branch point of K other than the
-        reference (nor a pole of the vehicle) closes in on the traced point by more than
-        :attr:`APPROACH` of its distance, to first order in the step.  The metric (λA, v) keeps
-        the curve round relative to the reference; a second branch point that moves across the
-        curve within a step (two singular frequencies about to cross) can hide a fold of the
-        curve between the step's ends, with the chord's midpoint on the curve again."""
-        qb, dqb = _ref_at(e.ref, e.af)
-        w = abs(qb.imag)
-        dw = math.copysign(1.0, qb.imag) * dqb.imag
-        da = t[0] * S_ALPHA  # per unit step: Δα and Δq of the traced point
-        dq = da * (dqb.real + dw * math.sinh(e.v)) + t[1] * w * math.cosh(e.v)
+        """The longest step from ``e`` along ``t`` in which no branch point of K but the reference
+        (nor a pole of the vehicle) closes in on the traced point by more than :attr:`APPROACH`
+        of its distance, to first order.  The metric (λA, v) keeps the curve round relative to the
+        reference; a branch point that moves across the curve within a step (two singular
+        frequencies about to cross) can hide a fold between the step's ends."""
+        da, dq = self._phys_dir(e, t, per_step=True)  # Δα and Δq of the traced point a unit step
         self.track.at(e.af)
         others = [(z, dz) for bid, z, dz in zip(self.track.ids, self.track.q, self.track.dq)
                   if int(bid) != e.ref[0]]
@@ -333,14 +328,17 @@ class Tracer(TraceExits):
                 cap = min(cap, self.APPROACH * abs(e.q - z) / rate)
         return cap
 
-    def _phys_dir(self, e, t):
+    def _phys_dir(self, e, t, per_step=False):
         """Direction (dα/ρ, dq/ρ) in the (α, q) plane of tangent t at point e (ρ: the local
-        q-scale), for comparing directions across coordinate changes."""
+        q-scale), for comparing directions across coordinate changes; (dα, dq) a unit step
+        along t with ``per_step``."""
         qb, dqb = _ref_at(e.ref, e.af)
         w = abs(qb.imag)
         dw = math.copysign(1.0, qb.imag) * dqb.imag
         da = t[0] * S_ALPHA
         dq = da * (dqb.real + dw * math.sinh(e.v)) + t[1] * w * math.cosh(e.v)
+        if per_step:
+            return da, dq
         rho = max(abs(e.q - qb), 1e-300)
         return (da / rho, dq / rho)
 

@@ -20,7 +20,7 @@ from .checks import check_mass_search
 
 from .intervals import EndCounts, events_and_intervals
 from .lines import instability_lines
-from .settings import GRID_FACTOR
+from .settings import CHUNK_REFINEMENTS, GRID_FACTOR
 from .slices import executor_for, prefetch, slice_count
 
 
@@ -146,66 +146,134 @@ def mass_critical_velocity(params, eta_M, alpha_range=(Fraction(1, 20), 5), *, d
 @dataclass
 class _SearchStats:
     """What the upward search saw below the onset: slices scanned, unresolved trace ends,
-    unmatched slice crossings, and whether the counts agreed (branch formula = argument principle)."""
+    unmatched slice crossings, whether the counts agreed (branch formula = argument principle),
+    and the chunks searched again with finer slices ((a, b, slice step) each)."""
 
     slices: int = 0
     unresolved: list = field(default_factory=list)
     unmatched: int = 0
     agreed: bool = True
+    refined: list = field(default_factory=list)
 
     @property
     def complete(self) -> bool:
         return not self.unresolved and not self.unmatched and self.agreed
 
 
+@dataclass(frozen=True)
+class _Chunk:
+    """The search of one chunk [a, b] with slices every ``step``: its lines, the unstable
+    intervals with the first α from which the counts disagree (``bad``), the certified crossings,
+    and the counts just inside its ends (``ends``)."""
+
+    a: object
+    b: object
+    step: object
+    lines: object
+    intervals: list
+    bad: float
+    crossings: dict
+    ends: EndCounts
+
+    @property
+    def onset(self) -> float:
+        """The lowest unstable α found in the chunk (inf when there is none)."""
+        return float(self.intervals[0].alpha_lo) if self.intervals else math.inf
+
+    @property
+    def crossing(self):
+        """The certified crossing at the onset (None when there is no onset or it is not one)."""
+        first = self.intervals[0].alpha_lo if self.intervals else None
+        return next((c for c in self.crossings.values() if c is not None and c.alpha == first), None)
+
+    @property
+    def troubled(self) -> bool:
+        """Whether what the chunk found at or below its onset (in the whole chunk when there is
+        none) rests on a step it could not resolve: counts that disagree, a crossing that was not
+        solved or certified, an unresolved trace, an unmatched slice crossing."""
+        onset, lines = self.onset, self.lines
+        disagree = self.bad <= onset if self.intervals else self.bad < math.inf
+        # (a chunk that starts unstable is no crossing of its own: the range's start, or the
+        # chunk before missed it)
+        uncertified = bool(self.intervals) and self.crossing is None and self.intervals[0].alpha_lo != self.a
+        return bool(disagree or uncertified
+                    or any(u[0] <= onset for u in lines.unmatched_at)
+                    or any(u.alpha <= onset for u in lines.unresolved))
+
+
 def _mass_critical_search(params, e, lo, hi, digits, width, executor, progress, slice_step, strict,
                           problem):
     a = lo
     stats = _SearchStats()
-    ends = EndCounts()
+    below = None  # the count just below a, from the chunk before
     step = real_arg(slice_step, "slice_step", positive=True)
     while a < hi:
         b = min(hi, a + width)
-        prefetch(params, a, b, step, float(GRID_FACTOR), executor, problem.scan_problem,
-                 _counted(problem, e, a, b, a == lo))
-        lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
-                                  slice_step=slice_step, vehicle=problem.vehicle)
-        if not lines.branches and b < hi:  # no crossing here: the next chunk will be needed
-            c = min(hi, b + width)
-            prefetch(params, b, c, step, float(GRID_FACTOR), executor, problem.scan_problem,
-                     _counted(problem, e, b, c, False))
-        ends = EndCounts(lo=ends.hi)  # the count just below a, from the chunk before
-        ivs, bad, _ev, crossings = events_and_intervals(params, e, a, b, lines, digits,
-                                                        executor=executor, ends=ends,
-                                                        known=_known(params, problem, e, a, b, a == lo))
-        stats.slices += len(lines.slices)
-        if ivs:
-            first = ivs[0]
+        ch = _refined_chunk(params, e, a, b, lo, hi, step, width, digits, executor, progress, problem,
+                            below, stats)
+        below = ch.ends.hi
+        stats.slices += len(ch.lines.slices)
+        if ch.intervals:
+            first = ch.intervals[0]
             if first.alpha_lo == a and a == lo:
                 raise ValueError(f"the motion is already unstable at the lower end α = {float(lo)} "
                                  "of alpha_range; lower it")
-            onset = float(first.alpha_lo)
+            onset = ch.onset
             # only what lies at or below the onset matters for it (and the count just above)
-            stats.agreed &= bad > onset
-            stats.unmatched += sum(1 for u in lines.unmatched_at if u[0] <= onset)
-            stats.unresolved += [u for u in lines.unresolved if u.alpha <= onset]
-            c = next((c for c in crossings.values() if c is not None and c.alpha == first.alpha_lo), None)
+            stats.agreed &= ch.bad > onset
+            stats.unmatched += sum(1 for u in ch.lines.unmatched_at if u[0] <= onset)
+            stats.unresolved += [u for u in ch.lines.unresolved if u.alpha <= onset]
+            c = ch.crossing
             if c is None:
                 raise IncompleteResultError(
                     f"the instability of ηM = {float(e)} starts at α ≈ {onset:.15g} (chunk [{float(a):g}, "
                     f"{float(b):g}]), but that onset is not a certified level crossing (the chunk starts "
                     "unstable, or the Krawczyk test failed there)")
             return _mass_result(params, e, c, first.N, digits, (lo, hi), stats, strict, problem)
-        stats.agreed &= bad == math.inf
-        stats.unmatched += lines.unmatched
-        stats.unresolved += list(lines.unresolved)
+        stats.agreed &= ch.bad == math.inf
+        stats.unmatched += ch.lines.unmatched
+        stats.unresolved += list(ch.lines.unresolved)
         a = b
     if not stats.complete:
         raise IncompleteResultError(
             f"no instability of ηM = {float(e)} found in alpha_range = ({float(lo)}, {float(hi)}), "
             f"but {len(stats.unresolved)} trace(s) stalled and {stats.unmatched} slice crossing(s) "
-            "were unmatched: the search is not complete")
+            "were unmatched" + ("" if stats.agreed else ", and the counts disagree")
+            + ": the search is not complete")
     raise ValueError(f"no instability of ηM = {float(e)} in alpha_range = ({float(lo)}, {float(hi)})")
+
+
+def _refined_chunk(params, e, a, b, lo, hi, step, width, digits, executor, progress, problem, below,
+                   stats) -> _Chunk:
+    """The search of the chunk [a, b] (:func:`_chunk`); where it is troubled, searched again with
+    the slice step halved, up to :data:`CHUNK_REFINEMENTS` times (each a search of its own, from
+    its own slices; the last one is the answer, troubled or not; ``stats.refined`` says which)."""
+    ch = _chunk(params, e, a, b, lo, hi, step, width, digits, executor, progress, problem, below)
+    for k in range(1, CHUNK_REFINEMENTS + 1):
+        if not ch.troubled:
+            break
+        ch = _chunk(params, e, a, b, lo, hi, step / 2 ** k, width, digits, executor, progress, problem,
+                    below, ahead=False)
+        stats.refined.append((a, b, ch.step))
+    return ch
+
+
+def _chunk(params, e, a, b, lo, hi, step, width, digits, executor, progress, problem, below,
+           ahead=True) -> _Chunk:
+    """The lines of the chunk [a, b] with slices every ``step``, their crossings of the level ηM
+    and the intervals between them (the counts at its ends and middle made on its slice scans);
+    the next chunk's slices started on ``executor`` when this one has no branch (``ahead``)."""
+    gf = float(GRID_FACTOR)
+    prefetch(params, a, b, step, gf, executor, problem.scan_problem, _counted(problem, e, a, b, a == lo))
+    lines = instability_lines(params, (a, b), e, executor=executor, progress=progress,
+                              slice_step=step, vehicle=problem.vehicle)
+    if ahead and not lines.branches and b < hi:  # no crossing here: the next chunk will be needed
+        c = min(hi, b + width)
+        prefetch(params, b, c, step, gf, executor, problem.scan_problem, _counted(problem, e, b, c, False))
+    ends = EndCounts(lo=below)
+    ivs, bad, _ev, crossings = events_and_intervals(params, e, a, b, lines, digits, executor=executor,
+                                                    ends=ends, known=_known(params, problem, e, a, b, a == lo))
+    return _Chunk(a, b, step, lines, ivs, bad, crossings, ends)
 
 
 def _level(problem, e):
@@ -233,6 +301,14 @@ def _known(params, problem, e, a, b, first):
             "mid": slice_count(params, (a + b) / 2, gf, lv), "hi": slice_count(params, b, gf, lv)}
 
 
+def _refined_text(refined) -> str:
+    """What the completeness text says of the chunks searched again with finer slices."""
+    if not refined:
+        return ""
+    parts = [f"[{float(a):g}, {float(b):g}] with slices every {float(s):g}" for a, b, s in refined]
+    return "; searched again (the first search of the chunk was not resolved): " + ", ".join(parts)
+
+
 def _mass_result(params, e, c, N, digits, rng, stats, strict, problem):
     complete = stats.complete
     counts = ("argument principle = certified crossing directions" if problem.kind == "real" else
@@ -240,7 +316,7 @@ def _mass_result(params, e, c, N, digits, rng, stats, strict, problem):
     how = (f"{stats.slices} complete slice scans below the onset joined by continuation "
            f"(error-bounded K, escalating to balls); N by {counts}; {len(stats.unresolved)} unresolved trace(s), "
            f"{stats.unmatched} unmatched slice crossing(s); between slices: continuation and "
-           "near-miss slices (not a proof)")
+           "near-miss slices (not a proof)" + _refined_text(stats.refined))
     res = MassCriticalVelocity(params, e, c.alpha, c.q, digits, N, c.alpha_err / float(c.alpha), rng,
                                c.alpha_err, c.q_err, c.guarantee, complete, how, problem.contact.kappa_c,
                                None if problem.kind == "rigid" else problem.vehicle)

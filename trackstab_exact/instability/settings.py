@@ -83,6 +83,11 @@ STEP_OK = 1e-8
 UNRESOLVED_ENDS = ("stalled", "max_steps")
 
 
+#: how many times a chunk of the mass-CV search is searched again, the slice step halved each time,
+#: while what it found at or below its onset rests on a step it could not resolve
+CHUNK_REFINEMENTS = 2
+
+
 #: ratio of consecutive rungs of a ladder (α_c ± w·R^k); the refinement test runs with √R
 LADDER_RATIO = 32.0
 
