@@ -3,7 +3,7 @@
 
     .venv/bin/python bench/sweep_tracks.py [--points 80] [--damping 1e-4] [--seed 7]
                                           [--eta 0.7 2.5] [--kappa-c 2 4] [--oscillator]
-                                          [--workers 2]
+                                          [--intervals 1] [--workers 2]
 
 Each point is one of the four Table 3 cases with κp and κb drawn log-uniformly from
 [0.01, 0.3] and [1, 10] (rounded to 4 and 3 digits) and a mass ηM log-uniform over
@@ -12,7 +12,9 @@ Each point is one of the four Table 3 cases with κp and κb drawn log-uniformly
 of static mass ηM instead: wheel ηw a share of ηM uniform in [0.1, 0.5], body ηb the rest,
 suspension κs log-uniform over [0.01, 1] and ηd uniform in [0, 1]);
 ``mass_critical_velocity(P, ηM, digits=12, executor="serial", kappa_c=κc)`` runs on
-a pool of ``--workers`` fresh processes.  Every point prints one line: the case, κp, κb, ηM, the
+a pool of ``--workers`` fresh processes — or, with ``--intervals HI``,
+``unstable_intervals(P, ηM, (0.05, HI), digits=12, executor="serial")`` (its ``checked`` and
+``complete`` both required).  Every point prints one line: the case, κp, κb, ηM, the
 critical velocity and ``complete`` — or the error it raised — and its CPU seconds.  Exit status
 0 when every point is complete, 1 otherwise.  The same seed gives the same points.
 """
@@ -20,6 +22,7 @@ critical velocity and ``complete`` — or the error it raised — and its CPU se
 from __future__ import annotations
 
 import argparse
+import functools
 import math
 import multiprocessing
 import sys
@@ -63,7 +66,7 @@ def points(n: int, damping: str, seed: int, eta=(0.7, 2.5), kappa_c=None,
     return out
 
 
-def solve(p: Point) -> tuple[Point, str, bool, float]:
+def solve(p: Point, intervals_hi=None) -> tuple[Point, str, bool, float]:
     """(the point, its answer or error, complete, CPU seconds)."""
     import trackstab_exact as ts
 
@@ -75,9 +78,15 @@ def solve(p: Point) -> tuple[Point, str, bool, float]:
         if p.oscillator is not None:
             w, b, ks, d = p.oscillator
             what = ts.TwoMassOscillator(eta_w=w, eta_b=b, kappa_s=ks, eta_d=d, kappa_c=p.kappa_c)
-        m = ts.mass_critical_velocity(P, what, digits=12, executor="serial",
-                                      kappa_c=None if p.oscillator else p.kappa_c)
-        answer, ok = f"{float(m.alpha):.12g}", m.complete
+        kc = None if p.oscillator else p.kappa_c
+        if intervals_hi is None:
+            m = ts.mass_critical_velocity(P, what, digits=12, executor="serial", kappa_c=kc)
+            answer, ok = f"{float(m.alpha):.12g}", m.complete
+        else:
+            u = ts.unstable_intervals(P, what, ("0.05", intervals_hi), digits=12, executor="serial",
+                                      kappa_c=kc)
+            answer = " ".join(f"[{float(i.alpha_lo):.9g}, {float(i.alpha_hi):.9g}]×{i.N}" for i in u)
+            ok = u.checked and u.complete
     except Exception as err:  # every failure is a finding: reported, never hidden
         answer, ok = f"{type(err).__name__}: {str(err)[:160]}", False
     return p, answer, ok, time.process_time() - t
@@ -91,11 +100,13 @@ def main(argv=None) -> int:
     ap.add_argument("--eta", type=float, nargs=2, default=(0.7, 2.5))
     ap.add_argument("--kappa-c", type=float, nargs=2, default=None)
     ap.add_argument("--oscillator", action="store_true")
+    ap.add_argument("--intervals", default=None, metavar="HI")
     ap.add_argument("--workers", type=int, default=2)
     a = ap.parse_args(argv)
     bad, cpu = 0, 0.0
     with multiprocessing.get_context("spawn").Pool(a.workers) as pool:
-        for p, answer, ok, sec in pool.imap(solve, points(a.points, a.damping, a.seed, a.eta, a.kappa_c, a.oscillator)):
+        pts = points(a.points, a.damping, a.seed, a.eta, a.kappa_c, a.oscillator)
+        for p, answer, ok, sec in pool.imap(functools.partial(solve, intervals_hi=a.intervals), pts):
             bad += not ok
             cpu += sec
             spring = "" if p.kappa_c is None else f" κc={p.kappa_c}"

@@ -303,6 +303,21 @@ def test_a_shallow_dip_below_the_level_between_sparse_samples_is_counted_where_i
         assert abs(a.alpha_hi - b.alpha_hi) <= a.hi_err + b.hi_err
 
 
+def test_a_loop_whose_seed_lies_at_its_fold_is_traced_once():
+    """Case 2 with κp 0.1683, κb 3.788 at damping 1e-4: a closed branch of Im K = 0 for α in
+    (0.691997, 0.70346), its seed on a ladder slice at the loop's fold (where a step's crossing of
+    the seed's slice is not matched): the trace closes when it crosses a slice point it passed a
+    tour before, and the loop is one curve — the branch formula counts it once, as the argument
+    principle does."""
+    P = ts.TrackParams.preset("case2").with_damping("1e-4").with_(kappa_p=Fraction("0.1683"),
+                                                                  kappa_b=Fraction("3.788"))
+    u = ts.unstable_intervals(P, "228.1", ("0.68", "0.71"), digits=12, executor="serial")
+    assert u.checked and u.complete
+    inside = [b for b in u.lines.branches if b.alpha_min < 0.698 < b.alpha_max]
+    assert len(inside) == 2  # the branch from below, and the loop's part in the window
+    assert u.lines.unstable_count(0.698, 228.1) == ts.stability(P, "0.698", "228.1").N
+
+
 # ----------------------------------------------------------------------------- argument principle
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(a=st.floats(0.30, 0.80), logeta=st.floats(0.0, 4.0))
