@@ -318,6 +318,22 @@ def test_a_loop_whose_seed_lies_at_its_fold_is_traced_once():
     assert u.lines.unstable_count(0.698, 228.1) == ts.stability(P, "0.698", "228.1").N
 
 
+def test_a_diverging_newton_step_of_a_trace_is_no_point():
+    """Case 2 with κp 0.0696, κb 1.852 at damping 1e-3, ηM = 1.9: a Newton step of a slice
+    crossing in v = asinh((q − Re q_b)/|Im q_b|) diverges (q would overflow): no point there,
+    the crossing is matched otherwise, and the intervals are checked."""
+    from trackstab_exact.instability.continuation import Tracer
+    from trackstab_exact.instability.settings import S_ALPHA
+
+    P = ts.TrackParams.preset("case2").with_damping("1e-3").with_(kappa_p=Fraction("0.0696"),
+                                                                  kappa_b=Fraction("1.852"))
+    tr = Tracer(P, 0.5, 1.0, 1e3)
+    ref = tr.make_ref(0.9, 0.05)
+    assert tr.ev(0.9 / S_ALPHA, 800.0, ref) is None and tr.ev(0.9 / S_ALPHA, -800.0, ref) is None
+    u = ts.unstable_intervals(P, "1.9", ("0.5", "1"), digits=12, executor="serial")
+    assert u.checked and u.complete
+
+
 # ----------------------------------------------------------------------------- argument principle
 @settings(max_examples=6, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(a=st.floats(0.30, 0.80), logeta=st.floats(0.0, 4.0))

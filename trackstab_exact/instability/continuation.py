@@ -148,7 +148,7 @@ class Tracer(TraceExits):
         af = A * S_ALPHA
         qb, dqb = _ref_at(ref, af)
         w = abs(qb.imag)
-        if not w > 0:
+        if not (w > 0 and abs(v) < 700):  # (|v| ≥ 700: q overflows, a diverging Newton step)
             return None
         q = qb.real + w * math.sinh(v)
         if not (0 < q <= self.q_cap and math.isfinite(q)):
