@@ -17,7 +17,8 @@ suspension κs log-uniform over [0.01, 1] and ηd uniform in [0, 1]);
 a pool of ``--workers`` fresh processes — or, with ``--intervals HI``,
 ``unstable_intervals(P, ηM, (0.05, HI), digits=12, executor="serial")`` (its ``checked`` and
 ``complete`` both required).  Every point prints one line: the case, κp, κb, ηM, the
-critical velocity and ``complete`` — or the error it raised — and its CPU seconds.  Exit status
+critical velocity and ``complete`` — or the error it raised (a ValueError saying the motion is
+stable in the whole range, or unstable at its start, is an answer) — and its CPU seconds.  Exit status
 0 when every point is complete, 1 otherwise.  The same seed gives the same points.
 """
 
@@ -108,6 +109,10 @@ def solve(p: Point, intervals_hi=None) -> tuple[Point, str, bool, float]:
                                       kappa_c=kc)
             answer = " ".join(f"[{float(i.alpha_lo):.9g}, {float(i.alpha_hi):.9g}]×{i.N}" for i in u)
             ok = u.checked and u.complete
+    except ValueError as err:  # stable in the whole range, or unstable at its start: answers
+        text = str(err)
+        answer = f"ValueError: {text[:160]}"
+        ok = text.startswith("no instability") or "already unstable at the lower end" in text
     except Exception as err:  # every failure is a finding: reported, never hidden
         answer, ok = f"{type(err).__name__}: {str(err)[:160]}", False
     return p, answer, ok, time.process_time() - t

@@ -106,7 +106,9 @@ def _newton_point(den: acb_poly, dden: acb_poly, z, floor_rel, max_iter: int = 1
     """Point Newton iterations from ``z`` (acb, exact); returns (m, error guess as arb) or None.
 
     Stops when the step is below ``floor_rel``·|m|, when the quadratic-convergence prediction of
-    the next step (s_k³/s_{k−1}²) is, or when the steps stop halving (rounding level).  The
+    the next step (s_k³/s_{k−1}²) is, or when the steps stop shrinking (by 10 % a step: the
+    rounding level; next to a near-double root, where Newton starts linearly, steps shrink by a
+    factor of about 2 until they reach the roots' distance, then quadratically).  The
     returned error guess only seeds the Krawczyk radius; nothing relies on it being rigorous
     (the stopping rule is evaluated in floats where they hold the numbers).
     """
@@ -125,7 +127,7 @@ def _newton_point(den: acb_poly, dden: acb_poly, z, floor_rel, max_iter: int = 1
         if s <= lim:
             return m, step
         if prev is not None:
-            if not s < 0.5 * prev:
+            if not s < 0.9 * prev:
                 return m, step
             if prev > 0:
                 pred = s * (s / prev) * (s / prev)
