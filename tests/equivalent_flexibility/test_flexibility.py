@@ -113,21 +113,29 @@ def test_precision_convergence_and_ball_width(digits):
         assert res[0].rel_accuracy_bits() <= (digits + 40) * 3.33
 
 
-@pytest.mark.parametrize("digits", [12, 30, 60])
-def test_balls_converge_next_to_a_near_double_pole(digits):
-    """A Table 2 track (μs 4.366, μb 2.685, κp 0.1432, κb 0.08644, ηs 37.96) at damping 1e-6,
-    α = 0.1, q = 27.535249747946864: two poles of the upper half plane lie 2·10⁻⁷ apart
-    (p ≈ −7.5212826), where Newton from float seeds first converges linearly (steps shrinking by
-    a factor of about 0.6), then quadratically.  The balls reach their digits and agree across
-    precisions and with the float tier."""
+#: Table 2 tracks at damping 1e-6 with (α, q) where two poles of the upper half plane nearly
+#: coincide: (μs, μb, κp, κb, ηs), α, q, the poles' distance
+NEAR_DOUBLE = [
+    (("4.366", "2.685", "0.1432", "0.08644", "37.96"), Fraction(1, 10), 27.535249747946864, 2e-7),
+    (("5.819", "4.525", "0.03313", "0.05577", "47.99"), Fraction(0.48),
+     Fraction(1273267605655653, 70368744177664), 1.7e-9),
+]
+
+
+@pytest.mark.parametrize("digits", [9, 30, 60])
+@pytest.mark.parametrize("track,alpha,q,apart", NEAR_DOUBLE)
+def test_balls_converge_next_to_a_near_double_pole(track, alpha, q, apart, digits):
+    """Where two poles of the upper half plane lie ``apart`` (p ≈ −7.5212826 and −6.5146732),
+    Newton from float seeds (accurate to about √ε there) first converges linearly, its steps
+    shrinking by a factor of about 0.5–0.6, then quadratically: the balls reach their digits and
+    agree across precisions and with the float tier."""
+    mu_s, mu_b, kp, kb, eta_s = (Fraction(x) for x in track)
     P = TrackParams.preset("case3").with_damping("1e-6").with_(
-        mu_s=Fraction("4.366"), mu_b=Fraction("2.685"), kappa_p=Fraction("0.1432"),
-        kappa_b=Fraction("0.08644"), eta_s=Fraction("37.96"))
-    q = 27.535249747946864
-    K = flexibility(P, "0.1", q, digits=digits)
-    ref = flexibility(P, "0.1", q, digits=digits + 20)
+        mu_s=mu_s, mu_b=mu_b, kappa_p=kp, kappa_b=kb, eta_s=eta_s)
+    K = flexibility(P, alpha, q, digits=digits)
+    ref = flexibility(P, alpha, q, digits=digits + 20)
     assert K.rel_accuracy_bits() >= digits * 3.32 and K.overlaps(ref)
-    Kf = flexibility(P, Fraction(1, 10), np.array([q]), rtol=1e-8)[0]
+    Kf = flexibility(P, alpha, np.array([float(q)]), rtol=1e-8)[0]
     assert abs(Kf - complex(ref.mid())) <= 1e-8 * abs(complex(ref.mid()))
 
 

@@ -310,8 +310,9 @@ def _chord_krawczyk(den: acb_poly, dden: acb_poly, z, fz, y: complex, prec: int)
 
 def _newton_mid(den: acb_poly, dden: acb_poly, z, prec: int):
     """Point Newton refinement of an exact approximation ``z`` to about the working precision
-    (returns the new exact midpoint; never used as a proof)."""
-    res = _newton_point(den, dden, z, _floor_rel(prec))
+    (returns the new exact midpoint; never used as a proof).  Up to 60 steps: from a float seed
+    of a near-double pole (accurate to about √ε) the steps first only halve."""
+    res = _newton_point(den, dden, z, _floor_rel(prec), max_iter=60)
     return z if res is None else res[0]
 
 
