@@ -17,7 +17,8 @@ suspension κs log-uniform over [0.01, 1] and ηd uniform in [0, 1]);
 a pool of ``--workers`` fresh processes — or, with ``--intervals HI``,
 ``unstable_intervals(P, ηM, (0.05, HI), digits=12, executor="serial")`` (its ``checked`` and
 ``complete`` both required).  Every point prints one line: the case, κp, κb, ηM, the
-critical velocity and ``complete`` — or the error it raised (a ValueError saying the motion is
+critical velocity and ``complete`` ("(searched again)" where a chunk of the search was searched
+again with finer slices) — or the error it raised (a ValueError saying the motion is
 stable in the whole range, or unstable at its start, is an answer) — and its CPU seconds.  Exit status
 0 when every point is complete, 1 otherwise.  The same seed gives the same points.
 """
@@ -104,6 +105,7 @@ def solve(p: Point, intervals_hi=None) -> tuple[Point, str, bool, float]:
         if intervals_hi is None:
             m = ts.mass_critical_velocity(P, what, digits=12, executor="serial", kappa_c=kc)
             answer, ok = f"{float(m.alpha):.12g}", m.complete
+            answer += " (searched again)" if "searched again" in m.completeness else ""
         else:
             u = ts.unstable_intervals(P, what, ("0.05", intervals_hi), digits=12, executor="serial",
                                       kappa_c=kc)
