@@ -111,9 +111,10 @@ class Joiner:
             key = (jj, best)
             if key == st.seed:
                 return n_done >= 3 and not loose  # back at the seed after a tour: closed
-            if piece == "f" and not loose and _came_round(st.hits["f"], key, n_done):
-                st.again = next(i for kk, i in st.hits["f"] if kk == key)
-                return True
+            if piece == "f" and not loose:
+                st.again = _tour_start(st.hits["f"], key, n_done)
+                if st.again is not None:
+                    return True
             if key in self.owner and self.owner[key][0] != st.cid:
                 st.joined[piece] = self.owner[key]
                 return "join"
@@ -191,12 +192,15 @@ class Joiner:
         return True
 
 
-def _came_round(hits, key, n_done) -> bool:
-    """Whether the slice point ``key``, crossed now at sample ``n_done``, was crossed before by
-    the same trace with a tour between: three samples and two other slice points at least (the
-    chord of a step at a fold can cross a slice again next to the point just crossed)."""
+def _tour_start(hits, key, n_done) -> int | None:
+    """The sample index of the first crossing of the slice point ``key`` by this trace when it
+    crosses it again now, at sample ``n_done``, after a tour — three samples and two other slice
+    points at least between (the chord of a step at a fold can cross a slice again next to the
+    point just crossed); None otherwise."""
     first = next((k for k, (kk, _i) in enumerate(hits) if kk == key), None)
-    return first is not None and n_done - hits[first][1] >= 3 and len(hits) - first - 1 >= 2
+    if first is None or n_done - hits[first][1] < 3 or len(hits) - first - 1 < 2:
+        return None
+    return hits[first][1]
 
 
 def _one_tour(S, st):
