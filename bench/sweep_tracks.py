@@ -16,10 +16,12 @@ suspension κs log-uniform over [0.01, 1] and ηd uniform in [0, 1]);
 ``mass_critical_velocity(P, ηM, digits=12, executor="serial", kappa_c=κc)`` runs on
 a pool of ``--workers`` fresh processes — or, with ``--intervals HI``,
 ``unstable_intervals(P, ηM, (0.05, HI), digits=12, executor="serial")`` (its ``checked`` and
-``complete`` both required).  Every point prints one line: the case, κp, κb, ηM, the
-critical velocity and ``complete`` ("(searched again)" where a chunk of the search was searched
-again with finer slices) — or the error it raised (a ValueError saying the motion is
-stable in the whole range, or unstable at its start, is an answer) — and its CPU seconds.  Exit status
+``complete`` both required), each through the atlas's record of a point
+(:mod:`trackstab_exact.parameter_atlas.point`).  Every point prints one line: the case, κp, κb, ηM, the
+critical velocity ("(searched again)" where a chunk of the search was searched again with finer
+slices) or the number of intervals — or the atlas's status of the point and its error text
+(stable in the whole range, or unstable at its start, are answers) — whether it is an answer,
+and its CPU seconds: what an atlas stores for the point.  Exit status
 0 when every point is complete, 1 otherwise.  The same seed gives the same points.
 """
 
@@ -53,7 +55,7 @@ class Point:
 
 def points(n: int, damping: str, seed: int, eta=(0.7, 2.5), kappa_c=None,
            oscillator=False, table2=False) -> list[Point]:
-    """``n`` random points (a function of the seed and of whether springs are drawn)."""
+    """``n`` random points (a function of the seed and of the options)."""
     rng = np.random.default_rng(seed)
     out = []
     for _ in range(n):
@@ -90,33 +92,29 @@ def _table2_draw(rng) -> tuple:
 
 
 def solve(p: Point, intervals_hi=None) -> tuple[Point, str, bool, float]:
-    """(the point, its answer or error, complete, CPU seconds)."""
+    """(the point, its answer or what went wrong, whether it is an answer, CPU seconds): the
+    atlas's record of the point (:func:`~trackstab_exact.parameter_atlas.point.mass_cv_at`,
+    :func:`~trackstab_exact.parameter_atlas.point.intervals_at`)."""
     import trackstab_exact as ts
+    from trackstab_exact.parameter_atlas import point as ap
 
     P = ts.TrackParams.preset(p.case).with_damping(p.damping).with_(
         kappa_p=Fraction(p.kappa_p), kappa_b=Fraction(p.kappa_b), **{k: Fraction(v) for k, v in p.more})
+    what, vehicle = Fraction(p.eta_M), ({} if p.kappa_c is None else {"kappa_c": Fraction(p.kappa_c)})
+    if p.oscillator is not None:
+        w, b, ks, d = p.oscillator
+        what = ts.TwoMassOscillator(eta_w=w, eta_b=b, kappa_s=ks, eta_d=d, kappa_c=p.kappa_c)
+        vehicle = {}
     t = time.process_time()
-    try:
-        what = p.eta_M
-        if p.oscillator is not None:
-            w, b, ks, d = p.oscillator
-            what = ts.TwoMassOscillator(eta_w=w, eta_b=b, kappa_s=ks, eta_d=d, kappa_c=p.kappa_c)
-        kc = None if p.oscillator else p.kappa_c
-        if intervals_hi is None:
-            m = ts.mass_critical_velocity(P, what, digits=12, executor="serial", kappa_c=kc)
-            answer, ok = f"{float(m.alpha):.12g}", m.complete
-            answer += " (searched again)" if "searched again" in m.completeness else ""
-        else:
-            u = ts.unstable_intervals(P, what, ("0.05", intervals_hi), digits=12, executor="serial",
-                                      kappa_c=kc)
-            answer = " ".join(f"[{float(i.alpha_lo):.9g}, {float(i.alpha_hi):.9g}]×{i.N}" for i in u)
-            ok = u.checked and u.complete
-    except ValueError as err:  # stable in the whole range, or unstable at its start: answers
-        text = str(err)
-        answer = f"ValueError: {text[:160]}"
-        ok = text.startswith("no instability") or "already unstable at the lower end" in text
-    except Exception as err:  # every failure is a finding: reported, never hidden
-        answer, ok = f"{type(err).__name__}: {str(err)[:160]}", False
+    if intervals_hi is None:
+        r = ap.mass_cv_at(P, what, (Fraction(1, 20), Fraction(5)), 12, vehicle)
+        answer = f"{r.alpha:.12g}" + (" (searched again)" if "searched again" in r.completeness else "")
+    else:
+        r = ap.intervals_at(P, what, (Fraction(1, 20), Fraction(intervals_hi)), 12, vehicle)
+        answer = f"{r.n} interval(s)"
+    if r.status != ap.OK:
+        answer = f"{ap.STATUS_NAMES[r.status]} {r.error[:160]}".strip()
+    ok = r.status in (ap.OK, ap.NO_INSTABILITY, ap.UNSTABLE_AT_START)
     return p, answer, ok, time.process_time() - t
 
 

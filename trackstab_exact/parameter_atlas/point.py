@@ -161,9 +161,13 @@ def _mass_record(status: int, m, error: str = "") -> MassCV:
                   _text(m, "certificate", "guarantee"), _text(m, "completeness"), error)
 
 
-def _tag(eta_M: Fraction, vehicle: dict) -> str:
-    """``[eta_M=60]`` or ``[eta_M=60, kappa_c=100]``: where an error text comes from."""
-    return "[" + ", ".join(f"{k}={exact_text(v)}" for k, v in {"eta_M": eta_M, **vehicle}.items()) + "]"
+def _tag(eta_M, vehicle: dict) -> str:
+    """``[eta_M=60]`` or ``[eta_M=60, kappa_c=100]``: where an error text comes from (a vehicle
+    given as ``eta_M`` named by its description)."""
+    def text(v):
+        return v.describe() if hasattr(v, "describe") else exact_text(v)
+
+    return "[" + ", ".join(f"{k}={text(v)}" for k, v in {"eta_M": eta_M, **vehicle}.items()) + "]"
 
 
 def mass_cv_at(params: TrackParams, eta_M: Fraction, alpha_range: tuple, digits: int,
