@@ -306,8 +306,8 @@ def test_a_shallow_dip_below_the_level_between_sparse_samples_is_counted_where_i
 def test_a_loop_whose_seed_lies_at_its_fold_is_traced_once():
     """Case 2 with κp 0.1683, κb 3.788 at damping 1e-4: a closed branch of Im K = 0 for α in
     (0.691997, 0.70346), its seed on a ladder slice at the loop's fold (where a step's crossing of
-    the seed's slice is not matched): the trace closes when it crosses a slice point it passed a
-    tour before, and the loop is one curve — the branch formula counts it once, as the argument
+    the seed's slice is not matched): the trace closes when it crosses two slice points in a row
+    that it crossed in a row a tour before, and the loop is one curve — the branch formula counts it once, as the argument
     principle does."""
     P = ts.TrackParams.preset("case2").with_damping("1e-4").with_(kappa_p=Fraction("0.1683"),
                                                                   kappa_b=Fraction("3.788"))
@@ -316,6 +316,26 @@ def test_a_loop_whose_seed_lies_at_its_fold_is_traced_once():
     inside = [b for b in u.lines.branches if b.alpha_min < 0.698 < b.alpha_max]
     assert len(inside) == 2  # the branch from below, and the loop's part in the window
     assert u.lines.unstable_count(0.698, 228.1) == ts.stability(P, "0.698", "228.1").N
+
+
+def test_a_branch_past_the_ladder_of_a_crossing_is_not_closed_as_a_loop():
+    """Case 1 with κp 0.1795, κb 5.52 at damping 1e-8, ηM = 7: a branch runs from the window's
+    top at α = 0.665531 past the ladder slices of a crossing of singular frequencies at
+    α ≈ 0.6995555, where the points of neighbouring rungs lie so close in q that the trace is
+    matched to one slice point twice (rungs 9, 8, 8, 9).  That is no tour: the branch is traced
+    whole, and the search and the intervals give the onset that a window without that slice
+    arrangement gives."""
+    P = ts.TrackParams.preset("case1").with_damping("1e-8").with_(kappa_p=Fraction("0.1795"),
+                                                                  kappa_b=Fraction("5.52"))
+    u = ts.unstable_intervals(P, 7, ("0.65", "0.75"), digits=12, executor="serial")
+    v = ts.unstable_intervals(P, 7, ("0.66", "0.74"), digits=12, executor="serial")
+    assert u.checked and u.complete and v.checked and v.complete
+    assert [iv.N for iv in u.intervals] == [iv.N for iv in v.intervals] == [2, 4]
+    first = u.intervals[0]
+    assert first.lo_err > 0  # a certified crossing, not the range's start
+    assert abs(first.alpha_lo - v.intervals[0].alpha_lo) <= first.lo_err + v.intervals[0].lo_err
+    assert abs(float(first.alpha_lo) - 0.665531273008) < 1e-11
+    assert not any(b.closed for b in u.lines.branches)
 
 
 def test_a_diverging_newton_step_of_a_trace_is_no_point():

@@ -193,14 +193,22 @@ class Joiner:
 
 
 def _tour_start(hits, key, n_done) -> int | None:
-    """The sample index of the first crossing of the slice point ``key`` by this trace when it
-    crosses it again now, at sample ``n_done``, after a tour — three samples and two other slice
-    points at least between (the chord of a step at a fold can cross a slice again next to the
-    point just crossed); None otherwise."""
-    first = next((k for k, (kk, _i) in enumerate(hits) if kk == key), None)
-    if first is None or n_done - hits[first][1] < 3 or len(hits) - first - 1 < 2:
+    """The sample index of the first crossing of the slice point ``key`` by this trace when the
+    trace has come round a tour: it crosses ``key`` now, at sample ``n_done``, right after the
+    slice point it crossed right before ``key`` the first time — two crossings in a row repeated
+    in order, three samples and two other slice points at least after the first ones (the chord
+    of a step at a fold can cross a slice again next to the point just crossed, and next to the
+    core of a crossing of singular frequencies the points of the ladder's slices lie so close in
+    q that a branch passing by is matched to a point it crossed before: one repeated point is not
+    a tour); None otherwise."""
+    if not hits:
         return None
-    return hits[first][1]
+    prev = hits[-1][0]
+    for k in range(len(hits) - 1):
+        if hits[k][0] == prev and hits[k + 1][0] == key:
+            if n_done - hits[k + 1][1] >= 3 and len(hits) - k - 2 >= 2:
+                return hits[k + 1][1]
+    return None
 
 
 def _one_tour(S, st):
