@@ -36,13 +36,7 @@ def _refine_every_interval(params, alpha, s, sg, bps, gf, rtol, max_rounds, prob
         if idx.size == 0:
             break
         q = s.q
-        rho = scan.sample_rho(q, bps)
-        M = np.abs(s.K) + rho * np.abs(s.Kq)
-        h = np.diff(q)
-        Mg = np.maximum(M[:-1], M[1:]) / np.maximum(q[:-1], h)
-        Mg = np.where(q[:-1] == 0, np.maximum(Mg, np.abs(s.Kq[0])), Mg)
-        ratio = np.minimum(h / (gf * np.maximum(np.minimum(rho[:-1], rho[1:]), 1e-300)), 4.0)
-        bound = scan.HERMITE_EPS * ratio ** 4 * Mg
+        bound, _Mg = scan._interval_bounds(s, bps, gf)  # every interval, ρ anew
         H, _t = scan._hermite_min(q[idx], q[idx + 1], s.g[idx], s.g[idx + 1], s.gp[idx], s.gp[idx + 1])
         m = (H * sg[idx][:, None]).min(axis=1)
         sus = (m < bound[idx]) & ((q[idx + 1] - q[idx]) > 1e-13 * np.maximum(q[idx + 1], 1e-300))

@@ -45,10 +45,14 @@ analytic continuation from the real axis).  The scan therefore:
 2. samples q from 0 (Im K(0, 0) = 0 by the symmetry K(0, −q) = conj K(0, q), so the scan works with
    g(q) = Im K(0, q)/q, which is analytic at 0 with g(0) = Im ∂K/∂q(0, 0)) with steps
    h ≤ c·ρ(q), ρ(q) the distance to the nearest q_b (c = ``grid_factor``, 0.15);
-3. on every interval uses the cubic Hermite interpolant of g (values and analytic ∂K/∂q): by the
-   Cauchy estimate on a disc of radius ≈ ρ/2 its error is below ≈ c⁴·M (M ≈ |K| + ρ|∂K/∂q| at the
-   ends); an interval with no sign change but whose interpolant comes within that bound of zero
-   is bisected until a pair of roots is resolved or excluded;
+3. on every interval uses the cubic Hermite interpolant of g (values and analytic ∂K/∂q): g is
+   h/q with h = (K(q) − conj K(conj q))/2i analytic (Im K on the real axis), and by the Cauchy
+   estimate on a disc of radius ≈ ρ/2 the interpolant's error is below ≈ c⁴·M, M the largest
+   |h| there — estimated at the ends by 64·(|Im K| + ρ|Im ∂K/∂q|) (64: a zero of fourth order
+   between the ends) plus the float error, and never above |K| + ρ|∂K/∂q| (|h| ≤ |K| on the
+   disc); at damping η, where Im K is of order η·K, the first is the smaller; an interval with
+   no sign change but whose interpolant comes within that bound of zero is bisected until a
+   pair of roots is resolved or excluded;
 4. signs of Im K that the float path cannot decide (|Im K| below its error estimate) are
    decided in ball arithmetic;
 5. above q_max = max(4 max |q_b|, 2) the flexibility tends to the free-beam value

@@ -15,7 +15,7 @@ from trackstab_exact.equivalent_flexibility.float_batch import COMPILED_ROWS_MAX
 
 from .branch_points import branch_points_cached, q_max, bp_distance
 from .problem import RIGID
-from .settings import GRID_FACTOR, ROOT_RTOL, ROOT_RTOL_FINAL, SCAN_RTOL, HERMITE_EPS
+from .settings import GRID_FACTOR, HERMITE_EPS, IM_SCALE_FACTOR, ROOT_RTOL, ROOT_RTOL_FINAL, SCAN_RTOL
 
 
 def _scan_grid(bps, q_hi, c=GRID_FACTOR, h_cap=None):
@@ -206,21 +206,33 @@ def sample_rho(q, bps):
 def _interval_bounds(s: _Samples, bps, grid_factor, rho=None, at=None):
     """Hermite error bound for g on each interval [q_j, q_{j+1}] (see module docstring), and
     the scale Mg of g there; ``rho``: :func:`sample_rho` of the samples when known; ``at``: the
-    intervals wanted (default all; each interval's values depend on its two ends only)."""
+    intervals wanted (default all; each interval's values depend on its two ends only).
+
+    The bound is the Cauchy estimate of the interpolation error of g = h/q, h the analytic
+    function (K(q) − conj K(conj q))/2i that is Im K on the real axis, with the largest |h| on
+    the disc estimated at the ends by :data:`IM_SCALE_FACTOR` · (|Im K| + ρ|Im ∂K/∂q|) plus
+    the float error of those values — never more than |K| + ρ|∂K/∂q|, the bound of |h| by |K|
+    on the disc (where Im K is a fraction η of K, at damping η, the first bound is the smaller
+    by about 1/η).  Mg, which the near-miss test compares extrema with, is the scale of K."""
     q = s.q
     rho = sample_rho(q, bps) if rho is None else rho
     j = np.arange(q.size - 1) if at is None else np.asarray(at, dtype=int)
-    M0 = np.abs(s.K[j]) + rho[j] * np.abs(s.Kq[j])
-    M1 = np.abs(s.K[j + 1]) + rho[j + 1] * np.abs(s.Kq[j + 1])
+    MK0 = np.abs(s.K[j]) + rho[j] * np.abs(s.Kq[j])
+    MK1 = np.abs(s.K[j + 1]) + rho[j + 1] * np.abs(s.Kq[j + 1])
+    MI0 = np.abs(s.K[j].imag) + rho[j] * np.abs(s.Kq[j].imag)
+    MI1 = np.abs(s.K[j + 1].imag) + rho[j + 1] * np.abs(s.Kq[j + 1].imag)
+    noise = 50 * np.maximum(s.rel[j] * MK0, s.rel[j + 1] * MK1)
+    MK = np.maximum(MK0, MK1)
+    Mh = np.minimum(MK, IM_SCALE_FACTOR * np.maximum(MI0, MI1) + noise)
     h = q[j + 1] - q[j]
-    Mi = np.maximum(M0, M1)
     rho_i = np.minimum(rho[j], rho[j + 1])
     qa = q[j]
     denom = np.maximum(qa, h)
-    Mg = Mi / denom
-    Mg = np.where(qa == 0, np.maximum(Mg, np.abs(s.Kq[0])), Mg)
+    at0 = qa == 0
+    Mg = np.where(at0, np.maximum(MK / denom, np.abs(s.Kq[0])), MK / denom)
+    Mhg = np.where(at0, Mg, Mh / denom)  # (the interval at q = 0 keeps the scale of K)
     ratio = np.minimum(h / (grid_factor * np.maximum(rho_i, 1e-300)), 4.0)
-    return HERMITE_EPS * ratio ** 4 * Mg, Mg
+    return HERMITE_EPS * ratio ** 4 * Mhg, Mg
 
 
 def scan_slice(params, alpha: Fraction, *, grid_factor=GRID_FACTOR, rtol=SCAN_RTOL, max_rounds=60,

@@ -49,6 +49,13 @@ DEESCALATE_AFTER = 25
 HERMITE_EPS = 4e-3
 
 
+#: the largest |Im K| (its analytic extension) on the disc of the scan's Hermite bound, in units
+#: of its first-order estimate |Im K| + ρ|Im ∂K/∂q| at an interval's ends: 64 is the ratio of the
+#: two for (q − m)⁴, a zero of fourth order in the middle of an interval of the grid (ρ/2 disc,
+#: steps 0.15 ρ), the flattest zero a cubic Hermite interpolant does not reproduce
+IM_SCALE_FACTOR = 64.0
+
+
 #: damping ratios ηp, ηb, ηf supported by the instability analysis (bounded time; refused outside)
 DAMPING_RANGE = (Fraction(1, 10 ** 12), Fraction(1))
 
