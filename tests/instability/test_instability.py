@@ -338,6 +338,70 @@ def test_a_branch_past_the_ladder_of_a_crossing_is_not_closed_as_a_loop():
     assert not any(b.closed for b in u.lines.branches)
 
 
+def _joiner_with_a_stalled_curve():
+    """A Joiner holding one curve of 10 samples (α = 0.30 … 0.39) whose start ended at the step
+    limit, owning the slice points (j, 0) at its samples 2, 4, 6, 8."""
+    from trackstab_exact.instability.continuation import TraceSample
+    from trackstab_exact.instability.joining import Joiner, _Curve
+
+    J = object.__new__(Joiner)
+    S = [TraceSample(0.30 + 0.01 * i, 0.1, 1.0, 1, 0j) for i in range(10)]
+    J.curves = [_Curve(S, ("max_steps", "q->0"), (0.30, 0.39), False)]
+    J.owner = {(j, 0): (0, 2 * j) for j in range(1, 5)}
+    return J, S
+
+
+def _seed_trace(joined):
+    from trackstab_exact.instability.joining import _SeedTrace
+
+    st = _SeedTrace((9, 0), 1)
+    st.joined.update(joined)
+    return st
+
+
+def test_a_piece_met_by_both_ends_inside_a_stalled_curve_leaves_it_whole():
+    """A short trace whose two ends both met a curve traced before, between that curve's ends,
+    is a piece of it traced again: it is dropped, and the curve keeps its samples and its
+    unresolved end (the piece once replaced everything before the point it met, unresolved end
+    included — the branch on (0.34, 0.59) of Case 2 with κp 0.0101, κb 4.671 at damping 1e-8
+    was lost that way, and ηM = 133.3 counted N = 0 where it is 2)."""
+    from trackstab_exact.instability.continuation import TraceSample
+    from trackstab_exact.instability.joining import _Curve
+
+    J, S = _joiner_with_a_stalled_curve()
+    piece = _Curve([TraceSample(0.355, 0.1, 1.0, 1, 0j), TraceSample(0.36, 0.1, 1.0, 1, 0j)],
+                   ("joined", "joined"), (0.355, 0.36), False)
+    assert J._glue(_seed_trace({"f": (0, 6), "b": (0, 4)}), piece, {(9, 0): 0}) is True
+    assert J.curves[0].samples == S and J.curves[0].ends == ("max_steps", "q->0")
+
+
+def test_a_trace_through_the_gap_of_a_stalled_curve_is_glued_at_its_first_point():
+    from trackstab_exact.instability.continuation import TraceSample
+    from trackstab_exact.instability.joining import _Curve
+
+    J, S = _joiner_with_a_stalled_curve()
+    beyond = [TraceSample(0.25 + 0.01 * i, 0.1, 1.0, 1, 0j) for i in range(7)]  # up to α = 0.31
+    other = _Curve(beyond, ("alpha_min", "joined"), (0.25, 0.31), False)
+    assert J._glue(_seed_trace({"f": (0, 2)}), other, {(9, 0): 0}) is True
+    glued = J.curves[0]
+    assert glued.ends == ("alpha_min", "q->0")
+    assert glued.samples == beyond + S[3:]
+    # met between its ends (not at its first point past the unresolved end): no glue
+    J, S = _joiner_with_a_stalled_curve()
+    assert J._glue(_seed_trace({"f": (0, 6)}), other, {(9, 0): 0}) is False
+    assert J.curves[0].samples == S and J.curves[0].ends[0] == "max_steps"
+
+
+@pytest.mark.slow
+def test_a_stalled_branch_met_in_the_middle_keeps_its_part():
+    P = ts.TrackParams.preset("case2").with_damping("1e-8").with_(kappa_p=Fraction("0.0101"),
+                                                                  kappa_b=Fraction("4.671"))
+    u = ts.unstable_intervals(P, "133.3", ("0.05", "1"), digits=12, executor="serial")
+    assert u.checked and u.complete
+    assert [iv.N for iv in u.intervals][:4] == [2, 2, 4, 2]
+    assert abs(float(u.intervals[2].alpha_lo) - 0.339549471456) < 1e-11
+
+
 def test_a_diverging_newton_step_of_a_trace_is_no_point():
     """Case 2 with κp 0.0696, κb 1.852 at damping 1e-3, ηM = 1.9: a Newton step of a slice
     crossing in v = asinh((q − Re q_b)/|Im q_b|) diverges (q would overflow): no point there,

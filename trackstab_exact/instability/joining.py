@@ -165,19 +165,26 @@ class Joiner:
             self.owner[key] = (st.cid, i)
 
     def _glue(self, st, curve, idx):
-        """A curve that joined one traced earlier (which stalled) is glued onto it; True when the
-        curve needs no record of its own (glued, or a duplicate of parts of earlier curves)."""
+        """A curve that joined one traced earlier at the first slice point past that curve's
+        unresolved end (coming through the gap it left) is glued onto it; True when the curve
+        needs no record of its own (glued, or a duplicate of parts of earlier curves: both its
+        ends joined curves traced before, both the same one, or it met a curve between its
+        ends — a piece of the curve itself, which keeps its unresolved end)."""
         target = st.joined.get("f", st.joined.get("b"))
         if target is None:
             return False
         c_old, m = target
         O, S = self.curves[c_old], curve.samples
-        if O.ends[1] in ("stalled", "max_steps"):
+        both = [st.joined[p][0] for p in ("f", "b") if p in st.joined]
+        if len(both) == 2 and both[0] == both[1]:
+            return True  # both ends on one curve: a piece of it traced again
+        own = [i for cc, i in self.owner.values() if cc == c_old]
+        if O.ends[1] in ("stalled", "max_steps") and m == max(own):
             merged = O.samples[:m + 1] + list(reversed(S))[1:]
             new = _Curve(merged, (O.ends[0], curve.ends[0]), (O.end_alpha[0], curve.end_alpha[0]), False)
             for key, i in idx.items():
                 self.owner[key] = (c_old, m + (len(S) - 1 - i))
-        elif O.ends[0] in ("stalled", "max_steps"):
+        elif O.ends[0] in ("stalled", "max_steps") and m == min(own):
             merged = S + O.samples[m + 1:]
             shift = len(S) - (m + 1)
             for key, (cc, i) in list(self.owner.items()):
