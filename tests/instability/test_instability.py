@@ -402,6 +402,22 @@ def test_a_stalled_branch_met_in_the_middle_keeps_its_part():
     assert abs(float(u.intervals[2].alpha_lo) - 0.339549471456) < 1e-11
 
 
+def test_a_restart_at_the_tip_of_a_hairpin_keeps_the_orientation_of_the_walk():
+    """A Table 2 track (Case 3 with μs 1.184, μb 15.5, κp 87.35, κb 0.1938, ηs 4.504) at damping
+    1e-6: a branch turns at α = 0.52695024 within 1.4e-7 of a singular frequency (a hairpin, its
+    arms 3e-7 apart at α = 0.5267).  The trace restarts at the tip; there a fresh tangent compared
+    in the (α, q) plane pointed back along the arm it came on, and the arm traced twice was one
+    closed curve (N = 8 by the branches against 6 by the argument principle).  The walk's
+    orientation sign(Δα)·sign(Im ∂K/∂q) decides: the trace goes on along the other arm."""
+    P = ts.TrackParams.preset("case3").with_damping("1e-6").with_(
+        mu_s=Fraction("1.184"), mu_b=Fraction("15.5"), kappa_p=Fraction("87.35"),
+        kappa_b=Fraction("0.1938"), eta_s=Fraction("4.504"))
+    u = ts.unstable_intervals(P, "162.3", ("0.52", "0.53"), digits=12, executor="serial")
+    assert u.checked and u.complete
+    assert [iv.N for iv in u.intervals] == [2, 4, 6, 4]
+    assert not any(b.closed for b in u.lines.branches)
+
+
 def test_a_diverging_newton_step_of_a_trace_is_no_point():
     """Case 2 with κp 0.0696, κb 1.852 at damping 1e-3, ηM = 1.9: a Newton step of a slice
     crossing in v = asinh((q − Re q_b)/|Im q_b|) diverges (q would overflow): no point there,

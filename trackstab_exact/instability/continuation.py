@@ -13,6 +13,7 @@ import numpy as np
 from trackstab_exact.equivalent_flexibility import PoleOnRealAxisError
 
 from .asymptotes import TraceExits
+from .restarts import TraceRestarts
 from .bp_tracking import BranchPointTrack, nearest_reference, reference_point
 from .problem import RIGID
 from .settings import MATCH_RTOL, TRACE_RTOL, DEESCALATE_AFTER, ESCALATION, STEP_OK, S_ALPHA
@@ -53,6 +54,7 @@ class _Walk:
     samples: list
     restarts: int = 0
     accepted: int = 0
+    orient: int = 0  # sign(Δα)·sign(Im ∂Q/∂q), the same at every step (0 until a step shows it)
 
 
 
@@ -85,7 +87,7 @@ def _converged(G, tol, d, d_prev, d_ok) -> bool:
     return abs(G) < tol and (abs(d) <= d_ok or abs(d) > 0.5 * d_prev)
 
 
-class Tracer(TraceExits):
+class Tracer(TraceExits, TraceRestarts):
     """Pseudo-arclength continuation of g(α, q) = Im K(0, q; α)/q = 0 in (A = α/S_α, v)."""
 
     H_MAX = 2.0
@@ -466,36 +468,6 @@ class Tracer(TraceExits):
             return None
         return tn
 
-    def _shrink_or_restart(self, w):
-        """After a rejected step: a shorter step; below the smallest step a restart from the last
-        point (fresh reference, metric and tangent), after two restarts with a raised accuracy
-        of K.  The (samples, "stalled", α) of the trace when nothing is left, else None."""
-        w.h *= 0.3
-        if w.h >= self.H_MIN:
-            return None
-        e = w.e
-        if w.restarts >= 2:
-            if not self._set_level(self.level + 1):
-                return w.samples, "stalled", e.af
-            w.restarts = 0
-            w.accepted = 0
-        w.restarts += 1
-        self.track = BranchPointTrack(self.params)
-        ref = self.make_ref(e.af, e.q)
-        e2 = self.correct_fixed_alpha(e.A, self.coords(e.q, ref), ref)
-        if e2 is None:
-            return w.samples, "stalled", e.af
-        lam2 = self.metric_scale(e2)
-        t2 = self.tangent(e2, lam2)
-        if t2 is None:
-            return w.samples, "stalled", e.af
-        # keep the direction of travel (compare in the physical (α, q) plane)
-        d_old, d_new = self._phys_dir(e, w.t), self._phys_dir(e2, t2)
-        if d_old[0] * d_new[0] + d_old[1] * d_new[1] < 0:
-            t2 = (-t2[0], -t2[1])
-        w.e, w.t, w.lam, w.h = e2, t2, lam2, 1e-3
-        return None
-
     def _cross_slices(self, w, en, tn, slices, on_cross):
         """Match the step e → en against every slice it crosses (``on_cross``); the end of the
         trace when a crossing closes it or joins another branch, else None."""
@@ -549,6 +521,7 @@ class Tracer(TraceExits):
         """Accept the step: the new sample, the accuracy level (down after a good run, up when
         the trace crawls), the next step length and metric, and the reference branch point of
         the coordinates.  The end "stalled" when the trace crawls at the highest accuracy."""
+        w.orient = w.orient or self.orientation_of(w, en, tn, sn.sign)
         w.e, w.t = en, tn
         w.samples.append(sn)
         # back to cheaper values of K once the trace has gone on well at a raised accuracy
