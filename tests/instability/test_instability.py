@@ -418,6 +418,35 @@ def test_a_restart_at_the_tip_of_a_hairpin_keeps_the_orientation_of_the_walk():
     assert not any(b.closed for b in u.lines.branches)
 
 
+def _hairpin_track():
+    """A Table 2 track at damping 1e-8 (Case 3 with μs 4.844, μb 7.362, κp 0.06526, κb 0.1581,
+    ηs 48.69): a branch folds at α = 0.942671 within 6e-6 of a singular frequency, its arms
+    straddling it 1e-9 apart; the trace passes the fold in one step (the arc is near-straight in
+    the tracer's coordinates), and the level ηM = 1.9 crosses it at α = 0.9426746, beyond both
+    samples of that step by 4e-6 in α while they are 1.7e-7 apart in q."""
+    return ts.TrackParams.preset("case3").with_damping("1e-8").with_(
+        mu_s=Fraction("4.844"), mu_b=Fraction("7.362"), kappa_p=Fraction("0.06526"),
+        kappa_b=Fraction("0.1581"), eta_s=Fraction("48.69"))
+
+
+def test_a_crossing_past_a_fold_within_one_step_is_solved():
+    from trackstab_exact.instability.crossings import solve_level_crossing
+
+    inside, outside = (0.9426838733814976, 0.37502550120347405), (0.9426812982137125, 0.37502566805200555)
+    r = solve_level_crossing(_hairpin_track(), 1.9, inside, outside)
+    assert r is not None
+    assert abs(r[0] - 0.9426746450) < 1e-9 and abs(r[1] - 0.3750260974) < 1e-9
+    assert r[0] < min(inside[0], outside[0]) - 4e-6  # beyond both samples in α
+
+
+@pytest.mark.slow
+def test_the_intervals_past_a_fold_within_one_step_are_checked():
+    u = ts.unstable_intervals(_hairpin_track(), "1.9", ("0.9", "0.95"), digits=12, executor="serial")
+    assert u.checked and u.complete
+    assert [iv.N for iv in u.intervals] == [2, 4]
+    assert abs(float(u.intervals[1].alpha_lo) - 0.942674645047) < 1e-11
+
+
 def test_a_diverging_newton_step_of_a_trace_is_no_point():
     """Case 2 with κp 0.0696, κb 1.852 at damping 1e-3, ηM = 1.9: a Newton step of a slice
     crossing in v = asinh((q − Re q_b)/|Im q_b|) diverges (q would overflow): no point there,

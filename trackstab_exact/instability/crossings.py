@@ -112,8 +112,9 @@ def solve_level_crossing(params, e: float, inside, outside, problem=RIGID):
     α-range widened by the same relative amount (the arc can bulge beyond both samples in α at a
     fold between them) — as a step to another crossing is not this one; or next to a start that
     is a point of the branch between the samples (the chord's or the slices' converged point:
-    the arc may bulge beyond both samples in q too), within 10⁻⁸ of it relatively.  None when no
-    start converges there."""
+    the arc may bulge beyond both samples in q too), within 10⁻⁸ of it relatively; or next to
+    the step between the samples in the tracer's coordinates (:func:`_on_the_step`).  None when
+    no start converges there."""
     (a0, q0), (a1, q1) = inside, outside
     # the arc between the samples may bulge beyond both in α (a fold between them): as far in α,
     # relatively, as the samples are apart in q
@@ -138,7 +139,39 @@ def solve_level_crossing(params, e: float, inside, outside, problem=RIGID):
             return r
         if on_branch and _next_to(r, start, 1e-8):
             return r
+        if _on_the_step(params, r, inside, outside, problem):
+            return r
     return None
+
+
+def _on_the_step(params, r, inside, outside, problem=RIGID, frac=0.25) -> bool:
+    """Whether the point ``r`` = (α, q) lies next to the step between the two samples in the
+    tracer's coordinates (λA, v) around their nearest branch point — within ``frac`` of the chord's
+    length from the chord — where the traced arc is near its chord (a step turns by under 14°):
+    next to a singular frequency the arc of one step can pass a fold whose α lies beyond both
+    samples by far more than they are apart in q relative to q (their q-scale there is the
+    branch point's |Im q_b|)."""
+    (a0, q0), (a1, q1) = inside, outside
+    tr = Tracer(params, min(a0, a1, r[0]), max(a0, a1, r[0]), math.inf, problem=problem)
+    bid = tr.nearest(a0, q0)[0]
+    pts = []
+    for a, q in (inside, outside, r):
+        got = tr.ref_point(a, bid)
+        if got is None:
+            return False
+        ref = (bid, got[0], got[1], a, 0j)
+        pts.append((a / S_ALPHA, tr.coords(q, ref), ref))
+    e = tr.ev(pts[0][0], pts[0][1], pts[0][2])
+    if e is None:
+        return False
+    lam = tr.metric_scale(e)
+    (x0, y0), (x1, y1), (x, y) = ((lam * A, v) for A, v, _ref in pts)
+    dx, dy = x1 - x0, y1 - y0
+    chord = math.hypot(dx, dy)
+    if not chord > 0:
+        return False
+    t = min(1.0, max(0.0, ((x - x0) * dx + (y - y0) * dy) / chord ** 2))
+    return math.hypot(x - x0 - t * dx, y - y0 - t * dy) <= frac * chord
 
 
 def _next_to(r, start, rtol) -> bool:
