@@ -168,8 +168,9 @@ class Joiner:
         """A curve that joined one traced earlier at the first slice point past that curve's
         unresolved end (coming through the gap it left) is glued onto it; True when the curve
         needs no record of its own (glued, or a duplicate of parts of earlier curves: both its
-        ends joined curves traced before, both the same one, or it met a curve between its
-        ends — a piece of the curve itself, which keeps its unresolved end)."""
+        ends joined them).  A curve that met a stalled one between that one's ends is no
+        continuation of it: it is kept as a piece of its own, and the stalled curve keeps its
+        samples and its unresolved end."""
         target = st.joined.get("f", st.joined.get("b"))
         if target is None:
             return False
