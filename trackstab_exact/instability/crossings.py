@@ -156,10 +156,9 @@ def _on_the_step(params, r, inside, outside, problem=RIGID, frac=0.25) -> bool:
     bid = tr.nearest(a0, q0)[0]
     pts = []
     for a, q in (inside, outside, r):
-        got = tr.ref_point(a, bid)
-        if got is None:
+        ref = _reference_at(tr, bid, a)
+        if ref is None:
             return False
-        ref = (bid, got[0], got[1], a, 0j)
         pts.append((a / S_ALPHA, tr.coords(q, ref), ref))
     e = tr.ev(pts[0][0], pts[0][1], pts[0][2])
     if e is None:
@@ -172,6 +171,13 @@ def _on_the_step(params, r, inside, outside, problem=RIGID, frac=0.25) -> bool:
         return False
     t = min(1.0, max(0.0, ((x - x0) * dx + (y - y0) * dy) / chord ** 2))
     return math.hypot(x - x0 - t * dx, y - y0 - t * dy) <= frac * chord
+
+
+def _reference_at(tr, bid, a):
+    """The tracer's reference (id, q_b, dq_b/dα, α, 0) of branch point ``bid`` at α = ``a`` (no
+    curvature term: the coordinates of one α), or None where it is not tracked there."""
+    got = tr.ref_point(a, bid)
+    return None if got is None else (bid, got[0], got[1], a, 0j)
 
 
 def _next_to(r, start, rtol) -> bool:
@@ -199,19 +205,14 @@ def _level_on_slices(params, e: float, inside, outside, iters=60, problem=RIGID)
     (a0, q0), (a1, q1) = inside, outside
     tr = Tracer(params, min(a0, a1), max(a0, a1), math.inf, problem=problem)
     bid = tr.nearest(a0, q0)[0]
-
-    def ref_at(a):
-        got = tr.ref_point(a, bid)
-        return None if got is None else (bid, got[0], got[1], a, 0j)
-
-    r0, r1 = ref_at(a0), ref_at(a1)
+    r0, r1 = _reference_at(tr, bid, a0), _reference_at(tr, bid, a1)
     if r0 is None or r1 is None:
         return None
     v0, v1 = tr.coords(q0, r0), tr.coords(q1, r1)
 
     def eta_at(t):
         a = a0 + t * (a1 - a0)
-        ref = ref_at(a)
+        ref = _reference_at(tr, bid, a)
         if ref is None:
             return None
         ev = tr.correct_fixed_alpha(a / S_ALPHA, v0 + t * (v1 - v0), ref, rtol=1e-10)

@@ -11,6 +11,7 @@ import numpy as np
 
 from .continuation import TraceSample, Tracer
 from .problem import RIGID
+from .settings import UNRESOLVED_ENDS
 
 
 @dataclass(frozen=True)
@@ -179,13 +180,15 @@ class Joiner:
         both = [st.joined[p][0] for p in ("f", "b") if p in st.joined]
         if len(both) == 2 and both[0] == both[1]:
             return True  # both ends on one curve: a piece of it traced again
-        own = [i for cc, i in self.owner.values() if cc == c_old]
-        if O.ends[1] in ("stalled", "max_steps") and m == max(own):
+        unresolved = [end in UNRESOLVED_ENDS for end in O.ends]
+        # the samples of O that own slice points (O's own trace met them): only for a stalled O
+        own = [i for cc, i in self.owner.values() if cc == c_old] if any(unresolved) else []
+        if unresolved[1] and m == max(own):
             merged = O.samples[:m + 1] + list(reversed(S))[1:]
             new = _Curve(merged, (O.ends[0], curve.ends[0]), (O.end_alpha[0], curve.end_alpha[0]), False)
             for key, i in idx.items():
                 self.owner[key] = (c_old, m + (len(S) - 1 - i))
-        elif O.ends[0] in ("stalled", "max_steps") and m == min(own):
+        elif unresolved[0] and m == min(own):
             merged = S + O.samples[m + 1:]
             shift = len(S) - (m + 1)
             for key, (cc, i) in list(self.owner.items()):
